@@ -115,28 +115,61 @@ def sign_change_roots(f, a: float, b: float, hints=(), samples: int = 32, margin
     lo_end, hi_end = a + edge, b - edge
     hints = np.asarray([h for h in np.ravel(hints) if lo_end < h < hi_end], dtype=float)
     grid = np.unique(np.concatenate([np.linspace(lo_end, hi_end, samples + 1), hints]))
-    sign = np.sign(f(grid))
-    roots, before = [], []
+    values = np.asarray(f(grid), dtype=float)
+    sign = np.sign(values)
     nz = np.flatnonzero(sign != 0)
-    for i, j in zip(nz[:-1], nz[1:]):
-        if sign[i] == sign[j]:
-            continue
-        before.append(sign[i])
-        if j > i + 1:  # exact zeros at the samples between
-            roots.append(0.5 * (grid[i + 1] + grid[j - 1]))
-            continue
-        lo, hi, slo = grid[i], grid[j], sign[i]
-        while True:
-            mid = 0.5 * (lo + hi)
-            if mid <= lo or mid >= hi:
-                break
-            s = np.sign(f(np.array([mid]))[0])
-            if s == 0:
-                lo = hi = mid
-                break
-            if s == slo:
-                lo = mid
-            else:
-                hi = mid
-        roots.append(0.5 * (lo + hi))
-    return np.array(roots), np.array(before)
+    i, j = nz[:-1], nz[1:]
+    change = sign[i] != sign[j]
+    i, j = i[change], j[change]
+    before = sign[i]
+    # Exact zeros at the samples between a change: the root is the middle of those zeros.
+    zeros = j > i + 1
+    roots = np.where(zeros, 0.5 * (grid[np.minimum(i + 1, grid.size - 1)] + grid[np.maximum(j - 1, 0)]), 0.0)
+    # Every other bracket refined at once by the Illinois method (false position that halves the
+    # value kept twice, so both ends converge, superlinearly), until the bracket is a few ULPs wide
+    # or f is exactly zero; then bisection to adjacent doubles.
+    lo, hi = grid[i].copy(), grid[j].copy()
+    flo, fhi = values[i].astype(float), values[j].astype(float)
+    side = np.zeros(lo.size, dtype=int)  # which end moved last: -1 lo, +1 hi
+    active = ~zeros
+    for _ in range(200):
+        active &= (hi - lo) > 4.0 * np.spacing(np.maximum(np.abs(lo), np.abs(hi)))
+        if not np.any(active):
+            break
+        k = np.flatnonzero(active)
+        a_, b_, fa, fb = lo[k], hi[k], flo[k], fhi[k]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = (a_ * fb - b_ * fa) / (fb - fa)
+        mid = 0.5 * (a_ + b_)
+        c = np.where(np.isfinite(c) & (c > a_) & (c < b_), c, mid)
+        fc = np.asarray(f(c), dtype=float)
+        hit = fc == 0
+        lo[k[hit]] = hi[k[hit]] = c[hit]
+        active[k[hit]] = False
+        same_as_lo = ~hit & (np.sign(fc) == np.sign(fa))
+        # c replaces lo: if lo moved last time too, halve the kept value at hi (Illinois).
+        kk = k[same_as_lo]
+        fhi[kk] = np.where(side[kk] == -1, 0.5 * fhi[kk], fhi[kk])
+        lo[kk], flo[kk], side[kk] = c[same_as_lo], fc[same_as_lo], -1
+        other = ~hit & ~same_as_lo
+        kk = k[other]
+        flo[kk] = np.where(side[kk] == 1, 0.5 * flo[kk], flo[kk])
+        hi[kk], fhi[kk], side[kk] = c[other], fc[other], 1
+    # Then bisection down to adjacent doubles (a few steps), as the root of a jump (a sign change
+    # at a knot) lies at the bracket's end.
+    active = ~zeros & (lo < hi)
+    while True:
+        mid = 0.5 * (lo + hi)
+        active &= (mid > lo) & (mid < hi)
+        if not np.any(active):
+            break
+        k = np.flatnonzero(active)
+        fm = np.asarray(f(mid[k]), dtype=float)
+        hit = fm == 0
+        lo[k[hit]] = hi[k[hit]] = mid[k[hit]]
+        left = ~hit & (np.sign(fm) == np.sign(flo[k]))
+        lo[k[left]] = mid[k[left]]
+        right = ~hit & ~left
+        hi[k[right]] = mid[k[right]]
+    roots = np.where(zeros, roots, 0.5 * (lo + hi))
+    return roots.astype(float), before.astype(float)
