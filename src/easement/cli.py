@@ -8,6 +8,7 @@
                          [--comfort-limit 0.6] [--tolerance 1e-9] [--json]
    easement paper [--out DIR] [--speed-kmh 120] [--comfort-limit 0.6] [--no-figures]
    easement alignment SPEC [--json] [--plot FILE] [--export PATH ...] [--interval M] [--strict]
+   easement serve [--host 127.0.0.1] [--port 8000]
    easement --version
 
 ``design`` reads a spec file (see :mod:`easement.io.spec`), designs the curve
@@ -39,7 +40,9 @@ the figure (:func:`easement.alignment.plot.alignment_figure`); ``--export PATH``
 (repeatable) writes the route through
 :func:`easement.io.alignment_export.export_alignment` (``--interval`` is also
 the CSV setting-out interval), every target checked before the layout starts.  Violations of the design checks are reported, not
-errors: the status is 0, or 1 with ``--strict``.
+errors: the status is 0, or 1 with ``--strict``.  ``serve`` runs the web designer
+(:func:`easement.web.app.create_app`) with uvicorn at http://HOST:PORT/ until
+interrupted; it needs ``easement[web]``, and a port in use is an error.
 
 Exit status: 0 on success; 1 for ``alignment --strict`` when a design check is
 violated; 2 on bad input, printed as one line
@@ -91,6 +94,16 @@ def _finite(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r} must be a finite number")
+    return value
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 1 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"{text!r} must be a TCP port from 1 to 65535")
     return value
 
 
@@ -174,6 +187,15 @@ def _parser() -> argparse.ArgumentParser:
                            help="exit with status 1 when a design check is violated (default: 0, violations are "
                            "only reported)")
     alignment.set_defaults(run=_alignment)
+
+    serve = commands.add_parser(
+        "serve", help="run the web designer in the browser (http://127.0.0.1:8000/)",
+        description="Serve the web designer and its JSON API (documented at /docs) until interrupted.",
+    )
+    serve.add_argument("--host", default="127.0.0.1", metavar="HOST",
+                       help="address to listen on (default: %(default)s, this machine only)")
+    serve.add_argument("--port", type=_port, default=8000, metavar="PORT", help="TCP port (default: %(default)s)")
+    serve.set_defaults(run=_serve)
     return parser
 
 
@@ -335,6 +357,30 @@ def _alignment(args) -> int:
         plot.save(alignment_figure(route, checks), args.plot)
     sys.stdout.write(text + "\n")
     return EXIT_VIOLATIONS if args.strict and not checks.passed else EXIT_OK
+
+
+def _serve(args) -> int:
+    import socket
+
+    try:
+        import uvicorn
+
+        from .web.app import create_app
+    except ModuleNotFoundError as error:
+        raise EasementError(f"easement serve needs {error.name}, which is not installed: "
+                            "pip install 'easement[web]'") from None
+    # Bind here first, so that a port in use or a bad host is one line, not uvicorn's log.
+    try:
+        family = socket.AF_INET6 if ":" in args.host else socket.AF_INET
+        with socket.socket(family, socket.SOCK_STREAM) as probe:
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            probe.bind((args.host, args.port))
+    except OSError as error:
+        raise EasementError(f"cannot listen on {args.host}:{args.port}: {error.strerror or error}") from None
+    print(f"easement: serving the designer at http://{args.host}:{args.port}/ (API docs at /docs); "
+          "press Ctrl+C to stop", file=sys.stderr)
+    uvicorn.run(create_app(), host=args.host, port=args.port, log_level="warning")
+    return EXIT_OK
 
 
 def _fail(error: BaseException) -> int:

@@ -1,0 +1,683 @@
+r"""What the web application computes, as plain functions: spec mappings in, JSON-ready dicts out.
+
+Every function here takes the same spec mappings as the command line
+(:mod:`easement.io.spec` for one transition, :mod:`easement.alignment.spec`
+for a route), checks the web limits (:class:`Limits`) and returns dicts of
+Python floats, ints, strings and lists that :func:`json.dumps` writes with
+``allow_nan=False`` (an infinite radius is the string ``"inf"``, as in
+:func:`easement.report.summarize`).  Bad input raises
+:class:`~easement.errors.EasementError` (or a subclass) with the message the
+command line would print; :func:`field_of` finds the spec field a message
+names, so that the page can show it next to that field.  Nothing here
+imports FastAPI: :mod:`easement.web.app` wraps these functions in HTTP.
+
+>>> view = design_view({"case": "c", "delta": 559.0,
+...                     "start": {"angle": 18.43494882292201, "radius": -995.0},
+...                     "end": {"y": 0.0, "angle": 0.0, "radius": 497.5}}, samples=50)
+>>> [round(y, 3) for _, y in view["designs"][0]["control_points"]]
+[0.0, 37.267, 56.142, 31.405, 0.0, 0.0]
+>>> field_of("spec: start.angle = 95 degrees is not a tangent angle of a graph y(x)")
+'start.angle'
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import io
+import json
+import math
+import re
+import tempfile
+import tomllib
+import zipfile
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import EasementError, SpecError
+
+__all__ = [
+    "Limits", "LIMITS", "DESIGN_EXPORTS", "ALIGNMENT_EXPORTS", "field_of", "design_view", "analysis_view",
+    "alignment_view", "export_design", "export_route", "parse_spec_text", "spec_text", "spec_kind", "case_specs",
+    "media_type", "file_stem", "FormatUnavailable",
+]
+
+
+class FormatUnavailable(EasementError):
+    """An export format whose optional library is not installed on this server."""
+
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Bounds on one request, so that no request can exhaust the server.
+
+    Parameters
+    ----------
+    max_body_bytes : int
+        Largest request body, bytes (a spec file is a few kB).
+    max_degree : int
+        Largest polynomial degree of a transition (the paper's cases need ≤ 7).
+    max_interior_knots : int
+        Most B-spline interior knots.
+    max_samples : int
+        Most sample points of one curve drawn or evaluated.
+    max_points : int
+        Most abscissae or stations in one analysis request.
+    max_pis : int
+        Most PIs in one alignment.
+    max_vpis : int
+        Most VPIs in one profile.
+    max_rows : int
+        Most rows of a setting-out table (CSV export, alignment table).
+    """
+
+    max_body_bytes: int = 256 * 1024
+    max_degree: int = 20
+    max_interior_knots: int = 32
+    max_samples: int = 2000
+    max_points: int = 10_000
+    max_pis: int = 100
+    max_vpis: int = 200
+    max_rows: int = 20_000
+
+
+#: The limits :func:`easement.web.app.create_app` uses unless given others.
+LIMITS = Limits()
+
+#: Download formats of one transition: name → (file suffix, media type).
+DESIGN_EXPORTS = {
+    "dxf": (".dxf", "image/vnd.dxf"),
+    "step": (".step", "model/step"),
+    "iges": (".iges", "model/iges"),
+    "ifc": (".ifc", "application/x-step"),
+    "landxml": (".xml", "application/xml"),
+    "csv": (".csv", "text/csv"),
+    "json": (".json", "application/json"),
+    "svg": (".svg", "image/svg+xml"),
+    "png": (".png", "image/png"),
+}
+#: Download formats of a whole route: name → (file suffix, media type).
+ALIGNMENT_EXPORTS = {
+    "dxf": (".dxf", "image/vnd.dxf"),
+    "ifc": (".ifc", "application/x-step"),
+    "landxml": (".xml", "application/xml"),
+    "csv": (".csv", "text/csv"),
+    "json": (".json", "application/json"),
+    "svg": (".svg", "image/svg+xml"),
+    "png": (".png", "image/png"),
+}
+
+_TOP_FIELDS = (
+    "form", "delta", "case", "degree", "interior_knots", "speed_kmh", "speed", "comfort_limit", "samples", "points",
+    "stations", "x", "name", "start_station", "e_max", "f_max", "g", "pi", "interval",
+)
+_TABLES = "start|end|place|profile"
+_INDEXED = r"(?:profile\.vpi|pis?)\[\d+\](?:\.\w+)*"  # pi[0].radius; the layout's messages say pis[0]
+_FIELD = re.compile(
+    r"(?<![\w.'\"])(?:"
+    # missing key 'northing' in [start]; unknown key 'raduis' in pi[0]; missing key 'delta' (...)
+    r"(?:missing|unknown) key '(?P<key>\w+)'(?: in (?:\[(?P<key_table>\w+)\]|(?P<key_path>" + _INDEXED + r")))?"
+    r"|(?P<path>" + _INDEXED + r")(?:(?: \([^)]*\))? (?P<side>entry|exit) transition)?"
+    r"|VPI (?P<vpi>\d+)\b"  # the profile's own messages: VPI 2 (station 1100 m) ...
+    r"|(?P<table>" + _TABLES + r")(?:\.(?P<table_key>\w+)|: (?:both )?(?P<table_key2>\w+) =| =)"
+    r"|\[(?P<bracket>" + _TABLES + r")\]"
+    r"|(?P<option>options\.\w+)"
+    r"|(?P<top>" + "|".join(_TOP_FIELDS) + r")(?= =| must | is | has | are |: | \()"
+    r")"
+)
+
+
+def _pi_name(path: str) -> str:
+    return "pi" + path[3:] if path.startswith("pis[") else path
+
+
+def field_of(message: str) -> str | None:
+    """The spec field an error message names first (``"start.angle"``, ``"delta"``, ``"pi[2].radius"``), or None.
+
+    >>> field_of("spec: degree = 40: a Bézier curve of degree 40 has 41 ordinates")
+    'degree'
+    >>> field_of("spec: start: smooth = true needs start.curvature (radius or curvature)")
+    'start.smooth'
+    >>> field_of("spec: missing key 'northing' in [start] (m)")
+    'start.northing'
+    >>> field_of("spec: pis[1] (E 5.000 m, N 1.000 m): the curve is too large for the deflection")
+    'pi[1]'
+    >>> field_of("spec: profile: VPI 2 (station 1100 m) is not after VPI 1 (station 2500 m)")
+    'profile.vpi[2]'
+    >>> field_of("spec: no conditions are given at either end") is None
+    True
+    """
+    text = message.split(": ", 1)[1] if message.startswith("spec: ") else message
+    match = _FIELD.search(text)
+    if match is None:
+        return None
+    if match["key"]:
+        where = match["key_table"] or match["key_path"]
+        return f"{_pi_name(where)}.{match['key']}" if where else match["key"]
+    if match["path"]:
+        return _pi_name(match["path"]) + (f".{match['side']}" if match["side"] else "")
+    if match["vpi"]:
+        return f"profile.vpi[{match['vpi']}]"
+    if match["table"]:
+        key = match["table_key"] or match["table_key2"]
+        return f"{match['table']}.{key}" if key else match["table"]
+    return match["bracket"] or match["option"] or match["top"]
+
+
+# ------------------------------------------------------------------ helpers
+def _inf(value: float):
+    """A JSON-ready number: ±inf as the strings "inf" / "-inf"."""
+    value = float(value)
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return value
+
+
+def _floats(values) -> list:
+    return [float(v) for v in np.asarray(values, dtype=float).reshape(-1)]
+
+
+def _pairs(points) -> list:
+    return [[float(a), float(b)] for a, b in np.asarray(points, dtype=float).reshape(-1, 2)]
+
+
+def _whole(value, field: str, low: int, high: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise SpecError(f"{field} = {value!r} must be a whole number from {low} to {high}")
+    if not low <= value <= high:
+        raise SpecError(f"{field} = {value} is out of range: give a whole number from {low} to {high}")
+    return value
+
+
+def _mapping(spec, what: str) -> Mapping:
+    if not isinstance(spec, Mapping):
+        raise SpecError(f"spec: {what} is a table of keys (a JSON object), not {type(spec).__name__}")
+    return spec
+
+
+def _design_spec(mapping, limits: Limits):
+    """Parse a design spec mapping with the command line's rules, then apply the web limits."""
+    from ..io.spec import parse_spec
+
+    mapping = _mapping(mapping, "a design spec")
+    degree = mapping.get("degree")
+    if isinstance(degree, int) and not isinstance(degree, bool) and degree > limits.max_degree:
+        raise SpecError(f"spec: degree = {degree} is above this server's limit; give a degree <= {limits.max_degree}")
+    knots = mapping.get("interior_knots")
+    if isinstance(knots, list) and len(knots) > limits.max_interior_knots:
+        raise SpecError(f"spec: interior_knots has {len(knots)} knots, above this server's limit of "
+                        f"{limits.max_interior_knots}")
+    spec = parse_spec(mapping, "spec")
+    curve = spec.design()
+    if curve.degree > limits.max_degree:  # a minimal degree can exceed it only with many conditions
+        raise SpecError(f"spec: the conditions need degree {curve.degree}, above this server's limit of "
+                        f"{limits.max_degree}")
+    return spec, curve
+
+
+def _span_samples(curve, samples: int):
+    """Abscissae spread over the spans (every knot included), and for each the side of its one-sided limit."""
+    breaks = np.asarray(curve.breakpoints, dtype=float)
+    spans = breaks.size - 1
+    per_span = max(2, math.ceil((samples - 1) / spans) + 1)
+    xs, sides = [], []
+    for s in range(spans):
+        x = np.linspace(breaks[s], breaks[s + 1], per_span)
+        xs.append(x)
+        side = np.zeros(per_span, dtype=bool)  # False: right limit; True: left limit (the span's end)
+        side[-1] = s < spans - 1
+        sides.append(side)
+    return np.concatenate(xs), np.concatenate(sides)
+
+
+def _one_sided(f, x, left):
+    """``f(x, side)`` with the left limit where ``left`` is True and the right one elsewhere."""
+    right = np.asarray(f(x, "right"), dtype=float)
+    if np.any(left):
+        right = right.copy()
+        right[left] = np.asarray(f(x[left], "left"), dtype=float)
+    return right
+
+
+def _curve_view(spec, curve, samples: int) -> dict:
+    """One designed transition as the page draws it: summary, samples, comb, handles and marks."""
+    from ..report import summarize
+
+    summary = summarize(curve, spec.speed, spec.comfort_limit)
+    x, left = _span_samples(curve, samples)
+    kappa = _one_sided(curve.curvature, x, left)
+    z = _one_sided(lambda u, side: curve.z(u, spec.speed, side), x, left)
+    rate = _one_sided(curve.curvature_rate, x, left)
+    base, tips = curve.comb(x, scale=1.0)
+    end_x = np.array([0.0, curve.delta])
+    end_y = np.asarray(curve.y(end_x), dtype=float)
+    end_angle = np.asarray(curve.angle(end_x), dtype=float)
+    inflections = np.asarray(summary["inflections"], dtype=float)
+    extrema = [e["x"] for e in summary["curvature_extrema"]]
+    z_x = summary["max_abs_z"]["x"]
+    return {
+        **summary,
+        "samples": {
+            "x": _floats(x),
+            "y": _floats(curve.y(x)),
+            "station": _floats(curve.station(x)),
+            "curvature": _floats(kappa),
+            "curvature_rate": _floats(rate),
+            "z": _floats(z),
+            # Tooth of the comb per unit curvature scale (m per m²): tip = point + scale · comb.
+            "comb": _pairs(tips - base),
+        },
+        "ends": [
+            {"x": float(end_x[i]), "y": float(end_y[i]), "angle": float(end_angle[i])} for i in range(2)
+        ],
+        "marks": {
+            "inflections": [{"x": float(v), "y": float(curve.y(v))} for v in inflections],
+            "curvature_extrema": [
+                {**e, "y": float(curve.y(e["x"]))} for e in summary["curvature_extrema"]
+            ] if extrema else [],
+            "max_abs_z": {"x": z_x, "y": float(curve.y(z_x)), "station": float(curve.station(z_x)),
+                          "z": summary["max_abs_z"]["z"]},
+        },
+        "breakpoints": _floats(curve.breakpoints),
+    }
+
+
+def _other_form(mapping: Mapping) -> dict:
+    """The same conditions in the other form, at its minimal degree and default knots."""
+    other = {k: v for k, v in mapping.items() if k not in ("degree", "interior_knots")}
+    other["form"] = "bspline" if mapping.get("form", "bezier") == "bezier" else "bezier"
+    return other
+
+
+# ------------------------------------------------------------------- public
+def design_view(spec: Mapping, *, samples: int = 200, compare: bool = False, limits: Limits = LIMITS) -> dict:
+    """Design the transition of a spec mapping and describe it for drawing.
+
+    Parameters
+    ----------
+    spec : Mapping
+        A design spec (:mod:`easement.io.spec`).
+    samples : int
+        About how many points to sample along the curve (2 to ``limits.max_samples``);
+        every knot is a sample, with both one-sided values of κ, dκ/dl and z.
+    compare : bool
+        Also design the same conditions in the other form (Bézier ↔ B-spline) at
+        its minimal degree; if that design is impossible its error is reported in
+        ``compare_error`` instead.
+
+    Returns
+    -------
+    dict
+        ``designs``: one or two dicts, each :func:`easement.report.summarize`
+        plus ``samples`` (``x``, ``y``, ``station`` in m; ``curvature`` 1/m;
+        ``curvature_rate`` 1/m²; ``z`` m/s³; ``comb`` tooth vectors per unit
+        scale), ``ends`` (``x``, ``y`` m, ``angle`` degrees), ``marks``
+        (inflections, curvature extrema, max |z|, with their ordinates) and
+        ``breakpoints``; ``spec``: the spec as the server understood it
+        (:func:`easement.io.spec.spec_to_dict`); ``compare_error`` or None.
+    """
+    from ..io.spec import spec_to_dict
+
+    samples = _whole(samples, "samples", 2, limits.max_samples)
+    parsed, curve = _design_spec(spec, limits)
+    designs = [_curve_view(parsed, curve, samples)]
+    error = None
+    if compare:
+        try:
+            other, other_curve = _design_spec(_other_form(spec), limits)
+            designs.append(_curve_view(other, other_curve, samples))
+        except EasementError as problem:
+            error = str(problem)
+    return {"designs": designs, "spec": spec_to_dict(parsed), "compare_error": error}
+
+
+def analysis_view(spec: Mapping, *, x=None, stations=None, limits: Limits = LIMITS) -> dict:
+    """Evaluate the designed transition at given abscissae ``x`` (m) or arc-length ``stations`` (m).
+
+    Exactly one of ``x`` and ``stations`` is a list of numbers (at most
+    ``limits.max_points``); abscissae lie in [0, Δ], stations in [0, length].
+    Returns ``x``, ``station``, ``y`` (m), ``slope`` (dy/dx), ``angle`` (degrees),
+    ``curvature`` (1/m), ``radius`` (m or "inf"/"-inf"), ``curvature_rate`` (1/m²)
+    and ``z`` (m/s³ at the spec's speed), one entry per point, plus the summary
+    of :func:`easement.report.summarize` under ``summary``.
+    """
+    from ..report import summarize
+
+    if (x is None) == (stations is None):
+        raise SpecError("give exactly one of x (abscissae, m) and stations (arc lengths, m)")
+    field, values = ("x", x) if x is not None else ("stations", stations)
+    if not isinstance(values, list) or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                               for v in values):
+        raise SpecError(f"{field} must be a list of numbers in m")
+    if not 1 <= len(values) <= limits.max_points:
+        raise SpecError(f"{field} has {len(values)} points; give 1 to {limits.max_points}")
+    parsed, curve = _design_spec(spec, limits)
+    values = np.asarray(values, dtype=float)
+    if not np.all(np.isfinite(values)):
+        raise SpecError(f"{field} must hold finite numbers in m")
+    if field == "x":
+        bad = (values < 0) | (values > curve.delta)
+        if np.any(bad):
+            raise SpecError(f"x = {values[bad][0]:g} m is outside the curve; abscissae lie in [0, {curve.delta:g}] m")
+        xs = values
+        st = np.asarray(curve.station(xs), dtype=float)
+    else:
+        length = curve.length()
+        bad = (values < 0) | (values > length)
+        if np.any(bad):
+            raise SpecError(f"stations = {values[bad][0]:g} m is outside the curve; stations lie in "
+                            f"[0, {length:.6f}] m")
+        xs = np.asarray(curve.x_at_station(values), dtype=float).reshape(-1)
+        st = values
+    return {
+        "x": _floats(xs), "station": _floats(st), "y": _floats(curve.y(xs)),
+        "slope": _floats(curve.derivative(xs, 1)), "angle": _floats(curve.angle(xs)),
+        "curvature": _floats(curve.curvature(xs)), "radius": [_inf(r) for r in np.reshape(curve.radius(xs), -1)],
+        "curvature_rate": _floats(curve.curvature_rate(xs)), "z": _floats(curve.z(xs, parsed.speed)),
+        "summary": summarize(curve, parsed.speed, parsed.comfort_limit),
+    }
+
+
+def _alignment_spec(mapping, limits: Limits):
+    from ..alignment.spec import parse_alignment_spec
+
+    mapping = _mapping(mapping, "an alignment spec")
+    pis = mapping.get("pi")
+    if isinstance(pis, list) and len(pis) > limits.max_pis:
+        raise SpecError(f"pi has {len(pis)} PIs, above this server's limit of {limits.max_pis}")
+    profile = mapping.get("profile")
+    vpis = profile.get("vpi") if isinstance(profile, Mapping) else None
+    if isinstance(vpis, list) and len(vpis) > limits.max_vpis:
+        raise SpecError(f"profile.vpi has {len(vpis)} VPIs, above this server's limit of {limits.max_vpis}")
+    return parse_alignment_spec(mapping, "spec", name=str(mapping.get("name", "route")))
+
+
+def _route(mapping, limits: Limits):
+    from ..alignment.checks import check_alignment
+
+    spec = _alignment_spec(mapping, limits)
+    route = spec.route()
+    return spec, route, check_alignment(route, spec.criteria)
+
+
+def _interval(interval, route, limits: Limits) -> float | None:
+    if interval is None:
+        return None
+    if isinstance(interval, bool) or not isinstance(interval, (int, float)) or not (
+            math.isfinite(interval) and interval > 0):
+        raise SpecError(f"interval = {interval!r} must be a number of m > 0")
+    rows = route.length / interval
+    if rows > limits.max_rows:
+        raise SpecError(f"interval = {interval:g} m gives {math.ceil(rows)} rows on {route.length:.1f} m, above "
+                        f"this server's limit of {limits.max_rows}; give interval >= "
+                        f"{route.length / limits.max_rows:.3f} m")
+    return float(interval)
+
+
+def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: Limits = LIMITS) -> dict:
+    """Lay out the route of an alignment spec mapping, check it and describe it for drawing.
+
+    Parameters
+    ----------
+    spec : Mapping
+        An alignment spec (:mod:`easement.alignment.spec`).
+    samples : int
+        Points per polynomial span of a transition (2 to 200); arcs get one per
+        degree turned.
+    interval : float, optional
+        Also the setting-out rows every ``interval`` m plus the key points.
+
+    Returns
+    -------
+    dict
+        :func:`easement.alignment.report.route_summary` plus ``drawing``:
+        per element its ``kind`` (``line``, ``arc``, ``transition``,
+        ``general transition``), ``stations`` (m), ``points`` (easting,
+        northing in m), ``curvature`` (1/m, + left) and ``z`` (m/s³); the PIs
+        with the start and end points (``pis``); and, with a profile,
+        ``profile`` samples (station, elevation in m).
+    """
+    from ..alignment.plot import element_samples
+    from ..alignment.report import route_summary
+
+    samples = _whole(samples, "samples", 2, 200)
+    parsed, route, checks = _route(spec, limits)
+    summary = route_summary(route, checks, interval=_interval(interval, route, limits))
+    speed = checks.criteria.speed
+    elements = []
+    for e in route.horizontal.elements:
+        s, points, kappa, z = element_samples(e.geometry, e.start_station, speed, samples)
+        kind = e.kind
+        if kind == "transition" and e.geometry.placed.name == "general transition":
+            kind = "general transition"
+        elements.append({"index": e.index, "kind": kind, "pi": e.pi, "stations": _floats(s),
+                         "points": _pairs(points), "curvature": _floats(kappa), "z": _floats(z)})
+    pis = [list(map(float, parsed.start))] + [[float(p.easting), float(p.northing)] for p in parsed.pis] + [
+        list(map(float, parsed.end))]
+    drawing = {"elements": elements, "pis": pis}
+    if route.profile is not None:
+        st = np.linspace(route.start_station, route.end_station, 400)
+        drawing["profile"] = {"stations": _floats(st), "elevations": _floats(route.elevation(st))}
+    return {**summary, "drawing": drawing}
+
+
+_NEEDS = {"dxf": ("ezdxf", "easement[dxf]"), "ifc": ("ifcopenshell", "easement[ifc]"),
+          "svg": ("matplotlib", "easement[plot]"), "png": ("matplotlib", "easement[plot]")}
+
+
+def media_type(name: str, default: str) -> str:
+    """The media type of a download called ``name``: a zip of several files, or the format's own."""
+    return "application/zip" if name.endswith(".zip") else default
+
+
+def _write_one(kind: str, fmt: str, write, stem: str) -> tuple[str, bytes]:
+    """Run ``write(paths)`` in a private temporary folder; the file (or a zip of several) as bytes."""
+    table = DESIGN_EXPORTS if kind == "design" else ALIGNMENT_EXPORTS
+    if fmt not in table:
+        raise SpecError(f"format = {fmt!r} is not known for a {kind}; valid formats: {', '.join(table)}")
+    suffix = table[fmt][0]
+    needs = _NEEDS.get(fmt)
+    if needs is not None and importlib.util.find_spec(needs[0]) is None:
+        raise FormatUnavailable(f"{fmt} export needs {needs[0]}, which is not installed on this server: "
+                                f"pip install '{needs[1]}'")
+    with tempfile.TemporaryDirectory(prefix="easement-web-") as folder:
+        target = Path(folder) / f"{stem}{suffix}"
+        write(target)
+        files = sorted(p for p in Path(folder).iterdir() if p.is_file())
+        if len(files) == 1:
+            return files[0].name, files[0].read_bytes()
+        buffer = io.BytesIO()
+        with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
+            for p in files:
+                archive.write(p, p.name)
+        return f"{stem}{suffix}.zip", buffer.getvalue()
+
+
+def file_stem(name, default: str) -> str:
+    """``name`` made safe as a file name's stem (letters, digits, ``._-``; at most 64 characters)."""
+    text = re.sub(r"[^A-Za-z0-9._-]+", "_", str(name or default)).strip("._") or default
+    return text[:64]
+
+
+def export_design(spec: Mapping, fmt: str, *, name: str = "transition", options: Mapping | None = None,
+                  limits: Limits = LIMITS) -> tuple[str, bytes]:
+    """One transition written by the command line's writer for ``fmt`` (a key of :data:`DESIGN_EXPORTS`).
+
+    ``options`` are the writer's keyword arguments, as ``easement design``
+    takes them (for example ``{"interval": 5.0}`` for CSV).  Returns
+    ``(file name, bytes)``.
+    """
+    from ..io.export import FORMATS, export
+
+    parsed, curve = _design_spec(spec, limits)
+    options = dict(options or {})
+    if fmt == "csv" and "interval" in options:
+        interval = options["interval"]
+        if isinstance(interval, bool) or not isinstance(interval, (int, float)) or not (
+                math.isfinite(interval) and interval > 0):
+            raise SpecError(f"options.interval = {interval!r} must be a number of m > 0")
+        if curve.length() / interval > limits.max_rows:
+            raise SpecError(f"options.interval = {interval:g} m gives more than {limits.max_rows} rows; "
+                            f"give interval >= {curve.length() / limits.max_rows:.3f} m")
+    stem = file_stem(name, "transition")
+
+    def write(target: Path) -> None:
+        from ..placement import PlacedCurve
+
+        fmt_name = FORMATS[target.suffix].name
+        FORMATS[target.suffix].check_options(options)
+        export(target, PlacedCurve(curve, parsed.placement, stem), spec=parsed, options={fmt_name: options})
+
+    return _write_one("design", fmt, write, stem)
+
+
+def export_route(spec: Mapping, fmt: str, *, options: Mapping | None = None,
+                 limits: Limits = LIMITS) -> tuple[str, bytes]:
+    """A whole route written by the command line's writer for ``fmt`` (a key of :data:`ALIGNMENT_EXPORTS`).
+
+    DXF with a profile gives a zip of the plan and the profile drawing;
+    ``json`` is the ``easement alignment --json`` summary; ``svg``/``png`` the
+    ``--plot`` figure.  Returns ``(file name, bytes)``.
+    """
+    parsed, route, checks = _route(spec, limits)
+    options = dict(options or {})
+    if fmt == "csv" and "interval" in options:
+        options["interval"] = _interval(options["interval"], route, limits)
+    stem = file_stem(parsed.name, "route")
+
+    def write(target: Path) -> None:
+        if fmt == "json":
+            from ..alignment.report import route_summary
+
+            target.write_text(json.dumps(route_summary(route, checks), indent=2, allow_nan=False) + "\n")
+        elif fmt in ("svg", "png"):
+            from .. import plot
+            from ..alignment.plot import alignment_figure
+
+            plot.save(alignment_figure(route, checks), target)
+        else:
+            from ..io.alignment_export import check_alignment_exports, export_alignment
+
+            given = {fmt: options} if options else None
+            check_alignment_exports([target], given, profile=route.profile is not None)
+            export_alignment([target], route, options=given)
+
+    return _write_one("alignment", fmt, write, stem)
+
+
+def parse_spec_text(text: str, syntax: str = "toml") -> dict:
+    """A spec file's text (``syntax`` ``"toml"`` or ``"json"``) as a mapping, with the command line's errors."""
+    if syntax not in ("toml", "json"):
+        raise SpecError(f"syntax = {syntax!r} is not known; valid: 'toml', 'json'")
+    from ..io.spec import read_mapping
+
+    with tempfile.TemporaryDirectory(prefix="easement-web-") as folder:
+        path = Path(folder) / f"spec.{syntax}"
+        path.write_text(text, encoding="utf-8")
+        mapping, _ = read_mapping(path, what="spec")
+    if not isinstance(mapping, dict):
+        raise SpecError(f"spec: a spec is a table of keys (a JSON object), not {type(mapping).__name__}")
+    return mapping
+
+
+def spec_text(spec: Mapping, syntax: str = "toml") -> str:
+    """A spec mapping as file text (TOML or JSON) that :func:`parse_spec_text` reads back to the same mapping."""
+    spec = _mapping(spec, "a spec")
+    if syntax == "json":
+        return json.dumps(spec, indent=2, allow_nan=False) + "\n"
+    if syntax != "toml":
+        raise SpecError(f"syntax = {syntax!r} is not known; valid: 'toml', 'json'")
+    try:
+        import tomli_w
+    except ModuleNotFoundError:
+        raise EasementError("saving TOML needs tomli-w, which is not installed: pip install 'easement[web]'") from None
+    try:
+        text = tomli_w.dumps(_toml_ready(spec))
+    except (TypeError, ValueError) as problem:
+        raise SpecError(f"spec cannot be written as TOML: {problem}") from None
+    tomllib.loads(text)  # what we write must read back
+    return text
+
+
+def _toml_ready(value):
+    """TOML has no null: drop None values (a key left out means the same)."""
+    if isinstance(value, Mapping):
+        return {str(k): _toml_ready(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list):
+        return [_toml_ready(v) for v in value]
+    return value
+
+
+def spec_kind(spec: Mapping) -> str:
+    """``"alignment"`` for a mapping with alignment keys (``pi``, ``e_max``, ``f_max``, ``profile``), else ``"design"``."""
+    return "alignment" if any(k in spec for k in ("pi", "e_max", "f_max", "profile")) else "design"
+
+
+_FIELD_OF = {"curvature": "radius", "curvature_rate": "smooth"}
+
+
+def _imposed(name: str, value):
+    """What a case fixes, as the page's fields show it (None: the user gives it)."""
+    from ..conditions import REQUIRED
+
+    if value is REQUIRED:
+        return None
+    if name == "curvature":
+        return "inf" if value == 0 else 1.0 / value
+    if name == "curvature_rate":
+        return True if value == 0 else value
+    return float(value)
+
+
+def case_specs() -> dict:
+    """A design spec for each of the paper's cases a–e, with its title.
+
+    Cases b, c and e are the paper's worked examples (Table 3); a and d, which
+    have none, are a line-to-arc transition of Δ = 100 m to R = 500 m with
+    Kobryń's C = 1/2 (tan θ0 = C Δ / R).  Each spec gives only the quantities
+    its case imposes (curvatures as signed radii in m), at 120 km/h.
+    ``imposes`` lists, per end, what the case fixes: ``null`` for a value the
+    user gives, else the fixed value (``"inf"`` for a zero curvature's radius,
+    ``true`` for smooth curvature).
+
+    >>> specs = case_specs()
+    >>> specs["c"]["spec"]["end"]
+    {'y': 0.0, 'angle': 0.0, 'radius': 497.5}
+    >>> specs["e"]["imposes"]["start"]
+    {'y': 0.0, 'angle': None, 'radius': 'inf', 'smooth': True}
+    >>> design_view(specs["a"]["spec"], samples=2)["designs"][0]["degree"]
+    4
+    """
+    from ..conditions import CASES, REQUIRED
+    from ..reference import load
+
+    examples = load()["examples"]
+    out = {}
+    for case in sorted(CASES):
+        if case in examples:
+            data = examples[case]
+            delta, title, given = data["delta"], data["title"], (data["start"], data["end"])
+        else:
+            delta, title = 100.0, f"Case {case}: {CASES[case][2]}"
+            given = ({"angle": math.degrees(math.atan(0.5 * delta / 500.0))}, {"radius": 500.0})
+        spec = {"case": case, "form": "bezier", "delta": float(delta)}
+        for label, values, imposed in (("start", given[0], CASES[case][0]), ("end", given[1], CASES[case][1])):
+            table = {}
+            for name, value in imposed.items():
+                if value is not REQUIRED:
+                    continue
+                if name == "angle" and "angle_tan" in values:  # the paper's arctangent angles (atan 1/2)
+                    table["angle"] = math.degrees(math.atan(values["angle_tan"]))
+                elif name == "curvature":
+                    table["radius"] = float(values["radius"])
+                else:
+                    table[name] = float(values[name])
+            spec[label] = table
+        imposes = {label: {_FIELD_OF.get(name, name): _imposed(name, value) for name, value in table.items()}
+                   for label, table in (("start", CASES[case][0]), ("end", CASES[case][1]))}
+        out[case] = {"title": title, "spec": {**spec, "speed_kmh": 120.0, "comfort_limit": 0.6},
+                     "imposes": imposes}
+    return out

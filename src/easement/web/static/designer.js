@@ -1,0 +1,578 @@
+// easement web designer: the transition designer.
+// The form holds a design spec (the command line's keys); every change posts it to /api/design and
+// redraws the curve, its control polygon, the curvature comb, z along the curve and the numbers.
+// The spec and the view options live in the URL hash under "design", so a link reopens the design.
+import {
+  ApiError, Chart, api, copyText, download, extent, fmt, fmtSig, hashValue, html, latestOnly, openTextFile,
+  setHashValue, svg,
+} from "./common.js";
+
+const DEFAULT_CASE = "c";
+const HANDLE_ARM = 64;  // px: length of the tangent handles
+const ANGLE_LIMIT = 89.5;  // degrees: a graph y(x) has |angle| < 90
+
+const state = {
+  spec: null,
+  view: { comb: true, combScale: 0, compare: false, equal: false },
+  result: null,  // the last valid answer of /api/design
+  cases: null,  // /api/cases
+  frozen: null,  // the chart domain while a handle is dragged
+};
+let root, form, curveChart, zChart;
+
+// ------------------------------------------------------------ spec <-> form
+function field(name) { return form.querySelector(`[data-field="${name}"]`); }
+
+/** A number typed in a field: a Number, "inf"/"-inf" for radii, the raw text if it is no number, or undefined. */
+function readNumber(input, { radius = false, whole = false } = {}) {
+  const text = input.value.trim().replace(/\u2212/g, "-").replace(",", ".");
+  if (text === "") return undefined;
+  if (radius && /^[+-]?(inf|infinity|∞)$/i.test(text)) return text.startsWith("-") ? "-inf" : "inf";
+  const value = Number(text);
+  if (text === "" || Number.isNaN(value)) return input.value.trim();
+  if (whole && !Number.isInteger(value)) return input.value.trim();
+  return value;
+}
+
+function readKnots(input) {
+  const text = input.value.trim();
+  if (text === "") return undefined;
+  const parts = text.split(/[\s,;]+/).filter(Boolean).map(Number);
+  return parts.some(Number.isNaN) ? text : parts;
+}
+
+/** The spec the form describes (what is sent to the API and kept in the URL). */
+function readForm() {
+  const spec = {};
+  const kase = field("case").value;
+  if (kase) spec.case = kase;
+  spec.form = form.querySelector('input[name="form"]:checked').value;
+  const delta = readNumber(field("delta"));
+  if (delta !== undefined) spec.delta = delta;
+  const degree = readNumber(field("degree"), { whole: true });
+  if (degree !== undefined) spec.degree = degree;
+  const knots = readKnots(field("interior_knots"));
+  if (knots !== undefined) spec.interior_knots = knots;
+  for (const end of ["start", "end"]) {
+    const table = {};
+    for (const name of ["y", "angle", "radius"]) {
+      const input = field(`${end}.${name}`);
+      if (input.disabled) continue;
+      const value = readNumber(input, { radius: name === "radius" });
+      if (value !== undefined) table[name] = value;
+    }
+    const smooth = field(`${end}.smooth`);
+    if (!smooth.disabled && smooth.checked) table.smooth = true;
+    spec[end] = table;
+  }
+  const speed = readNumber(field("speed_kmh"));
+  if (speed !== undefined) spec.speed_kmh = speed;
+  const limit = readNumber(field("comfort_limit"));
+  if (limit !== undefined) spec.comfort_limit = limit;
+  if (state.spec && state.spec.place) spec.place = state.spec.place;  // kept from an opened file
+  return spec;
+}
+
+function show(value) {
+  if (value === undefined || value === null) return "";
+  if (value === "inf") return "inf";
+  if (value === "-inf") return "-inf";
+  return String(value);
+}
+
+/** Fill the form from a spec; the case decides which fields are fixed (disabled) and which are free. */
+function writeForm(spec) {
+  field("case").value = spec.case || "";
+  for (const radio of form.querySelectorAll('input[name="form"]')) radio.checked = radio.value === (spec.form || "bezier");
+  field("delta").value = show(spec.delta);
+  field("degree").value = show(spec.degree);
+  field("interior_knots").value = Array.isArray(spec.interior_knots) ? spec.interior_knots.join(", ") : show(spec.interior_knots);
+  const kmh = spec.speed_kmh !== undefined ? spec.speed_kmh : (spec.speed !== undefined ? spec.speed * 3.6 : 120);
+  field("speed_kmh").value = show(typeof kmh === "number" ? Number(kmh.toPrecision(12)) : kmh);
+  field("comfort_limit").value = show(spec.comfort_limit !== undefined ? spec.comfort_limit : 0.6);
+  const imposes = spec.case && state.cases && state.cases[spec.case] ? state.cases[spec.case].imposes : null;
+  for (const end of ["start", "end"]) {
+    const table = spec[end] || {};
+    const fixed = imposes ? imposes[end] : null;
+    for (const name of ["y", "angle", "radius"]) {
+      const input = field(`${end}.${name}`);
+      let value = table[name];
+      if (name === "radius" && value === undefined && table.curvature !== undefined) {
+        value = table.curvature === 0 ? "inf" : 1 / table.curvature;
+      }
+      if (fixed && name in fixed && fixed[name] !== null) {
+        input.value = show(fixed[name]);
+        input.disabled = true;
+        input.title = `fixed by case ${spec.case}`;
+      } else if (fixed && !(name in fixed)) {
+        input.value = "";
+        input.disabled = true;
+        input.title = `free in case ${spec.case}`;
+      } else {
+        input.value = show(value);
+        input.disabled = false;
+        input.title = "";
+      }
+    }
+    const smooth = field(`${end}.smooth`);
+    if (fixed) {
+      smooth.checked = fixed.smooth === true;
+      smooth.disabled = true;
+    } else {
+      smooth.checked = table.smooth === true || table.curvature_rate === 0;
+      smooth.disabled = false;
+    }
+  }
+  const note = root.querySelector("#case-note");
+  note.textContent = spec.case && state.cases && state.cases[spec.case] ? state.cases[spec.case].title : "";
+}
+
+/** The form as the custom case: the case's fixed values become ordinary conditions. */
+function toCustom() {
+  const spec = readForm();
+  const kase = spec.case;
+  if (!kase || !state.cases[kase]) return spec;
+  const fixed = state.cases[kase].imposes;
+  for (const end of ["start", "end"]) {
+    for (const [name, value] of Object.entries(fixed[end])) {
+      if (value === null) continue;
+      spec[end][name] = value;
+    }
+  }
+  delete spec.case;
+  return spec;
+}
+
+// ------------------------------------------------------------------ errors
+function clearErrors() {
+  for (const el of form.querySelectorAll(".field-error")) el.textContent = "";
+  for (const el of form.querySelectorAll(".invalid")) { el.classList.remove("invalid"); el.removeAttribute("aria-invalid"); }
+  const general = root.querySelector("#design-error");
+  general.hidden = true;
+  general.textContent = "";
+}
+
+function showError(error) {
+  const message = error.message;
+  const name = error.field ? error.field.replace(/\.curvature$/, ".radius").replace(/\.curvature_rate$/, ".smooth") : null;
+  const slot = name ? form.querySelector(`[data-error-for="${name}"]`) : null;
+  if (slot) {
+    slot.textContent = message;
+    const input = field(name);
+    if (input) { input.classList.add("invalid"); input.setAttribute("aria-invalid", "true"); }
+  } else {
+    const general = root.querySelector("#design-error");
+    general.textContent = message;
+    general.hidden = false;
+  }
+  for (const el of [curveChart.el, zChart.el]) el.classList.add("stale");
+}
+
+// ------------------------------------------------------------------ update
+const request = latestOnly(async (spec) => {
+  try {
+    const result = await api("/api/design", { spec, samples: 300, compare: state.view.compare });
+    state.result = result;
+    clearErrors();
+    for (const el of [curveChart.el, zChart.el]) el.classList.remove("stale");
+    draw();
+    numbers();
+  } catch (error) {
+    if (!(error instanceof ApiError)) throw error;
+    clearErrors();
+    showError(error);
+  }
+});
+
+function changed() {
+  state.spec = readForm();
+  setHashValue("design", { spec: state.spec, view: state.view });
+  request(state.spec);
+}
+
+// ------------------------------------------------------------------ charts
+function combScale(design) {
+  // Default: the longest tooth is a fifth of the curve's height or Δ/8, whichever is larger; the slider
+  // multiplies it by 10^value.
+  const k = design.samples.curvature.reduce((m, v) => Math.max(m, Math.abs(v)), 0);
+  if (k === 0) return 0;
+  const [y0, y1] = extent(design.samples.y, 0);
+  const base = Math.max((y1 - y0) / 4, design.delta / 16) / k;
+  return base * Math.pow(10, state.view.combScale);
+}
+
+function domainFor(designs) {
+  const xs = [], ys = [];
+  for (const d of designs) {
+    for (const [x, y] of d.control_points) { xs.push(x); ys.push(y); }
+    ys.push(...d.samples.y);
+    if (state.view.comb) {
+      const s = combScale(designs[0]);
+      d.samples.comb.forEach(([u, v], i) => { xs.push(d.samples.x[i] + s * u); ys.push(d.samples.y[i] + s * v); });
+    }
+  }
+  const delta = designs[0].delta;
+  xs.push(-0.1 * delta, 1.1 * delta);
+  const [x0, x1] = extent(xs, 0.02);
+  const [y0, y1] = extent(ys, 0.12);
+  return [x0, x1, y0, y1];
+}
+
+function draw() {
+  const designs = state.result.designs;
+  const main = designs[0];
+  const [x0, x1, y0, y1] = state.frozen || domainFor(designs);
+  curveChart.setDomain(x0, x1, y0, y1, state.view.equal && !state.frozen);
+  curveChart.reset({ xlabel: "x (m)", ylabel: "y (m)" });
+  if (state.frozen) state.frozen = curveChart.domain;
+
+  const scale = combScale(main);
+  designs.forEach((d, n) => {
+    const other = n > 0 ? " other" : "";
+    const g = svg("g", { class: `design${other}`, "data-form": d.form, "data-degree": d.degree }, curveChart.plot);
+    if (state.view.comb && n === 0 && scale > 0) {
+      const comb = svg("g", { class: "comb" }, g);
+      const tips = d.samples.x.map((x, i) => [x + scale * d.samples.comb[i][0], d.samples.y[i] + scale * d.samples.comb[i][1]]);
+      tips.forEach(([u, v], i) => {
+        if (i % 2) return;
+        curveChart.line([[d.samples.x[i], d.samples.y[i]], [u, v]], { class: "comb-tooth" }, comb);
+      });
+      curveChart.line(tips, { class: "comb-envelope" }, comb);
+    }
+    curveChart.line(d.control_points, { class: `polygon${other}` }, g);
+    curveChart.line(d.samples.x.map((x, i) => [x, d.samples.y[i]]), { class: `curve${other}`, "data-form": d.form }, g);
+  });
+
+  // Knots of a B-spline on the curve, control points with labels, the I and E marks.
+  designs.forEach((d, n) => {
+    const other = n > 0 ? " other" : "";
+    const layer = svg("g", { class: `points${other}`, "data-form": d.form }, curveChart.overlay);
+    for (const x of d.breakpoints.slice(1, -1)) {
+      const i = d.samples.x.findIndex((u) => u >= x);
+      curveChart.dot(x, d.samples.y[Math.max(0, i)], 3, { class: "knot-mark" }, `knot at x = ${fmt(x)} m`, layer);
+    }
+    d.control_points.forEach(([x, y], k) => {
+      const title = `${d.form === "bezier" ? "Bézier" : "B-spline"} P${k}\nx = ${fmt(x)} m\ny = ${fmt(y)} m`;
+      curveChart.dot(x, y, n === 0 ? 4.5 : 3.5, {
+        class: `control-point${other}`, "data-index": k, "data-x": x, "data-y": y, "data-form": d.form, tabindex: n === 0 ? 0 : null,
+      }, title, layer);
+      if (n === 0) curveChart.label(x, y, `P${k}`, { dx: 6, dy: -8, cls: "label small" }, layer);
+    });
+  });
+  const marks = svg("g", { class: "marks" }, curveChart.overlay);
+  for (const p of main.marks.inflections) {
+    curveChart.dot(p.x, p.y, 5.5, { class: "mark-i", "data-x": p.x }, `inflection I\nx = ${fmt(p.x)} m`, marks);
+    curveChart.label(p.x, p.y, "I", { dx: 8, dy: 14, cls: "label" }, marks);
+  }
+  for (const p of main.marks.curvature_extrema) {
+    const r = p.radius === "inf" ? "∞" : `${fmt(Math.abs(p.radius), 1)} m`;
+    curveChart.dot(p.x, p.y, 5.5, { class: "mark-e", "data-x": p.x }, `curvature ${p.kind} E\nx = ${fmt(p.x)} m\n|R| = ${r}`, marks);
+    curveChart.label(p.x, p.y, "E", { dx: 8, dy: 14, cls: "label" }, marks);
+  }
+  drawHandles(main);
+  legend(curveChart, [
+    ["curve", `${main.form === "bezier" ? "Bézier" : "B-spline"}, degree ${main.degree}`],
+    ...(designs[1] ? [["curve other", `${designs[1].form === "bezier" ? "Bézier" : "B-spline"}, degree ${designs[1].degree}`]] : []),
+    ["polygon", "control polygon"],
+    ...(state.view.comb ? [["comb-envelope", "curvature comb"]] : []),
+  ]);
+  drawZ(designs);
+}
+
+function legend(chart, rows) {
+  const i = chart.inner;
+  const g = svg("g", { class: "legend" }, chart.overlay);
+  const width = 190, height = 8 + 17 * rows.length;
+  svg("rect", { x: i.x1 - width - 8, y: i.y0 + 8, width, height, class: "bg", rx: 3 }, g);
+  rows.forEach(([cls, text], n) => {
+    const y = i.y0 + 8 + 13 + 17 * n;
+    svg("line", { x1: i.x1 - width, x2: i.x1 - width + 26, y1: y - 4, y2: y - 4, class: cls, fill: "none" }, g);
+    svg("text", { x: i.x1 - width + 32, y }, g, text);
+  });
+}
+
+function drawZ(designs) {
+  const main = designs[0];
+  const limit = main.comfort_limit;
+  const zs = designs.flatMap((d) => d.samples.z);
+  const peak = Math.max(limit, ...zs.map(Math.abs)) * 1.15;
+  zChart.setDomain(curveChart.domain[0], curveChart.domain[1], -peak, peak);
+  zChart.reset({ xlabel: "x (m)", ylabel: "z (m/s³)" });
+  svg("rect", { x: zChart.inner.x0, width: zChart.inner.x1 - zChart.inner.x0, y: zChart.y(peak), height: zChart.y(limit) - zChart.y(peak), class: "limit-band" }, zChart.plot);
+  svg("rect", { x: zChart.inner.x0, width: zChart.inner.x1 - zChart.inner.x0, y: zChart.y(-limit), height: zChart.y(-peak) - zChart.y(-limit), class: "limit-band" }, zChart.plot);
+  zChart.hline(limit, { class: "limit-line" });
+  zChart.hline(-limit, { class: "limit-line" });
+  zChart.label(curveChart.domain[0], limit, `comfort limit ±${fmtSig(limit)} m/s³`, { dx: 6, dy: -5, cls: "label small" });
+  for (const p of main.marks.inflections) {
+    zChart.vline(p.x, { class: "mark-line i" });
+    zChart.label(p.x, peak, "I", { dx: 4, dy: 14, cls: "label small" });
+  }
+  for (const p of main.marks.curvature_extrema) {
+    zChart.vline(p.x, { class: "mark-line e" });
+    zChart.label(p.x, peak, "E", { dx: 4, dy: 14, cls: "label small" });
+  }
+  designs.forEach((d, n) => {
+    zChart.line(d.samples.x.map((x, i) => [x, d.samples.z[i]]), { class: `z-line${n ? " other" : ""}`, "data-form": d.form });
+  });
+  const m = main.marks.max_abs_z;
+  zChart.dot(m.x, m.z, 5, { class: "mark-z", "data-x": m.x, "data-z": m.z }, `max |z| = ${fmt(Math.abs(m.z))} m/s³\nat x = ${fmt(m.x)} m, station ${fmt(m.station)} m`);
+  zChart.label(m.x, m.z, `max |z| ${fmt(Math.abs(m.z))}`, { dx: 8, dy: m.z >= 0 ? -8 : 16, cls: "label small" });
+}
+
+// ----------------------------------------------------------------- handles
+function screenDirection(angle) {
+  // The tangent at `angle` (degrees, in data units) as a unit vector in pixels.
+  const [x0, x1, y0, y1] = curveChart.domain, i = curveChart.inner;
+  const sx = (i.x1 - i.x0) / (x1 - x0), sy = (i.y1 - i.y0) / (y1 - y0);
+  const a = angle * Math.PI / 180;
+  const dx = sx * Math.cos(a), dy = -sy * Math.sin(a);
+  const n = Math.hypot(dx, dy);
+  return [dx / n, dy / n];
+}
+
+function drawHandles(design) {
+  const layer = svg("g", { class: "handles" }, curveChart.overlay);
+  for (const [index, end] of ["start", "end"].entries()) {
+    const input = field(`${end}.angle`);
+    if (input.disabled) continue;
+    const e = design.ends[index];
+    const [ux, uy] = screenDirection(e.angle);
+    const sign = index === 0 ? -1 : 1;  // the start handle points back along the tangent, the end one ahead
+    const px = curveChart.x(e.x), py = curveChart.y(e.y);
+    const hx = px + sign * HANDLE_ARM * ux, hy = py + sign * HANDLE_ARM * uy;
+    svg("line", { x1: px, y1: py, x2: hx, y2: hy, class: "handle-arm" }, layer);
+    const handle = svg("circle", {
+      cx: hx, cy: hy, r: 8, class: "handle", tabindex: 0, role: "slider", id: `${end}-angle-handle`,
+      "aria-label": `${end} tangent angle, degrees`, "aria-valuemin": -ANGLE_LIMIT, "aria-valuemax": ANGLE_LIMIT,
+      "aria-valuenow": e.angle.toFixed(4), "data-end": end,
+    }, layer);
+    svg("title", {}, handle, `${end} tangent angle ${fmt(e.angle, 4)}° — drag, or use the arrow keys`);
+    dragHandle(handle, (p) => {
+      const dx = (p[0] - e.x) * sign, dy = (p[1] - e.y) * sign;
+      if (dx <= 0) return null;
+      const angle = Math.max(-ANGLE_LIMIT, Math.min(ANGLE_LIMIT, Math.atan2(dy, dx) * 180 / Math.PI));
+      input.value = String(Number(angle.toFixed(4)));
+      return true;
+    });
+    keyHandle(handle, input, 0.1, 1, -ANGLE_LIMIT, ANGLE_LIMIT);
+  }
+  const deltaInput = field("delta");
+  const e = design.ends[1];
+  const side = 14;
+  const handle = svg("rect", {
+    x: curveChart.x(e.x) - side / 2, y: curveChart.y(e.y) - side / 2, width: side, height: side, class: "handle",
+    tabindex: 0, role: "slider", id: "delta-handle", "aria-label": "delta, m", "aria-valuenow": e.x, "aria-valuemin": 0,
+  }, layer);
+  svg("title", {}, handle, `Δ = ${fmt(e.x)} m — drag sideways, or use the arrow keys`);
+  dragHandle(handle, (p) => {
+    const min = 1e-3 * Math.max(1, design.delta);
+    deltaInput.value = String(Number(Math.max(min, p[0]).toPrecision(7)));
+    return true;
+  });
+  keyHandle(handle, deltaInput, 1, 10, 1e-3, Infinity);
+}
+
+function dragHandle(el, move) {
+  el.addEventListener("pointerdown", (event) => {
+    event.preventDefault();
+    el.setPointerCapture(event.pointerId);
+    el.classList.add("dragging");
+    state.frozen = curveChart.domain.slice();
+    const onMove = (ev) => { if (move(curveChart.invert(ev))) changed(); };
+    const onUp = () => {
+      el.removeEventListener("pointermove", onMove);
+      el.removeEventListener("pointerup", onUp);
+      el.removeEventListener("pointercancel", onUp);
+      state.frozen = null;
+      changed();
+    };
+    el.addEventListener("pointermove", onMove);
+    el.addEventListener("pointerup", onUp);
+    el.addEventListener("pointercancel", onUp);
+  });
+}
+
+function keyHandle(el, input, step, bigStep, low, high) {
+  el.addEventListener("keydown", (event) => {
+    const dir = { ArrowUp: 1, ArrowRight: 1, ArrowDown: -1, ArrowLeft: -1 }[event.key];
+    if (!dir) return;
+    event.preventDefault();
+    const value = Number(input.value) || 0;
+    input.value = String(Number(Math.max(low, Math.min(high, value + dir * (event.shiftKey ? bigStep : step))).toFixed(6)));
+    changed();
+    requestAnimationFrame(() => { const again = document.getElementById(el.id); if (again) again.focus(); });
+  });
+}
+
+// ----------------------------------------------------------------- numbers
+function card(title, body, copy = null, wide = false) {
+  const heading = html("h2", {}, [title]);
+  if (copy) heading.appendChild(html("button", { type: "button", onclick: () => copyText(copy()), title: "Copy as tab-separated text" }, [], "Copy"));
+  return html("section", { class: wide ? "card wide" : "card" }, [heading, body]);
+}
+
+function table(head, rows, attrs = {}) {
+  const t = html("table", attrs, [
+    html("thead", {}, [html("tr", {}, head.map((h) => html("th", { scope: "col" }, [], h)))]),
+    html("tbody", {}, rows.map((r) => html("tr", {}, r.map((c) => (c instanceof Node ? html("td", {}, [c]) : html("td", {}, [], String(c))))))),
+  ]);
+  return html("div", { class: "table-scroll" }, [t]);
+}
+
+function radiusText(r) { return r === "inf" ? "∞" : `${fmt(Math.abs(r), 2)} m`; }
+
+function numbers() {
+  const box = root.querySelector("#numbers");
+  box.replaceChildren();
+  for (const d of state.result.designs) {
+    const name = `${d.form === "bezier" ? "Bézier" : "B-spline"}, degree ${d.degree}`;
+    const z = d.max_abs_z;
+    const verdict = html("span", { class: d.exceeds_comfort_limit ? "fail" : "pass", id: d === state.result.designs[0] ? "design-verdict" : null },
+      [], d.exceeds_comfort_limit ? `FAIL: exceeds ${fmtSig(d.comfort_limit)} m/s³` : `PASS: within ${fmtSig(d.comfort_limit)} m/s³`);
+    const rows = [
+      ["Δ", `${fmt(d.delta)} m`],
+      ["length", `${fmt(d.length)} m`],
+      ["min |R|", `${radiusText(d.min_abs_radius.radius)} at x = ${fmt(d.min_abs_radius.x)} m`],
+      ["max |z|", `${fmt(Math.abs(z.z))} m/s³ at x = ${fmt(z.x)} m`],
+      ["comfort", verdict],
+      ["speed", `${fmt(d.speed_kmh, 1)} km/h (${fmt(d.speed, 3)} m/s)`],
+      ["inflections", d.inflections.length ? d.inflections.map((x) => `x = ${fmt(x)} m`).join(", ") : "none"],
+      ["curvature extrema", d.curvature_extrema.length ? d.curvature_extrema.map((e) => `${e.kind} |R| = ${radiusText(e.radius)} at x = ${fmt(e.x)} m`).join("; ") : "none"],
+    ];
+    const kv = html("table", { class: "kv" }, [html("tbody", {}, rows.map(([k, v]) => html("tr", {}, [html("td", {}, [], k), v instanceof Node ? html("td", {}, [v]) : html("td", {}, [], v)])))]);
+    box.appendChild(card(`Summary — ${name}`, kv));
+
+    const points = d.control_points.map(([x, y], k) => [`P${k}`, fmt(x, 4), fmt(y, 4), fmt(y / d.delta, 5)]);
+    const pointsTable = table(["", "x (m)", "y (m)", "y / Δ"], points, { class: "control-points", "data-form": d.form });
+    const knots = html("p", { class: "mono" }, [], d.form === "bspline" ? `knots (paper notation, × Δ): ${d.paper_knots.map((t) => fmtSig(t, 6)).join(", ")}` : "Bézier: no interior knots");
+    box.appendChild(card(`Control points — ${name}`, html("div", {}, [pointsTable, knots]), () =>
+      ["k\tx_m\ty_m", ...d.control_points.map(([x, y], k) => `${k}\t${x}\t${y}`),
+        ...(d.form === "bspline" ? ["", `knots\t${d.knots.join("\t")}`] : [])].join("\n")));
+
+    const coeffRows = d.power_coefficients.map((p) => [`${fmt(p.x_start, 2)}–${fmt(p.x_end, 2)}`, ...p.coefficients.map((c) => fmtSig(c, 6))]);
+    const head = ["span x (m)", ...d.power_coefficients[0].coefficients.map((_, j) => `c${j}`)];
+    box.appendChild(card(`Power basis (Kobryń): y = Σ cⱼ xʲ — ${name}`, table(head, coeffRows, { class: "power" }), () =>
+      ["x_start_m\tx_end_m\t" + head.slice(1).join("\t"), ...d.power_coefficients.map((p) => [p.x_start, p.x_end, ...p.coefficients].join("\t"))].join("\n"), true));
+  }
+  if (state.result.compare_error) {
+    box.appendChild(card("Other form", html("p", { class: "fail" }, [], state.result.compare_error)));
+  }
+}
+
+// --------------------------------------------------------------- tooltips
+function tooltips() {
+  const tip = document.getElementById("tooltip");
+  for (const chart of [curveChart, zChart]) {
+    chart.el.addEventListener("pointerover", (event) => {
+      const title = event.target.querySelector && event.target.querySelector("title");
+      if (!title) return;
+      tip.textContent = title.textContent;
+      tip.hidden = false;
+    });
+    chart.el.addEventListener("pointermove", (event) => {
+      tip.style.left = `${event.clientX + 14}px`;
+      tip.style.top = `${event.clientY + 12}px`;
+    });
+    chart.el.addEventListener("pointerout", () => { tip.hidden = true; });
+  }
+}
+
+// ------------------------------------------------------------------ files
+async function openSpec() {
+  const file = await openTextFile(".toml,.json");
+  if (!file) return;
+  const syntax = file.name.toLowerCase().endsWith(".json") ? "json" : "toml";
+  try {
+    const answer = await api("/api/spec/parse", { text: file.text, syntax });
+    if (answer.kind !== "design") throw new ApiError(422, `${file.name} is an alignment spec: open it in the Alignment view`, null);
+    state.spec = answer.spec;
+    writeForm(state.spec);
+    changed();
+  } catch (error) {
+    if (!(error instanceof ApiError)) throw error;
+    clearErrors();
+    showError(new ApiError(error.status, `${file.name}: ${error.message}`, null));
+  }
+}
+
+async function exportAs(format) {
+  const status = root.querySelector("#export-status");
+  status.textContent = `writing ${format.toUpperCase()}…`;
+  try {
+    const name = await download("/api/export/design", { spec: readForm(), format, name: "transition" });
+    status.textContent = `saved ${name}`;
+  } catch (error) {
+    if (!(error instanceof ApiError)) throw error;
+    status.textContent = `${format.toUpperCase()}: ${error.message}`;
+  }
+}
+
+// ------------------------------------------------------------------- init
+export async function initDesigner(section) {
+  root = section;
+  form = section.querySelector("#design-form");
+  curveChart = new Chart(section.querySelector("#curve-chart"), { width: 960, height: 420 });
+  zChart = new Chart(section.querySelector("#z-chart"), { width: 960, height: 230 });
+  tooltips();
+  state.cases = (await api("/api/cases"));
+  const saved = hashValue("design");
+  if (saved && saved.spec) {
+    state.spec = saved.spec;
+    Object.assign(state.view, saved.view || {});
+  } else {
+    state.spec = state.cases[DEFAULT_CASE].spec;
+  }
+  section.querySelector("#show-comb").checked = state.view.comb;
+  section.querySelector("#comb-scale").value = state.view.combScale;
+  section.querySelector("#compare").checked = state.view.compare;
+  section.querySelector("#equal-scale").checked = state.view.equal;
+  writeForm(state.spec);
+
+  form.addEventListener("submit", (event) => event.preventDefault());
+  form.addEventListener("input", (event) => {
+    const t = event.target;
+    if (t.dataset.field && t.id !== "case" && t.name !== "form") changed();
+  });
+  field("case").addEventListener("change", () => {
+    const kase = field("case").value;
+    state.spec = kase ? state.cases[kase].spec : toCustomFrom(state.spec);
+    writeForm(state.spec);
+    changed();
+  });
+  for (const radio of form.querySelectorAll('input[name="form"]')) radio.addEventListener("change", changed);
+  section.querySelector("#show-comb").addEventListener("change", (e) => { state.view.comb = e.target.checked; changed(); });
+  section.querySelector("#comb-scale").addEventListener("input", (e) => { state.view.combScale = Number(e.target.value); changed(); });
+  section.querySelector("#compare").addEventListener("change", (e) => { state.view.compare = e.target.checked; changed(); });
+  section.querySelector("#equal-scale").addEventListener("change", (e) => { state.view.equal = e.target.checked; changed(); });
+  section.querySelector("#open-spec").addEventListener("click", openSpec);
+  section.querySelector("#save-toml").addEventListener("click", () => saveSpec("toml"));
+  section.querySelector("#save-json").addEventListener("click", () => saveSpec("json"));
+  section.querySelector("#copy-link").addEventListener("click", async () => {
+    await copyText(location.href);
+    root.querySelector("#export-status").textContent = "link copied";
+  });
+  for (const button of section.querySelectorAll("#design-exports button")) {
+    button.addEventListener("click", () => exportAs(button.dataset.format));
+  }
+  changed();
+}
+
+function toCustomFrom(spec) {
+  // The case select was set to "custom": keep the current curve, with the case's fixed values spelled out.
+  const previous = spec && spec.case;
+  field("case").value = previous || "";
+  const custom = toCustom();
+  field("case").value = "";
+  return custom;
+}
+
+async function saveSpec(syntax) {
+  const status = root.querySelector("#export-status");
+  try {
+    const name = await download("/api/spec/text", { spec: readForm(), syntax, name: "transition" });
+    status.textContent = `saved ${name}`;
+  } catch (error) {
+    if (!(error instanceof ApiError)) throw error;
+    status.textContent = error.message;
+  }
+}
