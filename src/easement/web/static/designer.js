@@ -177,10 +177,12 @@ const request = latestOnly(async (spec) => {
     for (const el of [curveChart.el, zChart.el]) el.classList.remove("stale");
     draw();
     numbers();
+    root.dataset.revision = String(Number(root.dataset.revision || 0) + 1);  // for tests: a new drawing
   } catch (error) {
     if (!(error instanceof ApiError)) throw error;
     clearErrors();
     showError(error);
+    root.dataset.errors = String(Number(root.dataset.errors || 0) + 1);  // for tests: a new error shown
   }
 });
 
