@@ -45,14 +45,18 @@ def _finish(work, d, v3):
 
 
 # ----------------------------------------------------------------- easement
-def make_easement(curve, work, speed, out=None):
-    """easement.batch.evaluate (``speed`` in m/s); returns ``(run, quantities)``."""
+def make_easement(curve, work, speed, out=None, engine="numpy"):
+    """easement.batch.evaluate (``speed`` in m/s) with ``engine``; returns ``(run, quantities)``, or
+    ``(None, quantities)`` for the numba engine where numba is not installed."""
     from easement import batch
+    from easement.kernels import compiled
 
     quantities = {"y": ("y",), "derivs": ("y", "dy", "d2y", "d3y"), "curvature+z": ("curvature", "z")}[work]
+    if engine == "numba" and not compiled.available():
+        return None, quantities
 
     def run(x, out=out):
-        return batch.evaluate(curve, x, quantities=quantities, speed=speed, out=out)
+        return batch.evaluate(curve, x, quantities=quantities, speed=speed, out=out, engine=engine)
 
     return run, quantities
 

@@ -130,6 +130,8 @@ def evaluation_rows(curve, sizes, repeats, c_loop, works=baselines.WORKS, with_s
             impls.append(("easement", run))
             out = {q: np.empty(n) for q in names}
             impls.append(("easement out=", lambda x, run=run, out=out: run(x, out=out)))
+            fast, _ = baselines.make_easement(curve, work, SPEED, engine="numba")
+            impls.append(("easement numba", fast))
             impls.append(("numpy Horner", baselines.make_numpy_horner(curve, work, v3)))
             impls.append(("C loop", baselines.make_c_loop(curve, work, v3, c_loop, reuse=False)))
             impls.append(("C loop reused", baselines.make_c_loop(curve, work, v3, c_loop, reuse=True)))
@@ -279,7 +281,8 @@ def degree_rows(n, degrees, repeats, folder):
         loop = baselines.compile_c(degree, folder)
         x = np.linspace(0, curve.delta, n)
         run, _ = baselines.make_easement(curve, "curvature+z", SPEED)
-        for name, fn in (("easement", run),
+        fast, _ = baselines.make_easement(curve, "curvature+z", SPEED, engine="numba")
+        for name, fn in (("easement", run), ("easement numba", fast),
                          ("numpy Horner", baselines.make_numpy_horner(curve, "curvature+z", v3)),
                          ("C loop", baselines.make_c_loop(curve, "curvature+z", v3, loop, reuse=False)),
                          ("scipy BSpline", baselines.make_scipy_bspline(curve, "curvature+z", v3)),
@@ -357,6 +360,11 @@ def targets(rows):
                 text = f"curvature+z N={n:,}: easement {ratio:.2f}× " + ("faster than" if kind == "faster" else "the time of") \
                     + f" {impl} (target {'≥' if kind == 'faster' else '≤'} {want}×)"
                 out.append({"target": text, "ratio": ratio, "met": met})
+        fast, c = med("curvature+z", n, "easement numba"), med("curvature+z", n, "C loop")
+        if fast and c:  # the optional compiled engine is welcome only within 2x of the C loop
+            ratio = fast / c
+            out.append({"target": f"curvature+z N={n:,}: easement numba (optional) {ratio:.2f}× the time of C loop "
+                                  "(target ≤ 2×)", "ratio": ratio, "met": ratio <= 2})
     for r in rows:
         if r["work"] == "stations -> points" and r["impl"] == "easement" and r.get("median_s"):
             occ = med("stations -> points", r["n"], "OpenCascade GCPnts_AbscissaPoint (per station)")

@@ -56,12 +56,13 @@ from .conditions import CASES, REQUIRED, Conditions
 from .curves import TransitionCurve, _speed
 from .errors import ConditionError, DegreeError, DomainError, EasementError
 from .io.spec import parse_spec
-from .kernels import bspline, fast
+from .kernels import bspline, compiled, fast
 
 __all__ = [
     "COLUMNS",
     "QUANTITIES",
     "DEFAULT_CHUNK",
+    "ENGINES",
     "BatchDesign",
     "CurveBatch",
     "Analysis",
@@ -91,6 +92,8 @@ END_COLUMNS = ("y", "angle", "radius", "curvature", "smooth", "curvature_rate")
 COLUMNS = ("delta", "case") + tuple(f"{e}_{q}" for e in ENDS for q in END_COLUMNS)
 #: What :func:`evaluate` computes (``dy``, ``d2y``, ``d3y`` are d^j y/dx^j).
 QUANTITIES = ("y", "dy", "d2y", "d3y", "theta", "angle", "curvature", "radius", "curvature_rate", "z")
+#: Evaluation engines of :func:`evaluate`: numpy (the default and the reference) and the optional compiled kernel.
+ENGINES = ("numpy", "numba")
 
 _ORDERS = {"y": (0,), "dy": (1,), "d2y": (2,), "d3y": (3,), "theta": (1,), "angle": (1,),
            "curvature": (1, 2), "radius": (1, 2), "curvature_rate": (1, 2, 3), "z": (1, 2, 3)}
@@ -1322,10 +1325,53 @@ def _evaluate_group(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, ch
                     outs[q][target, p0:p1] = dests[q]
 
 
-def _outputs(quantities, shape, out, single):
-    """Output arrays ``(C, P)`` for each quantity: the caller's ``out`` arrays where given, else new ones."""
+#: Curves per block of the compiled engine (their coefficients are a few kB each).
+_COMPILED_BLOCK = 4096
+
+
+def _evaluate_compiled(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, whole):
+    """Evaluate one group with the compiled kernel into ``outs[q][rows]`` (through ``whole``, the
+    ``(Q, C, P)`` block of the outputs, where it is one)."""
+    cg = len(batch)
+    names = list(quantities)
+    for c0 in range(0, cg, _COMPILED_BLOCK):
+        c1 = min(c0 + _COMPILED_BLOCK, cg)
+        cb = c1 - c0
+        coef = batch._centred(c0, c1, min(3, batch.degree))
+        if is_t:
+            brk = batch._breaks
+            breaks = np.broadcast_to(brk, (cb, brk.size))
+            mids = np.broadcast_to(0.5 * (brk[:-1] + brk[1:]), (cb, brk.size - 1))
+            inv = np.broadcast_to(2.0 / np.diff(brk), (cb, brk.size - 1))
+        else:
+            breaks, _, mids, inv = batch._span_geometry(c0, c1)
+        block_pts = pts[None, :] if pts.ndim == 1 else pts[c0:c1]
+        target = None
+        if whole is not None and isinstance(rows, slice):
+            target = whole[:, rows.start + c0 : rows.start + c1, :]
+        if target is None:
+            tmp = np.empty((len(names), cb, block_pts.shape[-1]))
+            compiled.evaluate_into(coef, breaks, mids, inv, block_pts, names, 0.0 if v3 is None else v3, tmp)
+            where = rows[c0:c1] if not isinstance(rows, slice) else slice(rows.start + c0, rows.start + c1)
+            for i, q in enumerate(names):
+                outs[q][where] = tmp[i]
+        else:
+            compiled.evaluate_into(coef, breaks, mids, inv, block_pts, names, 0.0 if v3 is None else v3, target)
+
+
+def _outputs(quantities, shape, out, single, block: bool = False):
+    """``(outs, results, whole)``: output arrays ``(C, P)`` for each quantity (the caller's ``out`` arrays
+    where given, else new ones), the same in the result's shape, and — with ``block`` and no ``out`` —
+    the ``(Q, C, P)`` block whose rows the new arrays are (which the compiled engine writes in one call),
+    else None."""
     flat_shape = (1, int(np.prod(shape))) if single else shape
     outs, results = {}, {}
+    if block and not out:
+        whole = np.empty((len(quantities),) + tuple(flat_shape))
+        for i, q in enumerate(quantities):
+            outs[q] = whole[i]
+            results[q] = whole[i].reshape(shape)
+        return outs, results, whole
     out = {} if out is None else out
     if not isinstance(out, Mapping):
         raise EasementError("out must be a mapping of quantity name -> array")
@@ -1345,11 +1391,11 @@ def _outputs(quantities, shape, out, single):
         else:
             results[q] = np.empty(shape)
         outs[q] = results[q].reshape(flat_shape)
-    return outs, results
+    return outs, results, None
 
 
 def evaluate(curves, x=None, *, t=None, quantities=("y",), speed: float | None = None, out=None,
-             chunk: int = DEFAULT_CHUNK) -> dict[str, np.ndarray]:
+             chunk: int = DEFAULT_CHUNK, engine: str = "numpy") -> dict[str, np.ndarray]:
     r"""Evaluate quantities of many curves at many points in one call.
 
     Parameters
@@ -1374,6 +1420,11 @@ def evaluate(curves, x=None, *, t=None, quantities=("y",), speed: float | None =
     chunk : int
         Points × curves per chunk; the work arrays hold about
         ``(degree + 8) * chunk`` doubles whatever the input size.
+    engine : {'numpy', 'numba'}
+        ``'numpy'`` (default, the reference) evaluates in passes over chunks;
+        ``'numba'`` runs the compiled one-pass kernel of
+        :mod:`easement.kernels.compiled` (optional extra ``fast``), which agrees
+        with it to 1e-12 relative and needs no work arrays at all.
 
     Returns
     -------
@@ -1391,16 +1442,22 @@ def evaluate(curves, x=None, *, t=None, quantities=("y",), speed: float | None =
     """
     if int(chunk) != chunk or chunk < 1:
         raise EasementError(f"chunk = {chunk!r} must be a whole number >= 1")
+    if engine not in ENGINES:
+        raise EasementError(f"engine = {engine!r} is not known; valid engines: {', '.join(map(repr, ENGINES))}")
+    if engine == "numba" and not compiled.available():
+        raise EasementError("engine = 'numba' needs numba, which is not installed: pip install 'easement[fast]'")
     quantities, v = _check_quantities(quantities, speed)
     size, single, groups = _as_groups(curves)
     pts, is_t, shape = _points(size, single, x, t)
     _check_domain(pts, is_t, groups, single, size)
-    outs, results = _outputs(quantities, shape, out, single)
+    outs, results, whole = _outputs(quantities, shape, out, single, block=engine == "numba")
     v3 = None if v is None else v**3
     covered = np.zeros(size, dtype=bool)
     for rows, batch in groups:
         group_pts = pts if pts.ndim == 1 else pts[rows]
-        if pts.shape[-1]:
+        if pts.shape[-1] and engine == "numba":
+            _evaluate_compiled(batch, group_pts, is_t, quantities, v3, outs, rows, whole)
+        elif pts.shape[-1]:
             _evaluate_group(batch, group_pts, is_t, quantities, v3, outs, rows, int(chunk))
         covered[rows] = True
     if not covered.all():
