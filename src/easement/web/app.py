@@ -31,6 +31,7 @@ export whose optional library is not installed with 501.
 from __future__ import annotations
 
 import json
+import math
 from importlib import resources
 from typing import Any, Literal
 
@@ -148,7 +149,7 @@ class BodyLimit:
         if declared is not None and declared.isdigit() and int(declared) > self.max_bytes:
             return await self._refuse(send)
         seen = 0
-        started = False
+        started = refused = False
 
         async def limited():
             nonlocal seen
@@ -171,7 +172,6 @@ class BodyLimit:
                 started = True
             await send(message)
 
-        refused = False
         try:
             await self.app(scope, limited, tracked)
         except _TooLarge:
@@ -185,6 +185,17 @@ class BodyLimit:
                     "headers": [(b"content-type", b"application/json"),
                                 (b"content-length", str(len(response.body)).encode())]})
         await send({"type": "http.response.body", "body": response.body})
+
+
+def _strict_json(value):
+    """``value`` with the non-finite floats Python's JSON reader accepts (NaN, Infinity) as text, for strict JSON."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, dict):
+        return {key: _strict_json(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_strict_json(item) for item in value]
+    return value
 
 
 def _download(name: str, data: bytes, media_type: str) -> Response:
@@ -227,11 +238,15 @@ def create_app(limits: Limits = LIMITS) -> FastAPI:
 
     @app.exception_handler(RequestValidationError)
     async def _validation_error(request: Request, error: RequestValidationError):
-        errors = json.loads(json.dumps(error.errors(), default=str))
+        errors = _strict_json(json.loads(json.dumps(error.errors(), default=str)))
         first = errors[0] if errors else {"loc": ["body"], "msg": "invalid request"}
         loc = [str(part) for part in first.get("loc", ())]
         where = ".".join(loc[1:]) if loc[:1] == ["body"] else ".".join(loc)
         message = f"{where or 'request'}: {first.get('msg', 'invalid value')}"
+        if first.get("type") == "json_invalid":  # loc is ["body", character offset]: no field
+            where = None
+            message = (f"the request body is not valid JSON: {(first.get('ctx') or {}).get('error', 'decode error')} "
+                       f"(at character {loc[1] if len(loc) > 1 else 0})")
         return JSONResponse(status_code=422, content={"detail": errors, "message": message,
                                                       "field": where or None})
 

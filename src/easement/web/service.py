@@ -72,6 +72,11 @@ class Limits:
         Most VPIs in one profile.
     max_rows : int
         Most rows of a setting-out table (CSV export, alignment table).
+    max_magnitude, min_magnitude : float
+        Every number in a spec is 0 or has a magnitude in [min_magnitude,
+        max_magnitude] (1e-12 to 1e9: metres, degrees, km/h, 1/m and 1/m² of
+        real roads lie well inside; the core computes in double precision, and
+        numbers like 1e300 m or 1e-300 m overflow there).
     """
 
     max_body_bytes: int = 256 * 1024
@@ -82,6 +87,8 @@ class Limits:
     max_pis: int = 100
     max_vpis: int = 200
     max_rows: int = 20_000
+    max_magnitude: float = 1e9
+    min_magnitude: float = 1e-12
 
 
 #: The limits :func:`easement.web.app.create_app` uses unless given others.
@@ -198,11 +205,41 @@ def _mapping(spec, what: str) -> Mapping:
     return spec
 
 
+def _check_magnitudes(value, limits: Limits, path: str = "") -> None:
+    """Every number in a spec mapping is 0 or of a magnitude in [min_magnitude, max_magnitude]."""
+    if isinstance(value, Mapping):
+        for key, item in value.items():
+            _check_magnitudes(item, limits, f"{path}.{key}" if path else str(key))
+        return
+    if isinstance(value, list):
+        for i, item in enumerate(value):
+            if _is_real(item):  # a list of numbers (interior_knots): name the list, and the position
+                _check_magnitude(item, limits, f"{path} has", f" at [{i}], which")
+            else:
+                _check_magnitudes(item, limits, f"{path}[{i}]")
+        return
+    if _is_real(value):
+        _check_magnitude(value, limits, f"{path} =", "")
+
+
+def _is_real(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _check_magnitude(value, limits: Limits, before: str, after: str) -> None:
+    size = abs(value)
+    if size != 0 and not (limits.min_magnitude <= size <= limits.max_magnitude):
+        shown = f"{value:.6g}" if isinstance(value, float) or size < 1e18 else f"an integer of {len(str(size))} digits"
+        raise SpecError(f"{before} {shown}{after} is outside this server's range of numbers: give 0 or a magnitude "
+                        f"from {limits.min_magnitude:g} to {limits.max_magnitude:g}")
+
+
 def _design_spec(mapping, limits: Limits):
     """Parse a design spec mapping with the command line's rules, then apply the web limits."""
     from ..io.spec import parse_spec
 
     mapping = _mapping(mapping, "a design spec")
+    _check_magnitudes(mapping, limits)
     degree = mapping.get("degree")
     if isinstance(degree, int) and not isinstance(degree, bool) and degree > limits.max_degree:
         raise SpecError(f"spec: degree = {degree} is above this server's limit; give a degree <= {limits.max_degree}")
@@ -329,8 +366,8 @@ def design_view(spec: Mapping, *, samples: int = 200, compare: bool = False, lim
         try:
             other, other_curve = _design_spec(_other_form(spec), limits)
             designs.append(_curve_view(other, other_curve, samples))
-        except EasementError as problem:
-            error = str(problem)
+        except EasementError as problem:  # the message as the API's 422 answers give it
+            error = " ".join(str(problem).split()).removeprefix("spec: ")
     return {"designs": designs, "spec": spec_to_dict(parsed), "compare_error": error}
 
 
@@ -385,6 +422,7 @@ def _alignment_spec(mapping, limits: Limits):
     from ..alignment.spec import parse_alignment_spec
 
     mapping = _mapping(mapping, "an alignment spec")
+    _check_magnitudes(mapping, limits)
     pis = mapping.get("pi")
     if isinstance(pis, list) and len(pis) > limits.max_pis:
         raise SpecError(f"pi has {len(pis)} PIs, above this server's limit of {limits.max_pis}")
@@ -403,15 +441,15 @@ def _route(mapping, limits: Limits):
     return spec, route, check_alignment(route, spec.criteria)
 
 
-def _interval(interval, route, limits: Limits) -> float | None:
+def _interval(interval, route, limits: Limits, field: str = "interval") -> float | None:
     if interval is None:
         return None
     if isinstance(interval, bool) or not isinstance(interval, (int, float)) or not (
             math.isfinite(interval) and interval > 0):
-        raise SpecError(f"interval = {interval!r} must be a number of m > 0")
+        raise SpecError(f"{field} = {interval!r} must be a number of m > 0")
     rows = route.length / interval
     if rows > limits.max_rows:
-        raise SpecError(f"interval = {interval:g} m gives {math.ceil(rows)} rows on {route.length:.1f} m, above "
+        raise SpecError(f"{field} = {interval:g} m gives {math.ceil(rows)} rows on {route.length:.1f} m, above "
                         f"this server's limit of {limits.max_rows}; give interval >= "
                         f"{route.length / limits.max_rows:.3f} m")
     return float(interval)
@@ -545,7 +583,7 @@ def export_route(spec: Mapping, fmt: str, *, options: Mapping | None = None,
     parsed, route, checks = _route(spec, limits)
     options = dict(options or {})
     if fmt == "csv" and "interval" in options:
-        options["interval"] = _interval(options["interval"], route, limits)
+        options["interval"] = _interval(options["interval"], route, limits, "options.interval")
     stem = file_stem(parsed.name, "route")
 
     def write(target: Path) -> None:
@@ -577,7 +615,10 @@ def parse_spec_text(text: str, syntax: str = "toml") -> dict:
     with tempfile.TemporaryDirectory(prefix="easement-web-") as folder:
         path = Path(folder) / f"spec.{syntax}"
         path.write_text(text, encoding="utf-8")
-        mapping, _ = read_mapping(path, what="spec")
+        try:
+            mapping, _ = read_mapping(path, what="spec")
+        except SpecError as problem:  # name the text "spec", not the server's temporary file
+            raise SpecError(str(problem).replace(str(path), "spec")) from None
     if not isinstance(mapping, dict):
         raise SpecError(f"spec: a spec is a table of keys (a JSON object), not {type(mapping).__name__}")
     return mapping
@@ -587,7 +628,11 @@ def spec_text(spec: Mapping, syntax: str = "toml") -> str:
     """A spec mapping as file text (TOML or JSON) that :func:`parse_spec_text` reads back to the same mapping."""
     spec = _mapping(spec, "a spec")
     if syntax == "json":
-        return json.dumps(spec, indent=2, allow_nan=False) + "\n"
+        try:
+            return json.dumps(spec, indent=2, allow_nan=False) + "\n"
+        except ValueError:
+            raise SpecError("spec holds a number that is not finite (NaN or infinity), which JSON cannot hold; "
+                            "give finite numbers (radius = \"inf\" as text for zero curvature)") from None
     if syntax != "toml":
         raise SpecError(f"syntax = {syntax!r} is not known; valid: 'toml', 'json'")
     try:

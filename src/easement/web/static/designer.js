@@ -375,22 +375,24 @@ function drawHandles(design) {
 }
 
 function dragHandle(el, move) {
+  // The figure is redrawn while the handle moves (the handle with it), so the drag follows the
+  // pointer on the window, not on the handle element.
   el.addEventListener("pointerdown", (event) => {
     event.preventDefault();
-    el.setPointerCapture(event.pointerId);
     el.classList.add("dragging");
     state.frozen = curveChart.domain.slice();
     const onMove = (ev) => { if (move(curveChart.invert(ev))) changed(); };
-    const onUp = () => {
-      el.removeEventListener("pointermove", onMove);
-      el.removeEventListener("pointerup", onUp);
-      el.removeEventListener("pointercancel", onUp);
+    const onUp = (ev) => {
+      window.removeEventListener("pointermove", onMove);
+      window.removeEventListener("pointerup", onUp);
+      window.removeEventListener("pointercancel", onUp);
+      if (ev.type === "pointerup") move(curveChart.invert(ev));
       state.frozen = null;
       changed();
     };
-    el.addEventListener("pointermove", onMove);
-    el.addEventListener("pointerup", onUp);
-    el.addEventListener("pointercancel", onUp);
+    window.addEventListener("pointermove", onMove);
+    window.addEventListener("pointerup", onUp);
+    window.addEventListener("pointercancel", onUp);
   });
 }
 
