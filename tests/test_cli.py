@@ -502,3 +502,21 @@ def test_export_with_plot(capsys, placed_spec):
     assert_one_line_error(*run(capsys, "design", placed_spec, "--export", folder / "f.svg",
                                "--plot", folder / "f.svg"), "given twice")
     assert sorted(p.name for p in folder.iterdir()) == ["a.json", "f.svg", "placed.toml"]
+
+
+def test_numbers_beyond_double_precision_are_one_line(capsys, tmp_path):
+    # A JSON integer beyond 64 bits: refused by the reader, naming the key.
+    huge = tmp_path / "huge.json"
+    huge.write_text('{"delta": 100, "start": {"y": 0, "radius": %d}}' % 10**400)
+    assert main(["design", str(huge)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert f"{huge}: start.radius = an integer of 401 digits is too large" in err
+    # A speed whose cube overflows: the core raises OverflowError, the command line still prints one line.
+    fast = tmp_path / "fast.toml"
+    fast.write_text('delta = 100\nspeed_kmh = 1e300\n[start]\ny = 0\nangle = 5\n[end]\ny = 1\n')
+    assert main(["design", str(fast)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert err.startswith("easement: error: the input's numbers are beyond what double precision can compute "
+                          "(OverflowError")

@@ -24,6 +24,9 @@ def finite(name: str, value, unit: str, error: type[EasementError] = EasementErr
         number = float(value)
     except (TypeError, ValueError):
         raise error(f"{name} = {value!r} is not a number; give a finite number in {unit}") from None
+    except OverflowError:  # an integer beyond the float range
+        raise error(f"{name} = an integer of {len(str(abs(value)))} digits is too large; "
+                    f"give a finite number in {unit}") from None
     if not math.isfinite(number):
         raise error(f"{name} = {value!r} must be a finite number in {unit}")
     return number
@@ -44,7 +47,7 @@ def positive(name: str, value, unit: str) -> float:
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise EasementError(f"{name} = {value!r} is not a number; give a finite number > 0 in {unit}")
-    number = float(value)
+    number = finite(name, value, unit)
     if not math.isfinite(number) or number <= 0:
         raise EasementError(f"{name} = {value!r} must be a finite number > 0 in {unit}")
     return number

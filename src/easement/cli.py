@@ -404,3 +404,6 @@ def main(argv=None) -> int:
         return args.run(args)
     except (EasementError, OSError) as error:
         return _fail(error)
+    except ArithmeticError as error:  # numbers beyond double precision (1e300 m, v = 1e300 m/s): still one line
+        return _fail(EasementError(f"the input's numbers are beyond what double precision can compute "
+                                   f"({type(error).__name__}: {error}); give values of a real road or railway"))

@@ -410,7 +410,28 @@ def read_mapping(path: str | os.PathLike, *, what: str = "spec file", suffixes=S
             raise error(f"{name}: invalid JSON: key {problem.args[0]!r} is given twice") from None
         except RecursionError:
             raise error(f"{name}: invalid JSON: nested too deeply") from None
+    where = _huge_integer(mapping)
+    if where is not None:
+        raise error(f"{name}: {where[0]} = an integer of {where[1]} digits is too large for a number of this file; "
+                    "numbers here are 64-bit (integers up to 2^63, floats up to 1.8e308)")
     return mapping, name
+
+
+def _huge_integer(value, path: str = ""):
+    """``(path, digits)`` of the first integer beyond 64 bits in a parsed file (JSON has no bound), or None."""
+    if isinstance(value, dict):
+        for key, item in value.items():
+            found = _huge_integer(item, f"{path}.{key}" if path else str(key))
+            if found:
+                return found
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            found = _huge_integer(item, f"{path}[{i}]")
+            if found:
+                return found
+    elif isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 2**63:
+        return path, len(str(abs(value)))
+    return None
 
 
 def load_spec(path: str | os.PathLike) -> DesignSpec:
