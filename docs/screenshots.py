@@ -59,8 +59,9 @@ def main() -> int:
         page.wait_for_function("Number(document.querySelector('#designer-view').dataset.revision || 0) > 0")
         page.wait_for_timeout(500)
         page.screenshot(path=str(out / "designer.png"))
+        page = browser.new_page(viewport={"width": 1400, "height": 900})  # a new document, not a hash change
         page.goto(f"{base}/#view=alignment")
-        page.wait_for_selector("#alignment-status")
+        page.wait_for_selector("#alignment-view[data-state=ready]", state="attached")
         page.wait_for_timeout(1500)
         page.screenshot(path=str(out / "alignment.png"))
         browser.close()

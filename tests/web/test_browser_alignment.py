@@ -1,0 +1,613 @@
+"""The Alignment view in a real browser: the example road drawn from its layout, edits, errors, URL state, files.
+
+Every expectation is computed here, independently of the page: the layout and
+checks by easement itself (``load_alignment_spec`` → ``route`` →
+``check_alignment`` → ``route_summary``), stations as text by
+``format_station``, the setting-out CSV by ``write_alignment_csv``.
+"""
+
+from __future__ import annotations
+
+import base64
+import copy
+import csv
+import io
+import itertools
+import json
+import re
+import tomllib
+import zipfile
+from urllib.parse import parse_qs, urlparse
+from xml.etree import ElementTree
+from pathlib import Path
+
+import pytest
+
+from easement.alignment.checks import check_alignment
+from easement.alignment.report import route_summary
+from easement.alignment.spec import load_alignment_spec, parse_alignment_spec
+from easement.alignment.stationing import format_station
+from easement.io.alignment_csv import write_alignment_csv
+from easement.io.spec import read_mapping
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "road_100kmh.toml"
+DESIGN_EXAMPLE = ROOT / "examples" / "case_c.toml"
+URL = "/#view=alignment"
+TOL = 1e-6  # m
+
+
+def expect(target):
+    """Playwright's auto-waiting assertions (imported here: without Playwright the fixtures skip the tests)."""
+    from playwright.sync_api import expect as playwright_expect
+
+    return playwright_expect(target)
+
+
+def layout(mapping: dict):
+    """(route, checks, summary) of an alignment spec mapping, computed by easement."""
+    spec = parse_alignment_spec(mapping, "spec", name="route")
+    route = spec.route()
+    checks = check_alignment(route, spec.criteria)
+    return route, checks, route_summary(route, checks)
+
+
+def drawn_kinds(route) -> list[str]:
+    """The kinds the page draws: a general transition (case e) apart from the transitions of a curve."""
+    kinds = []
+    for e in route.horizontal.elements:
+        general = e.kind == "transition" and e.geometry.placed.name == "general transition"
+        kinds.append("general transition" if general else e.kind)
+    return kinds
+
+
+@pytest.fixture(scope="module")
+def example_mapping() -> dict:
+    mapping, _ = read_mapping(EXAMPLE, what="example")
+    return mapping
+
+
+@pytest.fixture(scope="module")
+def example():
+    spec = load_alignment_spec(EXAMPLE)
+    route = spec.route()
+    checks = check_alignment(route, spec.criteria)
+    return route, checks, route_summary(route, checks)
+
+
+def ready(page):
+    """Wait until the answer to the last edit is drawn (or refused)."""
+    expect(page.locator("#alignment-view")).to_have_attribute("data-state", re.compile("^(ready|invalid)$"))
+    return page.locator("#alignment-view").get_attribute("data-state")
+
+
+def open_view(page, url: str = URL):
+    page.goto(url)
+    assert ready(page) == "ready"
+
+
+def elements_drawn(page) -> list[dict]:
+    return page.eval_on_selector_all("#alignment-plan path.element", """els => els.map(e => ({
+        kind: e.dataset.kind, index: Number(e.dataset.index), start: Number(e.dataset.startStation),
+        end: Number(e.dataset.endStation), d: e.getAttribute("d")}))""")
+
+
+def inputs(page) -> dict:
+    """Every spec input of the form: data-field → value."""
+    return page.eval_on_selector_all("#alignment-form [data-field]",
+                                     "els => Object.fromEntries(els.map(e => [e.dataset.field, e.value]))")
+
+
+def path_points(d: str) -> list[tuple[float, float]]:
+    return [(float(x), float(y)) for x, y in re.findall(r"[ML](-?[\d.]+),(-?[\d.]+)", d)]
+
+
+def plan_transform(page, summary):
+    """px = (a + s E, b − s N) of the plan, from the POB and POE markers (s is the same in x and y)."""
+    marks = page.eval_on_selector_all("#alignment-plan circle.key-point", """els => els.map(e => ({
+        label: e.dataset.label, cx: Number(e.getAttribute("cx")), cy: Number(e.getAttribute("cy"))}))""")
+    first, last = marks[0], marks[-1]
+    k0, k1 = summary["key_points"][0], summary["key_points"][-1]
+    s = (last["cx"] - first["cx"]) / (k1["easting"] - k0["easting"])
+    return lambda e, n: (first["cx"] + s * (e - k0["easting"]), first["cy"] - s * (n - k0["northing"]))
+
+
+# ---------------------------------------------------------------- drawing
+def test_plan_draws_the_elements_and_key_points_of_the_layout(page, example):
+    route, checks, summary = example
+    open_view(page)
+    expect(page.locator("#alignment-status")).to_have_text("PASS")
+    assert checks.passed
+
+    drawn = elements_drawn(page)
+    assert [e["kind"] for e in drawn] == drawn_kinds(route)
+    assert [e["index"] for e in drawn] == list(range(len(summary["elements"])))
+    for d, e in zip(drawn, summary["elements"]):
+        assert d["start"] == pytest.approx(e["start_station"], abs=TOL)
+        assert d["end"] == pytest.approx(e["end_station"], abs=TOL)
+    # Each kind has its colour class; the legend names the four kinds drawn.
+    classes = page.eval_on_selector_all("#alignment-plan path.element", "els => els.map(e => e.classList[1])")
+    expected_class = {"line": "el-line", "arc": "el-arc", "transition": "el-transition",
+                      "general transition": "el-general"}
+    assert classes == [expected_class[k] for k in drawn_kinds(route)]
+    expect(page.locator("#alignment-plan-legend")).to_contain_text("general transition (case e)")
+
+    marks = page.eval_on_selector_all("#alignment-plan circle.key-point",
+                                      "els => els.map(e => [e.dataset.label, Number(e.dataset.station)])")
+    assert [m[0] for m in marks] == [k["label"] for k in summary["key_points"]]
+    for (_, station), k in zip(marks, summary["key_points"]):
+        assert station == pytest.approx(k["station"], abs=TOL)
+
+    # The labels give each key point's station as km+mmm.mm (easement's own formatter), and none overlap.
+    labels = page.eval_on_selector_all("#alignment-plan text.kp-label", "els => els.map(e => e.textContent)")
+    assert labels == [f"{k['label']}{format_station(k['station'], 2)}" for k in summary["key_points"]]
+    boxes = page.eval_on_selector_all("#alignment-plan text.kp-label, #alignment-plan text.pi-label", """els =>
+        els.map(e => { const b = e.getBBox(); return [b.x, b.y, b.x + b.width, b.y + b.height]; })""")
+    assert len(boxes) == len(summary["key_points"]) + len(route.horizontal.pis)
+    for a, b in itertools.combinations(boxes, 2):
+        assert a[2] <= b[0] or b[2] <= a[0] or a[3] <= b[1] or b[3] <= a[1], f"labels overlap: {a} {b}"
+
+
+def test_plan_is_true_to_scale_and_follows_the_route(page, example):
+    route, _, summary = example
+    open_view(page)
+    drawn = elements_drawn(page)
+    # Element 0 is the line POB–TS: its drawn length in px over its length in m is the same along x and y.
+    (x0, y0), (x1, y1) = path_points(drawn[0]["d"])[0], path_points(drawn[0]["d"])[-1]
+    start, end = summary["key_points"][0], summary["key_points"][1]
+    sx = (x1 - x0) / (end["easting"] - start["easting"])
+    sy = -(y1 - y0) / (end["northing"] - start["northing"])
+    assert sx == pytest.approx(sy, rel=1e-3)
+    # Every drawn point of the arc of PI 0 is at its radius from the arc's centre, in px at that scale.
+    to_px = plan_transform(page, summary)
+    arc = route.horizontal.elements[2].geometry
+    cx, cy = to_px(*arc.center)
+    radius_px = abs(arc.radius) * sx
+    for x, y in path_points(drawn[2]["d"]):
+        assert ((x - cx) ** 2 + (y - cy) ** 2) ** 0.5 == pytest.approx(radius_px, abs=0.02)
+
+
+def test_station_charts_show_curvature_z_and_profile_against_their_limits(page, example):
+    route, checks, summary = example
+    open_view(page)
+    # Curvature: ±1/R_min lines at 1000 / 413.973 1/km; z: ±comfort limit; the labels say the values.
+    expect(page.locator("#alignment-curvature")).to_contain_text(f"±{1000 / checks.criteria.min_radius:.3f} 1/km")
+    expect(page.locator("#alignment-curvature")).to_contain_text(f"R_min = {checks.criteria.min_radius:.1f} m")
+    assert page.locator("#alignment-curvature [data-role=curvature-limit]").count() == 2
+    assert page.locator("#alignment-z [data-role=comfort-limit]").count() == 2
+    expect(page.locator("#alignment-z")).to_contain_text(f"max |z| = {checks.max_abs_z:.3f} m/s³")
+    # The curvature path of the arc of PI 0 lies at κ = 1000 / R (1/km): its y equals that of the limit line
+    # scaled by R_min / R.
+    ys = page.eval_on_selector_all("#alignment-curvature [data-role=curvature-limit]",
+                                   "els => els.map(e => Number(e.getAttribute('y1')))")
+    zero = (ys[0] + ys[1]) / 2
+    arc_y = [y for _, y in path_points(page.get_attribute("#alignment-curvature path.element-line[data-index='2']", "d"))]
+    expected = zero + (ys[0] - zero) * (1000 / summary["elements"][2]["radius"]) / (1000 / checks.criteria.min_radius)
+    assert arc_y == pytest.approx([expected] * len(arc_y), abs=0.02)
+    # Profile: the VPIs inside the route and the vertical curves with their K values.
+    vpis = [v for v in summary["profile"]["vpis"] if v["station"] <= summary["end_station"]]
+    assert page.locator("#alignment-profile path.vpi-mark").count() == len(vpis)
+    for curve in summary["profile"]["curves"]:
+        expect(page.locator("#alignment-profile")).to_contain_text(f"K = {curve['k']:.1f} m/%")
+    expect(page.locator("#alignment-profile")).to_contain_text("+1.200 %")
+
+
+# ----------------------------------------------------------------- checks
+def test_radius_below_minimum_fails_and_its_violation_is_highlighted(page, example_mapping):
+    open_view(page)
+    page.fill('#alignment-form [data-field="pi[0].radius"]', "300")
+    assert ready(page) == "ready"
+    expect(page.locator("#alignment-status")).to_have_text("FAIL")
+
+    mapping = copy.deepcopy(example_mapping)
+    mapping["pi"][0]["radius"] = 300
+    route, checks, summary = layout(mapping)
+    assert not checks.passed
+    rows = page.locator(".violation-row")
+    expect(rows).to_have_count(len(checks.violations))
+    [violation] = [v for v in checks.violations if v.check == "minimum_radius"]
+    row = page.locator('.violation-row[data-check="minimum_radius"]')
+    expect(row).to_contain_text(violation.message)
+    assert float(row.get_attribute("data-start-station")) == pytest.approx(violation.start_station, abs=TOL)
+    assert float(row.get_attribute("data-end-station")) == pytest.approx(violation.end_station, abs=TOL)
+
+    row.click()
+    expect(row).to_have_attribute("aria-pressed", "true")
+    highlight = page.locator("#alignment-plan path.highlight")
+    expect(highlight).to_have_count(1)
+    assert float(highlight.get_attribute("data-start-station")) == pytest.approx(violation.start_station, abs=TOL)
+    assert float(highlight.get_attribute("data-end-station")) == pytest.approx(violation.end_station, abs=TOL)
+    # The highlight runs along the route from the violation's first station to its last.
+    to_px = plan_transform(page, summary)
+    points = path_points(highlight.get_attribute("d"))
+    for (x, y), station in ((points[0], violation.start_station), (points[-1], violation.end_station)):
+        ex, ey = to_px(*route.horizontal.point(station))
+        assert (x, y) == pytest.approx((ex, ey), abs=0.05)
+    for chart in ("alignment-curvature", "alignment-z", "alignment-profile"):
+        band = page.locator(f"#{chart} rect.highlight-band")
+        expect(band).to_have_count(1)
+        assert float(band.get_attribute("data-start-station")) == pytest.approx(violation.start_station, abs=TOL)
+
+    # By keyboard: the comfort violation of the exit transition, chosen with Enter, replaces it.
+    [comfort] = [v for v in checks.violations if v.check == "comfort" and v.element == 3]
+    other = page.locator(f'.violation-row[data-check="comfort"][data-start-station="{comfort.start_station!r}"]')
+    assert other.get_attribute("role") == "button" and other.get_attribute("tabindex") == "0"
+    other.focus()
+    page.keyboard.press("Enter")
+    expect(other).to_have_attribute("aria-pressed", "true")
+    expect(row).to_have_attribute("aria-pressed", "false")
+    assert float(highlight.get_attribute("data-end-station")) == pytest.approx(comfort.end_station, abs=TOL)
+    page.keyboard.press("Space")  # again: the highlight goes
+    expect(highlight).to_have_count(0)
+
+
+def test_choosing_a_violation_scrolls_the_plan_into_view(page):
+    open_view(page)
+    page.fill('#alignment-form [data-field="pi[0].radius"]', "300")
+    expect(page.locator("#alignment-status")).to_have_text("FAIL")
+    page.set_viewport_size({"width": 1400, "height": 420})
+    # The page scrolled to its end (the tables), the row focused without scrolling: then Enter on it.
+    page.evaluate("window.scrollTo(0, document.documentElement.scrollHeight)")
+    plan = page.locator("#alignment-plan")
+    expect(plan).not_to_be_in_viewport()
+    page.locator(".violation-row").last.evaluate("e => e.focus({preventScroll: true})")
+    page.keyboard.press("Enter")
+    expect(plan).to_be_in_viewport()
+
+
+# ----------------------------------------------------------------- errors
+def test_bad_value_is_explained_next_to_its_input_and_the_drawing_stays(page):
+    open_view(page)
+    before = elements_drawn(page)
+    radius = page.locator('#alignment-form [data-field="pi[0].radius"]')
+    radius.fill("-5")
+    assert ready(page) == "invalid"
+    message = page.locator('#alignment-form [data-error-for="pi[0].radius"]')
+    expect(message).to_have_text("pi[0].radius = -5 must be a finite number > 0 in m")
+    expect(radius).to_have_class(re.compile(r"\binvalid\b"))
+    assert radius.get_attribute("aria-invalid") == "true"
+    assert message.get_attribute("id") in radius.get_attribute("aria-describedby")
+    expect(page.locator("#alignment-error")).to_be_hidden()
+    # The last valid drawing stays, greyed.
+    assert elements_drawn(page) == before
+    expect(page.locator(".al-charts")).to_have_class(re.compile(r"\bstale\b"))
+    expect(page.locator("#alignment-status")).to_have_text("PASS")
+
+    # A missing value: the message names the key, next to the same input.
+    radius.fill("")
+    assert ready(page) == "invalid"
+    expect(message).to_contain_text("missing key 'radius' in pi[0]")
+
+    # A general error box for a layout that cannot be made (no single input to blame), with PI 0 outlined.
+    radius.fill("5000")
+    assert ready(page) == "invalid"
+    expect(message).to_have_text("")
+    expect(page.locator("#alignment-error")).to_be_visible()
+    expect(page.locator("#alignment-error")).to_contain_text("pis[0]")
+    expect(page.locator("#alignment-error")).to_contain_text("use a smaller radius than 5000 m")
+    expect(page.locator('#alignment-form tbody[data-pi="0"]')).to_have_class(re.compile(r"\brow-invalid\b"))
+
+    radius.fill("650")
+    assert ready(page) == "ready"
+    expect(page.locator("#alignment-error")).to_be_hidden()
+    expect(page.locator(".al-charts")).not_to_have_class(re.compile(r"\bstale\b"))
+    assert elements_drawn(page) == before
+
+
+@pytest.mark.parametrize("field, value, text", [
+    ("speed_kmh", "fast", 'speed_kmh = "fast" is a string; give a number in km/h'),
+    ("pi[0].entry.length", "0", "pi[0].entry.length = 0 must be a finite number > 0 in m"),
+    ("profile.vpi[2].elevation", "x", 'profile.vpi[2].elevation = "x" is a string; give a number in m'),
+    ("start_station", "1+00", 'start_station = "1+00" is not a station'),
+])
+def test_each_field_error_lands_next_to_its_input(page, field, value, text):
+    open_view(page)
+    page.fill(f'#alignment-form [data-field="{field}"]', value)
+    assert ready(page) == "invalid"
+    expect(page.locator(f'#alignment-form [data-error-for="{field}"]')).to_contain_text(text)
+    expect(page.locator(f'#alignment-form [data-field="{field}"]')).to_have_class(re.compile(r"\binvalid\b"))
+
+
+# ---------------------------------------------------------- editing, state
+def test_reload_reopens_the_edited_spec(page):
+    open_view(page)
+    page.fill('#alignment-form [data-field="pi[0].radius"]', "700")
+    page.fill('#alignment-form [data-field="speed_kmh"]', "90")
+    page.select_option('#alignment-form [data-field="pi[2].entry.case"]', "d")
+    page.uncheck('#alignment-form tbody[data-pi="0"] [data-structural="pi-exit"]')  # exit = same as entry ...
+    page.check('#alignment-form tbody[data-pi="0"] [data-structural="pi-exit"]')    # ... and back: exit removed
+    page.click('#alignment-form [data-action="vpi-insert"][data-index="1"]')
+    assert ready(page) == "ready"
+    before = inputs(page)
+    assert before["pi[0].radius"] == "700" and before["speed_kmh"] == "90"
+    assert "pi[0].exit.length" not in before
+    assert before["profile.vpi[2].station"] == "3250"  # midway between 2+500 and 4+000
+    page.reload()
+    assert ready(page) == "ready"
+    assert inputs(page) == before
+    page.goto("about:blank")
+    page.go_back()
+    assert ready(page) == "ready"
+    assert inputs(page) == before
+
+
+def state(value) -> str:
+    """A value as the page keeps it in the URL hash: URL-safe base64 of its JSON, without padding."""
+    return base64.urlsafe_b64encode(json.dumps(value).encode("utf-8")).decode("ascii").rstrip("=")
+
+
+def hash_spec(page):
+    """The alignment spec in the page's URL hash, decoded here."""
+    text = parse_qs(urlparse(page.url).fragment)["alignment"][0]
+    return json.loads(base64.urlsafe_b64decode(text + "=" * (-len(text) % 4)))
+
+
+def test_url_hash_holds_exactly_the_edited_spec(page, example_mapping):
+    open_view(page)
+    assert hash_spec(page) == example_mapping  # the example, as easement reads the file
+    page.fill('#alignment-form [data-field="pi[2].radius"]', "820")
+    page.fill('#alignment-form [data-field="profile.vpi[1].station"]', "2+450.5")
+    page.fill('#alignment-form [data-field="pi[0].exit.shape"]', "0.55")
+    assert ready(page) == "ready"
+    expected = copy.deepcopy(example_mapping)
+    expected["pi"][2]["radius"] = 820
+    expected["profile"]["vpi"][1]["station"] = "2+450.5"
+    expected["pi"][0]["exit"]["shape"] = 0.55
+    assert hash_spec(page) == expected
+
+
+def test_a_link_with_an_invalid_spec_opens_with_its_error_then_draws_when_fixed(page):
+    spec = {"name": "link", "speed_kmh": -3, "e_max": 0.07, "f_max": 0.13,
+            "start": {"easting": 0, "northing": 0}, "end": {"easting": 800, "northing": 300}}
+    page.goto(f"/#view=alignment&alignment={state(spec)}")
+    assert ready(page) == "invalid"
+    expect(page.locator('#alignment-form [data-error-for="speed_kmh"]')).to_have_text(
+        "speed_kmh = -3 must be a finite number > 0 in km/h")
+    expect(page.locator("#alignment-status")).to_have_text("—")
+    assert inputs(page)["name"] == "link"
+    page.fill('#alignment-form [data-field="speed_kmh"]', "80")
+    assert ready(page) == "ready"
+    expect(page.locator("#alignment-status")).to_have_text("PASS")
+    spec["speed_kmh"] = 80
+    _, _, summary = layout(spec)
+    [drawn] = elements_drawn(page)
+    assert drawn["kind"] == "line"
+    assert drawn["end"] == pytest.approx(summary["end_station"], abs=TOL)  # 854.400 m = √(800² + 300²)
+
+
+def test_pi_type_change_relays_the_route(page, example_mapping):
+    open_view(page)
+    page.select_option('#alignment-form [data-field="pi[0].type"]', "arc")
+    assert ready(page) == "ready"
+    mapping = copy.deepcopy(example_mapping)
+    mapping["pi"][0] = {"easting": 432000.0, "northing": 4581400.0, "type": "arc", "radius": 650.0}
+    route, checks, summary = layout(mapping)
+    drawn = elements_drawn(page)
+    assert [e["kind"] for e in drawn] == drawn_kinds(route)
+    for d, e in zip(drawn, summary["elements"]):
+        assert d["start"] == pytest.approx(e["start_station"], abs=TOL)
+    # Line to arc is only G1: two continuity violations, and the z chart marks the jumps of κ.
+    expect(page.locator("#alignment-status")).to_have_text("FAIL")
+    expect(page.locator('.violation-row[data-check="continuity"]')).to_have_count(
+        sum(v.check == "continuity" for v in checks.violations))
+    assert page.locator("#alignment-z line.jump-line").count() == 2
+    page.locator('.violation-row[data-check="continuity"]').first.click()
+    expect(page.locator("#alignment-plan circle.highlight")).to_have_count(1)
+    # Back to a transition–arc–transition: the entry and exit come back as they were.
+    page.select_option('#alignment-form [data-field="pi[0].type"]', "transition-arc-transition")
+    assert ready(page) == "ready"
+    assert inputs(page)["pi[0].entry.length"] == "110"
+    assert inputs(page)["pi[0].exit.case"] == "d"
+    expect(page.locator("#alignment-status")).to_have_text("PASS")
+    # A general transition given its tangent lengths: t1 and t2 are those of the last layout.
+    page.select_option('#alignment-form tbody[data-pi="1"] [data-structural="pi-solve"]', "tangents")
+    assert ready(page) == "ready"
+    _, _, example_summary = layout(example_mapping)
+    ts, st = [k for k in example_summary["key_points"] if k["pi"] == 1][::2]
+    t1 = ((ts["easting"] - 433200) ** 2 + (ts["northing"] - 4581350) ** 2) ** 0.5
+    assert float(inputs(page)["pi[1].t1"]) == pytest.approx(t1, abs=1e-3)
+    expect(page.locator("#alignment-status")).to_have_text("PASS")
+
+
+def test_add_move_and_remove_pis(page, example_mapping):
+    open_view(page)
+    count = len(example_mapping["pi"])
+    page.click('#alignment-form [data-action="add-pi"]')
+    assert ready(page) in ("ready", "invalid")
+    values = inputs(page)
+    # The new PI: off the middle of the last leg (PI 2 → end) by 8 % of its length, to the left.
+    a, b = example_mapping["pi"][-1], example_mapping["end"]
+    de, dn = b["easting"] - a["easting"], b["northing"] - a["northing"]
+    assert float(values[f"pi[{count}].easting"]) == round((a["easting"] + b["easting"]) / 2 - 0.08 * dn)
+    assert float(values[f"pi[{count}].northing"]) == round((a["northing"] + b["northing"]) / 2 + 0.08 * de)
+    assert values[f"pi[{count}].type"] == "arc"
+    # Down and up again: the same spec; remove: the example again.
+    page.click('#alignment-form [data-action="pi-down"][data-index="0"]')
+    assert inputs(page)["pi[1].radius"] == "650"
+    page.click('#alignment-form [data-action="pi-up"][data-index="1"]')
+    assert inputs(page)["pi[0].radius"] == "650"
+    page.click(f'#alignment-form [data-action="pi-remove"][data-index="{count}"]')
+    assert ready(page) == "ready"
+    expect(page.locator("#alignment-status")).to_have_text("PASS")
+    assert len(elements_drawn(page)) == 11
+
+
+def test_every_control_has_a_name(page):
+    open_view(page)
+    nameless = page.eval_on_selector_all(
+        "#alignment-form input, #alignment-form select, #alignment-form button",
+        """els => els.filter(e => !(e.labels && e.labels.length) && !e.getAttribute('aria-label')
+                                 && !(e.tagName === 'BUTTON' && e.textContent.trim()))
+                     .map(e => e.outerHTML)""")
+    assert nameless == []
+
+
+def test_tablet_width_has_no_horizontal_scroll(browser, live_server):
+    context = browser.new_context(viewport={"width": 1024, "height": 768}, base_url=live_server)
+    try:
+        page = context.new_page()
+        open_view(page)
+        assert page.evaluate("document.documentElement.scrollWidth") <= 1024
+        width = page.eval_on_selector("#alignment-plan", "e => e.getBoundingClientRect().width")
+        assert width > 500
+        # The charts are drawn at their screen size: their tick labels keep their CSS size (11 px).
+        assert page.eval_on_selector("#alignment-plan", "e => e.viewBox.baseVal.width") == pytest.approx(width, abs=1)
+    finally:
+        context.close()
+
+
+# ------------------------------------------------------------------ files
+def test_export_csv_is_easements_setting_out_table(page, example, tmp_path):
+    route, _, summary = example
+    open_view(page)
+    with page.expect_download() as info:
+        page.click('#alignment-exports [data-format="csv"]')
+    got = Path(info.value.path()).read_bytes()
+    assert info.value.suggested_filename == "Road_at_100_km_h.csv"
+    expected = tmp_path / "road.csv"
+    write_alignment_csv(expected, route, interval=20.0)
+    assert got == expected.read_bytes()
+    rows = list(csv.DictReader(io.StringIO(got.decode("utf-8"))))
+    assert float(rows[0]["station_m"]) == pytest.approx(summary["start_station"], abs=1e-6)
+    assert float(rows[-1]["station_m"]) == pytest.approx(summary["end_station"], abs=1e-6)
+    expect(page.locator("#alignment-export-status")).to_have_text("Saved Road_at_100_km_h.csv.")
+
+
+def test_save_toml_and_open_it_again(page, example_mapping, tmp_path):
+    open_view(page)
+    page.fill('#alignment-form [data-field="name"]', "Bypass")
+    page.fill('#alignment-form [data-field="pi[1].min_radius"]', "1200")
+    assert ready(page) == "ready"
+    with page.expect_download() as info:
+        page.click("#alignment-form >> text=Save TOML")
+    saved = tomllib.loads(Path(info.value.path()).read_text("utf-8"))
+    expected = copy.deepcopy(example_mapping)
+    expected["name"] = "Bypass"
+    expected["pi"][1]["min_radius"] = 1200
+    assert saved == expected
+
+    page.click("#alignment-form >> text=Load example")
+    assert ready(page) == "ready"
+    assert inputs(page)["name"] == "Road at 100 km/h"
+    path = tmp_path / "bypass.toml"
+    path.write_text(Path(info.value.path()).read_text("utf-8"), "utf-8")
+    with page.expect_file_chooser() as chooser:
+        page.click("#alignment-form >> text=Open…")
+    chooser.value.set_files(str(path))
+    # The file is read asynchronously: once it is opened, its layout is on its way.
+    expect(page.locator("#alignment-file-status")).to_have_text("Opened bypass.toml.")
+    assert ready(page) == "ready"
+    assert inputs(page)["name"] == "Bypass"
+    assert inputs(page)["pi[1].min_radius"] == "1200"
+
+
+def test_opening_a_design_spec_says_so(page):
+    open_view(page)
+    with page.expect_file_chooser() as chooser:
+        page.click("#alignment-form >> text=Open…")
+    chooser.value.set_files(str(DESIGN_EXAMPLE))
+    expect(page.locator("#alignment-file-status")).to_contain_text("case_c.toml is a design spec")
+    assert inputs(page)["name"] == "Road at 100 km/h"  # the alignment is left as it was
+
+
+def download(page, selector: str) -> tuple[str, bytes]:
+    with page.expect_download() as info:
+        page.click(selector)
+    return info.value.suggested_filename, Path(info.value.path()).read_bytes()
+
+
+def test_exports_are_read_back_by_other_readers(page, example, tmp_path):
+    route, _, summary = example
+    open_view(page)
+    kinds = [e["kind"] for e in summary["elements"]]
+
+    # JSON: easement's own route summary, to the last bit.
+    name, data = download(page, '#alignment-exports [data-format="json"]')
+    assert name == "Road_at_100_km_h.json"
+    assert json.loads(data) == json.loads(json.dumps(summary))
+
+    # LandXML: one alignment with its stations, a Line per line and a Curve per arc.
+    name, data = download(page, '#alignment-exports [data-format="landxml"]')
+    assert name == "Road_at_100_km_h.xml"
+    ns = {"l": "http://www.landxml.org/schema/LandXML-1.2"}
+    alignment = ElementTree.fromstring(data).find(".//l:Alignment", ns)
+    assert float(alignment.get("staStart")) == pytest.approx(summary["start_station"], abs=TOL)
+    assert float(alignment.get("length")) == pytest.approx(summary["length"], abs=TOL)
+    tags = [child.tag.split("}")[1] for child in alignment.find("l:CoordGeom", ns)]
+    assert tags == [{"line": "Line", "arc": "Curve", "transition": "IrregularLine"}[k] for k in kinds]
+
+    # DXF (with a profile: a zip of the plan and the profile drawing), read by ezdxf.
+    ezdxf = pytest.importorskip("ezdxf")
+    name, data = download(page, '#alignment-exports [data-format="dxf"]')
+    assert name == "Road_at_100_km_h.dxf.zip"
+    with zipfile.ZipFile(io.BytesIO(data)) as archive:
+        assert sorted(archive.namelist()) == ["Road_at_100_km_h.dxf", "Road_at_100_km_h_profile.dxf"]
+        plan = ezdxf.read(io.StringIO(archive.read("Road_at_100_km_h.dxf").decode("utf-8")))
+    entities = list(plan.modelspace())
+    assert sum(e.dxftype() == "LINE" for e in entities) == kinds.count("line")
+    assert sum(e.dxftype() == "SPLINE" for e in entities) == kinds.count("transition")
+    radii = sorted(e.dxf.radius for e in entities if e.dxftype() == "ARC")
+    assert radii == pytest.approx(sorted(abs(e["radius"]) for e in summary["elements"] if e["kind"] == "arc"))
+
+    # IFC 4.3, read by ifcopenshell.
+    ifcopenshell = pytest.importorskip("ifcopenshell")
+    name, data = download(page, '#alignment-exports [data-format="ifc"]')
+    assert name == "Road_at_100_km_h.ifc"
+    (tmp_path / name).write_bytes(data)
+    [ifc_alignment] = ifcopenshell.open(str(tmp_path / name)).by_type("IfcAlignment")
+    assert ifc_alignment.Name == "Road at 100 km/h"
+
+    # The figure as SVG and PNG.
+    name, data = download(page, '#alignment-exports [data-format="svg"]')
+    assert name == "Road_at_100_km_h.svg" and ElementTree.fromstring(data).tag == "{http://www.w3.org/2000/svg}svg"
+    name, data = download(page, '#alignment-exports [data-format="png"]')
+    assert name == "Road_at_100_km_h.png" and data[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_export_of_an_invalid_spec_says_why(page):
+    open_view(page)
+    page.fill('#alignment-form [data-field="e_max"]', "2")
+    assert ready(page) == "invalid"
+    page.click('#alignment-exports [data-format="csv"]')
+    expect(page.locator("#alignment-export-status")).to_have_text(
+        "e_max = 2 must be a fraction in (-1, 1), e.g. 0.07 for 7 %")
+    page.fill("#alignment-csv-interval", "0")
+    page.fill('#alignment-form [data-field="e_max"]', "0.07")
+    assert ready(page) == "ready"
+    page.click('#alignment-exports [data-format="csv"]')
+    expect(page.locator("#alignment-export-status")).to_contain_text("interval")
+
+
+def test_save_json_and_copy_link(page, example_mapping, live_server):
+    open_view(page)
+    name, data = download(page, "#alignment-form >> text=Save JSON")
+    assert name == "Road_at_100_km_h.json"
+    assert json.loads(data) == example_mapping
+    page.context.grant_permissions(["clipboard-read", "clipboard-write"], origin=live_server)
+    page.click("#alignment-form >> text=Copy link")
+    expect(page.locator("#alignment-file-status")).to_have_text("A link to this alignment is on the clipboard.")
+    assert page.evaluate("navigator.clipboard.readText()") == page.url
+
+
+def test_hovering_the_plan_reads_out_the_route_there(page, example):
+    route, _, summary = example
+    open_view(page)
+    # The middle sample of the arc of PI 0, in screen coordinates.
+    x, y = page.eval_on_selector("#alignment-plan path.element[data-index='2']", """e => {
+        const d = e.getAttribute("d").match(/[ML][-\\d.]+,[-\\d.]+/g);
+        const [u, v] = d[d.length >> 1].slice(1).split(",").map(Number);
+        const p = e.ownerSVGElement.createSVGPoint(); p.x = u; p.y = v;
+        const q = p.matrixTransform(e.ownerSVGElement.getScreenCTM());
+        return [q.x, q.y]; }""")
+    page.mouse.move(x, y)
+    tooltip = page.locator("#tooltip")
+    expect(tooltip).to_be_visible()
+    radius = summary["elements"][2]["radius"]
+    expect(tooltip).to_contain_text(f"R = −{abs(radius):.1f} m")  # a right-hand curve: negative
+    expect(tooltip).to_contain_text(f"κ = −{1000 / abs(radius):.4f} 1/km")
+    expect(tooltip).to_contain_text("circular arc, element 2")
+    # The cursor is on every station chart too, at the same station.
+    assert page.locator("#alignment-curvature line.cursor-line").count() == 1
+    assert page.locator("#alignment-z line.cursor-line").count() == 1
+    page.mouse.move(5, 5)
+    expect(tooltip).to_be_hidden()
