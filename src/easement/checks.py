@@ -47,7 +47,11 @@ def positive(name: str, value, unit: str) -> float:
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise EasementError(f"{name} = {value!r} is not a number; give a finite number > 0 in {unit}")
-    number = finite(name, value, unit)
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond the float range
+        raise EasementError(f"{name} = an integer of {len(str(abs(value)))} digits is too large; "
+                            f"give a finite number > 0 in {unit}") from None
     if not math.isfinite(number) or number <= 0:
         raise EasementError(f"{name} = {value!r} must be a finite number > 0 in {unit}")
     return number
