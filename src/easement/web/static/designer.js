@@ -220,7 +220,15 @@ function domainFor(designs) {
   return [x0, x1, y0, y1];
 }
 
+/** Charts as wide in their viewBox as on the screen, so that their text keeps its CSS size. */
+function sizeCharts() {
+  const width = Math.max(360, Math.round(curveChart.el.getBoundingClientRect().width || 960));
+  curveChart = new Chart(curveChart.el, { width, height: Math.round(Math.min(460, Math.max(300, 0.44 * width))) });
+  zChart = new Chart(zChart.el, { width, height: Math.round(Math.min(260, Math.max(190, 0.24 * width))) });
+}
+
 function draw() {
+  sizeCharts();
   const designs = state.result.designs;
   const main = designs[0];
   const [x0, x1, y0, y1] = state.frozen || domainFor(designs);
@@ -318,7 +326,10 @@ function drawZ(designs) {
   });
   const m = main.marks.max_abs_z;
   zChart.dot(m.x, m.z, 5, { class: "mark-z", "data-x": m.x, "data-z": m.z }, `max |z| = ${fmt(Math.abs(m.z))} m/s³\nat x = ${fmt(m.x)} m, station ${fmt(m.station)} m`);
-  zChart.label(m.x, m.z, `max |z| ${fmt(Math.abs(m.z))}`, { dx: 8, dy: m.z >= 0 ? -8 : 16, cls: "label small" });
+  const nearRight = zChart.x(m.x) > zChart.inner.x1 - 120;  // keep the label inside the plot
+  zChart.label(m.x, m.z, `max |z| ${fmt(Math.abs(m.z))}`, {
+    dx: nearRight ? -8 : 8, dy: m.z >= 0 ? -8 : 16, anchor: nearRight ? "end" : "start", cls: "label small",
+  });
 }
 
 // ----------------------------------------------------------------- handles
@@ -518,6 +529,11 @@ export async function initDesigner(section) {
   curveChart = new Chart(section.querySelector("#curve-chart"), { width: 960, height: 420 });
   zChart = new Chart(section.querySelector("#z-chart"), { width: 960, height: 230 });
   tooltips();
+  let width = 0;
+  new ResizeObserver(() => {
+    const w = section.querySelector(".content").clientWidth;
+    if (w && Math.abs(w - width) > 1) { width = w; if (state.result && !state.frozen) requestAnimationFrame(draw); }
+  }).observe(section.querySelector(".content"));
   state.cases = (await api("/api/cases"));
   const saved = hashValue("design");
   if (saved && saved.spec) {
