@@ -8,6 +8,7 @@ read back with ezdxf.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -228,3 +229,50 @@ def test_tablet_width_has_no_horizontal_scroll(browser, live_server):
         assert width <= 1024
     finally:
         context.close()
+
+
+def test_custom_keeps_the_curve_and_open_save_round_trip(page, tmp_path):
+    import tomllib
+
+    page.goto("/")
+    revision = _wait_drawn(page)
+    before = _drawn_points(page, "bezier")
+    page.select_option("#case", "")  # custom: the case's fixed values become ordinary conditions
+    revision = _wait_drawn(page, revision)
+    np.testing.assert_array_equal(_drawn_points(page, "bezier"), before)
+    assert page.input_value("[data-field='start.y']") == "0" and not page.is_disabled("[data-field='start.y']")
+
+    # Save TOML: the file reads back (tomllib) to the spec on the page, and designs the same curve.
+    with page.expect_download() as info:
+        page.click("#save-toml")
+    saved = tmp_path / info.value.suggested_filename
+    info.value.save_as(saved)
+    assert saved.name == "transition.toml"
+    spec = tomllib.loads(saved.read_text())
+    assert spec["delta"] == DELTA_C and spec["start"]["radius"] == -995 and "case" not in spec
+    from easement.io.spec import load_spec
+    np.testing.assert_allclose(load_spec(saved).design().control_points, before, rtol=1e-12, atol=1e-9)
+
+    # Open a JSON spec from disk: the form and the drawing follow it.
+    other = tmp_path / "other.json"
+    other.write_text('{"form": "bspline", "delta": 400, "start": {"y": 0, "angle": 10, "radius": "inf"},'
+                     ' "end": {"y": 20, "angle": 0, "radius": 800}}')
+    with page.expect_file_chooser() as chooser:
+        page.click("#open-spec")
+    chooser.value.set_files(str(other))
+    _wait_drawn(page, revision)
+    page.wait_for_function("document.querySelector('#delta').value === '400'")
+    page.wait_for_timeout(300)
+    want = load_spec(other).design()
+    np.testing.assert_allclose(_drawn_points(page, "bspline"), want.control_points, rtol=1e-12, atol=1e-9)
+    assert page.is_checked("input[name='form'][value='bspline']")
+
+    # An alignment spec opened here is refused in words, and the drawing stays.
+    road = tmp_path / "road.toml"
+    road.write_text((Path(__file__).resolve().parents[2] / "examples" / "road_100kmh.toml").read_text())
+    with page.expect_file_chooser() as chooser:
+        page.click("#open-spec")
+    chooser.value.set_files(str(road))
+    page.wait_for_function("!document.querySelector('#design-error').hidden")
+    assert "road.toml is an alignment spec" in page.text_content("#design-error")
+    np.testing.assert_allclose(_drawn_points(page, "bspline"), want.control_points, rtol=1e-12, atol=1e-9)
