@@ -695,7 +695,7 @@ class BatchDesign:
         return out
 
 
-def _readonly(a: np.ndarray) -> np.ndarray:
+def _freeze(a: np.ndarray) -> np.ndarray:
     a.setflags(write=False)
     return a
 
@@ -800,7 +800,7 @@ def design(
                 target = np.arange(size)[target][finite]
             kid = knot_index.setdefault((pattern.degree, pattern.knots.tobytes()), len(knot_table))
             if kid == len(knot_table):
-                knot_table.append(_readonly(pattern.knots.copy()))
+                knot_table.append(_freeze(pattern.knots.copy()))
             rows_n = max((np.shape(v)[0] for v in values if np.ndim(v)), default=1)
             block_values = np.empty((len(values), rows_n))
             for j, v in enumerate(values):  # assembled row-wise in cache, then one transposing copy
@@ -816,10 +816,10 @@ def design(
         ordinates = np.ascontiguousarray(ordinates[:, :used])
     if not bool((counts == used).all()):  # pad short and failed rows with NaN
         ordinates[np.arange(used)[None, :] >= counts[:, None]] = np.nan
-    delta = columns["delta"] if columns["delta"].ndim == 1 else _readonly(np.full(size, float(columns["delta"])))
-    result = BatchDesign(form, delta, _readonly(ok),
-                         _readonly(degrees), _readonly(counts), _readonly(ordinates), _readonly(closed),
-                         _readonly(knot_id), tuple(knot_table), columns, options)
+    delta = columns["delta"] if columns["delta"].ndim == 1 else _freeze(np.full(size, float(columns["delta"])))
+    result = BatchDesign(form, delta, _freeze(ok),
+                         _freeze(degrees), _freeze(counts), _freeze(ordinates), _freeze(closed),
+                         _freeze(knot_id), tuple(knot_table), columns, options)
     if errors == "raise" and not ok.all():
         raise _row_error(columns, int(result.failed[0]), size, options)
     return result
@@ -893,8 +893,8 @@ class CurveBatch:
             raise EasementError(f"ordinates[{i}] must be finite, got {ordinates[i].tolist()}")
         object.__setattr__(self, "degree", first.degree)
         object.__setattr__(self, "knots", first.knots)
-        object.__setattr__(self, "delta", _readonly(delta))
-        object.__setattr__(self, "ordinates", _readonly(ordinates))
+        object.__setattr__(self, "delta", _freeze(delta))
+        object.__setattr__(self, "ordinates", _freeze(ordinates))
         self._prepare(None)
 
     @classmethod
@@ -916,7 +916,7 @@ class CurveBatch:
         else:
             eye = np.eye(self.knots.size - p - 1)
             breaks, transfer = bspline.to_bezier(self.knots, p, eye)  # (S, p + 1, N + 1)
-        object.__setattr__(self, "_breaks", _readonly(breaks))
+        object.__setattr__(self, "_breaks", _freeze(breaks))
         object.__setattr__(self, "_transfer", transfer)
         object.__setattr__(self, "_segments", segments)
         object.__setattr__(self, "_cache", {})
@@ -962,7 +962,7 @@ class CurveBatch:
         mids = 0.5 * (xb[:, :-1] + xb[:, 1:])
         out = xb, widths, mids, 2.0 / widths
         if whole:
-            self._cache["geometry"] = tuple(_readonly(a) for a in out)
+            self._cache["geometry"] = tuple(_freeze(a) for a in out)
         return out
 
     def _centred(self, c0: int, c1: int, max_order: int) -> np.ndarray:
@@ -984,7 +984,7 @@ class CurveBatch:
         _, widths, _, _ = self._span_geometry(c0, c1)
         coef = fast.centred_derivatives(segments, widths, max(max_order, 3) if whole else max_order)
         if whole:
-            self._cache[coef.shape[1] - 1] = _readonly(coef)
+            self._cache[coef.shape[1] - 1] = _freeze(coef)
             return coef[:, : max_order + 1]
         return coef
 
@@ -1486,7 +1486,7 @@ def _panel_rule(panels: int, nodes: int, degree: int):
     v = (-1.0 + (2.0 * np.arange(panels)[:, None] + 1.0 + g[None, :]) / panels).reshape(-1)
     powers = fast.powers_into(v, np.empty((degree + 1, v.size)))
     weights = np.tile(w, panels) / panels
-    return _readonly(powers), _readonly(weights)
+    return _freeze(powers), _freeze(weights)
 
 
 def _panel_integrals(slope: np.ndarray, half: np.ndarray, panels: int, nodes: int) -> np.ndarray:
@@ -1792,7 +1792,7 @@ def _shape_values(name: str, d1, d2, d3, v3):
 def _sample_grid(degree: int):
     """``16 · degree + 1`` evenly spaced points of [−1, 1] and their powers (cached, read-only)."""
     grid = np.linspace(-1.0, 1.0, 16 * max(degree, 1) + 1)
-    return _readonly(grid), _readonly(fast.powers_into(grid, np.empty((max(degree, 1), grid.size))))
+    return _freeze(grid), _freeze(fast.powers_into(grid, np.empty((max(degree, 1), grid.size))))
 
 
 def _extremes(curves, names, speed=None, candidates: int = 3, refine: int | None = None, vtol: float = 2e-5,

@@ -24,6 +24,7 @@ from numpy.polynomial import Polynomial
 from . import analysis
 from .errors import DomainError, EasementError
 from .kernels import bernstein, bspline, fast, quadrature
+from .values import readonly
 
 __all__ = ["TransitionCurve", "Segment", "NurbsData", "CurvatureExtremum"]
 
@@ -51,12 +52,6 @@ class CurvatureExtremum(NamedTuple):
     x: float
     curvature: float
     kind: str  # "max" or "min" of the signed curvature κ
-
-
-def _readonly(a) -> np.ndarray:
-    out = np.array(a, dtype=float, copy=True)
-    out.setflags(write=False)
-    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,8 +101,8 @@ class TransitionCurve:
             raise EasementError(f"delta = {self.delta!r} m must be a finite number > 0")
         object.__setattr__(self, "delta", float(self.delta))
         object.__setattr__(self, "degree", int(self.degree))
-        object.__setattr__(self, "knots", _readonly(knots))
-        object.__setattr__(self, "ordinates", _readonly(ordinates))
+        object.__setattr__(self, "knots", readonly(knots))
+        object.__setattr__(self, "ordinates", readonly(ordinates))
         breaks, segments = bspline.to_bezier(knots, self.degree, ordinates)
         x_breaks = self.delta * breaks
         widths = np.diff(x_breaks)
@@ -115,30 +110,30 @@ class TransitionCurve:
         per_order = [segments]
         for j in range(1, self.degree + 1):
             per_order.append(np.diff(per_order[-1], axis=1) * (self.degree - j + 1) / widths[:, None])
-        object.__setattr__(self, "_breaks", _readonly(x_breaks))
-        object.__setattr__(self, "_widths", _readonly(widths))
-        object.__setattr__(self, "_by_order", tuple(_readonly(c) for c in per_order))
+        object.__setattr__(self, "_breaks", readonly(x_breaks))
+        object.__setattr__(self, "_widths", readonly(widths))
+        object.__setattr__(self, "_by_order", tuple(readonly(c) for c in per_order))
 
     # ------------------------------------------------------------------ data
     @property
     def abscissae(self) -> np.ndarray:
         """Abscissae of the control points in metres: :math:`\\Delta\\,\\xi_k` (Eqs. 2, 12)."""
-        return _readonly(self.delta * bspline.greville(self.knots, self.degree))
+        return readonly(self.delta * bspline.greville(self.knots, self.degree))
 
     @property
     def control_points(self) -> np.ndarray:
         """Control points ``(N + 1, 2)`` in metres, local frame."""
-        return _readonly(np.column_stack([self.abscissae, self.ordinates]))
+        return readonly(np.column_stack([self.abscissae, self.ordinates]))
 
     @property
     def paper_knots(self) -> np.ndarray:
         """The knot vector in the paper's notation (end knots of multiplicity ``degree``)."""
-        return _readonly(bspline.paper_from_full(self.knots))
+        return readonly(bspline.paper_from_full(self.knots))
 
     @property
     def interior_knots(self) -> np.ndarray:
         """The interior knots in (0, 1)."""
-        return _readonly(self.knots[self.degree + 1 : -(self.degree + 1)])
+        return readonly(self.knots[self.degree + 1 : -(self.degree + 1)])
 
     @property
     def breakpoints(self) -> np.ndarray:
@@ -463,12 +458,12 @@ class TransitionCurve:
             shift = Polynomial([-self._breaks[s] / self._widths[s], 1.0 / self._widths[s]])
             coef = local(shift).coef
             rows.append(np.pad(coef, (0, self.degree + 1 - coef.size)))
-        return _readonly(rows)
+        return readonly(rows)
 
     def nurbs(self) -> NurbsData:
         """Degree, full knot vector on [0, 1], control points (m) and unit weights."""
         count = self.ordinates.size
-        return NurbsData(self.degree, self.knots, self.control_points, _readonly(np.ones(count)))
+        return NurbsData(self.degree, self.knots, self.control_points, readonly(np.ones(count)))
 
 
 def _side(side) -> str:

@@ -59,6 +59,7 @@ from .errors import DomainError, EasementError
 from .io.nurbs import SplineData
 from .kernels import bspline, quadrature
 from .recognize import normalized_knots
+from .values import readonly
 
 __all__ = ["ParametricCurve", "ParametricExtremum", "summarize_parametric", "format_parametric"]
 
@@ -69,12 +70,6 @@ class ParametricExtremum(NamedTuple):
     t: float
     curvature: float
     kind: str  # "max" or "min" of the signed curvature κ
-
-
-def _readonly(a) -> np.ndarray:
-    out = np.array(a, dtype=float, copy=True)
-    out.setflags(write=False)
-    return out
 
 
 def _speed_value(speed) -> float:
@@ -123,10 +118,10 @@ class ParametricCurve:
                 chain.append(bspline.derivative(*chain[-1]))
             chains.append(tuple(chain))
         object.__setattr__(self, "degree", int(p))
-        object.__setattr__(self, "knots", _readonly(knots))
-        object.__setattr__(self, "control_points", _readonly(points))
-        object.__setattr__(self, "weights", _readonly(weights))
-        object.__setattr__(self, "_breaks", _readonly(breaks))
+        object.__setattr__(self, "knots", readonly(knots))
+        object.__setattr__(self, "control_points", readonly(points))
+        object.__setattr__(self, "weights", readonly(weights))
+        object.__setattr__(self, "_breaks", readonly(breaks))
         object.__setattr__(self, "_chains", tuple(chains))
         object.__setattr__(self, "_size", float(np.max(np.ptp(points, axis=0))))  # L, m
         self._check_regular()

@@ -61,6 +61,7 @@ from ..curves import TransitionCurve
 from ..errors import DomainError, EasementError
 from ..kernels import bernstein
 from ..placement import PlacedCurve, Placement
+from ..values import readonly
 
 __all__ = [
     "Element",
@@ -95,12 +96,6 @@ def direction_from_bearing(bearing) -> np.ndarray:
     return np.radians(90.0 - np.asarray(bearing, dtype=float))[()]
 
 
-def _readonly(a) -> np.ndarray:
-    out = np.array(a, dtype=float, copy=True)
-    out.setflags(write=False)
-    return out
-
-
 def _finite(name: str, value, unit: str, positive: bool = False) -> float:
     try:
         number = float(value)
@@ -119,7 +114,7 @@ def _map_point(name: str, value) -> np.ndarray:
         raise EasementError(f"{name} = {value!r} must be an (easting, northing) pair in m") from None
     if p.shape != (2,) or not np.all(np.isfinite(p)):
         raise EasementError(f"{name} = {value!r} must be an (easting, northing) pair of finite numbers in m")
-    return _readonly(p)
+    return readonly(p)
 
 
 def _points(points) -> np.ndarray:
@@ -196,12 +191,12 @@ class Element:
     @property
     def start_point(self) -> np.ndarray:
         """Map point at s = 0, m."""
-        return _readonly(self._point(np.array(0.0)))
+        return readonly(self._point(np.array(0.0)))
 
     @property
     def end_point(self) -> np.ndarray:
         """Map point at s = L, m."""
-        return _readonly(self._point(np.array(self.length)))
+        return readonly(self._point(np.array(self.length)))
 
     @property
     def start_direction(self) -> float:
@@ -337,7 +332,7 @@ class CircularArc(Element):
     def center(self) -> np.ndarray:
         """Centre of the circle, m."""
         phi = self.direction_rad
-        return _readonly(self.start + self.radius * np.array([-math.sin(phi), math.cos(phi)]))
+        return readonly(self.start + self.radius * np.array([-math.sin(phi), math.cos(phi)]))
 
     def _point(self, s):
         k = self.curvature_per_m

@@ -44,6 +44,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import DomainError, EasementError
+from ..values import readonly
 from .elements import Element, bearing_from_direction
 
 __all__ = [
@@ -152,12 +153,6 @@ def _finite(name: str, value, unit: str, positive: bool = False) -> float:
     return number
 
 
-def _readonly(a) -> np.ndarray:
-    out = np.array(a, dtype=float, copy=True)
-    out.setflags(write=False)
-    return out
-
-
 @dataclass(frozen=True, eq=False, repr=False)
 class StationedPath:
     """A chain of elements joined end to end, stationed by arc length from ``start_station``.
@@ -202,7 +197,7 @@ class StationedPath:
     def element_stations(self) -> np.ndarray:
         """Stations of the element starts and of the end, ``(n + 1,)``, m."""
         lengths = np.array([e.length for e in self.geometry])
-        return _readonly(self.start_station + np.concatenate([[0.0], np.cumsum(lengths)]))
+        return readonly(self.start_station + np.concatenate([[0.0], np.cumsum(lengths)]))
 
     @property
     def length(self) -> float:

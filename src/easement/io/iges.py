@@ -71,8 +71,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import EasementError
-from ..placement import PlacedCurve, as_placed
+from ..placement import PlacedCurve
 from .atomic import atomic_path, file_path
+from .header import header_arguments
 from .nurbs import SplineData
 
 __all__ = ["write_iges", "read_iges", "iges_text", "UNITS", "UNIT_NAMES", "RESOLUTION", "IGES_VERSION"]
@@ -169,20 +170,6 @@ def _timestamp(when: _dt.datetime) -> str:
     return _hollerith(when.strftime("%Y%m%d.%H%M%S"))
 
 
-def _validated(placed, name, timestamp):
-    placed = as_placed(placed)
-    name = placed.name if name is None else name
-    if not isinstance(name, str) or not name.strip():
-        raise EasementError(f"name = {name!r} must be a non-empty string")
-    if timestamp is None:
-        timestamp = _dt.datetime.now()
-    elif not isinstance(timestamp, _dt.datetime):
-        raise EasementError(f"timestamp = {timestamp!r} must be a datetime.datetime")
-    return placed, name, timestamp
-
-
-
-
 def iges_text(placed: PlacedCurve, *, name: str | None = None, filename: str = "transition.iges",
               timestamp: _dt.datetime | None = None) -> str:
     """The text of the IGES file :func:`write_iges` writes (see the module documentation).
@@ -204,7 +191,7 @@ def iges_text(placed: PlacedCurve, *, name: str | None = None, filename: str = "
     """
     from .. import __version__
 
-    placed, name, timestamp = _validated(placed, name, timestamp)
+    placed, name, timestamp = header_arguments(placed, name, timestamp, default_time=_dt.datetime.now)
     nurbs = placed.nurbs()
     curve = placed.curve
     knots = curve.delta * np.asarray(nurbs.knots, dtype=float)  # parameter = local abscissa x, metres

@@ -76,8 +76,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import EasementError
-from ..placement import PlacedCurve, as_placed
+from ..placement import PlacedCurve
 from .atomic import atomic_path, file_path
+from .header import header_arguments
 from .nurbs import SplineData
 
 __all__ = ["write_step", "read_step", "step_text", "SCHEMA", "UNCERTAINTY", "SI_PREFIXES"]
@@ -214,18 +215,9 @@ def _wrap(record: str) -> str:
     return "\n".join(lines)
 
 
-def _validated(placed, name, timestamp):
-    placed = as_placed(placed)
-    name = placed.name if name is None else name
-    if not isinstance(name, str) or not name.strip():
-        raise EasementError(f"name = {name!r} must be a non-empty string")
-    if timestamp is None:
-        timestamp = _dt.datetime.now(_dt.timezone.utc).astimezone()
-    elif not isinstance(timestamp, _dt.datetime):
-        raise EasementError(f"timestamp = {timestamp!r} must be a datetime.datetime")
-    return placed, name, timestamp
-
-
+def _local_now() -> _dt.datetime:
+    """Now, as a time-zone aware local time (STEP's FILE_NAME carries the offset)."""
+    return _dt.datetime.now(_dt.timezone.utc).astimezone()
 
 
 def step_text(placed: PlacedCurve, *, name: str | None = None, filename: str = "transition.step",
@@ -249,7 +241,7 @@ def step_text(placed: PlacedCurve, *, name: str | None = None, filename: str = "
     """
     from .. import __version__
 
-    placed, name, timestamp = _validated(placed, name, timestamp)
+    placed, name, timestamp = header_arguments(placed, name, timestamp, default_time=_local_now)
     nurbs = placed.nurbs()
     delta = placed.curve.delta
     knots = delta * np.asarray(nurbs.knots, dtype=float)  # parameter = local abscissa x, metres
