@@ -15,6 +15,7 @@ __all__ = [
     "SpecError",
     "DomainError",
     "LayoutError",
+    "FormatError",
 ]
 
 
@@ -44,3 +45,11 @@ class DomainError(EasementError):
 
 class LayoutError(EasementError):
     """An alignment cannot be laid out as specified (the message names the PI or VPI)."""
+
+
+class FormatError(EasementError):
+    """A file to read is missing or unreadable, or holds no curve or alignment easement can read.
+
+    Raised by the readers (DXF, STEP, IGES, LandXML, design JSON); the message
+    names the file, and the entity or element where the problem is.
+    """

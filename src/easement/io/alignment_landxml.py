@@ -111,7 +111,7 @@ from ..alignment.vertical import (
 from ..checks import positive
 from ..construct import FORMS
 from ..curves import TransitionCurve
-from ..errors import EasementError
+from ..errors import EasementError, FormatError
 from ..placement import PlacedCurve, Placement
 from ..polyline import polyline_abscissae
 from .alignment_export import route_parts
@@ -345,14 +345,14 @@ class _Props:
         for prop in feature.findall(_q("Property")):
             label, value = prop.get("label"), prop.get("value")
             if label is None or value is None:
-                raise EasementError(f"{where}: a Property needs a label and a value")
+                raise FormatError(f"{where}: a Property needs a label and a value")
             if label in self.values:
-                raise EasementError(f"{where}: Property {label!r} is given twice")
+                raise FormatError(f"{where}: Property {label!r} is given twice")
             self.values[label] = value
 
     def text(self, label: str) -> str:
         if label not in self.values:
-            raise EasementError(f"{self.where}: missing Property {label!r}")
+            raise FormatError(f"{self.where}: missing Property {label!r}")
         return self.values[label].strip()
 
     def numbers(self, label: str) -> np.ndarray:
@@ -360,34 +360,34 @@ class _Props:
         try:
             values = np.array([float(t) for t in text.split()], dtype=float)
         except ValueError:
-            raise EasementError(f"{self.where}: Property {label} = {text[:60]!r} must be numbers separated by "
+            raise FormatError(f"{self.where}: Property {label} = {text[:60]!r} must be numbers separated by "
                                 "spaces") from None
         if not np.all(np.isfinite(values)):
-            raise EasementError(f"{self.where}: Property {label} = {text[:60]!r} must be finite numbers")
+            raise FormatError(f"{self.where}: Property {label} = {text[:60]!r} must be finite numbers")
         return values
 
     def number(self, label: str) -> float:
         values = self.numbers(label)
         if values.size != 1:
-            raise EasementError(f"{self.where}: Property {label} = {self.text(label)[:60]!r} must be one number")
+            raise FormatError(f"{self.where}: Property {label} = {self.text(label)[:60]!r} must be one number")
         return float(values[0])
 
     def whole(self, label: str) -> int:
         text = self.text(label)
         if not text.isdigit():
-            raise EasementError(f"{self.where}: Property {label} = {text!r} must be a whole number >= 0")
+            raise FormatError(f"{self.where}: Property {label} = {text!r} must be a whole number >= 0")
         return int(text)
 
     def flag(self, label: str) -> bool:
         text = self.text(label)
         if text not in ("true", "false"):
-            raise EasementError(f"{self.where}: Property {label} = {text!r} must be 'true' or 'false'")
+            raise FormatError(f"{self.where}: Property {label} = {text!r} must be 'true' or 'false'")
         return text == "true"
 
     def choice(self, label: str, valid) -> str:
         text = self.text(label)
         if text not in valid:
-            raise EasementError(f"{self.where}: Property {label} = {text!r} is not known; valid: "
+            raise FormatError(f"{self.where}: Property {label} = {text!r} is not known; valid: "
                                 f"{', '.join(map(repr, valid))}")
         return text
 
@@ -399,7 +399,7 @@ def _features(parent: ET.Element, name: str) -> list[ET.Element]:
 def _one_feature(parent: ET.Element, name: str, where: str) -> ET.Element:
     found = _features(parent, name)
     if len(found) != 1:
-        raise EasementError(f"{where}: {len(found)} Features code=\"{FEATURE_CODE}\" name=\"{name}\"; exactly one "
+        raise FormatError(f"{where}: {len(found)} Features code=\"{FEATURE_CODE}\" name=\"{name}\"; exactly one "
                             "expected (the exact data easement writes)")
     return found[0]
 
@@ -409,7 +409,7 @@ def _point(node: ET.Element, tag: str, where: str) -> np.ndarray:
     try:
         north, east = (float(t) for t in (child.text or "").split()[:2])
     except (AttributeError, ValueError):
-        raise EasementError(f"{where}: {tag} must hold 'northing easting'") from None
+        raise FormatError(f"{where}: {tag} must hold 'northing easting'") from None
     return np.array([east, north])
 
 
@@ -418,7 +418,7 @@ def _read_element(node: ET.Element, index: int, source: str):
     props = _Props(_one_feature(node, "element", where), f"{where}, easement Feature")
     kind = props.choice("kind", tuple(_TAGS))
     if node.tag != _q(_TAGS[kind]):
-        raise EasementError(f"{where}: the easement Feature describes a {kind}, which is written as "
+        raise FormatError(f"{where}: the easement Feature describes a {kind}, which is written as "
                             f"<{_TAGS[kind]}>")
     start = (props.number("start_easting"), props.number("start_northing"))
     try:
@@ -434,11 +434,11 @@ def _read_element(node: ET.Element, index: int, source: str):
                                   props.number("placement_bearing"))
             element = Transition(PlacedCurve(curve, placement, f"element {index}"), props.flag("reverse"))
     except EasementError as error:
-        raise EasementError(f"{where}: easement Feature: {error}") from None
+        raise FormatError(f"{where}: easement Feature: {error}") from None
     for tag, want in (("Start", element.start_point), ("End", element.end_point)):
         gap = float(np.hypot(*(_point(node, tag, where) - want)))
         if not gap <= MATCH_TOLERANCE:
-            raise EasementError(f"{where}: {tag} is {gap:.6g} m from the easement Feature's {kind} (tolerance "
+            raise FormatError(f"{where}: {tag} is {gap:.6g} m from the easement Feature's {kind} (tolerance "
                                 f"{MATCH_TOLERANCE:g} m): the geometry was edited after easement wrote it")
     return element
 
@@ -449,13 +449,13 @@ def _read_profile(alignment: ET.Element, source: str) -> VerticalProfile | None:
     if not found:
         return None
     if len(found) > 1:
-        raise EasementError(f"{source}: {len(found)} ProfAlign elements with an easement profile; one expected")
+        raise FormatError(f"{source}: {len(found)} ProfAlign elements with an easement profile; one expected")
     _, prof = found[0]
     where = f"{source}: ProfAlign {prof.get('name')!r}"
     header = _Props(_one_feature(prof, "profile", where), f"{where}, easement profile Feature")
     vpis = header.numbers("vpis")
     if vpis.size % 2 or vpis.size < 4:
-        raise EasementError(f"{where}: Property vpis must hold at least two 'station elevation' pairs")
+        raise FormatError(f"{where}: Property vpis must hold at least two 'station elevation' pairs")
     vpis = vpis.reshape(-1, 2)
     specs: list = [None] * (vpis.shape[0] - 2)
     stored = {}
@@ -463,7 +463,7 @@ def _read_profile(alignment: ET.Element, source: str) -> VerticalProfile | None:
         props = _Props(feature, f"{where}, easement vertical curve Feature")
         vpi = props.whole("vpi")
         if not 1 <= vpi <= len(specs) or specs[vpi - 1] is not None:
-            raise EasementError(f"{props.where}: vpi = {vpi} must be an interior VPI (1 to {len(specs)}) given once")
+            raise FormatError(f"{props.where}: vpi = {vpi} must be an interior VPI (1 to {len(specs)}) given once")
         kind = props.choice("kind", ("parabola", "polynomial"))
         try:
             if kind == "parabola":
@@ -475,13 +475,13 @@ def _read_profile(alignment: ET.Element, source: str) -> VerticalProfile | None:
                                                 interior_knots=tuple(knots) if knots.size else None,
                                                 before=props.number("before"))
         except EasementError as error:
-            raise EasementError(f"{props.where}: {error}") from None
+            raise FormatError(f"{props.where}: {error}") from None
         stored[vpi] = props
     try:
         profile = VerticalProfile(vpis, specs, tolerance=header.number("tolerance"),
                                   grade_tolerance=header.number("grade_tolerance"))
     except EasementError as error:
-        raise EasementError(f"{where}: {error}") from None
+        raise FormatError(f"{where}: {error}") from None
     for curve in profile.curves:
         props = stored[curve.vpi]
         c = curve.curve
@@ -492,7 +492,7 @@ def _read_profile(alignment: ET.Element, source: str) -> VerticalProfile | None:
         if not (same_knots and props.whole("degree") == c.degree and gap <= CURVE_TOLERANCE
                 and abs(props.number("bvc") - curve.bvc) <= CURVE_TOLERANCE
                 and abs(props.number("datum") - curve.datum) <= CURVE_TOLERANCE):
-            raise EasementError(f"{props.where}: the stored curve at VPI {curve.vpi} is not the one its spec and "
+            raise FormatError(f"{props.where}: the stored curve at VPI {curve.vpi} is not the one its spec and "
                                 f"VPIs give (ordinates differ by {gap:.3g} m): the file was edited after easement "
                                 "wrote it")
     ends = [p for p in prof if p.tag in (_q("PVI"), _q("ParaCurve"))]
@@ -503,7 +503,7 @@ def _read_profile(alignment: ET.Element, source: str) -> VerticalProfile | None:
         except (AttributeError, ValueError):
             got = np.array([np.nan])
         if got.shape != (2,) or not np.all(np.abs(got - want) <= MATCH_TOLERANCE):
-            raise EasementError(f"{where}: the {label} PVI is not the profile's {label} VPI "
+            raise FormatError(f"{where}: the {label} PVI is not the profile's {label} VPI "
                                 f"{want.tolist()}: the file was edited after easement wrote it")
     return profile
 
@@ -525,7 +525,7 @@ def read_alignment_landxml(path: str | os.PathLike, name: str | None = None) -> 
 
     Raises
     ------
-    EasementError
+    FormatError
         Missing file, malformed XML, not LandXML 1.2, not in metres, no
         easement alignment (or several, without ``name``), a missing or bad
         Feature, or geometry that does not match its Feature (edited after
@@ -537,29 +537,29 @@ def read_alignment_landxml(path: str | os.PathLike, name: str | None = None) -> 
         found = [a for a in found if a.get("name") == name]
     if not found:
         which = f" named {name!r}" if name is not None else ""
-        raise EasementError(f"{source}: no Alignment{which} with an easement Feature name=\"alignment\": not "
+        raise FormatError(f"{source}: no Alignment{which} with an easement Feature name=\"alignment\": not "
                             "written by easement's alignment export, or re-saved without its Features")
     if len(found) > 1:
         names = ", ".join(repr(a.get("name")) for a in found)
-        raise EasementError(f"{source}: {len(found)} easement alignments ({names}); give the name of one")
+        raise FormatError(f"{source}: {len(found)} easement alignments ({names}); give the name of one")
     alignment = found[0]
     label = alignment.get("name") or "alignment"
     where = f"{source}: Alignment {label!r}"
     header = _Props(_one_feature(alignment, "alignment", where), f"{where}, easement Feature")
     version = header.text("format_version")
     if version != str(FEATURE_VERSION):
-        raise EasementError(f"{where}: easement Feature format_version = {version!r}; this easement reads version "
+        raise FormatError(f"{where}: easement Feature format_version = {version!r}; this easement reads version "
                             f"{FEATURE_VERSION}")
     start_station = header.number("start_station")
     geometry = alignment.find(_q("CoordGeom"))
     nodes = [] if geometry is None else [n for n in geometry if n.tag in {_q(t) for t in _TAGS.values()}]
     count = header.whole("elements")
     if len(nodes) != count:
-        raise EasementError(f"{where}: CoordGeom has {len(nodes)} lines, curves and irregular lines, the easement "
+        raise FormatError(f"{where}: CoordGeom has {len(nodes)} lines, curves and irregular lines, the easement "
                             f"Feature says {count}")
     elements = tuple(_read_element(node, i, f"{where}") for i, node in enumerate(nodes))
     try:
         horizontal = StationedPath(elements, start_station)
     except EasementError as error:
-        raise EasementError(f"{where}: {error}") from None
+        raise FormatError(f"{where}: {error}") from None
     return LandXMLAlignment(label, start_station, horizontal, _read_profile(alignment, where))

@@ -44,7 +44,7 @@ unknown key is, every shape (``N + 1 = len(knots) − degree − 1`` control
 points of two numbers), unit weights, that the local abscissae are the
 Greville abscissae (to ``1e-9 Δ``) and that the map points are the placed
 local points (to ``1e-6`` m).  Any problem is an
-:class:`~easement.errors.EasementError` whose one-line message starts with
+:class:`~easement.errors.FormatError` whose one-line message starts with
 the file name.
 
 >>> import tempfile, pathlib
@@ -69,7 +69,7 @@ import numpy as np
 
 from ..construct import FORMS
 from ..curves import TransitionCurve
-from ..errors import EasementError
+from ..errors import EasementError, FormatError
 from ..kernels import bspline
 from ..placement import PlacedCurve, Placement
 from .atomic import write_text
@@ -163,9 +163,9 @@ def write_design_json(path: str | os.PathLike, placed: PlacedCurve, spec=None) -
 def _load(path) -> tuple[dict, str]:
     from .spec import read_mapping
 
-    doc, name = read_mapping(path, what="design file", suffixes=(".json",), error=EasementError)
+    doc, name = read_mapping(path, what="design file", suffixes=(".json",), error=FormatError)
     if not isinstance(doc, dict):
-        raise EasementError(f"{name}: a design file is a JSON object, not {type(doc).__name__}")
+        raise FormatError(f"{name}: a design file is a JSON object, not {type(doc).__name__}")
     return doc, name
 
 
@@ -175,38 +175,38 @@ def _keys(table: dict, required, optional, where: str, name: str) -> None:
         if key not in known:
             close = difflib.get_close_matches(str(key), known, n=1)
             hint = f"did you mean {close[0]!r}?" if close else f"valid keys: {', '.join(known)}"
-            raise EasementError(f"{name}: unknown key {key!r} {where}; {hint}")
+            raise FormatError(f"{name}: unknown key {key!r} {where}; {hint}")
     for key in required:
         if key not in table:
-            raise EasementError(f"{name}: missing key {key!r} {where}")
+            raise FormatError(f"{name}: missing key {key!r} {where}")
 
 
 def _object(doc: dict, key: str, name: str) -> dict:
     value = doc[key]
     if not isinstance(value, dict):
-        raise EasementError(f"{name}: {key} must be a JSON object, got {json.dumps(value)[:60]}")
+        raise FormatError(f"{name}: {key} must be a JSON object, got {json.dumps(value)[:60]}")
     return value
 
 
 def _number(value, field: str, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise EasementError(f"{name}: {field} = {json.dumps(value)[:60]} must be a finite number")
+        raise FormatError(f"{name}: {field} = {json.dumps(value)[:60]} must be a finite number")
     return float(value)
 
 
 def _numbers(value, field: str, name: str) -> np.ndarray:
     if not isinstance(value, list):
-        raise EasementError(f"{name}: {field} must be a list of numbers, got {json.dumps(value)[:60]}")
+        raise FormatError(f"{name}: {field} must be a list of numbers, got {json.dumps(value)[:60]}")
     return np.array([_number(v, f"{field}[{i}]", name) for i, v in enumerate(value)], dtype=float)
 
 
 def _points(value, field: str, count: int, name: str) -> np.ndarray:
     if not isinstance(value, list) or len(value) != count:
         size = len(value) if isinstance(value, list) else json.dumps(value)[:40]
-        raise EasementError(f"{name}: {field} must be a list of {count} points [a, b], got {size}")
+        raise FormatError(f"{name}: {field} must be a list of {count} points [a, b], got {size}")
     for i, point in enumerate(value):
         if not isinstance(point, list) or len(point) != 2:
-            raise EasementError(f"{name}: {field}[{i}] = {json.dumps(point)[:60]} must be a point [a, b] of 2 numbers")
+            raise FormatError(f"{name}: {field}[{i}] = {json.dumps(point)[:60]} must be a point [a, b] of 2 numbers")
     return np.array([[_number(c, f"{field}[{i}]", name) for c in point] for i, point in enumerate(value)], dtype=float)
 
 
@@ -215,19 +215,19 @@ def _parse(doc: dict, name: str):
     from .spec import parse_spec
 
     if "format" not in doc:
-        raise EasementError(f"{name}: missing key 'format'; not an easement design file (format {FORMAT!r})")
+        raise FormatError(f"{name}: missing key 'format'; not an easement design file (format {FORMAT!r})")
     if doc["format"] != FORMAT:
-        raise EasementError(f"{name}: format = {json.dumps(doc['format'])[:60]} is not an easement design file; "
+        raise FormatError(f"{name}: format = {json.dumps(doc['format'])[:60]} is not an easement design file; "
                             f"expected format {FORMAT!r}")
     version = doc.get("version")
     if isinstance(version, bool) or not isinstance(version, int):
-        raise EasementError(f"{name}: version = {json.dumps(version)[:60]} must be a whole number; this easement reads "
+        raise FormatError(f"{name}: version = {json.dumps(version)[:60]} must be a whole number; this easement reads "
                             f"version {VERSION}")
     if version > VERSION:
-        raise EasementError(f"{name}: version {version} was written by a newer easement; this one reads version "
+        raise FormatError(f"{name}: version {version} was written by a newer easement; this one reads version "
                             f"{VERSION}: upgrade easement")
     if version < VERSION:
-        raise EasementError(f"{name}: version = {version} is not a design file version; this easement reads "
+        raise FormatError(f"{name}: version = {version} is not a design file version; this easement reads "
                             f"version {VERSION}")
     _keys(doc, _REQUIRED, _OPTIONAL, "at top level", name)
 
@@ -235,7 +235,7 @@ def _parse(doc: dict, name: str):
     _keys(curve_block, _CURVE_KEYS, (), "in curve", name)
     form = curve_block["form"]
     if form not in FORMS:
-        raise EasementError(f"{name}: curve.form = {json.dumps(form)[:60]} is not known; valid forms: "
+        raise FormatError(f"{name}: curve.form = {json.dumps(form)[:60]} is not known; valid forms: "
                             f"{', '.join(map(repr, FORMS))}")
     delta = _number(curve_block["delta"], "curve.delta", name)
 
@@ -243,18 +243,18 @@ def _parse(doc: dict, name: str):
     _keys(nurbs, _NURBS_KEYS, (), "in nurbs", name)
     degree = nurbs["degree"]
     if isinstance(degree, bool) or not isinstance(degree, int) or degree < 1:
-        raise EasementError(f"{name}: nurbs.degree = {json.dumps(degree)[:60]} must be a whole number >= 1")
+        raise FormatError(f"{name}: nurbs.degree = {json.dumps(degree)[:60]} must be a whole number >= 1")
     knots = _numbers(nurbs["knots"], "nurbs.knots", name)
     try:
         bspline.validate(knots, degree)
     except EasementError as error:
-        raise EasementError(f"{name}: nurbs.knots: {error}") from None
+        raise FormatError(f"{name}: nurbs.knots: {error}") from None
     count = knots.size - degree - 1
     local = _points(nurbs["control_points_local"], "nurbs.control_points_local", count, name)
     mapped = _points(nurbs["control_points_map"], "nurbs.control_points_map", count, name)
     weights = _numbers(nurbs["weights"], "nurbs.weights", name)
     if weights.shape != (count,) or not np.all(weights == 1.0):
-        raise EasementError(f"{name}: nurbs.weights must be {count} ones (easement curves are polynomial), "
+        raise FormatError(f"{name}: nurbs.weights must be {count} ones (easement curves are polynomial), "
                             f"got {weights.tolist()[:8]}")
 
     placement_block = _object(doc, "placement", name)
@@ -266,23 +266,23 @@ def _parse(doc: dict, name: str):
         spec = parse_spec(doc["spec"], source=f"{name}: spec")
     for key in ("map", "result"):
         if key in doc and not isinstance(doc[key], dict):
-            raise EasementError(f"{name}: {key} must be a JSON object, got {json.dumps(doc[key])[:60]}")
+            raise FormatError(f"{name}: {key} must be a JSON object, got {json.dumps(doc[key])[:60]}")
     element = doc.get("name", "transition")
     if not isinstance(element, str):
-        raise EasementError(f"{name}: name = {json.dumps(element)[:60]} must be a string")
+        raise FormatError(f"{name}: name = {json.dumps(element)[:60]} must be a string")
 
     try:
         curve = TransitionCurve(form, degree, delta, knots, local[:, 1],
                                 conditions=None if spec is None else spec.conditions)
     except EasementError as error:
-        raise EasementError(f"{name}: {error}") from None
+        raise FormatError(f"{name}: {error}") from None
     gap = np.max(np.abs(local[:, 0] - curve.abscissae))
     if gap > ABSCISSA_TOLERANCE * delta:
-        raise EasementError(f"{name}: nurbs.control_points_local x are not the Greville abscissae times delta "
+        raise FormatError(f"{name}: nurbs.control_points_local x are not the Greville abscissae times delta "
                             f"(off by {gap:.3g} m): not a nonparametric easement curve")
     gap = np.max(np.hypot(*(mapped - placement.to_map(local)).T))
     if gap > MAP_TOLERANCE:
-        raise EasementError(f"{name}: nurbs.control_points_map disagree with the placed local points by {gap:.3g} m "
+        raise FormatError(f"{name}: nurbs.control_points_map disagree with the placed local points by {gap:.3g} m "
                             f"(tolerance {MAP_TOLERANCE:g} m)")
     return curve, placement, knots, mapped, spec, element
 

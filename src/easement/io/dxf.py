@@ -56,7 +56,7 @@ from pathlib import Path
 import numpy as np
 
 from ..checks import positive
-from ..errors import EasementError
+from ..errors import EasementError, FormatError
 from ..polyline import polyline_abscissae
 from ..placement import PlacedCurve, as_placed
 from .atomic import atomic_path, file_path
@@ -322,7 +322,7 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> Sp
 
     Raises
     ------
-    EasementError
+    FormatError
         If the file is missing or not a readable DXF file, has no such SPLINE
         (the message lists what model space holds), uses unknown units, or
         the SPLINE's data are not a valid clamped B-spline.
@@ -330,9 +330,9 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> Sp
     name = file_path(path)
     file = Path(name)
     if not file.exists():
-        raise EasementError(f"DXF file {name!r} does not exist")
+        raise FormatError(f"DXF file {name!r} does not exist")
     if not file.is_file():
-        raise EasementError(f"DXF file {name!r} is not a file")
+        raise FormatError(f"DXF file {name!r} is not a file")
     ezdxf = require_ezdxf()
     from ezdxf.entities import Spline
 
@@ -340,14 +340,14 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> Sp
         doc = ezdxf.readfile(name)
     except (ezdxf.DXFError, *_PARSE_ERRORS) as err:
         detail = str(err).strip() or type(err).__name__
-        raise EasementError(f"{name!r} is not a readable DXF file: {detail}") from None
+        raise FormatError(f"{name!r} is not a readable DXF file: {detail}") from None
     msp = doc.modelspace()
     entity = _select(doc, msp, name, handle, layer)
     where = f"{name!r}, SPLINE #{entity.dxf.handle} on layer {entity.dxf.layer!r}"
 
     code = doc.header.get("$INSUNITS", 0)
     if code not in INSUNITS:
-        raise EasementError(
+        raise FormatError(
             f"{name!r}: $INSUNITS = {code!r} is not a known unit code; valid codes: 0-{max(INSUNITS)}"
         )
     unit, factor = INSUNITS[code]
@@ -371,13 +371,13 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> Sp
             weights = np.array([])
             note += f"; control points interpolated by ezdxf from {len(fit)} fit points (not stored in the file)"
     except (ezdxf.DXFError, *_PARSE_ERRORS) as err:
-        raise EasementError(f"{where}: cannot read the SPLINE's data: {err}") from None
+        raise FormatError(f"{where}: cannot read the SPLINE's data: {err}") from None
     if points.size == 0:
-        raise EasementError(f"{where} has neither control points nor fit points")
+        raise FormatError(f"{where} has neither control points nor fit points")
     if knots.size == 0:
-        raise EasementError(f"{where} has control points but no knots")
+        raise FormatError(f"{where} has control points but no knots")
     if periodic and not _clamped(knots, degree):
-        raise EasementError(
+        raise FormatError(
             f"{where} is a periodic SPLINE with unclamped knots {knots.tolist()}; only clamped "
             "(open) SPLINEs are read"
         )
@@ -404,13 +404,13 @@ def _select(doc, msp, name: str, handle, layer):
         key = str(handle).strip().upper()
         entity = doc.entitydb.get(key)
         if entity is None or not entity.is_alive:
-            raise EasementError(f"{name!r} has no entity with handle {handle!r}")
+            raise FormatError(f"{name!r} has no entity with handle {handle!r}")
         if entity.dxftype() != "SPLINE":
-            raise EasementError(f"{name!r}: entity #{key} is a {entity.dxftype()}, not a SPLINE")
+            raise FormatError(f"{name!r}: entity #{key} is a {entity.dxftype()}, not a SPLINE")
         if entity.dxf.owner != msp.layout_key:
-            raise EasementError(f"{name!r}: SPLINE #{key} is not in model space (only model-space SPLINEs are read)")
+            raise FormatError(f"{name!r}: SPLINE #{key} is not in model space (only model-space SPLINEs are read)")
         if layer is not None and entity.dxf.layer.casefold() != str(layer).casefold():
-            raise EasementError(
+            raise FormatError(
                 f"{name!r}: SPLINE #{key} is on layer {entity.dxf.layer!r}, not on layer {layer!r}"
             )
         return entity
@@ -420,12 +420,12 @@ def _select(doc, msp, name: str, handle, layer):
         if not on_layer:
             found = sorted({e.dxf.layer for e in splines})
             where = f"SPLINEs are on layers {', '.join(map(repr, found))}" if found else "there is no SPLINE at all"
-            raise EasementError(f"{name!r} has no SPLINE on layer {layer!r} in model space; {where}")
+            raise FormatError(f"{name!r} has no SPLINE on layer {layer!r} in model space; {where}")
         return on_layer[0]
     if not splines:
         counts: dict[str, int] = {}
         for e in msp:
             counts[e.dxftype()] = counts.get(e.dxftype(), 0) + 1
         found = ", ".join(f"{n} {t}" for t, n in sorted(counts.items())) or "nothing (it is empty)"
-        raise EasementError(f"{name!r} has no SPLINE in model space; it holds {found}")
+        raise FormatError(f"{name!r} has no SPLINE in model space; it holds {found}")
     return splines[0]

@@ -70,7 +70,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import EasementError
+from ..errors import EasementError, FormatError
 from ..placement import PlacedCurve
 from .atomic import atomic_path, file_path
 from .header import header_arguments
@@ -294,7 +294,7 @@ class _Reader:
         try:
             raw = Path(self.name).read_bytes()
         except OSError as err:
-            raise EasementError(f"cannot read IGES file {self.name!r}: {err.strerror or err}") from None
+            raise FormatError(f"cannot read IGES file {self.name!r}: {err.strerror or err}") from None
         text = raw.decode("latin-1")
         lines = re.split(r"\r\n|\r|\n", text)  # not str.splitlines: a Hollerith string may hold \x0c or \x85
         if len(lines) == 1 and len(text) > 80 and len(text) % 80 == 0:  # records without line breaks
@@ -326,8 +326,8 @@ class _Reader:
                 raise self.error(f"no {section} section ({letter} in column 73)")
         self._check_terminate()
 
-    def error(self, message: str) -> EasementError:
-        return EasementError(f"IGES file {self.name!r}: {message}")
+    def error(self, message: str) -> FormatError:
+        return FormatError(f"IGES file {self.name!r}: {message}")
 
     def _check_terminate(self) -> None:
         line = self.sections["T"][0]
@@ -531,7 +531,7 @@ def read_iges(path) -> SplineData:
 
     Raises
     ------
-    EasementError
+    FormatError
         If the file is missing, not fixed-format IGES, malformed (the message
         names the line or entity), cut short (the Terminate counts disagree),
         has no entity 126, uses unknown units, or the curve's parameter range

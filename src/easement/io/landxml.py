@@ -66,7 +66,7 @@ import numpy as np
 
 from ..construct import FORMS
 from ..curves import TransitionCurve
-from ..errors import EasementError
+from ..errors import EasementError, FormatError
 from ..placement import PlacedCurve, Placement
 from ..checks import positive
 from ..polyline import polyline_abscissae
@@ -202,29 +202,29 @@ def _parse_file(path) -> tuple[ET.Element, str]:
     path = Path(path)
     name = str(path)
     if path.is_dir():
-        raise EasementError(f"LandXML file {name!r} is a folder, not a file")
+        raise FormatError(f"LandXML file {name!r} is a folder, not a file")
     try:
         with open(path, "rb") as handle:
             root = ET.parse(handle).getroot()
     except FileNotFoundError:
-        raise EasementError(f"LandXML file {name!r} does not exist") from None
+        raise FormatError(f"LandXML file {name!r} does not exist") from None
     except ET.ParseError as error:
-        raise EasementError(f"{name}: malformed XML: {' '.join(str(error).split())}") from None
+        raise FormatError(f"{name}: malformed XML: {' '.join(str(error).split())}") from None
     except OSError as error:
-        raise EasementError(f"cannot read LandXML file {name!r}: {error.strerror or error}") from None
+        raise FormatError(f"cannot read LandXML file {name!r}: {error.strerror or error}") from None
     tag = root.tag
     if not tag.endswith("LandXML"):
-        raise EasementError(f"{name}: the root element is <{tag}>, not <LandXML>: not a LandXML file")
+        raise FormatError(f"{name}: the root element is <{tag}>, not <LandXML>: not a LandXML file")
     if tag != _q("LandXML"):
         found = tag[1:].split("}")[0] if tag.startswith("{") else "no namespace"
-        raise EasementError(f"{name}: namespace {found!r} is not LandXML 1.2 ({NAMESPACE!r}); easement reads LandXML 1.2")
+        raise FormatError(f"{name}: namespace {found!r} is not LandXML 1.2 ({NAMESPACE!r}); easement reads LandXML 1.2")
     version = root.get("version")
     if version is not None and version.strip() != "1.2":
-        raise EasementError(f"{name}: LandXML version = {version!r}; easement reads version '1.2'")
+        raise FormatError(f"{name}: LandXML version = {version!r}; easement reads version '1.2'")
     metric = root.find(f"{_q('Units')}/{_q('Metric')}")
     if metric is None or metric.get("linearUnit") != "meter":
         unit = None if metric is None else metric.get("linearUnit")
-        raise EasementError(f"{name}: linear unit {unit!r} is not 'meter' (Units/Metric linearUnit); "
+        raise FormatError(f"{name}: linear unit {unit!r} is not 'meter' (Units/Metric linearUnit); "
                             "easement reads metric files in metres")
     return root, name
 
@@ -233,9 +233,9 @@ def _numbers(text: str, label: str, name: str) -> np.ndarray:
     try:
         values = np.array([float(t) for t in text.split()], dtype=float)
     except ValueError:
-        raise EasementError(f"{name}: Feature property {label} = {text[:60]!r} must be numbers separated by spaces") from None
+        raise FormatError(f"{name}: Feature property {label} = {text[:60]!r} must be numbers separated by spaces") from None
     if not np.all(np.isfinite(values)):
-        raise EasementError(f"{name}: Feature property {label} = {text[:60]!r} must be finite numbers")
+        raise FormatError(f"{name}: Feature property {label} = {text[:60]!r} must be finite numbers")
     return values
 
 
@@ -249,13 +249,13 @@ def _feature(root: ET.Element, name: str, alignment_name):
         found = [(a, f) for a, f in found if a.get("name") == alignment_name]
     if not found:
         which = f" named {alignment_name!r}" if alignment_name is not None else ""
-        raise EasementError(
+        raise FormatError(
             f"{name}: no Alignment{which} with a Feature code=\"{FEATURE_CODE}\": the exact curve is not in the "
             "file (not written by easement, or a program that re-saved it dropped the Feature)"
         )
     if len(found) > 1:
         names = ", ".join(repr(a.get("name")) for a, _ in found)
-        raise EasementError(f"{name}: {len(found)} easement alignments ({names}); give the name of one")
+        raise FormatError(f"{name}: {len(found)} easement alignments ({names}); give the name of one")
     return found[0]
 
 
@@ -265,30 +265,30 @@ def _parse(root: ET.Element, name: str, alignment_name) -> tuple[PlacedCurve, st
     for prop in feature.findall(_q("Property")):
         label, value = prop.get("label"), prop.get("value")
         if label not in _PROPERTIES:
-            raise EasementError(f"{name}: unknown Feature property {label!r}; valid: {', '.join(_PROPERTIES)}")
+            raise FormatError(f"{name}: unknown Feature property {label!r}; valid: {', '.join(_PROPERTIES)}")
         if label in values:
-            raise EasementError(f"{name}: Feature property {label!r} is given twice")
+            raise FormatError(f"{name}: Feature property {label!r} is given twice")
         if value is None:
-            raise EasementError(f"{name}: Feature property {label!r} has no value attribute")
+            raise FormatError(f"{name}: Feature property {label!r} has no value attribute")
         values[label] = value
     for label in _PROPERTIES:
         if label not in values:
-            raise EasementError(f"{name}: the easement Feature has no property {label!r}")
+            raise FormatError(f"{name}: the easement Feature has no property {label!r}")
     if values["format_version"].strip() != str(FEATURE_VERSION):
-        raise EasementError(f"{name}: easement Feature format_version = {values['format_version']!r}; "
+        raise FormatError(f"{name}: easement Feature format_version = {values['format_version']!r}; "
                             f"this easement reads version {FEATURE_VERSION}")
     form = values["form"].strip()
     if form not in FORMS:
-        raise EasementError(f"{name}: Feature property form = {form!r} is not known; valid forms: "
+        raise FormatError(f"{name}: Feature property form = {form!r} is not known; valid forms: "
                             f"{', '.join(map(repr, FORMS))}")
     degree_text = values["degree"].strip()
     if not degree_text.isdigit():
-        raise EasementError(f"{name}: Feature property degree = {degree_text!r} must be a whole number >= 1")
+        raise FormatError(f"{name}: Feature property degree = {degree_text!r} must be a whole number >= 1")
     scalars = {}
     for label in ("delta", "placement_easting", "placement_northing", "placement_bearing"):
         numbers = _numbers(values[label], label, name)
         if numbers.size != 1:
-            raise EasementError(f"{name}: Feature property {label} = {values[label][:60]!r} must be one number")
+            raise FormatError(f"{name}: Feature property {label} = {values[label][:60]!r} must be one number")
         scalars[label] = float(numbers[0])
     knots = _numbers(values["knots"], "knots", name)
     ordinates = _numbers(values["ordinates"], "ordinates", name)
@@ -298,7 +298,7 @@ def _parse(root: ET.Element, name: str, alignment_name) -> tuple[PlacedCurve, st
         placement = Placement(scalars["placement_easting"], scalars["placement_northing"],
                               scalars["placement_bearing"])
     except EasementError as error:
-        raise EasementError(f"{name}: easement Feature: {error}") from None
+        raise FormatError(f"{name}: easement Feature: {error}") from None
     placed = PlacedCurve(curve, placement, element)
     _check_line(alignment, placed, name)
     return placed, element
@@ -308,17 +308,17 @@ def _check_line(alignment: ET.Element, placed: PlacedCurve, name: str) -> None:
     """The IrregularLine's ends must be the exact curve's ends (the Feature belongs to this geometry)."""
     line = alignment.find(f"{_q('CoordGeom')}/{_q('IrregularLine')}")
     if line is None:
-        raise EasementError(f"{name}: the easement Alignment has no CoordGeom/IrregularLine")
+        raise FormatError(f"{name}: the easement Alignment has no CoordGeom/IrregularLine")
     ends = placed.point([0.0, placed.curve.delta])
     for tag, want in (("Start", ends[0]), ("End", ends[1])):
         node = line.find(_q(tag))
         try:
             north, east = (float(t) for t in (node.text or "").split()[:2])
         except (AttributeError, ValueError):
-            raise EasementError(f"{name}: IrregularLine/{tag} must hold 'northing easting'") from None
+            raise FormatError(f"{name}: IrregularLine/{tag} must hold 'northing easting'") from None
         gap = math.hypot(east - want[0], north - want[1])
         if not gap <= MATCH_TOLERANCE:
-            raise EasementError(
+            raise FormatError(
                 f"{name}: IrregularLine/{tag} is {gap:.6g} m from the easement Feature's curve "
                 f"(tolerance {MATCH_TOLERANCE:g} m): the geometry was edited after easement wrote it"
             )
@@ -342,7 +342,7 @@ def load_landxml(path: str | os.PathLike, name: str | None = None) -> PlacedCurv
 
     Raises
     ------
-    EasementError
+    FormatError
         Missing file, malformed XML, not LandXML 1.2, not in metres, no (or
         an incomplete) easement Feature, or a polyline that does not start
         and end on the Feature's curve.

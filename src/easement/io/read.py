@@ -23,7 +23,7 @@ import importlib
 import os
 from pathlib import Path
 
-from ..errors import EasementError
+from ..errors import FormatError
 from .nurbs import SplineData
 
 __all__ = ["READERS", "read_spline"]
@@ -59,7 +59,7 @@ def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: st
 
     Raises
     ------
-    EasementError
+    FormatError
         Unknown suffix (the message lists the valid ones), a missing file, a
         ``handle``/``layer`` for a format other than DXF, or whatever the
         reader finds wrong with the file.
@@ -67,23 +67,23 @@ def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: st
     >>> read_spline("alignment.dwg")
     Traceback (most recent call last):
     ...
-    easement.errors.EasementError: 'alignment.dwg' has suffix '.dwg'; valid suffixes: .dxf, .step, .stp, .iges, .igs, .xml, .json
+    easement.errors.FormatError: 'alignment.dwg' has suffix '.dwg'; valid suffixes: .dxf, .step, .stp, .iges, .igs, .xml, .json
     """
     path = Path(path)
     name = str(path)
     suffix = path.suffix.lower()
     if suffix not in READERS:
-        raise EasementError(
+        raise FormatError(
             f"{name!r} has suffix {path.suffix or '(none)'!r}; valid suffixes: {', '.join(READERS)}"
         )
     dxf = suffix == ".dxf"
     for option, value in (("handle", handle), ("layer", layer)):
         if value is not None and not dxf:
-            raise EasementError(f"{option} = {value!r} applies to DXF files only, not to {suffix} file {name!r}")
+            raise FormatError(f"{option} = {value!r} applies to DXF files only, not to {suffix} file {name!r}")
     if not path.exists():
-        raise EasementError(f"{name!r} does not exist")
+        raise FormatError(f"{name!r} does not exist")
     if path.is_dir():
-        raise EasementError(f"{name!r} is a folder, not a file")
+        raise FormatError(f"{name!r} is a folder, not a file")
     module, function = READERS[suffix]
     reader = getattr(importlib.import_module(f"{__package__}.{module}"), function)
     spline = reader(path, handle=handle, layer=layer) if dxf else reader(path)

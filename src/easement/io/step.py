@@ -75,7 +75,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import EasementError
+from ..errors import EasementError, FormatError
 from ..placement import PlacedCurve
 from .atomic import atomic_path, file_path
 from .header import header_arguments
@@ -404,7 +404,7 @@ class _StepFile:
         try:
             raw = Path(self.name).read_bytes()
         except OSError as err:
-            raise EasementError(f"cannot read STEP file {self.name!r}: {err.strerror or err}") from None
+            raise FormatError(f"cannot read STEP file {self.name!r}: {err.strerror or err}") from None
         try:
             text = raw.decode("utf-8")
         except UnicodeDecodeError:
@@ -414,8 +414,8 @@ class _StepFile:
         self._parsed: dict[int, _Instance] = {}
         self._split(text)
 
-    def error(self, message: str) -> EasementError:
-        return EasementError(f"STEP file {self.name!r}: {message}")
+    def error(self, message: str) -> FormatError:
+        return FormatError(f"STEP file {self.name!r}: {message}")
 
     # ------------------------------------------------------------ structure
     def _split(self, text: str) -> None:
@@ -795,7 +795,7 @@ def read_step(path) -> SplineData:
 
     Raises
     ------
-    EasementError
+    FormatError
         If the file is missing, not ISO 10303-21, malformed (the message
         names the entity), cut short, has no B-spline curve with knots
         (or only forms easement does not read), or no length unit, or if the
