@@ -28,7 +28,7 @@ from easement.alignment.report import route_summary
 from easement.alignment.spec import load_alignment_spec, parse_alignment_spec
 from easement.alignment.stationing import format_station
 from easement.io.alignment_csv import write_alignment_csv
-from easement.io.spec import read_mapping
+from easement.io.mapping import read_mapping
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "road_100kmh.toml"

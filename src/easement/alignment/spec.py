@@ -128,7 +128,7 @@ from pathlib import Path
 
 from ..construct import FORMS
 from ..errors import EasementError, SpecError
-from ..io.spec import _is_number, _kind, _show, read_mapping
+from ..io.mapping import is_number, kind, read_mapping, show
 from .checks import DEFAULT_COMFORT_LIMIT, DEFAULT_GRAVITY, DesignCriteria
 from .horizontal import (
     DEFAULT_SHAPE,
@@ -197,7 +197,7 @@ def _check_keys(table: Mapping, known, where: str, source: str) -> None:
 
 def _table(value, field: str, source: str, what: str) -> Mapping:
     if not isinstance(value, Mapping):
-        raise SpecError(f"{source}: {field} = {_show(value)} is {_kind(value)}; give a table of {what}")
+        raise SpecError(f"{source}: {field} = {show(value)} is {kind(value)}; give a table of {what}")
     return value
 
 
@@ -208,23 +208,23 @@ def _require(table: Mapping, key: str, field: str, source: str, what: str):
 
 
 def _number(value, field: str, unit: str, source: str, *, positive: bool = False) -> float:
-    if not _is_number(value):
-        raise SpecError(f"{source}: {field} = {_show(value)} is {_kind(value)}; give a number in {unit}")
+    if not is_number(value):
+        raise SpecError(f"{source}: {field} = {show(value)} is {kind(value)}; give a number in {unit}")
     number = float(value)
     if not math.isfinite(number) or (positive and number <= 0):
         need = "a finite number > 0" if positive else "a finite number"
-        raise SpecError(f"{source}: {field} = {_show(value)} must be {need} in {unit}")
+        raise SpecError(f"{source}: {field} = {show(value)} must be {need} in {unit}")
     return number
 
 
 def _choice(value, field: str, valid, source: str) -> str:
     options = ", ".join(json.dumps(v) for v in valid)
     if not isinstance(value, str):
-        raise SpecError(f"{source}: {field} = {_show(value)} is {_kind(value)}; valid: {options}")
+        raise SpecError(f"{source}: {field} = {show(value)} is {kind(value)}; valid: {options}")
     if value not in valid:
         close = difflib.get_close_matches(value, valid, n=1)
         hint = f"; did you mean {json.dumps(close[0])}?" if close else ""
-        raise SpecError(f"{source}: {field} = {_show(value)} is not known; valid: {options}{hint}")
+        raise SpecError(f"{source}: {field} = {show(value)} is not known; valid: {options}{hint}")
     return value
 
 
@@ -234,12 +234,12 @@ def _station(value, field: str, source: str) -> float:
             return parse_station(value)
         except EasementError:
             raise SpecError(
-                f"{source}: {field} = {_show(value)} is not a station; write a number of metres or "
+                f"{source}: {field} = {show(value)} is not a station; write a number of metres or "
                 "\"km+mmm.mmm\" (three digits after '+', e.g. \"1+234.567\")"
             ) from None
-    if not _is_number(value) or not math.isfinite(float(value)):
+    if not is_number(value) or not math.isfinite(float(value)):
         raise SpecError(
-            f"{source}: {field} = {_show(value)} is {_kind(value)}; give a station: a number of metres or "
+            f"{source}: {field} = {show(value)} is {kind(value)}; give a station: a number of metres or "
             "\"km+mmm.mmm\""
         )
     return float(value)
@@ -341,16 +341,16 @@ def _vpi_curve(i: int, table: Mapping, last: int, source: str):
         return ParabolaSpec(length)
     smooth = table.get("smooth", False)
     if not isinstance(smooth, bool):
-        raise SpecError(f"{source}: {field}.smooth = {_show(smooth)} is {_kind(smooth)}; give true (G3) or false (G2)")
+        raise SpecError(f"{source}: {field}.smooth = {show(smooth)} is {kind(smooth)}; give true (G3) or false (G2)")
     form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS, source)
     before = None
     if "before" in table:
         before = _number(table["before"], f"{field}.before", "m", source, positive=True)
     knots = table.get("interior_knots")
     if knots is not None:
-        if not isinstance(knots, list) or not all(_is_number(k) for k in knots):
+        if not isinstance(knots, list) or not all(is_number(k) for k in knots):
             raise SpecError(
-                f"{source}: {field}.interior_knots = {_show(knots)} must be a list of numbers strictly inside (0, 1)"
+                f"{source}: {field}.interior_knots = {show(knots)} must be a list of numbers strictly inside (0, 1)"
             )
         knots = tuple(float(k) for k in knots)
     try:
@@ -366,7 +366,7 @@ def _profile(table, source: str) -> VerticalProfile:
     _check_keys(table, PROFILE_KEYS, "in [profile]", source)
     vpis = _require(table, "vpi", "[profile]", source, "at least two [[profile.vpi]] tables")
     if not isinstance(vpis, list) or len(vpis) < 2:
-        count = f"{len(vpis)} VPI" if isinstance(vpis, list) else _kind(vpis)
+        count = f"{len(vpis)} VPI" if isinstance(vpis, list) else kind(vpis)
         raise SpecError(
             f"{source}: profile.vpi is {count}; give at least two [[profile.vpi]] tables (station, elevation)"
         )
@@ -441,17 +441,17 @@ class AlignmentSpec:
 
 def _parse(mapping, source: str, default_name: str) -> AlignmentSpec:
     if not isinstance(mapping, Mapping):
-        raise SpecError(f"{source}: an alignment spec is a table of keys (a JSON object), not {_kind(mapping)}")
+        raise SpecError(f"{source}: an alignment spec is a table of keys (a JSON object), not {kind(mapping)}")
     _check_keys(mapping, TOP_KEYS, "at top level", source)
     name = mapping.get("name", default_name)
     if not isinstance(name, str) or not name.strip():
-        raise SpecError(f"{source}: name = {_show(name)} must be a non-empty string")
+        raise SpecError(f"{source}: name = {show(name)} must be a non-empty string")
     start_station = _station(mapping.get("start_station", 0.0), "start_station", source)
 
     if "speed" in mapping and "speed_kmh" in mapping:
         raise SpecError(
-            f"{source}: both speed = {_show(mapping['speed'])} (m/s) and speed_kmh = "
-            f"{_show(mapping['speed_kmh'])} (km/h) are given; give one of them"
+            f"{source}: both speed = {show(mapping['speed'])} (m/s) and speed_kmh = "
+            f"{show(mapping['speed_kmh'])} (km/h) are given; give one of them"
         )
     if "speed" in mapping:
         speed = _number(mapping["speed"], "speed", "m/s", source, positive=True)
@@ -476,7 +476,7 @@ def _parse(mapping, source: str, default_name: str) -> AlignmentSpec:
     end = _point(mapping.get("end"), "end", source)
     pis = mapping.get("pi", [])
     if not isinstance(pis, list):
-        raise SpecError(f"{source}: pi = {_show(pis)} is {_kind(pis)}; give [[pi]] tables (a list of PIs)")
+        raise SpecError(f"{source}: pi = {show(pis)} is {kind(pis)}; give [[pi]] tables (a list of PIs)")
     pis = tuple(_pi(i, table, source) for i, table in enumerate(pis))
     profile = _profile(mapping["profile"], source) if "profile" in mapping else None
     return AlignmentSpec(name.strip(), start, end, pis, criteria, start_station, profile, source)

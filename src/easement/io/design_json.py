@@ -161,7 +161,7 @@ def write_design_json(path: str | os.PathLike, placed: PlacedCurve, spec=None) -
 
 # ------------------------------------------------------------------- reading
 def _load(path) -> tuple[dict, str]:
-    from .spec import read_mapping
+    from .mapping import read_mapping
 
     doc, name = read_mapping(path, what="design file", suffixes=(".json",), error=FormatError)
     if not isinstance(doc, dict):

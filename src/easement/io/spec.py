@@ -76,19 +76,17 @@ easement.errors.SpecError: spec: unknown key 'raduis' in [start]; did you mean '
 from __future__ import annotations
 
 import difflib
-import json
 import math
 import os
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 
 from ..conditions import CASES, REQUIRED, Conditions, EndCondition, preset
 from ..construct import FORMS, design, layout
 from ..curves import TransitionCurve
 from ..errors import EasementError, SpecError
 from ..placement import PlacedCurve, Placement
+from .mapping import is_number, kind, read_mapping, show
 
 __all__ = [
     "DesignSpec", "parse_spec", "load_spec", "spec_to_dict", "TOP_KEYS", "END_KEYS", "PLACE_KEYS", "SUFFIXES",
@@ -153,50 +151,16 @@ class DesignSpec:
 
 
 # ------------------------------------------------------------------ helpers
-def _show(value) -> str:
-    """A value as the user wrote it (TOML/JSON spelling for strings and booleans)."""
-    if isinstance(value, (bool, str)):
-        return json.dumps(value)
-    if isinstance(value, float):
-        return repr(value)
-    if isinstance(value, Mapping):
-        return "a table"
-    try:
-        return json.dumps(value)
-    except (TypeError, ValueError):
-        return str(value)
-
-
-def _kind(value) -> str:
-    if isinstance(value, bool):
-        return "a boolean"
-    if isinstance(value, str):
-        return "a string"
-    if isinstance(value, Mapping):
-        return "a table"
-    if isinstance(value, list):
-        return "a list"
-    if isinstance(value, int):
-        return "an integer"
-    if isinstance(value, float):
-        return "a float"
-    return f"a {type(value).__name__}"
-
-
-def _is_number(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
 def _number(value, field: str, unit: str, source: str):
-    if not _is_number(value):
-        raise SpecError(f"{source}: {field} = {_show(value)} is {_kind(value)}; give a number in {unit}")
+    if not is_number(value):
+        raise SpecError(f"{source}: {field} = {show(value)} is {kind(value)}; give a number in {unit}")
     return value
 
 
 def _positive(value, field: str, unit: str, source: str) -> float:
     number = float(_number(value, field, unit, source))
     if not (math.isfinite(number) and number > 0):
-        raise SpecError(f"{source}: {field} = {_show(value)} must be a finite number > 0 in {unit}")
+        raise SpecError(f"{source}: {field} = {show(value)} must be a finite number > 0 in {unit}")
     return number
 
 
@@ -225,13 +189,13 @@ def _end(table, label: str, case: str | None, source: str) -> EndCondition:
     if table is None:
         table = {}
     if not isinstance(table, Mapping):
-        raise SpecError(f"{source}: {label} = {_show(table)} is {_kind(table)}; give a table [{label}] of conditions")
+        raise SpecError(f"{source}: {label} = {show(table)} is {kind(table)}; give a table [{label}] of conditions")
     _check_keys(table, END_KEYS, f"in [{label}]", source)
     for name, unit in (("y", "m"), ("angle", "degrees"), ("curvature", "1/m"), ("curvature_rate", "1/m^2")):
         if name in table:
             _number(table[name], f"{label}.{name}", unit, source)
     radius = table.get("radius")
-    if radius is not None and not _is_number(radius):
+    if radius is not None and not is_number(radius):
         infinite = False
         if isinstance(radius, str):
             try:
@@ -240,11 +204,11 @@ def _end(table, label: str, case: str | None, source: str) -> EndCondition:
                 pass
         if not infinite:
             raise SpecError(
-                f"{source}: {label}.radius = {_show(radius)} is {_kind(radius)}; "
+                f"{source}: {label}.radius = {show(radius)} is {kind(radius)}; "
                 'give a number in m (signed), or "inf" for zero curvature'
             )
     if "smooth" in table and not isinstance(table["smooth"], bool):
-        raise SpecError(f"{source}: {label}.smooth = {_show(table['smooth'])} is {_kind(table['smooth'])}; give true or false")
+        raise SpecError(f"{source}: {label}.smooth = {show(table['smooth'])} is {kind(table['smooth'])}; give true or false")
     values = {name: table[name] for name in END_KEYS if name in table}
     if case in CASES:
         # Fill the case's fixed values so that the core sees complete data (e.g. case d's
@@ -274,7 +238,7 @@ def _place(table, source: str) -> Placement:
         return Placement()
     if not isinstance(table, Mapping):
         raise SpecError(
-            f"{source}: place = {_show(table)} is {_kind(table)}; give a table [place] of easting, northing, bearing"
+            f"{source}: place = {show(table)} is {kind(table)}; give a table [place] of easting, northing, bearing"
         )
     _check_keys(table, PLACE_KEYS, "in [place]", source)
     values = {}
@@ -282,23 +246,23 @@ def _place(table, source: str) -> Placement:
         if name in table:
             number = float(_number(table[name], f"place.{name}", unit, source))
             if not math.isfinite(number):
-                raise SpecError(f"{source}: place.{name} = {_show(table[name])} must be a finite number in {unit}")
+                raise SpecError(f"{source}: place.{name} = {show(table[name])} must be a finite number in {unit}")
             values[name] = number
     return Placement(**values)
 
 
 def _parse(mapping, source: str) -> DesignSpec:
     if not isinstance(mapping, Mapping):
-        raise SpecError(f"{source}: a spec is a table of keys (a JSON object), not {_kind(mapping)}")
+        raise SpecError(f"{source}: a spec is a table of keys (a JSON object), not {kind(mapping)}")
     _check_keys(mapping, TOP_KEYS, "at top level", source)
 
     form = mapping.get("form", "bezier")
     if not isinstance(form, str):
-        raise SpecError(f"{source}: form = {_show(form)} is {_kind(form)}; valid forms: {', '.join(map(repr, FORMS))}")
+        raise SpecError(f"{source}: form = {show(form)} is {kind(form)}; valid forms: {', '.join(map(repr, FORMS))}")
     if form not in FORMS:
         close = difflib.get_close_matches(form, FORMS, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise SpecError(f"{source}: form = {_show(form)} is not known; valid forms: {', '.join(map(repr, FORMS))}{hint}")
+        raise SpecError(f"{source}: form = {show(form)} is not known; valid forms: {', '.join(map(repr, FORMS))}{hint}")
 
     if "delta" not in mapping:
         raise SpecError(f"{source}: missing key 'delta' (the abscissa of the end point, m > 0)")
@@ -307,7 +271,7 @@ def _parse(mapping, source: str) -> DesignSpec:
     case = mapping.get("case")
     if case is not None:
         if not isinstance(case, str):
-            raise SpecError(f"{source}: case = {_show(case)} is {_kind(case)}; give one of the paper's cases \"a\" to \"e\"")
+            raise SpecError(f"{source}: case = {show(case)} is {kind(case)}; give one of the paper's cases \"a\" to \"e\"")
         key = case.strip().lower()
         if key not in CASES:
             preset(case, delta)  # raises ConditionError naming the valid cases
@@ -319,20 +283,20 @@ def _parse(mapping, source: str) -> DesignSpec:
 
     degree = mapping.get("degree")
     if degree is not None and (isinstance(degree, bool) or not isinstance(degree, int)):
-        raise SpecError(f"{source}: degree = {_show(degree)} is {_kind(degree)}; give a whole number >= 1")
+        raise SpecError(f"{source}: degree = {show(degree)} is {kind(degree)}; give a whole number >= 1")
     knots = mapping.get("interior_knots")
     if knots is not None:
-        if not isinstance(knots, list) or not all(_is_number(k) for k in knots):
+        if not isinstance(knots, list) or not all(is_number(k) for k in knots):
             raise SpecError(
-                f"{source}: interior_knots = {_show(knots)} must be a list of numbers strictly inside (0, 1)"
+                f"{source}: interior_knots = {show(knots)} must be a list of numbers strictly inside (0, 1)"
             )
         knots = tuple(float(k) for k in knots)
     layout(conditions, form, degree, knots)  # the core's degree / knot count checks
 
     if "speed" in mapping and "speed_kmh" in mapping:
         raise SpecError(
-            f"{source}: both speed = {_show(mapping['speed'])} (m/s) and speed_kmh = "
-            f"{_show(mapping['speed_kmh'])} (km/h) are given; give one of them"
+            f"{source}: both speed = {show(mapping['speed'])} (m/s) and speed_kmh = "
+            f"{show(mapping['speed_kmh'])} (km/h) are given; give one of them"
         )
     if "speed" in mapping:
         speed = _positive(mapping["speed"], "speed", "m/s", source)
@@ -369,71 +333,6 @@ def parse_spec(mapping: Mapping, source: str = "spec") -> DesignSpec:
         raise type(error)(f"{source}: {error}") from None
 
 
-def read_mapping(path: str | os.PathLike, *, what: str = "spec file", suffixes=SUFFIXES,
-                 error: type[EasementError] = SpecError) -> tuple[dict, str]:
-    """Read a TOML or JSON file (by suffix) into a mapping: ``(mapping, name)``.
-
-    Shared by every file easement reads as keys and values (design specs,
-    alignment specs, design JSON).  A missing or unreadable file, a suffix not
-    in ``suffixes``, text that is not UTF-8, a syntax error (with its line and
-    column) and a JSON key given twice are ``error`` with a one-line message
-    that calls the file ``what``; the caller checks what the mapping holds.
-    """
-    path = Path(path)
-    name = str(path)
-    suffix = path.suffix.lower()
-    if suffix not in suffixes:
-        raise error(f"{what} {name!r} has suffix {path.suffix or '(none)'!r}; valid suffixes: {', '.join(suffixes)}")
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise error(f"{what} {name!r} does not exist") from None
-    except IsADirectoryError:
-        raise error(f"{what} {name!r} is a folder, not a file") from None
-    except OSError as problem:
-        raise error(f"cannot read {what} {name!r}: {problem.strerror or problem}") from None
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as problem:
-        raise error(f"{name}: not UTF-8 text (byte {problem.start}); save the file as UTF-8") from None
-    if suffix == ".toml":
-        try:
-            mapping = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as problem:
-            raise error(f"{name}: invalid TOML: {' '.join(str(problem).split())}") from None
-    else:
-        try:
-            mapping = json.loads(text, object_pairs_hook=_unique_keys)
-        except json.JSONDecodeError as problem:
-            raise error(f"{name}: invalid JSON: {problem.msg} (at line {problem.lineno}, column {problem.colno})") from None
-        except _DuplicateKey as problem:
-            raise error(f"{name}: invalid JSON: key {problem.args[0]!r} is given twice") from None
-        except RecursionError:
-            raise error(f"{name}: invalid JSON: nested too deeply") from None
-    where = _huge_integer(mapping)
-    if where is not None:
-        raise error(f"{name}: {where[0]} = an integer of {where[1]} digits is too large for a number of this file; "
-                    "numbers here are 64-bit (integers up to 2^63, floats up to 1.8e308)")
-    return mapping, name
-
-
-def _huge_integer(value, path: str = ""):
-    """``(path, digits)`` of the first integer beyond 64 bits in a parsed file (JSON has no bound), or None."""
-    if isinstance(value, dict):
-        for key, item in value.items():
-            found = _huge_integer(item, f"{path}.{key}" if path else str(key))
-            if found:
-                return found
-    elif isinstance(value, list):
-        for i, item in enumerate(value):
-            found = _huge_integer(item, f"{path}[{i}]")
-            if found:
-                return found
-    elif isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 2**63:
-        return path, len(str(abs(value)))
-    return None
-
-
 def load_spec(path: str | os.PathLike) -> DesignSpec:
     """Read and validate a spec file (``.toml`` or ``.json``).
 
@@ -443,19 +342,6 @@ def load_spec(path: str | os.PathLike) -> DesignSpec:
     """
     mapping, name = read_mapping(path)
     return parse_spec(mapping, name)
-
-
-class _DuplicateKey(Exception):
-    pass
-
-
-def _unique_keys(pairs):
-    out = {}
-    for key, value in pairs:
-        if key in out:
-            raise _DuplicateKey(key)
-        out[key] = value
-    return out
 
 
 def _end_dict(end: EndCondition) -> dict:

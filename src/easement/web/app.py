@@ -204,7 +204,7 @@ def _download(name: str, data: bytes, media_type: str) -> Response:
 
 
 def _example_alignment() -> dict:
-    from ..io.spec import read_mapping
+    from ..io.mapping import read_mapping
 
     with resources.as_file(resources.files("easement").joinpath("data/road_100kmh.toml")) as path:
         mapping, _ = read_mapping(path, what="example")

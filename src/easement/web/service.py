@@ -608,17 +608,9 @@ def export_route(spec: Mapping, fmt: str, *, options: Mapping | None = None,
 
 def parse_spec_text(text: str, syntax: str = "toml") -> dict:
     """A spec file's text (``syntax`` ``"toml"`` or ``"json"``) as a mapping, with the command line's errors."""
-    if syntax not in ("toml", "json"):
-        raise SpecError(f"syntax = {syntax!r} is not known; valid: 'toml', 'json'")
-    from ..io.spec import read_mapping
+    from ..io.mapping import parse_mapping
 
-    with tempfile.TemporaryDirectory(prefix="easement-web-") as folder:
-        path = Path(folder) / f"spec.{syntax}"
-        path.write_text(text, encoding="utf-8")
-        try:
-            mapping, _ = read_mapping(path, what="spec")
-        except SpecError as problem:  # name the text "spec", not the server's temporary file
-            raise SpecError(str(problem).replace(str(path), "spec")) from None
+    mapping = parse_mapping(text, syntax, "spec")
     if not isinstance(mapping, dict):
         raise SpecError(f"spec: a spec is a table of keys (a JSON object), not {type(mapping).__name__}")
     return mapping
