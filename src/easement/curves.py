@@ -271,15 +271,21 @@ class TransitionCurve:
         on a knot.
         """
 
+        return list(self._extrema)
+
+    @cached_property
+    def _extrema(self) -> tuple[CurvatureExtremum, ...]:
+        """The curvature extrema, found once (the curve is immutable)."""
+
         def hint(s):
             p1, p2, p3 = (self._power_local(s, j) for j in (1, 2, 3))
             return p3 * (1 + p1 * p1) - 3 * p1 * p2 * p2
 
         roots, before = self._global_roots(self._rate_numerator, hint)
-        return [
+        return tuple(
             CurvatureExtremum(float(r), float(self.curvature(r)), "max" if sign > 0 else "min")
             for r, sign in zip(roots, before)
-        ]
+        )
 
     def max_abs_curvature(self) -> tuple[float, float]:
         """``(x, κ)`` where |κ| is largest (ends and interior extrema are the candidates)."""
