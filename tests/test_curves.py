@@ -8,6 +8,7 @@ import pytest
 from numpy.polynomial import Polynomial
 from scipy import integrate, optimize
 
+from easement.conditions import Conditions, EndCondition
 from easement.construct import design
 from easement.curves import TransitionCurve
 from easement.errors import DomainError, EasementError
@@ -282,3 +283,17 @@ def test_one_sided_values_at_knots():
         curve.z(knot, 33.3, side="middle")
     with pytest.raises(EasementError, match=r"order = 1.5 must be a whole number >= 0"):
         curve.derivative(1.0, 1.5)
+
+
+def test_max_abs_curvature_takes_both_sides_of_a_knot_of_a_c1_spline():
+    # A degree-2 B-spline is only C1: κ jumps at its knot, and here |κ| is largest just left of it.
+    c = design(Conditions(100.0, EndCondition(y=0.0, angle=31.577268975693883),
+                          EndCondition(y=3.580082483361924, angle=-6.182647444365017)),
+               "bspline", 2, (0.21469440649601793,))
+    knot = c.breakpoints[1]
+    x, k = c.max_abs_curvature()
+    assert x == knot and k == c.curvature(knot, side="left")
+    assert abs(c.curvature(knot, side="right")) < 0.7 * abs(k)  # a real jump
+    dense = np.append(np.linspace(0.0, c.delta, 40001), knot)
+    sampled = np.max(np.abs(np.concatenate([c.curvature(dense), c.curvature(dense, side="left")])))
+    assert abs(k) >= sampled and abs(k) == pytest.approx(sampled, rel=1e-12)

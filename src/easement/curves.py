@@ -288,11 +288,16 @@ class TransitionCurve:
         )
 
     def max_abs_curvature(self) -> tuple[float, float]:
-        """``(x, κ)`` where |κ| is largest (ends and interior extrema are the candidates)."""
-        candidates = np.concatenate([[0.0, self.delta], [e.x for e in self.curvature_extrema()]])
-        k = np.asarray(self.curvature(candidates))
+        """``(x, κ)`` where |κ| is largest.
+
+        Candidates: the ends, the interior extrema, and both one-sided limits at
+        every interior knot (κ jumps there on a degree-2 B-spline, which is only C¹).
+        """
+        candidates = np.concatenate([[0.0, self.delta], [e.x for e in self.curvature_extrema()],
+                                     self.breakpoints[1:-1]])
+        k = np.concatenate([np.atleast_1d(self.curvature(candidates, side)) for side in ("right", "left")])
         i = int(np.argmax(np.abs(k)))
-        return float(candidates[i]), float(k[i])
+        return float(np.concatenate([candidates, candidates])[i]), float(k[i])
 
     def max_abs_z(self, speed: float) -> tuple[float, float]:
         """``(x, z)`` where |z| (m/s³) is largest at speed v (m/s).
