@@ -848,6 +848,17 @@ def test_docs_and_openapi_list_every_endpoint(client):
             assert client.get(path).status_code == 200, path
 
 
+@pytest.mark.parametrize("page", ["/docs", "/redoc"])
+def test_the_api_docs_load_nothing_from_a_cdn(client, page):
+    html = client.get(page).text
+    assets = re.findall(r"""(?:src|href)=["']([^"']+)["']""", html)
+    assert assets and all(a.startswith("/") for a in assets), assets  # every script, style and icon is ours
+    assert "cdn." not in html and "https://" not in html
+    for asset in assets:
+        answer = client.get(asset)
+        assert answer.status_code == 200 and len(answer.content) > 1000, asset
+
+
 # =================================================================== errors
 DESIGN_ERRORS = [
     ({"start": {"angle": 95, "radius": -995.0}}, "start.angle", "start.angle = 95 degrees is not a tangent angle"),

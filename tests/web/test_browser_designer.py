@@ -276,3 +276,25 @@ def test_custom_keeps_the_curve_and_open_save_round_trip(page, tmp_path):
     page.wait_for_function("!document.querySelector('#design-error').hidden")
     assert "road.toml is an alignment spec" in page.text_content("#design-error")
     np.testing.assert_allclose(_drawn_points(page, "bspline"), want.control_points, rtol=1e-12, atol=1e-9)
+
+
+def test_the_page_and_the_api_docs_need_no_internet(page, live_server):
+    """Every request that is not to the server is refused: the designer and /docs still work fully."""
+    outside = []
+
+    def gate(route):
+        if route.request.url.startswith(live_server) or route.request.url.startswith("data:"):
+            route.continue_()
+        else:
+            outside.append(route.request.url)
+            route.abort()
+
+    page.route("**/*", gate)
+    page.goto("/")
+    _wait_drawn(page)
+    np.testing.assert_allclose(_drawn_points(page, "bezier"), _case_c("bezier").control_points, rtol=1e-12,
+                               atol=1e-9)
+    page.goto("/docs")
+    page.wait_for_selector(".opblock-summary-path[data-path='/api/design']")
+    assert "easement" in page.text_content(".title")
+    assert outside == []

@@ -2,7 +2,8 @@ r"""The web application: one page and a JSON API over :mod:`easement.web.service
 
 :func:`create_app` builds the FastAPI application that ``easement serve``
 runs with uvicorn.  The page (``/``) and everything it loads (``/static/…``)
-are served by easement itself, so it works with no internet access.  The API
+are served by easement itself, so it works with no internet access; so do the
+API docs at ``/docs`` and ``/redoc`` (fastapi-offline serves their scripts).  The API
 takes the command line's spec formats (:mod:`easement.io.spec`,
 :mod:`easement.alignment.spec`) as JSON objects and is documented at
 ``/docs``:
@@ -39,6 +40,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
+from fastapi_offline import FastAPIOffline
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..errors import EasementError
@@ -219,7 +221,8 @@ def create_app(limits: Limits = LIMITS) -> FastAPI:
     limits : Limits
         Bounds on every request (:data:`easement.web.service.LIMITS` by default).
     """
-    app = FastAPI(
+    # FastAPIOffline: FastAPI whose /docs (Swagger UI) and /redoc load their scripts from this server, not a CDN.
+    app = FastAPIOffline(
         title="easement",
         summary="Transition curves as nonparametric Bezier and B-spline curves (Sanchez-Reyes & Chacon 2018)",
         description=__doc__.split("\n\n")[0].replace("\n", " "),
