@@ -14,6 +14,7 @@ import csv
 import io
 import itertools
 import json
+import math
 import re
 import tomllib
 import zipfile
@@ -611,3 +612,262 @@ def test_hovering_the_plan_reads_out_the_route_there(page, example):
     assert page.locator("#alignment-z line.cursor-line").count() == 1
     page.mouse.move(5, 5)
     expect(tooltip).to_be_hidden()
+
+
+# ------------------------------------------------------------ plan zoom and pan
+class PlanView:
+    """The plan's view as drawn: its domain (map m), its frame (viewBox px) and the svg's screen transform."""
+
+    def __init__(self, page):
+        view = page.eval_on_selector("#alignment-plan", """el => {
+            const f = el.querySelector("rect.frame"), m = el.getScreenCTM();
+            return {domain: el.dataset.domain, frame: ["x", "y", "width", "height"].map(k => Number(f.getAttribute(k))),
+                    ctm: [m.a, m.d, m.e, m.f]}; }""")
+        self.text = view["domain"]
+        self.x0, self.x1, self.y0, self.y1 = map(float, view["domain"].split())
+        self.fx, self.fy, self.fw, self.fh = view["frame"]
+        self.a, self.d, self.e, self.f = view["ctm"]
+        self.scale = (self.x1 - self.x0) / self.fw  # m per viewBox px
+        self.screen_scale = self.scale / self.a  # m per screen px
+
+    @property
+    def width(self) -> float:
+        return self.x1 - self.x0
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        return (self.x0 + self.x1) / 2, (self.y0 + self.y1) / 2
+
+    def to_screen(self, easting: float, northing: float) -> tuple[float, float]:
+        u = self.fx + (easting - self.x0) / (self.x1 - self.x0) * self.fw
+        v = self.fy + (self.y1 - northing) / (self.y1 - self.y0) * self.fh
+        return self.e + self.a * u, self.f + self.d * v
+
+    def to_map(self, x: float, y: float) -> tuple[float, float]:
+        u, v = (x - self.e) / self.a, (y - self.f) / self.d
+        return (self.x0 + (u - self.fx) / self.fw * (self.x1 - self.x0),
+                self.y1 - (v - self.fy) / self.fh * (self.y1 - self.y0))
+
+    def inside(self, easting: float, northing: float, margin_px: float = 0.0) -> bool:
+        m = margin_px * self.scale
+        return self.x0 + m <= easting <= self.x1 - m and self.y0 + m <= northing <= self.y1 - m
+
+
+def settled(page):
+    """Wait two animation frames: the plan, redrawn at the next frame after a view change, is drawn."""
+    page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+
+
+def next_view(page, old: PlanView) -> PlanView:
+    """The plan's view once it is drawn anew (its domain differs from old's) and no more redraws are pending."""
+    page.wait_for_function("d => document.querySelector('#alignment-plan').dataset.domain !== d", arg=old.text)
+    settled(page)
+    return PlanView(page)
+
+
+def view_width(page, width: float) -> PlanView:
+    """The plan's view once its domain is `width` m wide (to 1e-9 relative)."""
+    page.wait_for_function("""w => { const d = document.querySelector('#alignment-plan').dataset.domain
+        .split(' ').map(Number); return Math.abs(d[1] - d[0] - w) <= 1e-9 * w; }""", arg=width)
+    return PlanView(page)
+
+
+def key_point_screen(page, view: PlanView, label: str) -> tuple[float, float]:
+    cx, cy = page.eval_on_selector(f"#alignment-plan circle.key-point[data-label='{label}']",
+                                   "e => [Number(e.getAttribute('cx')), Number(e.getAttribute('cy'))]")
+    return view.e + view.a * cx, view.f + view.d * cy
+
+
+def assert_true_to_scale(view: PlanView):
+    assert (view.y1 - view.y0) / view.fh == pytest.approx(view.scale, rel=1e-9)
+
+
+def test_fitted_plan_holds_the_whole_route_with_room_for_labels(page, example):
+    route, _, summary = example
+    open_view(page)
+    view = PlanView(page)
+    assert_true_to_scale(view)
+    # Every drawn point of every element (read back from its path) is inside the view ...
+    for element in elements_drawn(page):
+        for u, v in path_points(element["d"]):
+            assert view.inside(*view.to_map(view.e + view.a * u, view.f + view.d * v))
+    # ... and so is the route itself, sampled by easement every 5 m, at least 60 px inside the frame (room for the
+    # labels); the fit is tight: in x or in y the route spans the frame less its 64 px of room on each side.
+    stations = [summary["start_station"] + 5 * i for i in range(int(summary["length"] // 5))] + [summary["end_station"]]
+    points = [route.horizontal.point(s) for s in stations]
+    pis = [(pi.easting, pi.northing) for pi in route.horizontal.pis]
+    for e, n in points + pis:
+        assert view.inside(e, n, margin_px=60)
+    span_x = max(p[0] for p in points + pis) - min(p[0] for p in points + pis)
+    span_y = max(p[1] for p in points + pis) - min(p[1] for p in points + pis)
+    assert max(span_x / (view.fw - 128), span_y / (view.fh - 128)) == pytest.approx(view.scale, rel=0.01)
+    # The scale bar is a round length: 1, 2 or 5 × 10^k m, about 110 px or less.
+    label = page.text_content("#alignment-plan g.scale text")
+    metres = float(label.removesuffix(" m"))
+    mantissa = metres / 10 ** math.floor(math.log10(metres))
+    assert mantissa in (1, 2, 5) and 50 <= metres / view.scale <= 110
+
+
+def test_wheel_zooms_about_the_pointer_and_keeps_the_plan_true_to_scale(page, example):
+    _, _, summary = example
+    open_view(page)
+    before = PlanView(page)
+    [sc] = [k for k in summary["key_points"] if k["label"] == "SC" and k["pi"] == 0]
+    # The pointer at the SC marker, on whole px (the browser's wheel events carry whole-px client coordinates).
+    x, y = map(round, key_point_screen(page, before, "SC"))
+    assert before.to_map(x, y) == pytest.approx((sc["easting"], sc["northing"]), abs=before.screen_scale)
+    scroll = page.evaluate("window.scrollY")
+    page.mouse.move(x, y)
+    page.mouse.wheel(0, -300)
+    after = next_view(page, before)
+    # 300 px of wheel halve the view; the page does not scroll under it.
+    assert after.width == pytest.approx(before.width / 2, rel=1e-9)
+    assert page.evaluate("window.scrollY") == scroll
+    assert_true_to_scale(after)
+    # The map point that was under the pointer still is (to 0.1 px); the SC next to it is twice as far off it.
+    sx, sy = after.to_screen(*before.to_map(x, y))
+    assert abs(sx - x) <= 0.1 and abs(sy - y) <= 0.1
+    u, v = before.to_screen(sc["easting"], sc["northing"])
+    assert after.to_screen(sc["easting"], sc["northing"]) == pytest.approx((x + 2 * (u - x), y + 2 * (v - y)), abs=0.1)
+    # The drawn SC marker moved with the view.
+    assert key_point_screen(page, after, "SC") == pytest.approx(after.to_screen(sc["easting"], sc["northing"]), abs=0.1)
+    # Zooming out again (wheel down) by the same amount gives the fitted view back.
+    page.mouse.wheel(0, 300)
+    again = next_view(page, after)
+    for a, b in zip((again.x0, again.x1, again.y0, again.y1), (before.x0, before.x1, before.y0, before.y1)):
+        assert a == pytest.approx(b, abs=1e-6 * before.width)
+    # A trackpad sends many small wheel events per frame, before the plan is drawn anew, while the pointer moves:
+    # each zooms about the map point under the pointer in the view left by the one before (here two pinch
+    # steps, ctrlKey, of −30 px: 2^0.3 each, 40 px apart).
+    page.evaluate("""([x, y]) => { const el = document.querySelector('#alignment-plan');
+        for (const [u, v] of [[x, y], [x + 40, y + 20]]) el.dispatchEvent(new WheelEvent('wheel', {clientX: u,
+            clientY: v, deltaY: -30, ctrlKey: true, bubbles: true, cancelable: true})); }""", [x, y])
+    pinched = next_view(page, again)
+    (cx, cy), scale = again.centre, again.scale
+    for u, v in ((x, y), (x + 40, y + 20)):
+        pu = cx + ((u - again.e) / again.a - again.fx - again.fw / 2) * scale
+        pv = cy - ((v - again.f) / again.d - again.fy - again.fh / 2) * scale
+        t = 2 ** -0.3
+        cx, cy, scale = pu + (cx - pu) * t, pv + (cy - pv) * t, scale * t
+    assert pinched.scale == pytest.approx(scale, rel=1e-9)
+    assert pinched.centre == pytest.approx((cx, cy), abs=0.01 * scale)
+
+
+def test_dragging_the_plan_pans_by_the_dragged_pixels(page):
+    open_view(page)
+    fitted = PlanView(page)
+    page.click("#alignment-view button[aria-label='Zoom in on the plan']")
+    before = view_width(page, fitted.width / 1.5)
+    assert before.centre == pytest.approx(fitted.centre, abs=1e-6)
+    x = round(before.e + before.a * (before.fx + 0.4 * before.fw))
+    y = round(before.f + before.d * (before.fy + 0.5 * before.fh))
+    dx, dy = 150, -70
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.mouse.move(x + dx, y + dy, steps=8)
+    page.mouse.up()
+    after = next_view(page, before)
+    # The map moved with the pointer: what was under it at the start is under it at the end (within 1 px),
+    # and the domain shifted by the dragged px × m per px, the scale unchanged.
+    sx, sy = after.to_screen(*before.to_map(x, y))
+    assert abs(sx - (x + dx)) <= 0.1 and abs(sy - (y + dy)) <= 0.1
+    assert after.x0 - before.x0 == pytest.approx(-dx * before.screen_scale, abs=0.1 * before.screen_scale)
+    assert after.y0 - before.y0 == pytest.approx(dy * before.screen_scale, abs=0.1 * before.screen_scale)
+    assert after.width == pytest.approx(before.width, rel=1e-12)
+    assert_true_to_scale(after)
+    # Hovering after the drag reads out the route again.
+    page.mouse.move(*key_point_screen(page, after, "SC"))
+    expect(page.locator("#tooltip")).to_be_visible()
+
+
+def test_edits_keep_the_zoomed_view_until_fit(page):
+    open_view(page)
+    fitted = PlanView(page)
+    x, y = key_point_screen(page, fitted, "CS")
+    page.mouse.move(x, y)
+    page.mouse.wheel(0, -600)
+    zoomed = next_view(page, fitted)
+    assert zoomed.width == pytest.approx(fitted.width / 4, rel=1e-9)
+    arc = page.get_attribute("#alignment-plan path.element[data-index='2']", "d")
+    page.fill('#alignment-form [data-field="pi[0].radius"]', "700")
+    assert ready(page) == "ready"
+    page.wait_for_function("d => document.querySelector(\"#alignment-plan path.element[data-index='2']\")"
+                           ".getAttribute('d') !== d", arg=arc)
+    kept = PlanView(page)
+    assert (kept.x0, kept.x1, kept.y0, kept.y1) == pytest.approx((zoomed.x0, zoomed.x1, zoomed.y0, zoomed.y1),
+                                                                 abs=1e-6)
+    # "fit" shows the whole route again (PI 0's arc stays inside the tangent polygon: the same extent).
+    page.click("#alignment-view button[aria-label='Show the whole route']")
+    back = next_view(page, kept)
+    assert (back.x0, back.x1, back.y0, back.y1) == pytest.approx((fitted.x0, fitted.x1, fitted.y0, fitted.y1),
+                                                                 abs=1e-6)
+
+
+def test_choosing_a_violation_zooms_the_plan_to_it(page, example_mapping):
+    open_view(page)
+    page.fill('#alignment-form [data-field="pi[0].radius"]', "300")
+    expect(page.locator("#alignment-status")).to_have_text("FAIL")
+    fitted = PlanView(page)
+    mapping = copy.deepcopy(example_mapping)
+    mapping["pi"][0]["radius"] = 300
+    route, checks, _ = layout(mapping)
+    [violation] = [v for v in checks.violations if v.check == "minimum_radius"]
+    ends = route.horizontal.point([violation.start_station, violation.end_station])
+    page.click('.violation-row[data-check="minimum_radius"]')
+    view = next_view(page, fitted)
+    assert view.width < fitted.width / 2
+    assert_true_to_scale(view)
+    # Both ends of the violating arc are in the view, clear of its edges, and the arc fills a good part of it.
+    for e, n in ends:
+        assert view.inside(e, n, margin_px=40)
+    (e0, n0), (e1, n1) = ends
+    assert max(abs(e1 - e0) / view.width, abs(n1 - n0) / (view.y1 - view.y0)) > 0.25
+    # The highlight is drawn on the zoomed plan: its ends are those points on the screen (within 1 px).
+    d = page.get_attribute("#alignment-plan path.highlight", "d")
+    first, last = path_points(d)[0], path_points(d)[-1]
+    for (u, v), (e, n) in zip((first, last), ends):
+        assert (view.e + view.a * u, view.f + view.d * v) == pytest.approx(view.to_screen(e, n), abs=1)
+    page.click("#alignment-view button[aria-label='Show the whole route']")
+    back = next_view(page, view)
+    assert (back.x0, back.x1, back.y0, back.y1) == pytest.approx((fitted.x0, fitted.x1, fitted.y0, fitted.y1),
+                                                                 abs=1e-6)
+
+
+def test_plan_zoom_by_keyboard_and_its_limits(page):
+    open_view(page)
+    fitted = PlanView(page)
+    plan = page.locator("#alignment-plan")
+    assert plan.get_attribute("tabindex") == "0"
+    plan.focus()
+    page.keyboard.press("+")
+    view = view_width(page, fitted.width / 1.5)
+    assert view.centre == pytest.approx(fitted.centre, abs=1e-6)
+    # The arrow keys pan by 10 % of the view: right shows more of the east, up more of the north.
+    page.keyboard.press("ArrowRight")
+    moved = next_view(page, view)
+    assert moved.x0 - view.x0 == pytest.approx(0.1 * view.width, rel=1e-9)
+    assert moved.y0 == pytest.approx(view.y0, abs=1e-9 * view.width)
+    page.keyboard.press("ArrowUp")
+    up = next_view(page, moved)
+    assert up.y0 - moved.y0 == pytest.approx(0.1 * (moved.y1 - moved.y0), rel=1e-9)
+    page.keyboard.press("0")
+    back = next_view(page, up)
+    assert back.text == fitted.text
+    # Out at most to 4 × the fitted view, in at most to 0.01 m per px; Home fits again.
+    for _ in range(6):
+        page.keyboard.press("-")
+    widest = view_width(page, 4 * fitted.width)
+    assert_true_to_scale(widest)
+    for _ in range(30):
+        page.keyboard.press("=")
+    deepest = view_width(page, 0.01 * fitted.fw)
+    assert deepest.scale == pytest.approx(0.01, rel=1e-9)
+    # At that zoom the scale bar still reads a round length (1 m), and the labels in view are drawn.
+    expect(page.locator("#alignment-plan g.scale text").first).to_have_text("1 m")
+    page.keyboard.press("Home")
+    assert view_width(page, fitted.width).text == fitted.text
+    # The zoom buttons are buttons: Enter on "−" zooms out about the centre.
+    page.focus("#alignment-view button[aria-label='Zoom out of the plan']")
+    page.keyboard.press("Enter")
+    out = view_width(page, fitted.width * 1.5)
+    assert out.centre == pytest.approx(fitted.centre, abs=1e-6)

@@ -11,11 +11,16 @@
 // key points data-label, data-station; #alignment-status says PASS or FAIL; violation rows
 // (.violation-row) carry data-check, data-start-station, data-end-station; a highlighted violation is drawn
 // as path.highlight (plan) and rect.highlight-band (station charts) with the same station data; the
-// section's data-state is "loading", "busy", "ready" or "invalid".
+// section's data-state is "loading", "busy", "ready" or "invalid"; the plan svg's data-domain is its view,
+// "x0 x1 y0 y1" (map m), after every draw.
+//
+// The plan zooms (wheel or pinch about the pointer, the +/− buttons, "+"/"-" keys about the centre) and pans
+// (drag, arrow keys); its view survives edits until "fit" (or 0, Home) or a new spec; choosing a violation
+// zooms to it.
 
 import {
-  ApiError, Chart, api, copyText, download, fmt, fmtSig, fmtStation, hashValue, html, latestOnly, openTextFile,
-  setHashValue, svg,
+  ApiError, Chart, api, copyText, download, fmt, fmtSig, fmtStation, hashValue, html, latestOnly, niceTicks,
+  openTextFile, setHashValue, svg,
 } from "./common.js";
 
 const KIND_CLASS = { line: "el-line", arc: "el-arc", transition: "el-transition", "general transition": "el-general" };
@@ -36,6 +41,13 @@ const VPI_CURVES = [["", "none"], ["parabola", "parabola"], ["polynomial", "poly
 const NUMBER = /^[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$/i;
 const STATION = /^([-+]?)(\d+)\+(\d{3}(?:\.\d*)?)$/;
 const MARGIN = { top: 26, right: 18, bottom: 38, left: 78 };
+// The plan's margins (px); its zoom buttons sit in the top right corner of the frame (see .plan-zoom in style.css).
+const PLAN_MARGIN = { top: 14, right: 18, bottom: 40, left: 78 };
+const ZOOM_BOX = { width: 36, height: 104 };  // px the zoom buttons cover inside the frame, from its corner
+const ZOOM_STEP = 1.5;        // scale factor of one button press or "+"/"-" key
+const ZOOM_OUT_LIMIT = 4;     // the view is at most this many times the fitted view
+const MIN_SCALE = 0.01;       // m per px at the deepest zoom
+const VIOLATION_SCALE = 0.2;  // m per px at least when a violation is shown (a short one keeps its context)
 
 // ------------------------------------------------------------- spec paths
 /** The keys of a spec path: "pi[0].entry.length" → ["pi", 0, "entry", "length"]. */
@@ -169,12 +181,16 @@ class LabelPlacer {
     this.grid.get(key).push([x, y]);
   }
 
+  /** A polyline obstacle; only its segments near the bounds count (a zoomed plan reaches far outside them). */
   addPolyline(points, step = 5) {
+    const b = this.bounds, m = 20;
     for (let i = 0; i < points.length; i++) {
       const [x, y] = points[i];
+      const [u, v] = i + 1 < points.length ? points[i + 1] : [x, y];
+      if (Math.max(x, u) < b.x0 - m || Math.min(x, u) > b.x1 + m || Math.max(y, v) < b.y0 - m
+        || Math.min(y, v) > b.y1 + m) continue;
       this.addPoint(x, y);
       if (i + 1 < points.length) {
-        const [u, v] = points[i + 1];
         const count = Math.floor(Math.hypot(u - x, v - y) / step);
         for (let j = 1; j < count; j++) this.addPoint(x + (u - x) * j / count, y + (v - y) * j / count);
       }
@@ -214,6 +230,13 @@ class LabelPlacer {
   }
 }
 
+/** The decimals that tell equally spaced ticks apart (0 for 100, 1 for 2.5, 2 for 0.25, ...). */
+function tickDecimals(ticks) {
+  const step = ticks.length > 1 ? Math.abs(ticks[1] - ticks[0]) : 1;
+  for (let d = 0; d < 4; d++) if (Math.abs(Math.round(step * 10 ** d) - step * 10 ** d) < 1e-6) return d;
+  return 4;
+}
+
 const textWidth = (text, size = 11) => text.length * size * 0.6 + 6;
 const niceLength = (target) => {
   const power = Math.pow(10, Math.floor(Math.log10(target)));
@@ -240,6 +263,10 @@ class AlignmentView {
     this.series = null;      // routeSeries(this.result)
     this.error = null;       // the ApiError of the current spec, or null
     this.selected = null;    // key of the highlighted violation
+    this.planView = null;    // the user's plan view {cx, cy, scale} (m, m, m per px), or null: the whole route
+    this.planFit = null;     // the fitted view of the last drawn plan, {cx, cy, scale}
+    this.drag = null;        // a pan in progress: {id, x, y (client px), view, moved}
+    this.planFrame = 0;      // a pending requestAnimationFrame of the plan, or 0
     this.requested = 0;      // edits asked for, to know when the last answer is in
     this.stashes = new WeakMap();  // per PI table: keys put aside when its type changed
     this.profileStash = null;
@@ -328,7 +355,19 @@ class AlignmentView {
     };
     [this.planBox, this.planSvg] = figure("alignment-plan",
       "Plan, true to scale (map coordinates): the elements coloured by type, the tangent polygon through the PIs " +
-      "and the key points with their stations.");
+      "and the key points with their stations. Wheel or +/− zooms, dragging or the arrow keys pan, 0 or Home " +
+      "shows the whole route.");
+    this.planSvg.setAttribute("tabindex", "0");
+    this.planSvg.setAttribute("aria-keyshortcuts", "+ - ArrowLeft ArrowRight ArrowUp ArrowDown 0 Home");
+    const zoomButton = (text, action, label) => html("button", {
+      type: "button", class: "icon", "data-zoom": action, "aria-label": label, title: label,
+    }, [], text);
+    this.zoomControls = html("div", { class: "plan-zoom", role: "group", "aria-label": "Plan zoom", hidden: true }, [
+      zoomButton("+", "in", "Zoom in on the plan"), zoomButton("−", "out", "Zoom out of the plan"),
+      zoomButton("fit", "fit", "Show the whole route"),
+    ]);
+    this.planBox.classList.add("plan-box");
+    this.planSvg.after(this.zoomControls);
     this.planLegend = html("div", { class: "plan-legend", id: "alignment-plan-legend" });
     this.planSvg.after(this.planLegend);
     [this.kappaBox, this.kappaSvg] = figure("alignment-curvature",
@@ -608,11 +647,136 @@ class AlignmentView {
       el.addEventListener("pointermove", (event) => this.hover(event, el, kind));
       el.addEventListener("pointerleave", () => this.hover(null));
     }
+    this.wirePlan();
     let width = 0;
     new ResizeObserver(() => {
       const w = this.content.clientWidth;
       if (w && Math.abs(w - width) > 1) { width = w; if (this.result) requestAnimationFrame(() => this.draw()); }
     }).observe(this.content);
+  }
+
+  /** Zoom and pan of the plan: wheel (and pinch), drag, the zoom buttons, and keys on the focused plan. */
+  wirePlan() {
+    const el = this.planSvg;
+    el.addEventListener("wheel", (event) => {
+      if (!this.plan || !this.result) return;
+      event.preventDefault();
+      // Pixels (a pinch arrives as a wheel with ctrlKey, in small steps); lines and pages made pixels.
+      const unit = event.deltaMode === 1 ? 16 : event.deltaMode === 2 ? window.innerHeight : 1;
+      const factor = Math.pow(2, -event.deltaY * unit / (event.ctrlKey ? 100 : 300));
+      this.zoomPlan(factor, this.planPoint(event));
+    }, { passive: false });
+    el.addEventListener("pointerdown", (event) => {
+      if (event.button !== 0 || !this.plan || !this.result) return;
+      this.drag = { id: event.pointerId, x: event.clientX, y: event.clientY, view: this.currentView(), moved: false };
+      el.setPointerCapture(event.pointerId);
+    });
+    el.addEventListener("pointermove", (event) => {
+      const d = this.drag;
+      if (!d || event.pointerId !== d.id) return;
+      const dx = event.clientX - d.x, dy = event.clientY - d.y;
+      if (!d.moved && Math.hypot(dx, dy) < 3) return;  // a click, not yet a pan
+      if (!d.moved) { d.moved = true; el.classList.add("panning"); this.hover(null); }
+      // Client px to viewBox px (the plan keeps its aspect ratio, so one factor for both).
+      const k = 1 / el.getScreenCTM().a;
+      this.setPlanView({ cx: d.view.cx - dx * k * d.view.scale, cy: d.view.cy + dy * k * d.view.scale,
+        scale: d.view.scale });
+    });
+    const end = (event) => {
+      if (!this.drag || event.pointerId !== this.drag.id) return;
+      this.drag = null;
+      el.classList.remove("panning");
+      if (el.hasPointerCapture(event.pointerId)) el.releasePointerCapture(event.pointerId);
+    };
+    el.addEventListener("pointerup", end);
+    el.addEventListener("pointercancel", end);
+    el.addEventListener("keydown", (event) => {
+      if (!this.plan || !this.result || event.altKey || event.ctrlKey || event.metaKey) return;
+      const view = this.currentView();
+      const step = 0.1 * view.scale;  // m per px of the view, times 10 % of the view in px below
+      const i = this.plan.inner;
+      const pan = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] }[event.key];
+      if (event.key === "+" || event.key === "=") this.zoomPlan(ZOOM_STEP);
+      else if (event.key === "-" || event.key === "_") this.zoomPlan(1 / ZOOM_STEP);
+      else if (event.key === "0" || event.key === "Home") this.fitPlan();
+      else if (pan) {
+        this.setPlanView({ cx: view.cx + pan[0] * step * (i.x1 - i.x0), cy: view.cy + pan[1] * step * (i.y1 - i.y0),
+          scale: view.scale });
+      } else return;
+      event.preventDefault();
+    });
+    this.zoomControls.addEventListener("click", (event) => {
+      const button = event.target.closest("button[data-zoom]");
+      if (!button || !this.plan) return;
+      const action = button.dataset.zoom;
+      if (action === "fit") this.fitPlan();
+      else this.zoomPlan(action === "in" ? ZOOM_STEP : 1 / ZOOM_STEP);
+    });
+  }
+
+  /** The map point (m) under a pointer event in the current view (a frame ahead of the drawn plan while wheeling). */
+  planPoint(event) {
+    const p = this.planSvg.createSVGPoint();
+    p.x = event.clientX;
+    p.y = event.clientY;
+    const q = p.matrixTransform(this.planSvg.getScreenCTM().inverse());
+    const i = this.plan.inner, v = this.currentView();
+    return [v.cx + (q.x - (i.x0 + i.x1) / 2) * v.scale, v.cy - (q.y - (i.y0 + i.y1) / 2) * v.scale];
+  }
+
+  /** The plan's view now: the user's, or the fitted one. */
+  currentView() {
+    return { ...(this.planView || this.planFit) };
+  }
+
+  /** Zoom the plan by `factor` (> 1 nearer) about the map point `at` (m; the centre of the view if not given). */
+  zoomPlan(factor, at = null) {
+    const view = this.currentView();
+    const scale = this.clampScale(view.scale / factor);
+    if (!at) { this.setPlanView({ ...view, scale }); return; }
+    // The point under the pointer stays there: centre' = at + (centre − at) · scale' / scale.
+    const t = scale / view.scale;
+    this.setPlanView({ cx: at[0] + (view.cx - at[0]) * t, cy: at[1] + (view.cy - at[1]) * t, scale });
+  }
+
+  /** A scale (m per px) within the zoom limits: MIN_SCALE deep, ZOOM_OUT_LIMIT times the fitted view out. */
+  clampScale(scale) {
+    return Math.min(Math.max(scale, MIN_SCALE), ZOOM_OUT_LIMIT * this.planFit.scale);
+  }
+
+  /** Show the whole route again. */
+  fitPlan() {
+    this.planView = null;
+    this.schedulePlan();
+  }
+
+  /** Set the user's view and draw the plan at the next frame. */
+  setPlanView(view) {
+    const i = this.plan.inner;
+    this.planView = this.clampView(view, i.x1 - i.x0, i.y1 - i.y0);
+    this.schedulePlan();
+  }
+
+  /** A view within the limits, on a frame of w × h px: the scale clamped, the centre inside the fitted view. */
+  clampView(view, w, h) {
+    const f = this.planFit;
+    const hw = f.scale * w / 2, hh = f.scale * h / 2;
+    return {
+      cx: Math.min(Math.max(view.cx, f.cx - hw), f.cx + hw),
+      cy: Math.min(Math.max(view.cy, f.cy - hh), f.cy + hh),
+      scale: this.clampScale(view.scale),
+    };
+  }
+
+  /** Draw the plan (and its highlight) once at the next animation frame, however many view changes come first. */
+  schedulePlan() {
+    if (this.planFrame) return;
+    this.planFrame = requestAnimationFrame(() => {
+      this.planFrame = 0;
+      if (!this.result) return;
+      this.drawPlan(this.result);
+      this.drawHighlight();
+    });
   }
 
   /** The spec changed: keep it in the URL and lay the route out again. */
@@ -796,6 +960,7 @@ class AlignmentView {
     this.stashes = new WeakMap();
     this.profileStash = null;
     this.selected = null;
+    this.planView = null;
     this.renderForm();
     if (push) setHashValue("alignment", this.spec);
     this.wait();
@@ -952,6 +1117,8 @@ class AlignmentView {
     this.planSvg.setAttribute("viewBox", "0 0 600 80");
     this.planSvg.replaceChildren(svg("text", { x: 300, y: 44, class: "axis-label", "text-anchor": "middle" }, null, text));
     this.planLegend.replaceChildren();
+    this.zoomControls.hidden = true;
+    delete this.planSvg.dataset.domain;
     for (const box of [this.kappaBox, this.zBox, this.profileBox]) box.hidden = true;
     this.report.querySelector(".route-name").textContent = isTable(this.spec) && this.spec.name ? this.spec.name : "route";
     this.status.textContent = "—";
@@ -1036,7 +1203,7 @@ class AlignmentView {
     for (const e of elements) e.points.forEach(grow);
     pis.forEach(grow);
     // One scale for both axes; room of `room` px round the drawing for the labels.
-    const margin = { top: 14, right: 18, bottom: 40, left: 78 };
+    const margin = PLAN_MARGIN;
     const width = Math.max(360, Math.round(this.planSvg.getBoundingClientRect().width || this.lastWidth || 900));
     const innerW = width - margin.left - margin.right;
     const room = 64;
@@ -1048,13 +1215,30 @@ class AlignmentView {
     innerH = Math.max(innerH, 220);
     const chart = this.chart(this.planSvg, Math.round(innerH + margin.top + margin.bottom), margin);
     chart.setDomain(x0 - room * scale, x1 + room * scale, y0 - room * scale, y1 + room * scale, true);
-    const coord = (v) => fmt(v, 0);
-    chart.reset({ xlabel: "easting (m)", ylabel: "northing (m)", xfmt: coord, yfmt: coord,
-      xticks: Math.max(3, Math.floor(innerW / 110)), yticks: Math.max(3, Math.floor(innerH / 60)) });
-    this.plan = chart;
     const inner = chart.inner;
+    const frameW = inner.x1 - inner.x0, frameH = inner.y1 - inner.y0;
+    const fit = chart.domain;
+    this.planFit = { cx: (fit[0] + fit[1]) / 2, cy: (fit[2] + fit[3]) / 2, scale: (fit[1] - fit[0]) / frameW };
+    if (this.planView) {
+      // The user's view, kept across edits: its centre and scale, on this drawing's frame (limits re-applied).
+      const v = this.planView = this.clampView(this.planView, frameW, frameH);
+      const hw = v.scale * frameW / 2, hh = v.scale * frameH / 2;
+      chart.setDomain(v.cx - hw, v.cx + hw, v.cy - hh, v.cy + hh);
+    }
+    scale = (chart.domain[1] - chart.domain[0]) / frameW;  // m per px, the same in x and y
+    const xticks = Math.max(3, Math.floor(innerW / 110)), yticks = Math.max(3, Math.floor(innerH / 60));
+    const decimals = Math.max(tickDecimals(niceTicks(chart.domain[0], chart.domain[1], xticks)),
+      tickDecimals(niceTicks(chart.domain[2], chart.domain[3], yticks)));
+    const coord = (v) => fmt(v, decimals);
+    chart.reset({ xlabel: "easting (m)", ylabel: "northing (m)", xfmt: coord, yfmt: coord, xticks, yticks });
+    this.plan = chart;
+    this.planSvg.dataset.domain = chart.domain.join(" ");
+    this.zoomControls.hidden = false;
     const px = ([e, n]) => [chart.x(e), chart.y(n)];
     const placer = new LabelPlacer(inner);
+    // The zoom buttons cover the top right corner of the frame: nothing is placed under them.
+    placer.addBox({ x0: inner.x1 - ZOOM_BOX.width, x1: inner.x1, y0: inner.y0, y1: inner.y0 + ZOOM_BOX.height });
+    const visible = ([u, v]) => u >= inner.x0 && u <= inner.x1 && v >= inner.y0 && v <= inner.y1;
 
     chart.line(pis, { class: "polygon tangent-polygon", "data-role": "tangent-polygon" });
     this.planHighlights = svg("g", { class: "highlights" }, chart.plot);
@@ -1111,6 +1295,7 @@ class AlignmentView {
     // PI labels first (short, close to their triangles), then the key points in station order.
     pis.slice(1, -1).forEach((p, i) => {
       const [u, v] = px(p);
+      if (!visible([u, v])) return;
       const text = `PI ${i}`;
       const w = textWidth(text, 11), h = 14;
       const near = this.nearestRoutePoint(u, v);
@@ -1151,6 +1336,7 @@ class AlignmentView {
     }
     for (const l of labels) {
       const { u, v, tu, tv, nu, nv, side, w, h } = l;
+      if (!visible([u, v])) continue;
       const box = (sgn, lead, shift) => {
         const [mu, mv] = [sgn * nu, sgn * nv];
         const reach = lead + (w / 2) * Math.abs(mu) + (h / 2) * Math.abs(mv);
@@ -1438,11 +1624,27 @@ class AlignmentView {
     for (const row of this.violations.querySelectorAll(".violation-row")) {
       row.setAttribute("aria-pressed", String(row.dataset.key === this.selected));
     }
+    if (this.selected) this.zoomToViolation();
     this.drawHighlight();
     if (this.selected) {
       const smooth = !window.matchMedia("(prefers-reduced-motion: reduce)").matches;
       this.planBox.scrollIntoView({ block: "nearest", behavior: smooth ? "smooth" : "auto" });
     }
+  }
+
+  /** Zoom the plan to the chosen violation's stretch, with a margin, unless the whole route shows it better. */
+  zoomToViolation() {
+    const v = this.result.checks.violations.find((x) => violationKey(x) === this.selected);
+    if (!v || !this.plan) return;
+    const points = stretchPoints(this.series, v.start_station, Math.max(v.end_station, v.start_station));
+    const es = points.map((q) => q[0]), ns = points.map((q) => q[1]);
+    const e0 = Math.min(...es), e1 = Math.max(...es), n0 = Math.min(...ns), n1 = Math.max(...ns);
+    const i = this.plan.inner, pad = 70;  // px round the stretch
+    const w = i.x1 - i.x0, h = i.y1 - i.y0;
+    const scale = Math.max((e1 - e0) / (w - 2 * pad), (n1 - n0) / (h - 2 * pad), VIOLATION_SCALE);
+    this.planView = scale >= this.planFit.scale ? null
+      : this.clampView({ cx: (e0 + e1) / 2, cy: (n0 + n1) / 2, scale }, w, h);
+    this.drawPlan(this.result);
   }
 
   drawHighlight() {
@@ -1465,7 +1667,9 @@ class AlignmentView {
     const xs = points.map((q) => this.plan.x(q[0])), ys = points.map((q) => this.plan.y(q[1]));
     const cx = (Math.min(...xs) + Math.max(...xs)) / 2, cy = (Math.min(...ys) + Math.max(...ys)) / 2;
     const radius = Math.max(22, Math.hypot(Math.max(...xs) - Math.min(...xs), Math.max(...ys) - Math.min(...ys)) / 2 + 12);
-    svg("circle", { cx, cy, r: radius, class: "highlight-ring" }, this.planHighlights);
+    // (Not when the stretch fills much of the plan, as on the zoom that choosing it brings.)
+    const i = this.plan.inner;
+    if (radius <= 0.4 * (i.y1 - i.y0)) svg("circle", { cx, cy, r: radius, class: "highlight-ring" }, this.planHighlights);
     this.stationCharts.forEach((chart, i) => {
       const u0 = chart.x(a), u1 = chart.x(b);
       svg("rect", { x: Math.min(u0, u1) - (b > a ? 0 : 1.5), width: Math.max(Math.abs(u1 - u0), 3),
@@ -1477,7 +1681,7 @@ class AlignmentView {
   // ---------------------------------------------------------------- hover
   /** A cursor at one station on every chart, with the values there in the tooltip. */
   hover(event, el = null, kind = null) {
-    if (!this.result || !this.series) return;
+    if (!this.result || !this.series || (this.drag && this.drag.moved)) return;
     for (const g of [this.planCursor, ...(this.stationCursors || [])]) if (g) g.replaceChildren();
     if (!event) { if (this.tooltip) this.tooltip.hidden = true; return; }
     let s;
