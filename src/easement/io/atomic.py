@@ -53,10 +53,20 @@ def write_text(path, text: str, encoding: str = "utf-8") -> None:
         tmp.write_text(text, encoding=encoding)
 
 
-def write_bytes(path, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically."""
-    with atomic_path(path) as tmp:
-        tmp.write_bytes(data)
+def write_bytes(path, data: bytes, *, what: str | None = None) -> None:
+    """Write ``data`` to ``path`` atomically.
+
+    With ``what`` (the format's name, ``"STEP"``), an :class:`OSError` becomes an
+    :class:`EasementError` "cannot write STEP file 'path': reason"; the target is
+    then untouched.
+    """
+    try:
+        with atomic_path(path) as tmp:
+            tmp.write_bytes(data)
+    except OSError as err:
+        if what is None:
+            raise
+        raise EasementError(f"cannot write {what} file {os.fspath(path)!r}: {err.strerror or err}") from None
 
 
 def file_path(path) -> str:

@@ -77,7 +77,7 @@ import numpy as np
 
 from ..errors import EasementError, FormatError
 from ..placement import PlacedCurve
-from .atomic import atomic_path, file_path
+from .atomic import file_path, write_bytes
 from .header import header_arguments
 from .nurbs import SplineData
 
@@ -332,11 +332,7 @@ def write_step(path, placed: PlacedCurve, *, name: str | None = None,
     """
     target = file_path(path)
     text = step_text(placed, name=name, filename=Path(target).name, timestamp=timestamp)
-    try:
-        with atomic_path(target) as tmp:
-            tmp.write_bytes(text.encode("ascii"))
-    except OSError as err:
-        raise EasementError(f"cannot write STEP file {target!r}: {err.strerror or err}") from None
+    write_bytes(target, text.encode("ascii"), what="STEP")
 
 
 # ===================================================================== read

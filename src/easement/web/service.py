@@ -106,16 +106,8 @@ DESIGN_EXPORTS = {
     "svg": (".svg", "image/svg+xml"),
     "png": (".png", "image/png"),
 }
-#: Download formats of a whole route: name → (file suffix, media type).
-ALIGNMENT_EXPORTS = {
-    "dxf": (".dxf", "image/vnd.dxf"),
-    "ifc": (".ifc", "application/x-step"),
-    "landxml": (".xml", "application/xml"),
-    "csv": (".csv", "text/csv"),
-    "json": (".json", "application/json"),
-    "svg": (".svg", "image/svg+xml"),
-    "png": (".png", "image/png"),
-}
+#: Download formats of a whole route: name → (file suffix, media type); STEP and IGES are for single curves.
+ALIGNMENT_EXPORTS = {name: DESIGN_EXPORTS[name] for name in ("dxf", "ifc", "landxml", "csv", "json", "svg", "png")}
 
 _TOP_FIELDS = (
     "form", "delta", "case", "degree", "interior_knots", "speed_kmh", "speed", "comfort_limit", "samples", "points",
