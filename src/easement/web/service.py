@@ -36,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import analysis
 from ..errors import EasementError, SpecError
 
 __all__ = [
@@ -280,33 +281,31 @@ def _curve_view(spec, curve, samples: int) -> dict:
     kappa = _one_sided(curve.curvature, x, left)
     z = _one_sided(lambda u, side: curve.z(u, spec.speed, side), x, left)
     rate = _one_sided(curve.curvature_rate, x, left)
-    base, tips = curve.comb(x, scale=1.0)
+    points = curve.point(x)
+    # Comb teeth per unit scale, from the one-sided κ (a tooth is scale · |κ| m long, on the convex side).
+    comb = analysis.comb_tips(points, curve.derivative(x, 1), kappa, 1.0) - points
     end_x = np.array([0.0, curve.delta])
     end_y = np.asarray(curve.y(end_x), dtype=float)
     end_angle = np.asarray(curve.angle(end_x), dtype=float)
-    inflections = np.asarray(summary["inflections"], dtype=float)
-    extrema = [e["x"] for e in summary["curvature_extrema"]]
     z_x = summary["max_abs_z"]["x"]
     return {
         **summary,
         "samples": {
             "x": _floats(x),
-            "y": _floats(curve.y(x)),
+            "y": _floats(points[:, 1]),
             "station": _floats(curve.station(x)),
             "curvature": _floats(kappa),
             "curvature_rate": _floats(rate),
             "z": _floats(z),
             # Tooth of the comb per unit curvature scale (m per m²): tip = point + scale · comb.
-            "comb": _pairs(tips - base),
+            "comb": _pairs(comb),
         },
         "ends": [
             {"x": float(end_x[i]), "y": float(end_y[i]), "angle": float(end_angle[i])} for i in range(2)
         ],
         "marks": {
-            "inflections": [{"x": float(v), "y": float(curve.y(v))} for v in inflections],
-            "curvature_extrema": [
-                {**e, "y": float(curve.y(e["x"]))} for e in summary["curvature_extrema"]
-            ] if extrema else [],
+            "inflections": [{"x": v, "y": float(curve.y(v))} for v in summary["inflections"]],
+            "curvature_extrema": [{**e, "y": float(curve.y(e["x"]))} for e in summary["curvature_extrema"]],
             "max_abs_z": {"x": z_x, "y": float(curve.y(z_x)), "station": float(curve.station(z_x)),
                           "z": summary["max_abs_z"]["z"]},
         },
