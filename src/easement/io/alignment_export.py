@@ -33,7 +33,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from ..errors import EasementError
-from .export import ExportFormat, check_options, check_target, write_staged
+from .export import ExportFormat, check_options, check_target, claim_target, write_staged
 
 __all__ = ["ALIGNMENT_FORMATS", "ALIGNMENT_FORMAT_NAMES", "check_alignment_exports", "export_alignment",
            "route_parts", "targets_of"]
@@ -133,13 +133,7 @@ def check_alignment_exports(paths: Sequence, options: Mapping | None = None, *, 
         fmt = _format_of(target)
         for file in targets_of(target, fmt, profile, options.get(fmt.name)):
             check_target(file)
-            real = os.path.realpath(file)
-            if real in seen:
-                raise EasementError(f"cannot export {str(file)!r}: the same file is given twice "
-                                    f"(also as {str(seen[real])!r})")
-            if real in protected:
-                raise EasementError(f"cannot export {str(file)!r}: it would overwrite an input file")
-            seen[real] = file
+            claim_target(file, seen, protected)
         fmt.writer()
         formats.append(fmt)
     for fmt in {f.name: f for f in formats}.values():

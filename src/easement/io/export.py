@@ -51,8 +51,8 @@ from pathlib import Path
 from ..errors import EasementError
 from ..placement import PlacedCurve
 
-__all__ = ["ExportFormat", "FORMATS", "FORMAT_NAMES", "check_export_path", "check_target", "check_exports", "export",
-           "export_all", "write_staged", "write_figure"]
+__all__ = ["ExportFormat", "FORMATS", "FORMAT_NAMES", "check_export_path", "check_target", "claim_target",
+           "check_exports", "export", "export_all", "write_staged", "write_figure"]
 
 
 def _installed(module: str) -> bool:
@@ -242,6 +242,21 @@ def check_target(path: str | os.PathLike) -> Path:
     return target
 
 
+def claim_target(path, seen: dict, protected: set) -> None:
+    """Record ``path`` among the targets of one export (``seen``: real path → path as given).
+
+    A file given twice, or one of the ``protected`` real paths (the input files),
+    is an :class:`EasementError`.
+    """
+    real = os.path.realpath(path)
+    if real in seen:
+        raise EasementError(f"cannot export {str(path)!r}: the same file is given twice "
+                            f"(also as {str(seen[real])!r})")
+    if real in protected:
+        raise EasementError(f"cannot export {str(path)!r}: it would overwrite an input file")
+    seen[real] = path
+
+
 def check_options(options: Mapping | None, names=None, kind: str = "format") -> dict:
     """Validate ``options``: format name (one of ``names``) → keyword arguments of its writer.
 
@@ -273,13 +288,7 @@ def check_exports(paths: Sequence, options: Mapping | None = None, *, protect: S
     protected = {os.path.realpath(p) for p in protect}
     for path in paths:
         fmt = check_export_path(path)
-        real = os.path.realpath(path)
-        if real in seen:
-            raise EasementError(f"cannot export {str(path)!r}: the same file is given twice "
-                                f"(also as {str(seen[real])!r})")
-        if real in protected:
-            raise EasementError(f"cannot export {str(path)!r}: it would overwrite an input file")
-        seen[real] = path
+        claim_target(path, seen, protected)
         formats.append(fmt)
     for fmt in {f.name: f for f in formats}.values():
         fmt.check_options(options.get(fmt.name))
