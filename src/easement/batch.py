@@ -95,8 +95,6 @@ QUANTITIES = ("y", "dy", "d2y", "d3y", "theta", "angle", "curvature", "radius", 
 #: Evaluation engines of :func:`evaluate`: numpy (the default and the reference) and the optional compiled kernel.
 ENGINES = ("numpy", "numba")
 
-_ORDERS = {"y": (0,), "dy": (1,), "d2y": (2,), "d3y": (3,), "theta": (1,), "angle": (1,),
-           "curvature": (1, 2), "radius": (1, 2), "curvature_rate": (1, 2, 3), "z": (1, 2, 3)}
 _QUANTITY_INDEX = ("y", "angle", "curvature", "curvature_rate")  # derivative order 0..3
 _CASE_LETTERS = tuple(CASES)
 
@@ -1261,7 +1259,7 @@ def _evaluate_group(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, ch
     """Evaluate one group into ``outs[q][rows]`` (``rows`` a slice or indices into the output's first axis)."""
     cg = len(batch)
     n_pts = pts.shape[-1]
-    orders = sorted({r for q in quantities for r in _ORDERS[q]})
+    orders = sorted({r for q in quantities for r in compiled.QUANTITY_ORDERS[q]})
     p = batch.degree
     top = p - orders[0]  # highest power with a non-zero coefficient
     shared = pts.ndim == 1 and (is_t or cg == 1)

@@ -26,7 +26,7 @@ from ..errors import EasementError
 
 __all__ = ["QUANTITY_ORDERS", "available", "kernel_source", "evaluate_into"]
 
-#: Quantity → the derivative orders it needs (as in :mod:`easement.batch`).
+#: Quantity → the derivative orders it needs (both engines of :func:`easement.batch.evaluate` use this table).
 QUANTITY_ORDERS = {"y": (0,), "dy": (1,), "d2y": (2,), "d3y": (3,), "theta": (1,), "angle": (1,),
                    "curvature": (1, 2), "radius": (1, 2), "curvature_rate": (1, 2, 3), "z": (1, 2, 3)}
 
