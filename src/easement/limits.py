@@ -70,7 +70,11 @@ class Limits:
     max_body_bytes : int
         Web only: largest request body, bytes (a spec file is a few kB).
     max_request_seconds : float
-        Web only: CPU time one request may take before it is refused with 503.
+        Web only: seconds one request may compute (wall-clock, in its own
+        worker process) or wait for a free worker before it is answered 503.
+    max_drawing_points : int
+        Web only: most points of one drawing answer (the alignment view's
+        samples over all its elements), so that an answer stays a few MB.
     """
 
     max_magnitude: float = 1e9
@@ -87,6 +91,7 @@ class Limits:
     max_knots: int = 100_200
     max_body_bytes: int = 1024 * 1024
     max_request_seconds: float = 10.0
+    max_drawing_points: int = 200_000
 
     def as_dict(self) -> dict:
         """The limits by name, JSON-ready (what ``GET /api/limits`` answers)."""
