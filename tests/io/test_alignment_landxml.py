@@ -156,7 +156,8 @@ def test_profile_pvis_and_curves(files):
     route, _, root = files["road"]
     profile = route.profile
     node = alignment_of(root).find("l:Profile", NS)
-    assert (float(node.get("staStart")), float(node.get("endSta"))) == (profile.start, profile.end)
+    # LandXML 1.2 has no end station on a Profile (endSta fails the schema): the last PVI ends it.
+    assert float(node.get("staStart")) == profile.start and "endSta" not in node.attrib
     prof = node.find("l:ProfAlign", NS)
     items = [c for c in prof if c.tag in (q("PVI"), q("ParaCurve"))]
     values = np.array([[float(t) for t in c.text.split()] for c in items])

@@ -91,6 +91,7 @@ def test_well_formed_landxml_1_2(each):
     assert root.get("version") == "1.2" and root.get("date") == "2024-05-17" and root.get("time") == "09:30:05"
     metric = root.find("l:Units/l:Metric", NS)
     assert metric.attrib == {"linearUnit": "meter", "areaUnit": "squareMeter", "volumeUnit": "cubicMeter",
+                             "temperatureUnit": "celsius", "pressureUnit": "milliBars",
                              "angularUnit": "decimal degrees", "directionUnit": "decimal degrees"}
     app = root.find("l:Application", NS)
     assert app.get("name") == "easement" and app.get("version") == easement.__version__
@@ -316,16 +317,21 @@ def test_duplicate_property(files, tmp_path):
         read_landxml(target)
 
 
-def test_several_alignments_need_a_name(files, tmp_path):
+def test_several_alignments_first_or_by_name(files, tmp_path):
     path, p = files["c", "bspline"]
     target = tmp_path / "two.xml"
     target.write_text(alignment_twice(path.read_text(encoding="utf-8")), encoding="utf-8")
-    with pytest.raises(EasementError, match=r"2 easement alignments \('case c', 'other'\); give the name"):
-        read_landxml(target)
+    # Without a name: the first, as read_dxf takes the first SPLINE; the source says there are more.
+    first = read_landxml(target)
+    assert first.source.endswith("Alignment 'case c' (the first of 2 curves: 'case c', 'other'; "
+                                 "name= picks another)")
+    np.testing.assert_array_equal(first.control_points, p.nurbs().control_points)
     assert load_landxml(target, name="other").name == "other"
     assert read_landxml(target, name="case c").source.endswith("Alignment 'case c'")
-    with pytest.raises(EasementError, match="no Alignment named 'third'"):
+    with pytest.raises(EasementError, match="no curve named 'third'; the file holds 'case c', 'other'"):
         load_landxml(target, name="third")
+    with pytest.raises(EasementError, match="name = '' must be the non-empty name"):
+        load_landxml(target, name="")
 
 
 def test_not_landxml(tmp_path):

@@ -23,7 +23,7 @@ the exact geometry in ``Feature`` extensions that
        </Curve>
        …
      </CoordGeom>
-     <Profile name="road" staStart="950.0" endSta="5700.0">
+     <Profile name="road" staStart="950.0">
        <ProfAlign name="road">
          <PVI>950.0 102.0</PVI>
          <ParaCurve length="300.0">1800.0 118.0</ParaCurve>
@@ -57,8 +57,8 @@ What a plain LandXML reader sees
   parabolas still gets the profile within the tolerance.
 
 Stations: ``staStart`` of the ``Alignment`` and of every ``CoordGeom``
-element; the ``Profile``'s ``staStart`` and ``endSta``; PVI stations are
-stations.  Coordinates are "northing easting", as LandXML orders them; every
+element; the ``Profile``'s ``staStart`` (LandXML 1.2 has no end station
+for a profile: its last PVI is the end); PVI stations are stations.  Coordinates are "northing easting", as LandXML orders them; every
 number is written in Python's shortest round-trip form (:func:`repr`).
 
 The exact data (``Feature code="easement"``)
@@ -116,7 +116,7 @@ from ..placement import PlacedCurve, Placement
 from ..polyline import polyline_abscissae
 from .alignment_export import route_parts
 from .atomic import write_bytes
-from .landxml import MATCH_TOLERANCE, NAMESPACE, _ne, _num, _parse_file, _q
+from .landxml import MATCH_TOLERANCE, _ne, _num, _parse_file, _q, landxml_root
 
 __all__ = ["write_alignment_landxml", "read_alignment_landxml", "LandXMLAlignment", "FEATURE_CODE",
            "FEATURE_VERSION", "CURVE_TOLERANCE"]
@@ -196,8 +196,8 @@ def _element(geometry: ET.Element, row, station: float, chord_tolerance: float) 
 
 
 def _profile(alignment: ET.Element, profile, name: str, chord_tolerance: float) -> None:
-    node = ET.SubElement(alignment, "Profile", {"name": name, "staStart": _num(profile.start),
-                                                "endSta": _num(profile.end)})
+    # LandXML 1.2 gives a Profile a staStart but no end station: the last PVI is the end.
+    node = ET.SubElement(alignment, "Profile", {"name": name, "staStart": _num(profile.start)})
     prof = ET.SubElement(node, "ProfAlign", {"name": name})
     by_vpi = {c.vpi: c for c in profile.curves}
     vpis = profile.vpis
@@ -266,25 +266,12 @@ def write_alignment_landxml(path: str | os.PathLike, route, *, chord_tolerance: 
     EasementError
         Bad arguments or the file cannot be written (the target is then untouched).
     """
-    from .. import __version__
-
     horizontal, profile, name = route_parts(route)
     chord_tolerance = positive("chord_tolerance", chord_tolerance, "m")
     if timestamp is not None and not isinstance(timestamp, _dt.datetime):
         raise EasementError(f"timestamp = {timestamp!r} must be a datetime or None")
     when = timestamp if timestamp is not None else _dt.datetime.now()
-    root = ET.Element("LandXML", {
-        "xmlns": NAMESPACE, "version": "1.2", "date": when.strftime("%Y-%m-%d"), "time": when.strftime("%H:%M:%S"),
-        "language": "English", "readOnly": "false",
-    })
-    ET.SubElement(root, "Units").append(ET.Element("Metric", {
-        "linearUnit": "meter", "areaUnit": "squareMeter", "volumeUnit": "cubicMeter",
-        "angularUnit": "decimal degrees", "directionUnit": "decimal degrees",
-    }))
-    ET.SubElement(root, "Application", {
-        "name": "easement", "version": __version__, "manufacturer": "easement",
-        "desc": "Transition curves as nonparametric Bezier and B-spline curves (Sanchez-Reyes & Chacon 2018)",
-    })
+    root = landxml_root(when)
     alignments = ET.SubElement(root, "Alignments", {"name": name})
     kinds = [e.kind for e in horizontal.elements]
     alignment = ET.SubElement(alignments, "Alignment", {

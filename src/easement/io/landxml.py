@@ -11,6 +11,7 @@ writes what every LandXML reader understands — the curve as an
 
    <LandXML xmlns="http://www.landxml.org/schema/LandXML-1.2" version="1.2" date="…" time="…">
      <Units><Metric linearUnit="meter" areaUnit="squareMeter" volumeUnit="cubicMeter"
+                    temperatureUnit="celsius" pressureUnit="milliBars"
                     angularUnit="decimal degrees" directionUnit="decimal degrees"/></Units>
      <Application name="easement" version="…" manufacturer="easement"/>
      <Alignments name="transition">
@@ -61,6 +62,7 @@ import numbers
 import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -69,12 +71,13 @@ from ..curves import TransitionCurve
 from ..errors import EasementError, FormatError
 from ..placement import PlacedCurve, Placement
 from ..checks import positive
+from ..limits import shown
 from ..polyline import polyline_abscissae
 from .atomic import write_bytes
 from .nurbs import SplineData
 
-__all__ = ["write_landxml", "read_landxml", "load_landxml",
-           "NAMESPACE", "FEATURE_CODE", "FEATURE_VERSION", "MATCH_TOLERANCE"]
+__all__ = ["write_landxml", "read_landxml", "load_landxml", "landxml_root",
+           "NAMESPACE", "FEATURE_CODE", "FEATURE_VERSION", "MATCH_TOLERANCE", "METRIC_UNITS"]
 
 #: The LandXML 1.2 namespace (the version of the file is its namespace).
 NAMESPACE = "http://www.landxml.org/schema/LandXML-1.2"
@@ -84,6 +87,12 @@ FEATURE_CODE = "easement"
 FEATURE_VERSION = 1
 #: Largest accepted distance (m) between the IrregularLine's ends and the exact curve's ends on reading.
 MATCH_TOLERANCE = 1e-3
+#: The attributes of ``Units/Metric``.  LandXML 1.2 requires ``areaUnit``, ``linearUnit``,
+#: ``volumeUnit``, ``temperatureUnit`` and ``pressureUnit``; easement writes no temperature or
+#: pressure, and declares the SI-style ones.  Angles and directions are decimal degrees.
+METRIC_UNITS = (("linearUnit", "meter"), ("areaUnit", "squareMeter"), ("volumeUnit", "cubicMeter"),
+                ("temperatureUnit", "celsius"), ("pressureUnit", "milliBars"),
+                ("angularUnit", "decimal degrees"), ("directionUnit", "decimal degrees"))
 
 _PROPERTIES = ("format_version", "form", "degree", "delta", "knots", "ordinates",
                "placement_easting", "placement_northing", "placement_bearing")
@@ -110,27 +119,33 @@ def _w(tag: str) -> str:
     return tag
 
 
-def _tree(placed: PlacedCurve, chord_tolerance: float, name: str, start_station: float, timestamp) -> ET.ElementTree:
+def landxml_root(when: _dt.datetime) -> ET.Element:
+    """The ``LandXML`` root with its ``Units`` and ``Application``, shared by the single-curve and route writers.
+
+    ``Units/Metric`` carries every attribute LandXML 1.2 requires (:data:`METRIC_UNITS`).
+    """
     from .. import __version__
 
+    root = ET.Element("LandXML", {
+        "xmlns": NAMESPACE, "version": "1.2", "date": when.strftime("%Y-%m-%d"), "time": when.strftime("%H:%M:%S"),
+        "language": "English", "readOnly": "false",
+    })
+    ET.SubElement(root, "Units").append(ET.Element("Metric", dict(METRIC_UNITS)))
+    ET.SubElement(root, "Application", {
+        "name": "easement", "version": __version__, "manufacturer": "easement",
+        "desc": "Transition curves as nonparametric Bezier and B-spline curves (Sanchez-Reyes & Chacon 2018)",
+    })
+    return root
+
+
+def _tree(placed: PlacedCurve, chord_tolerance: float, name: str, start_station: float, timestamp) -> ET.ElementTree:
     curve, p = placed.curve, placed.placement
     x = polyline_abscissae(curve, chord_tolerance, name="chord_tolerance")
     vertices = placed.point(x)
     polyline_length = float(np.sum(np.hypot(*np.diff(vertices, axis=0).T)))
     when = timestamp if timestamp is not None else _dt.datetime.now()
 
-    root = ET.Element("LandXML", {
-        "xmlns": NAMESPACE, "version": "1.2", "date": when.strftime("%Y-%m-%d"), "time": when.strftime("%H:%M:%S"),
-        "language": "English", "readOnly": "false",
-    })
-    ET.SubElement(root, _w("Units")).append(ET.Element(_w("Metric"), {
-        "linearUnit": "meter", "areaUnit": "squareMeter", "volumeUnit": "cubicMeter",
-        "angularUnit": "decimal degrees", "directionUnit": "decimal degrees",
-    }))
-    ET.SubElement(root, _w("Application"), {
-        "name": "easement", "version": __version__, "manufacturer": "easement",
-        "desc": "Transition curves as nonparametric Bezier and B-spline curves (Sanchez-Reyes & Chacon 2018)",
-    })
+    root = landxml_root(when)
     alignments = ET.SubElement(root, _w("Alignments"), {"name": name})
     alignment = ET.SubElement(alignments, _w("Alignment"), {
         "name": name, "length": _num(curve.length()), "staStart": _num(start_station),
@@ -239,28 +254,85 @@ def _numbers(text: str, label: str, name: str) -> np.ndarray:
     return values
 
 
-def _feature(root: ET.Element, name: str, alignment_name):
+class _Curve(NamedTuple):
+    """One exact curve of a file: a single-transition Alignment's Feature, or a transition of a route."""
+
+    label: str                 # what ``name=`` matches: the Alignment's name, or the route element's
+    alignment: ET.Element
+    node: ET.Element           # the Feature (single transition) or the IrregularLine (route)
+    index: int                 # the element's index in the route's CoordGeom; -1 for a single transition
+
+
+def _curves(root: ET.Element) -> list[_Curve]:
+    """Every exact curve easement wrote in the file, in file order.
+
+    A single-transition file (:func:`write_landxml`) has an ``Alignment`` with
+    a ``Feature code="easement" name="nurbs"``; a route file
+    (:func:`easement.io.alignment_landxml.write_alignment_landxml`) has one
+    with ``name="alignment"``, and each transition of it is an
+    ``IrregularLine`` whose ``Feature name="element"`` has ``kind`` =
+    ``transition``.
+    """
     found = []
     for alignment in root.iter(_q("Alignment")):
-        for feature in alignment.findall(_q("Feature")):
-            if feature.get("code") == FEATURE_CODE:
-                found.append((alignment, feature))
-    if alignment_name is not None:
-        found = [(a, f) for a, f in found if a.get("name") == alignment_name]
-    if not found:
-        which = f" named {alignment_name!r}" if alignment_name is not None else ""
+        label = alignment.get("name") or "transition"
+        easement = [f for f in alignment.findall(_q("Feature")) if f.get("code") == FEATURE_CODE]
+        found.extend(_Curve(label, alignment, f, -1) for f in easement if f.get("name") == "nurbs")
+        if not any(f.get("name") == "alignment" for f in easement):
+            continue
+        geometry = alignment.find(_q("CoordGeom"))
+        tags = {_q("Line"), _q("Curve"), _q("IrregularLine")}
+        nodes = [] if geometry is None else [n for n in geometry if n.tag in tags]
+        for index, node in enumerate(nodes):
+            if node.tag != _q("IrregularLine"):
+                continue
+            for feature in node.findall(_q("Feature")):
+                kinds = [p.get("value") for p in feature.findall(_q("Property")) if p.get("label") == "kind"]
+                if feature.get("code") == FEATURE_CODE and feature.get("name") == "element" and kinds == ["transition"]:
+                    found.append(_Curve(node.get("name") or f"element {index}", alignment, node, index))
+                    break
+    return found
+
+
+def _listed(labels, most: int = 8) -> str:
+    """Names for a message, at most ``most`` of them (a file may hold thousands)."""
+    shown_labels = ", ".join(shown(label) for label in labels[:most])
+    return shown_labels + (f" and {len(labels) - most} more" if len(labels) > most else "")
+
+
+def _select(root: ET.Element, name: str, wanted) -> tuple[_Curve, str]:
+    """The curve ``wanted`` names (the first without a name) and a note saying which of how many it is."""
+    curves = _curves(root)
+    if not curves:
         raise FormatError(
-            f"{name}: no Alignment{which} with a Feature code=\"{FEATURE_CODE}\": the exact curve is not in the "
+            f"{name}: no Alignment with a Feature code=\"{FEATURE_CODE}\": the exact curve is not in the "
             "file (not written by easement, or a program that re-saved it dropped the Feature)"
         )
-    if len(found) > 1:
-        names = ", ".join(repr(a.get("name")) for a, _ in found)
-        raise FormatError(f"{name}: {len(found)} easement alignments ({names}); give the name of one")
-    return found[0]
+    labels = [c.label for c in curves]
+    if wanted is None:
+        chosen = curves[0]
+        note = "" if len(curves) == 1 else (f" (the first of {len(curves)} curves: {_listed(labels)}; "
+                                            "name= picks another)")
+        return chosen, note
+    matches = [c for c in curves if c.label == wanted]
+    if not matches:
+        raise FormatError(f"{name}: no curve named {shown(wanted)}; the file holds {_listed(labels)}")
+    if len(matches) > 1:
+        raise FormatError(f"{name}: {len(matches)} curves are named {shown(wanted)}; easement cannot tell them "
+                          "apart (rename the alignments)")
+    return matches[0], ""
 
 
-def _parse(root: ET.Element, name: str, alignment_name) -> tuple[PlacedCurve, str]:
-    alignment, feature = _feature(root, name, alignment_name)
+def _parse(root: ET.Element, name: str, wanted) -> tuple[PlacedCurve, str]:
+    chosen, note = _select(root, name, wanted)
+    if chosen.index >= 0:  # a transition of a route: read and checked as the route reader does
+        from .alignment_landxml import _read_element
+
+        where = f"{name}: Alignment {chosen.alignment.get('name')!r}"
+        transition = _read_element(chosen.node, chosen.index, where)
+        placed = PlacedCurve(transition.placed.curve, transition.placed.placement, chosen.label)
+        return placed, f"Alignment {chosen.alignment.get('name')!r}, IrregularLine {chosen.label!r}{note}"
+    alignment, feature = chosen.alignment, chosen.node
     values = {}
     for prop in feature.findall(_q("Property")):
         label, value = prop.get("label"), prop.get("value")
@@ -292,7 +364,7 @@ def _parse(root: ET.Element, name: str, alignment_name) -> tuple[PlacedCurve, st
         scalars[label] = float(numbers[0])
     knots = _numbers(values["knots"], "knots", name)
     ordinates = _numbers(values["ordinates"], "ordinates", name)
-    element = alignment.get("name") or "transition"
+    element = chosen.label
     try:
         curve = TransitionCurve(form, int(degree_text), scalars["delta"], knots, ordinates)
         placement = Placement(scalars["placement_easting"], scalars["placement_northing"],
@@ -301,7 +373,7 @@ def _parse(root: ET.Element, name: str, alignment_name) -> tuple[PlacedCurve, st
         raise FormatError(f"{name}: easement Feature: {error}") from None
     placed = PlacedCurve(curve, placement, element)
     _check_line(alignment, placed, name)
-    return placed, element
+    return placed, f"Alignment {element!r}{note}"
 
 
 def _check_line(alignment: ET.Element, placed: PlacedCurve, name: str) -> None:
@@ -325,44 +397,63 @@ def _check_line(alignment: ET.Element, placed: PlacedCurve, name: str) -> None:
 
 
 def load_landxml(path: str | os.PathLike, name: str | None = None) -> PlacedCurve:
-    """The placed curve of a LandXML file written by :func:`write_landxml`, exact.
+    """The placed curve of a LandXML file written by easement, exact.
+
+    Reads the files of :func:`write_landxml` (one transition per
+    ``Alignment``) and of
+    :func:`~easement.io.alignment_landxml.write_alignment_landxml` (a route:
+    each transition is an ``IrregularLine`` of its ``CoordGeom``).
 
     Parameters
     ----------
     path : path-like
     name : str, optional
-        Name of the alignment to read when the file holds several easement
-        alignments.
+        Which curve to read when the file holds several: the ``Alignment``'s
+        name for a single-transition alignment, the ``IrregularLine``'s name
+        (``"element 1"``, …) for a transition of a route.  Default: the
+        first in the file (as :func:`~easement.io.dxf.read_dxf` takes the
+        first SPLINE); :func:`read_landxml`'s ``source`` then says how many
+        there are and names them.
 
     Returns
     -------
     PlacedCurve
-        The knots, ordinates and placement of the Feature bit for bit; the
-        alignment's name.
+        The knots, ordinates and placement of the Feature bit for bit; named
+        after its alignment (single transition) or its route element.
 
     Raises
     ------
     FormatError
         Missing file, malformed XML, not LandXML 1.2, not in metres, no (or
-        an incomplete) easement Feature, or a polyline that does not start
+        an incomplete) easement Feature, no curve of that ``name`` (the
+        message lists those in the file), or a polyline that does not start
         and end on the Feature's curve.
     """
     root, source = _parse_file(path)
-    return _parse(root, source, name)[0]
+    return _parse(root, source, _wanted(name))[0]
 
 
 def read_landxml(path: str | os.PathLike, name: str | None = None) -> SplineData:
-    """The exact NURBS of a LandXML file written by :func:`write_landxml`, in map coordinates.
+    """The exact NURBS of a LandXML file written by easement, in map coordinates.
+
+    Parameters are those of :func:`load_landxml`.
 
     Returns
     -------
     SplineData
         ``degree``, full ``knots`` on [0, 1], ``control_points`` ``(N + 1, 2)``
         (easting, northing, m), unit ``weights``; ``source`` names the file
-        and the alignment.
+        and the curve (and, when the file holds several and none was named,
+        says so and lists them).
     """
     root, source = _parse_file(path)
-    placed, element = _parse(root, source, name)
+    placed, where = _parse(root, source, _wanted(name))
     nurbs = placed.nurbs()
     return SplineData(nurbs.degree, nurbs.knots, nurbs.control_points, nurbs.weights,
-                      source=f"{source}: Alignment {element!r}")
+                      source=f"{source}: {where}")
+
+
+def _wanted(name):
+    if name is not None and (not isinstance(name, str) or not name.strip()):
+        raise FormatError(f"name = {shown(name)} must be the non-empty name of a curve in the file, or None")
+    return name
