@@ -56,6 +56,7 @@ from .conditions import CASES, REQUIRED, Conditions
 from .curves import TransitionCurve, _speed
 from .errors import ConditionError, DegreeError, DomainError, EasementError
 from .io.spec import parse_spec
+from .limits import LIMITS
 from .kernels import bspline, compiled, fast
 
 __all__ = [
@@ -234,7 +235,7 @@ def _normalize(columns: dict, rows: slice, size: int) -> _Block:
     bad = np.zeros(size, dtype=bool)
     given = {}
     delta = _column(columns, "delta", rows, size)
-    bad |= ~np.isfinite(delta) | ~(delta > 0)
+    bad |= ~np.isfinite(delta) | ~(delta > 0) | _out_of_range(delta)
     case = None
     raw = columns.get("case")
     if raw is not None:
@@ -274,6 +275,9 @@ def _normalize(columns: dict, rows: slice, size: int) -> _Block:
                         curvature = _fill(curvature, here if radius is None else here & np.isnan(radius), want)
                     else:
                         rate = _fill(rate, here if smooth is None else here & ~smooth, want)
+        for value in (y, angle, radius, curvature, rate):
+            if value is not None:
+                bad |= _out_of_range(value)  # easement.limits: 0 or a magnitude in [1e-12, 1e9]
         # EndCondition.make: radius and curvature are alternatives; radius 0 is refused; inf is κ = 0.
         if radius is not None:
             has_r = ~np.isnan(radius)
@@ -283,6 +287,7 @@ def _normalize(columns: dict, rows: slice, size: int) -> _Block:
             with np.errstate(divide="ignore", over="ignore"):
                 from_r = np.where(np.isinf(radius), 0.0, 1.0 / radius)
             curvature = from_r if curvature is None else np.where(has_r, from_r, curvature)
+            bad |= _out_of_range(curvature)  # the single design checks the curvature a radius gives too
         if smooth is not None:
             if rate is not None:
                 bad |= smooth & ~np.isnan(rate) & (rate != 0)
@@ -329,6 +334,39 @@ def _normalize(columns: dict, rows: slice, size: int) -> _Block:
                     elif not (label == "start" and name == "y") and value is not None:
                         bad |= here & mask & (value != want)
     return _Block(delta, values, given, case, bad)
+
+
+def _out_of_range(value) -> np.ndarray:
+    """Finite values that are neither 0 nor of a magnitude in LIMITS (``easement.limits.check_magnitude``)."""
+    size = np.abs(np.asarray(value, dtype=float))
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(size) & (size != 0) & ((size < LIMITS.min_magnitude) | (size > LIMITS.max_magnitude))
+
+
+def _verified(block: _Block, idx, pattern: _Pattern, ordinates: np.ndarray, ends: dict) -> np.ndarray:
+    """Rows of a group whose design meets every condition (:func:`easement.construct.verify`'s rule, vectorized).
+
+    ``ordinates`` is ``(count, R)``; ``ends`` caches the maps ordinates → end
+    derivatives per knot vector.
+    """
+    delta = np.broadcast_to(np.asarray(_take(block.delta, idx), dtype=float), ordinates.shape[1:])
+    with np.errstate(all="ignore"):
+        largest = np.max(np.abs(ordinates), axis=0)
+    ok = np.isfinite(largest) & (largest <= LIMITS.max_magnitude)
+    size = np.maximum(delta, largest)
+    key = (pattern.degree, pattern.knots.tobytes())
+    if key not in ends:
+        ends[key] = [construct._end_rows(pattern.knots, pattern.degree, range(4), at) for at in (0.0, 1.0)]
+    powers = delta[None, :] ** -np.arange(4.0)[:, None]
+    for e in (0, 1):
+        with np.errstate(all="ignore"):
+            derivatives = (ends[key][e] @ ordinates) * powers
+        y, theta, kappa, rate = _end_values(block, e, idx, False)
+        want = {name: np.broadcast_to(np.asarray(value, dtype=float), delta.shape)
+                for name, value in zip(_QUANTITY_INDEX, (y, theta, kappa, rate)) if value is not None}
+        for name, (error, tolerance, _) in construct.end_errors(derivatives, want, size).items():
+            ok &= np.isnan(want[name]) | (error <= tolerance)
+    return ok
 
 
 def _pattern_keys(block: _Block, size: int) -> np.ndarray:
@@ -586,20 +624,6 @@ def _design_group(block: _Block, idx, pattern: _Pattern, form: str) -> list[np.n
     return first + last[::-1]
 
 
-def _finite_rows(columns: list[np.ndarray]) -> np.ndarray | None:
-    """Rows whose values are all finite, or ``None`` if every row is (one sum, then a full check if needed)."""
-    with np.errstate(all="ignore"):
-        total = np.zeros(np.broadcast_shapes(*(np.shape(c) for c in columns)))
-        for c in columns:
-            total += np.abs(c)
-    if np.isfinite(total).all():
-        return None
-    finite = np.ones(total.shape, dtype=bool)
-    for c in columns:
-        finite &= np.isfinite(c)
-    return finite
-
-
 @dataclass(frozen=True, eq=False)
 class BatchDesign:
     """The result of :func:`design`: one designed transition (or one error) per row.
@@ -769,6 +793,7 @@ def design(
     patterns: dict[int, _Pattern | None] = {}
     knot_table: list[np.ndarray] = []
     knot_index: dict[tuple, int] = {}
+    ends: dict = {}
 
     for start in range(0, size, DESIGN_BLOCK):
         rows = slice(start, min(start + DESIGN_BLOCK, size))
@@ -792,17 +817,17 @@ def design(
                 target = slice(rows.start + idx.start, rows.start + idx.stop)
             else:
                 target = rows.start + idx
-            finite = _finite_rows(values)
-            if finite is not None:  # overflow of these rows' values: the single design refuses them too
-                values = [_take(np.asarray(v), finite) for v in values]
-                target = np.arange(size)[target][finite]
-            kid = knot_index.setdefault((pattern.degree, pattern.knots.tobytes()), len(knot_table))
-            if kid == len(knot_table):
-                knot_table.append(_freeze(pattern.knots.copy()))
-            rows_n = max((np.shape(v)[0] for v in values if np.ndim(v)), default=1)
+            rows_n = idx.stop - idx.start if isinstance(idx, slice) else idx.size
             block_values = np.empty((len(values), rows_n))
             for j, v in enumerate(values):  # assembled row-wise in cache, then one transposing copy
                 block_values[j] = v
+            keep = _verified(block, idx, pattern, block_values, ends)  # also refuses overflow: as the single design
+            if not keep.all():
+                block_values = block_values[:, keep]
+                target = np.arange(size)[target][keep]
+            kid = knot_index.setdefault((pattern.degree, pattern.knots.tobytes()), len(knot_table))
+            if kid == len(knot_table):
+                knot_table.append(_freeze(pattern.knots.copy()))
             ordinates[target, : len(values)] = block_values.T
             degrees[target] = pattern.degree
             counts[target] = len(values)

@@ -35,13 +35,12 @@ from dataclasses import dataclass, field, replace
 
 from .checks import finite
 from .errors import ConditionError
+from .limits import LIMITS, check_magnitude
 
 __all__ = ["EndCondition", "Conditions", "CASES", "preset", "bspline_degree_for"]
 
 #: Field names of one end, in the order of the derivative they fix.
 QUANTITIES = ("y", "angle", "curvature", "curvature_rate")
-
-
 
 
 @dataclass(frozen=True)
@@ -133,11 +132,16 @@ class EndCondition:
         return condition
 
     def check(self, label: str = "end") -> None:
-        """Raise :class:`ConditionError` if the values are out of range or incomplete."""
+        """Raise :class:`ConditionError` if the values are out of range or incomplete.
+
+        Every value is a finite number, 0 or of a magnitude within
+        :data:`easement.limits.LIMITS` (1e-12 to 1e9).
+        """
         for name in QUANTITIES:
             value = getattr(self, name)
             if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value)):
                 raise ConditionError(f"{label}.{name} = {value!r} must be a finite number")
+            check_magnitude(f"{label}.{name}", value, LIMITS, ConditionError)
         if self.angle is not None and not -90.0 < self.angle < 90.0:
             raise ConditionError(
                 f"{label}.angle = {self.angle:g} degrees is not a tangent angle of a graph y(x); "
@@ -232,6 +236,7 @@ class Conditions:
         delta = finite("delta", self.delta, "m", ConditionError)
         if delta <= 0:
             raise ConditionError(f"delta = {self.delta!r} m must be > 0 (the abscissa of the end point)")
+        check_magnitude("delta", delta, LIMITS, ConditionError)
         object.__setattr__(self, "delta", delta)
         self.start.check("start")
         self.end.check("end")

@@ -19,17 +19,29 @@ solver otherwise (for example case a, whose end position is free).
 from __future__ import annotations
 
 import math
+from types import MappingProxyType
 
 import numpy as np
 
+from . import analysis
 from .conditions import Conditions, EndCondition
 from .curves import TransitionCurve
 from .errors import ConditionError, DegreeError, EasementError, KnotError
 from .kernels import bspline
+from .limits import LIMITS
 
-__all__ = ["design", "layout", "closed_form_bezier", "closed_form_bspline", "closed_form_end", "solve_general", "FORMS"]
+__all__ = [
+    "design", "layout", "verify", "end_errors", "closed_form_bezier", "closed_form_bspline", "closed_form_end", "solve_general",
+    "FORMS", "CONDITION_RTOL", "MIN_KNOT_SPACING",
+]
 
 FORMS = ("bezier", "bspline")
+
+#: Relative tolerances to which every design meets each kind of end condition (:func:`verify`); a
+#: condition on a higher derivative is held less tightly, as double precision loses digits with each order.
+CONDITION_RTOL = MappingProxyType({"y": 1e-9, "angle": 1e-9, "curvature": 1e-7, "curvature_rate": 1e-5})
+#: Smallest distance between interior knots, and from a knot to 0 or 1 (knots are fractions of Δ).
+MIN_KNOT_SPACING = 1e-9
 
 
 def _check_form(form: str) -> str:
@@ -49,6 +61,10 @@ def _check_interior(interior_knots) -> np.ndarray:
         raise KnotError(f"interior_knots = {inner.tolist()} must lie strictly inside (0, 1)")
     if np.any(np.diff(inner) <= 0):
         raise KnotError(f"interior_knots = {inner.tolist()} must be strictly increasing")
+    gaps = np.diff(np.concatenate([[0.0], inner, [1.0]]))
+    if np.any(gaps < MIN_KNOT_SPACING):
+        raise KnotError(f"interior_knots = {inner.tolist()} has knots closer than {MIN_KNOT_SPACING:g} to each other "
+                        f"or to 0 and 1 (knots are fractions of delta); spread them out")
     return inner
 
 
@@ -291,6 +307,12 @@ def solve_general(conditions: Conditions, degree: int, knots, fixed: tuple[str, 
     if not free.all():
         b = b - a[:, ~free] @ known[~free]
         a = a[:, free]
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        raise ConditionError(
+            f"the conditions give end derivatives beyond double precision at delta = {conditions.delta:g} m "
+            "(an angle too close to 90 degrees, or a curvature or rate too large for this length); "
+            "give values of a real road or railway"
+        )
     rank = np.linalg.matrix_rank(a)
     if a.shape[0] != a.shape[1] or rank < a.shape[1]:
         raise ConditionError(
@@ -300,6 +322,117 @@ def solve_general(conditions: Conditions, degree: int, knots, fixed: tuple[str, 
         )
     known[free] = np.linalg.solve(a, b)
     return known
+
+
+def _show(name: str, value: float) -> str:
+    if name == "angle":
+        return f"{math.degrees(value):.10g} degrees"
+    unit = {"y": "m", "curvature": "1/m", "curvature_rate": "1/m^2"}[name]
+    return f"{value:.6g} {unit}"
+
+
+def end_errors(derivatives, want: dict, size, rtol=CONDITION_RTOL) -> dict:
+    r"""Relative errors of curves' ends against their conditions, vectorised over rows: :func:`verify`'s rule.
+
+    Parameters
+    ----------
+    derivatives : array, shape ``(4, R)``
+        :math:`d^j y/dx^j`, j = 0..3, at that end (m, 1, 1/m, 1/m²), for ``R`` curves.
+    want : dict
+        ``{"y": m, "angle": rad, "curvature": 1/m, "curvature_rate": 1/m²}``, each an
+        array ``(R,)`` (NaN where the quantity is free at that row) or absent.
+    size : array, shape ``(R,)``
+        The curves' sizes :math:`L = \max(\Delta, \max_k |y_k|)` in metres.
+    rtol : mapping
+        Relative tolerance per quantity (:data:`CONDITION_RTOL`).
+
+    Returns
+    -------
+    dict
+        ``{name: (errors, tolerance, values)}`` for each quantity in ``want``: the
+        relative errors, shape ``(R,)`` (NaN where the quantity is free), its
+        tolerance, and the curves' own values there.
+    """
+    d0, d1, d2, d3 = np.asarray(derivatives, dtype=float)
+    size = np.asarray(size, dtype=float)
+    with np.errstate(all="ignore"):
+        got = {
+            "y": d0,
+            "angle": np.arctan(d1),
+            "curvature": analysis.curvature(d1, d2),
+            "curvature_rate": analysis.curvature_rate(d1, d2, d3),
+        }
+        natural = {"y": size, "angle": np.ones_like(size), "curvature": 1.0 / size, "curvature_rate": size**-2.0}
+        out = {}
+        for name, value in want.items():
+            value = np.asarray(value, dtype=float)
+            if name in ("y", "angle"):
+                reference = np.maximum(np.abs(value), natural[name])
+            else:
+                reference = np.where(value == 0, natural[name], np.abs(value))
+            out[name] = (np.abs(got[name] - value) / reference, rtol[name], got[name])
+    return out
+
+
+def verify(curve: TransitionCurve, conditions: Conditions, rtol=CONDITION_RTOL) -> None:
+    r"""Refuse a designed curve that does not meet each of its end conditions to its relative tolerance.
+
+    ``rtol`` maps each kind of condition to its relative tolerance
+    :math:`r` (:data:`CONDITION_RTOL`: 1e-9 for positions and angles, 1e-7
+    for curvatures, 1e-5 for curvature rates).  Every condition is checked on
+    the curve itself, at x = 0 (the first span) and x = Δ (the last).  A
+    condition with a value is met relative to that value; a zero (a horizontal
+    tangent, zero curvature, smooth curvature) relative to the curve's own
+    size :math:`L = \max(\Delta, \max_k |y_k|)` in metres (:func:`end_errors`):
+
+    * position: :math:`|y - y_e| \le r \max(|y_e|, L)`;
+    * tangent angle: :math:`|\theta - \theta_e| \le r \max(|\theta_e|, 1)` (radians);
+    * curvature: :math:`|\kappa - \kappa_e| \le r |\kappa_e|`, or :math:`r / L` for :math:`\kappa_e = 0`;
+    * curvature rate: :math:`|\dot\kappa - \dot\kappa_e| \le r |\dot\kappa_e|`, or :math:`r / L^2` for zero.
+
+    The control ordinates must also be finite and within easement's range of
+    numbers (:data:`easement.limits.LIMITS`).  A design that fails is
+    ill-conditioned at its scale (a Δ of a micrometre with a radius of a
+    kilometre, ordinates far larger than Δ, an angle near 90°): double
+    precision cannot hold its conditions, and the :class:`ConditionError`
+    names the condition, what the curve has there and why, instead of
+    returning a curve that is wrong.
+
+    >>> from easement.conditions import EndCondition
+    >>> c = Conditions(100.0, EndCondition(y=0.0, angle=0.0, curvature=0.0), EndCondition(y=1.0))
+    >>> verify(design(c), c) is None
+    True
+    """
+    y = curve.ordinates
+    largest = float(np.max(np.abs(y))) if y.size else 0.0
+    if not np.all(np.isfinite(y)) or largest > LIMITS.max_magnitude:
+        steep = [(abs(math.tan(end.theta)), label, end.angle) for label, end in
+                 (("start", conditions.start), ("end", conditions.end)) if end.angle is not None]
+        why = "a curvature too large for this delta, or positions far larger than delta"
+        if steep and max(steep)[0] * conditions.delta > LIMITS.max_magnitude:
+            slope, label, angle = max(steep)
+            why = f"{label}.angle = {angle!r} degrees, a slope of {slope:.3g}, is too steep for this delta"
+        raise ConditionError(
+            f"the design's control ordinates reach {largest:.3g} m, beyond easement's range of numbers "
+            f"({LIMITS.max_magnitude:g} m): the conditions are ill-conditioned at delta = {conditions.delta:g} m "
+            f"({why}); give values of a real road or railway"
+        )
+    size = np.array([max(conditions.delta, largest)])
+    for label, end, x, side in (("start", conditions.start, 0.0, "right"), ("end", conditions.end, curve.delta, "left")):
+        if not end.given:
+            continue
+        d = np.array([[curve.derivative(x, j, side)] for j in range(4)], dtype=float)
+        want = {"y": end.y, "angle": end.theta, "curvature": end.curvature, "curvature_rate": end.curvature_rate}
+        want = {name: np.array([value]) for name, value in want.items() if value is not None}
+        for name, (error, tolerance, got) in end_errors(d, want, size, rtol).items():
+            if not error[0] <= tolerance:  # also NaN
+                raise ConditionError(
+                    f"the design misses {label}.{name}: the curve has {_show(name, float(got[0]))} instead of "
+                    f"{_show(name, float(want[name][0]))} (relative error {error[0]:.2g} > {tolerance:g}); the "
+                    f"conditions are ill-conditioned at this scale (delta = {conditions.delta:g} m, ordinates up to "
+                    f"{largest:.3g} m), so double precision cannot hold them: give lengths, positions and radii of "
+                    "a real road or railway, or other conditions"
+                )
 
 
 def design(
@@ -349,5 +482,13 @@ def design(
     if ordinates is None:
         fixed = closed_form_end(conditions, form, p, knots) if method == "auto" else None
         ordinates = solve_general(conditions, p, knots, fixed)
-    return TransitionCurve(form=form, degree=p, delta=conditions.delta, knots=knots,
-                           ordinates=ordinates, conditions=conditions)
+    if not np.all(np.isfinite(ordinates)):
+        raise ConditionError(
+            f"the design's control ordinates are not finite at delta = {conditions.delta:g} m: the conditions are "
+            "beyond double precision (an angle too close to 90 degrees, or a curvature too large for this length); "
+            "give values of a real road or railway"
+        )
+    curve = TransitionCurve(form=form, degree=p, delta=conditions.delta, knots=knots,
+                            ordinates=ordinates, conditions=conditions)
+    verify(curve, conditions)
+    return curve

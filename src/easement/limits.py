@@ -25,6 +25,7 @@ easement.errors.EasementError: delta = 1e-300 is outside easement's range of num
 
 from __future__ import annotations
 
+import math
 import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
@@ -48,7 +49,8 @@ class Limits:
         and of an alignment is 0 or has a magnitude in [min_magnitude,
         max_magnitude] (1e-12 to 1e9).
     max_degree : int
-        Largest polynomial degree of a transition (the paper's cases need ≤ 7).
+        Largest polynomial degree of a transition (the paper's cases need ≤ 7),
+        and of a curve read from a file.
     max_interior_knots : int
         Most B-spline interior knots of a design.
     max_samples : int
@@ -67,6 +69,15 @@ class Limits:
         Most control points of a curve read from a file.
     max_knots : int
         Most knots (with their multiplicities) of a curve read from a file.
+    max_entities : int
+        Most entity instances of a STEP file and Directory Entries of an
+        IGES file read (a CAD model of 64 MiB has about a million).
+    max_approximation_spans : int
+        Most knot spans of the lower-degree spline approximations in one
+        drawing (``--dxf-max-degree``: a cubic in place of a quintic, for
+        CAD programs limited to cubic splines); a tolerance that needs more is
+        refused as too tight.  Below ``max_control_points``, so that the
+        drawing reads back.
     max_body_bytes : int
         Web only: largest request body, bytes (a spec file is a few kB).
     max_request_seconds : float
@@ -89,6 +100,8 @@ class Limits:
     max_file_bytes: int = 64 * 1024 * 1024
     max_control_points: int = 100_000
     max_knots: int = 100_200
+    max_entities: int = 1_000_000
+    max_approximation_spans: int = 50_000
     max_body_bytes: int = 1024 * 1024
     max_request_seconds: float = 10.0
     max_drawing_points: int = 200_000
@@ -122,7 +135,7 @@ def shown(value, width: int = 40) -> str:
             return f"an integer of {_digits(value)} digits"
         return str(value)
     if isinstance(value, float):
-        return f"{value:.6g}" if abs(value) >= 1e15 or (value != 0 and abs(value) < 1e-6) else repr(value)
+        return f"{value:.6g}" if abs(value) >= 1e9 or (value != 0 and abs(value) < 1e-6) else repr(value)
     text = value if isinstance(value, str) else repr(value)
     if len(text) > width:
         return f"{text[:30]!r}"[:-1] + f"…' ({len(text)} characters)"
@@ -144,17 +157,20 @@ def check_magnitude(field: str, value, limits: Limits = LIMITS, error: type[Ease
                     *, prefix: str = "") -> None:
     """Refuse a real number that is neither 0 nor of a magnitude in [min_magnitude, max_magnitude].
 
-    Non-numbers are left to the caller's type checks.  The message names
-    ``field`` (with ``prefix``, a file name, before it).
+    Non-numbers, NaN and the infinities (a radius may be ``inf``) are left to
+    the caller's type and finiteness checks; an integer beyond the float range
+    is refused.  The message names ``field`` (with ``prefix``, a file name,
+    before it).
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         return
     try:
         size = abs(float(value))
     except OverflowError:  # an integer beyond the float range
-        size = float("inf")
-    if size != size:  # NaN: the caller's finiteness check names it
-        return
+        size = math.inf
+    else:
+        if not math.isfinite(size):
+            return
     if size != 0 and not (limits.min_magnitude <= size <= limits.max_magnitude):
         raise error(f"{prefix}{field} = {shown(value)} is outside easement's range of numbers: give 0 or a "
                     f"magnitude from {limits.min_magnitude:g} to {limits.max_magnitude:g}")
