@@ -358,19 +358,31 @@ class TransitionCurve:
         return quadrature.length_table(self._speed_factor, self._breaks)
 
     def length(self) -> float:
-        r"""Arc length :math:`\int_0^\Delta \sqrt{1+y'^2}\,dx` in metres (Gauss–Legendre per span)."""
-        return float(self._lengths[0][-1])
+        r"""Arc length :math:`\int_0^\Delta \sqrt{1+y'^2}\,dx` in metres (Gauss–Legendre per span).
+
+        Each span is split into equal pieces until two successive estimates
+        agree to 1e-14 relative (:func:`~easement.kernels.quadrature.length_table`,
+        computed once: the curve is immutable).
+        """
+        return float(self._lengths.cumulative[-1])
 
     def station(self, x):
-        """Arc length from the start to abscissa ``x`` (m)."""
+        """Arc length from the start to abscissa ``x`` (m).
+
+        The tabulated length at the start of the quadrature piece that holds x
+        plus one Gauss–Legendre rule over the rest of it: O(1) per abscissa.
+        """
         x = self._domain(x)
         return quadrature.length_at(self._speed_factor, self._breaks, self._lengths, x.reshape(-1)).reshape(x.shape)[()]
 
     def x_at_station(self, station, xtol: float = 1e-11):
         """Abscissa (m) at arc length ``station`` (m) from the start; inverse of :meth:`station`.
 
-        Safeguarded Newton iteration (:func:`~easement.kernels.quadrature.invert_increasing`)
-        to ``xtol`` metres.
+        Every station is bracketed by a piece of the arc-length table and
+        found there by Newton's method safeguarded by bisection
+        (:func:`~easement.kernels.quadrature.invert_length`) to ``xtol``
+        metres: O(1) work and memory per station, so a setting-out table of n
+        rows costs O(n), however long the curve.
         """
         s = np.asarray(station, dtype=float)
         total = self.length()
@@ -378,7 +390,7 @@ class TransitionCurve:
         bad = ~np.isfinite(flat) | (flat < 0) | (flat > total)
         if bad.any():
             raise DomainError(f"station = {float(flat[bad][0])!r} m is outside the curve's length [0, {total!r}] m")
-        x = quadrature.invert_increasing(self.station, self._speed_factor, flat, 0.0, self.delta, xtol)
+        x = quadrature.invert_length(self._speed_factor, self._lengths, flat, xtol)
         return np.clip(x, 0.0, self.delta).reshape(s.shape)[()]
 
     def point_at_station(self, station) -> np.ndarray:

@@ -10,7 +10,8 @@ from scipy.integrate import fixed_quad
 from easement.conditions import Conditions, EndCondition
 from easement.construct import design
 from easement.errors import EasementError
-from easement.io.setting_out import COINCIDENT, COLUMNS, MAX_ROWS, setting_out_rows, write_csv
+from easement.io.setting_out import COINCIDENT, COLUMNS, setting_out_rows, write_csv
+from easement.limits import LIMITS
 from easement.placement import PlacedCurve, Placement
 from easement.reference import example_conditions
 
@@ -209,7 +210,7 @@ def test_no_negative_zero(tmp_path):
     ({"interval": math.inf}, ["interval = inf"]),
     ({"interval": "10"}, ["interval = '10'"]),
     ({"interval": True}, ["interval = True"]),
-    ({"interval": 1e-6}, ["interval = 1e-06", "stations", str(MAX_ROWS), "larger interval"]),
+    ({"interval": 1e-6}, ["interval = 1e-06", "stations", str(LIMITS.max_rows), "larger interval"]),
     ({"speed": 0.0}, ["speed = 0.0", "> 0", "m/s"]),
     ({"speed": -3.0}, ["speed = -3.0"]),
     ({"speed": math.nan}, ["speed = nan"]),

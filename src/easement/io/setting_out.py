@@ -57,10 +57,11 @@ import os
 import numpy as np
 
 from ..errors import EasementError
+from ..limits import LIMITS, Limits, shown
 from ..placement import PlacedCurve
 from .atomic import write_bytes
 
-__all__ = ["setting_out_rows", "write_csv", "COLUMNS", "LABELS", "COINCIDENT", "MAX_ROWS"]
+__all__ = ["setting_out_rows", "write_csv", "COLUMNS", "LABELS", "COINCIDENT"]
 
 #: CSV columns in order (``z_m_per_s3`` only with a speed).
 COLUMNS = ("station_m", "label", "x_m", "y_m", "easting_m", "northing_m", "bearing_deg",
@@ -69,8 +70,6 @@ COLUMNS = ("station_m", "label", "x_m", "y_m", "easting_m", "northing_m", "beari
 LABELS = ("START", "I", "E", "KNOT", "END")
 #: Stations closer than this (m) are one row.
 COINCIDENT = 1e-9
-#: Largest number of rows a table may have (a guard against a mistyped interval).
-MAX_ROWS = 1_000_000
 
 
 def _finite(name: str, value, unit: str, positive: bool) -> float:
@@ -91,8 +90,34 @@ def _key_points(placed: PlacedCurve) -> list[tuple[float, str]]:
     return points
 
 
+def _regular_stations(interval: float, start: float, length: float, limits: Limits) -> np.ndarray:
+    """Regular stations (m from the start point) strictly inside (0, length): every whole multiple of ``interval``.
+
+    The count is checked before anything is allocated (in floating point, so
+    that no interval, however small, makes a huge integer or array).
+    """
+    estimate = length / interval
+    if not math.isfinite(start / interval):
+        raise EasementError(f"start_station = {shown(start)} m is too far from 0 for interval = {shown(interval)} m: "
+                            f"give stations and intervals of a real route")
+    first = last = 0
+    if estimate <= limits.max_rows + 1:
+        first = math.floor(start / interval) + 1
+        last = math.ceil((start + length) / interval) - 1
+    if estimate > limits.max_rows + 1 or last - first + 1 > limits.max_rows:
+        count = (f"{last - first + 1}" if estimate <= limits.max_rows + 1
+                 else f"about {estimate:.6g}" if math.isfinite(estimate) else "too many")
+        raise EasementError(
+            f"interval = {shown(interval)} m gives {count} stations on {length:.3f} m; at most {limits.max_rows} "
+            f"rows are written (max_rows): use a larger interval, at least {length / limits.max_rows:.6g} m"
+        )
+    count = max(0, last - first + 1)
+    regular = (float(first) + np.arange(count, dtype=float)) * interval - start
+    return regular[(regular > COINCIDENT) & (regular < length - COINCIDENT)]
+
+
 def setting_out_rows(placed: PlacedCurve, *, interval: float = 10.0, speed: float | None = None,
-                     start_station: float = 0.0) -> list[dict]:
+                     start_station: float = 0.0, limits: Limits = LIMITS) -> list[dict]:
     """The setting-out table of ``placed`` as a list of rows (dicts keyed by :data:`COLUMNS`).
 
     Parameters
@@ -105,12 +130,21 @@ def setting_out_rows(placed: PlacedCurve, *, interval: float = 10.0, speed: floa
         the rows have no ``z_m_per_s3`` key.
     start_station : float
         Station of the start point, m (finite).
+    limits : Limits
+        ``limits.max_rows`` bounds the regular stations (an interval too small
+        for the curve's length is refused before any row is made).
 
     Returns
     -------
     list of dict
         One dict per row, sorted by station: ``label`` a string, every other
         value a float (``radius_m`` is ``math.inf`` where κ = 0).
+
+    Notes
+    -----
+    The abscissae of all regular stations come from one vectorized inversion
+    of the arc length (:meth:`~easement.curves.TransitionCurve.x_at_station`):
+    time and memory are O(rows + spans), whatever the curve's length.
     """
     if not isinstance(placed, PlacedCurve):
         raise EasementError(f"placed is a {type(placed).__name__}, not a PlacedCurve")
@@ -120,61 +154,53 @@ def setting_out_rows(placed: PlacedCurve, *, interval: float = 10.0, speed: floa
         speed = _finite("speed", speed, "m/s", positive=True)
     curve = placed.curve
     length = curve.length()
-    first = math.floor(start / interval) + 1
-    last = math.ceil((start + length) / interval) - 1
-    if last - first + 1 > MAX_ROWS:
-        raise EasementError(
-            f"interval = {interval!r} m gives {last - first + 1} stations on {length:.3f} m; at most {MAX_ROWS} "
-            f"rows are written: use a larger interval"
-        )
+    regular = _regular_stations(interval, start, length, limits)
 
+    # Key points (a handful): coinciding ones are one entry with their labels joined.
+    order = {label: i for i, label in enumerate(LABELS + ("",))}
     key = _key_points(placed)
     key_x = np.array([x for x, _ in key])
-    key_s = np.asarray(curve.station(key_x), dtype=float)
-    entries = [(float(s), x, label) for s, x, (_, label) in zip(key_s, key_x, key)]
-    regular = [k * interval - start for k in range(first, last + 1)]
-    regular = np.array([s for s in regular if COINCIDENT < s < length - COINCIDENT])
-    if regular.size:
-        regular_x = np.atleast_1d(curve.x_at_station(regular))
-        entries += [(float(s), float(x), "") for s, x in zip(regular, regular_x)]
-    order = {label: i for i, label in enumerate(LABELS + ("",))}
-    entries.sort(key=lambda e: (e[0], order[e[2]]))
-
+    key_s = np.atleast_1d(curve.station(key_x)).tolist()
     merged: list[list] = []  # [station, x, labels]
+    entries = sorted(zip(key_s, key_x.tolist(), [label for _, label in key]), key=lambda e: (e[0], order[e[2]]))
     for s, x, label in entries:
         if merged and s - merged[-1][0] <= COINCIDENT:
-            row = merged[-1]
-            if not label:
-                continue
-            if not row[2]:  # a key point replaces the regular station
-                row[0], row[1] = s, x
-            if label not in row[2]:
-                row[2].append(label)
+            if label not in merged[-1][2]:
+                merged[-1][2].append(label)
         else:
-            merged.append([s, x, [label] if label else []])
+            merged.append([s, x, [label]])
+    key_s = np.array([m[0] for m in merged])
+    # A regular station on a key point is that key point's row.
+    at = np.searchsorted(key_s, regular)
+    near = np.zeros(regular.shape, dtype=bool)
+    for side in (at - 1, at):
+        inside = (side >= 0) & (side < key_s.size)
+        near[inside] |= np.abs(regular[inside] - key_s[side[inside]]) <= COINCIDENT
+    regular = regular[~near]
+    regular_x = np.atleast_1d(curve.x_at_station(regular)) if regular.size else np.empty(0)
 
-    x = np.array([m[1] for m in merged])
+    stations = np.concatenate([key_s, regular])
+    x = np.concatenate([np.array([m[1] for m in merged]), regular_x])
+    labels = ["/".join(sorted(m[2], key=order.__getitem__)) for m in merged] + [""] * regular.size
+    sequence = np.argsort(stations, kind="stable")
     local = curve.point(x)
     mapped = placed.placement.to_map(local)
     bearing = np.atleast_1d(placed.bearing(x))
     kappa = np.atleast_1d(curve.curvature(x))
     z = None if speed is None else np.atleast_1d(curve.z(x, speed))
+    columns = {
+        "station_m": (start + stations).tolist(), "x_m": local[:, 0].tolist(), "y_m": local[:, 1].tolist(),
+        "easting_m": mapped[:, 0].tolist(), "northing_m": mapped[:, 1].tolist(), "bearing_deg": bearing.tolist(),
+        "curvature_per_m": kappa.tolist(),
+    }
+    with np.errstate(divide="ignore"):
+        columns["radius_m"] = np.where(kappa == 0, math.inf, 1.0 / np.where(kappa == 0, 1.0, kappa)).tolist()
+    if z is not None:
+        columns["z_m_per_s3"] = z.tolist()
     rows = []
-    for i, (s, _, labels) in enumerate(merged):
-        labels = sorted(labels, key=order.__getitem__)
-        row = {
-            "station_m": start + s,
-            "label": "/".join(labels),
-            "x_m": float(local[i, 0]),
-            "y_m": float(local[i, 1]),
-            "easting_m": float(mapped[i, 0]),
-            "northing_m": float(mapped[i, 1]),
-            "bearing_deg": float(bearing[i]),
-            "curvature_per_m": float(kappa[i]),
-            "radius_m": math.inf if kappa[i] == 0 else 1.0 / float(kappa[i]),
-        }
-        if z is not None:
-            row["z_m_per_s3"] = float(z[i])
+    for i in sequence.tolist():
+        row = {"station_m": columns["station_m"][i], "label": labels[i]}
+        row.update((name, values[i]) for name, values in columns.items())
         rows.append(row)
     return rows
 

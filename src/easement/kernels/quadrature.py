@@ -8,10 +8,12 @@ pieces until two successive estimates agree) reaches round-off level quickly.
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["gauss_legendre", "integrate", "integrate_adaptive", "length_table", "length_at", "invert_increasing"]
+__all__ = ["gauss_legendre", "integrate", "integrate_adaptive", "LengthTable", "length_table", "length_at",
+           "invert_length", "invert_increasing", "NODES", "CHUNK_NODES"]
 
 
 @lru_cache(maxsize=64)
@@ -74,27 +76,182 @@ def integrate_adaptive(f, a, b, rtol: float = 1e-14, count: int = 20, max_pieces
     return prev, pieces
 
 
-def length_table(speed, breaks) -> tuple[np.ndarray, int]:
-    r"""Arc length of a piecewise-smooth curve at its span ends: ``(cumulative, pieces)``.
+class LengthTable(NamedTuple):
+    """The arc length of a piecewise-smooth curve, tabulated once (:func:`length_table`).
+
+    Attributes
+    ----------
+    cumulative : ndarray, shape ``(S + 1,)``
+        Length (m) from ``breaks[0]`` to each span end ``breaks[i]``.
+    pieces : ndarray of int, shape ``(S,)``
+        Equal Gauss–Legendre pieces each span needed (a power of 2).
+    edges : ndarray, shape ``(P + 1,)``
+        Parameters of the piece ends, increasing, from ``breaks[0]`` to
+        ``breaks[-1]`` (P = ``pieces.sum()``).
+    edge_lengths : ndarray, shape ``(P + 1,)``
+        Length (m) from ``breaks[0]`` to each piece end, non-decreasing.
+    """
+
+    cumulative: np.ndarray
+    pieces: np.ndarray
+    edges: np.ndarray
+    edge_lengths: np.ndarray
+
+
+#: Gauss–Legendre nodes per piece of the arc-length rule.
+NODES = 20
+#: Quadrature nodes evaluated at once by the table and the station functions (bounded memory:
+#: a few MB of scratch for the integrand, whatever the number of stations).
+CHUNK_NODES = 1 << 15
+
+
+def _piece_integrals(f, a, b, count: int, pieces: int) -> np.ndarray:
+    """``(k, pieces)`` integrals of ``f`` over the equal pieces of each ``[a_i, b_i]``, in bounded chunks."""
+    nodes, weights = gauss_legendre(count)
+    out = np.empty((a.size, pieces))
+    rows = max(1, CHUNK_NODES // (count * pieces))
+    lefts = np.arange(pieces) / pieces
+    for r0 in range(0, a.size, rows):
+        r1 = min(r0 + rows, a.size)
+        width = (b[r0:r1] - a[r0:r1]) / pieces
+        x = (a[r0:r1, None, None] + (b[r0:r1] - a[r0:r1])[:, None, None] * lefts[None, :, None]
+             + width[:, None, None] * nodes[None, None, :])
+        out[r0:r1] = width[:, None] * (f(x) @ weights)
+    return out
+
+
+def length_table(speed, breaks, rtol: float = 1e-14, count: int = NODES, max_pieces: int = 4096) -> LengthTable:
+    r"""Arc length of a piecewise-smooth curve, tabulated at the ends of Gauss–Legendre pieces.
 
     ``speed`` is the vectorized integrand (:math:`|r'|`, or :math:`\sqrt{1 + y'^2}` for a
-    graph) and ``breaks`` the span ends, increasing.  ``cumulative[i]`` is the length up
-    to ``breaks[i]`` (read-only); ``pieces`` is how many Gauss–Legendre pieces per span
-    :func:`integrate_adaptive` needed, for :func:`length_at` to use the same rule.
+    graph) and ``breaks`` the span ends, increasing.  Each span is split into
+    1, 2, 4, … equal pieces, ``count`` nodes each, until two successive
+    estimates of its length agree to ``rtol`` relative (at most ``max_pieces``
+    pieces: the work is bounded, ``count · max_pieces`` evaluations per span
+    at the last doubling); the finer estimate is kept.  Each span doubles on
+    its own, so a hard span does not refine the easy ones.
+
+    Returns a :class:`LengthTable` (read-only arrays), from which
+    :func:`length_at` and :func:`invert_length` work piece by piece: one
+    ``count``-node rule per station, whatever the length of the span.
+
+    >>> table = length_table(lambda x: 2.0 * x, [0.0, 1.0, 3.0])   # ∫ 2x dx = x²
+    >>> table.cumulative.tolist(), table.pieces.tolist()
+    ([0.0, 1.0, 9.0], [2, 2])
+    >>> table.edges.tolist(), table.edge_lengths.tolist()
+    ([0.0, 0.5, 1.0, 2.0, 3.0], [0.0, 0.25, 1.0, 4.0, 9.0])
     """
     breaks = np.asarray(breaks, dtype=float)
-    values, pieces = integrate_adaptive(speed, breaks[:-1], breaks[1:])
+    a, b = breaks[:-1], breaks[1:]
+    spans = a.size
+    pieces = np.ones(spans, dtype=np.int64)
+    parts = {1: (np.arange(spans), _piece_integrals(speed, a, b, count, 1))}
+    values = parts[1][1][:, 0].copy()
+    active, level = np.arange(spans), 1
+    while active.size and level < max_pieces:
+        level *= 2
+        cur = _piece_integrals(speed, a[active], b[active], count, level)
+        total = cur.sum(axis=1)
+        done = np.abs(total - values[active]) <= rtol * np.maximum(np.abs(total), 1e-300)
+        values[active], pieces[active] = total, level
+        parts[level] = (active, cur)
+        active = active[~done]
+    # Keep each span's pieces at its final level.
+    offsets = np.concatenate([[0], np.cumsum(pieces)])
     cumulative = np.concatenate([[0.0], np.cumsum(values)])
-    cumulative.setflags(write=False)
-    return cumulative, pieces
+    edges = np.empty(offsets[-1] + 1)
+    lengths = np.empty(offsets[-1] + 1)
+    for level, (rows, integrals) in parts.items():
+        keep = pieces[rows] == level
+        rows, integrals = rows[keep], integrals[keep]
+        where = offsets[rows][:, None] + np.arange(level)[None, :]
+        edges[where] = a[rows][:, None] + (b[rows] - a[rows])[:, None] * (np.arange(level) / level)[None, :]
+        within = np.concatenate([np.zeros((rows.size, 1)), np.cumsum(integrals[:, :-1], axis=1)], axis=1)
+        lengths[where] = cumulative[rows][:, None] + within
+    edges[-1], lengths[-1] = breaks[-1], cumulative[-1]
+    lengths = np.maximum.accumulate(lengths)  # round-off must not make the table decrease
+    for array in (cumulative, pieces, edges, lengths):
+        array.setflags(write=False)
+    return LengthTable(cumulative, pieces, edges, lengths)
 
 
-def length_at(speed, breaks, table, t) -> np.ndarray:
-    """Arc length from ``breaks[0]`` to each ``t`` (flat array inside the breaks), by the rule of :func:`length_table`."""
-    breaks = np.asarray(breaks, dtype=float)
-    cumulative, pieces = table
-    s = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, breaks.size - 2)
-    return cumulative[s] + integrate(speed, breaks[s], t, 20, pieces)
+def _chunks(size: int, count: int):
+    step = max(1, CHUNK_NODES // count)
+    for c0 in range(0, size, step):
+        yield slice(c0, min(c0 + step, size))
+
+
+def length_at(speed, breaks, table: LengthTable, t, count: int = NODES) -> np.ndarray:
+    """Arc length from ``breaks[0]`` to each ``t`` (flat array inside the breaks).
+
+    The tabulated length at the piece end before ``t`` plus one ``count``-node
+    Gauss–Legendre rule over the rest of the piece (shorter than a piece, so
+    as accurate as the table): O(count) work per ``t``, in bounded chunks.
+    ``breaks`` are the span ends the table was made on.
+    """
+    t = np.asarray(t, dtype=float)
+    edges, lengths = table.edges, table.edge_lengths
+    out = np.empty(t.shape)
+    for part in _chunks(t.size, count):
+        tp = t[part]
+        k = np.clip(np.searchsorted(edges, tp, side="right") - 1, 0, edges.size - 2)
+        inside = lengths[k] + integrate(speed, edges[k], tp, count, 1)
+        out[part] = np.where(tp >= edges[k + 1], lengths[k + 1], inside)  # the last end: the table's total
+    return out
+
+
+def invert_length(speed, table: LengthTable, targets, xtol: float = 1e-12, count: int = NODES,
+                  max_iter: int = 100) -> np.ndarray:
+    """The parameters at which the arc length reaches ``targets`` (m): the inverse of :func:`length_at`.
+
+    Each target is bracketed by the piece of the table whose end lengths
+    enclose it; linear interpolation in the piece starts Newton's method on
+    :math:`l(x) - s = 0`, :math:`l' =` ``speed``, with bisection whenever a
+    step would leave the bracket (convergence guaranteed).  Every iteration
+    costs one ``count``-node rule per target still moving, so n targets cost
+    O(n) whatever the length of the curve; the work is chunked (bounded memory).
+
+    Parameters
+    ----------
+    speed : callable, vectorized
+        The integrand of the arc length (> 0).
+    table : LengthTable
+        From :func:`length_table`.
+    targets : array, shape ``(m,)``
+        Arc lengths in ``[0, table.cumulative[-1]]``, m (clipped to it).
+    xtol : float
+        Absolute tolerance on the parameter (never below 4 ulps of it).
+    """
+    targets = np.clip(np.asarray(targets, dtype=float), 0.0, table.cumulative[-1])
+    edges, lengths = table.edges, table.edge_lengths
+    out = np.empty(targets.shape)
+    for part in _chunks(targets.size, count):
+        s = targets[part]
+        k = np.clip(np.searchsorted(lengths, s, side="right") - 1, 0, edges.size - 2)
+        lo, hi = edges[k].copy(), edges[k + 1].copy()
+        s0, s1 = lengths[k], lengths[k + 1]
+        frac = np.divide(s - s0, s1 - s0, out=np.zeros_like(s), where=s1 > s0)
+        x = lo + (hi - lo) * np.clip(frac, 0.0, 1.0)
+        start = edges[k]
+        active = np.flatnonzero(s > s0)  # a target on a piece end is that end
+        x[s <= s0] = start[s <= s0]
+        for _ in range(max_iter):
+            if active.size == 0:
+                break
+            xa = x[active]
+            g = s0[active] + integrate(speed, start[active], xa, count, 1) - s[active]
+            below = g <= 0
+            lo[active] = np.where(below, xa, lo[active])
+            hi[active] = np.where(g >= 0, xa, hi[active])
+            new = xa - g / speed(xa)
+            outside = (new <= lo[active]) | (new >= hi[active])
+            new = np.where(outside, 0.5 * (lo[active] + hi[active]), new)
+            tol = np.maximum(xtol, 4.0 * np.spacing(np.abs(new)))
+            done = (np.abs(new - xa) <= tol) | (g == 0) | (hi[active] - lo[active] <= tol)
+            x[active] = np.where(g == 0, xa, new)
+            active = active[~done]
+        out[part] = x
+    return out
 
 
 def invert_increasing(F, dF, targets, lo: float, hi: float, xtol: float = 1e-12, max_iter: int = 100):
