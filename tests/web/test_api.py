@@ -20,7 +20,7 @@ import re
 import tomllib
 import xml.etree.ElementTree as ET
 import zipfile
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from fractions import Fraction
 from importlib import resources
 from pathlib import Path
@@ -49,7 +49,8 @@ from easement.report import summarize
 from easement.web import app as web_app
 from easement.web import service
 from easement.web.app import create_app
-from easement.web.service import ALIGNMENT_EXPORTS, DESIGN_EXPORTS, LIMITS, Limits
+from easement.limits import LIMITS, Limits
+from easement.web.service import ALIGNMENT_EXPORTS, DESIGN_EXPORTS
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 ROAD_PATH = EXAMPLES / "road_100kmh.toml"
@@ -389,7 +390,7 @@ def test_alignment_samples_per_transition_span(client):
 
 
 @pytest.mark.parametrize("body, field, loc", [
-    ({"interval": 0.1}, "interval", ["body", "interval"]),  # 43,562 rows > 20,000
+    ({"interval": 0.01}, "interval", ["body", "interval"]),  # 435,620 rows > 200,000
     ({"interval": 0}, "interval", ["body", "interval"]),
     ({"interval": -5}, "interval", ["body", "interval"]),
     ({"samples": 1}, "samples", ["body", "samples"]),
@@ -717,9 +718,11 @@ def test_export_alignment_json_is_the_summary(client, tmp_path, road):
 
 
 @pytest.mark.parametrize("fmt", ["svg", "png"])
-def test_export_alignment_figures(client, tmp_path, fmt):
+def test_export_alignment_figures(tmp_path, fmt):
     pytest.importorskip("matplotlib")
-    _, path = export_route(client, ROAD, fmt, tmp_path)
+    # The route's figure takes seconds on a loaded machine: more time than the default limit allows there.
+    with TestClient(create_app(replace(LIMITS, max_request_seconds=120.0))) as patient:
+        _, path = export_route(patient, ROAD, fmt, tmp_path)
     assert path.name == f"{ROAD_STEM}.{fmt}"
     if fmt == "svg":
         assert ET.parse(path).getroot().tag == SVG
@@ -982,7 +985,7 @@ def test_extreme_numbers(url, path, value):
     body = response.json()
     want = "".join(f"[{k}]" if isinstance(k, int) else (f".{k}" if i else k) for i, k in enumerate(path))
     assert body["field"] == want
-    assert body["message"].startswith(f"{want} = ") and "outside this server's range of numbers" in body["message"]
+    assert body["message"].startswith(f"{want} = ") and "outside easement's range of numbers" in body["message"]
 
 
 def test_magnitudes_at_the_limits_are_accepted_and_beyond_refused():
@@ -991,14 +994,14 @@ def test_magnitudes_at_the_limits_are_accepted_and_beyond_refused():
         assert edge.post("/api/design", json={"spec": spec}).status_code == 200
     with TestClient(create_app(Limits(max_magnitude=994.0))) as tight:
         body = tight.post("/api/design", json={"spec": spec}).json()
-        assert body["field"] == "start.radius" and body["message"].startswith("start.radius = -995 is outside")
+        assert body["field"] == "start.radius" and body["message"].startswith("start.radius = -995.0 is outside")
     with TestClient(create_app(Limits(min_magnitude=0.7))) as tight:
         body = tight.post("/api/design", json={"spec": spec}).json()
         assert body["field"] == "comfort_limit" and "give 0 or a magnitude from 0.7 to 1e+09" in body["message"]
     knots = {**spec, "form": "bspline", "interior_knots": [0.3, 1e-13]}
     with TestClient(create_app()) as plain:
         body = plain.post("/api/design", json={"spec": knots}).json()
-        assert body["field"] == "interior_knots" and body["message"].startswith("interior_knots has 1e-13 at [1]")
+        assert body["field"] == "interior_knots" and body["message"].startswith("interior_knots[1] = 1e-13 is outside")
 
 
 # =============================================================== properties

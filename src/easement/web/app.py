@@ -9,7 +9,7 @@ takes the command line's spec formats (:mod:`easement.io.spec`,
 ``/docs``:
 
 ========================  ===============================================================
-``GET /api/limits``       the request limits (:class:`~easement.web.service.Limits`)
+``GET /api/limits``       the request limits (:data:`easement.limits.LIMITS`)
 ``GET /api/cases``        a spec for each of the paper's cases a–e
 ``GET /api/examples/alignment``  the example road (``examples/road_100kmh.toml``)
 ``POST /api/design``      design one transition, with samples for drawing
@@ -21,18 +21,30 @@ takes the command line's spec formats (:mod:`easement.io.spec`,
 ``POST /api/spec/text``   a spec object → a spec file (TOML or JSON)
 ========================  ===============================================================
 
-Bad input is answered with status 422 and a body
-``{"detail": [{"loc": [...], "msg": ..., "type": ...}], "message": ..., "field": ...}``
-whose ``message`` is the command line's one-line error and ``field`` the
-spec field it names (``"start.angle"``, or ``null``).  A body larger than
-:attr:`~easement.web.service.Limits.max_body_bytes` is refused with 413, an
-export whose optional library is not installed with 501.
+Every error, whatever its status, has one shape:
+``{"detail": [{"loc": [...], "msg": ..., "type": ...}], "message": ..., "field": ...}``,
+where ``message`` is one line (for bad input, the command line's error) and
+``field`` the request or spec field it names (``"start.angle"``), or null.
+Bad input is 422, a body that is not UTF-8 JSON or is nested too deeply too;
+a body larger than :attr:`~easement.limits.Limits.max_body_bytes` is 413, one
+that is not sent within :attr:`~easement.limits.Limits.max_request_seconds`
+408, one not declared ``application/json`` 415; an unknown path is 404, a
+wrong method 405; an export whose optional library is not installed 501; a
+request that computes longer than ``max_request_seconds`` is stopped and
+answered 503 with ``Retry-After``.
+
+The computations run in worker processes (:mod:`easement.web.workers`), each
+request under the time limit; this process only reads requests and writes
+the answers the workers encoded.
 """
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
 import json
-import math
+import re
+import weakref
 from importlib import resources
 from typing import Any, Literal
 
@@ -42,10 +54,12 @@ from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from fastapi_offline import FastAPIOffline
 from pydantic import BaseModel, ConfigDict, Field
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from ..errors import EasementError
+from ..limits import LIMITS, Limits, shown
 from . import service
-from .service import LIMITS, FormatUnavailable, Limits, field_of
+from .workers import Answer, WorkerPool, default_workers, error_answer, problem
 
 __all__ = ["create_app"]
 
@@ -60,10 +74,6 @@ _ALIGNMENT_DOC = ("An alignment spec: the keys of an `easement alignment` spec f
                   "(a list of PI tables) and profile (with a vpi list).")
 _CASE_C = {"case": "c", "delta": 559.0, "start": {"angle": 18.43494882292201, "radius": -995.0},
            "end": {"y": 0.0, "angle": 0.0, "radius": 497.5}}
-
-
-#: Fields of a request beside its spec: an error naming one of them is located at the body's top level.
-_REQUEST_FIELDS = ("samples", "x", "stations", "interval", "options")
 
 
 class _Request(BaseModel):
@@ -127,82 +137,137 @@ class SpecTextRequest(_Request):
     name: str = Field("spec", description="the file name's stem")
 
 
-def _error(status: int, message: str, loc: list, field: str | None) -> JSONResponse:
-    return JSONResponse(status_code=status, content={
-        "detail": [{"loc": loc, "msg": message, "type": "value_error"}], "message": message, "field": field,
-    })
+class Problem(BaseModel):
+    """The one shape of every error answer (4xx and 5xx)."""
+
+    detail: list[dict[str, Any]] = Field(description="[{loc, msg, type}]: where in the request, what, which kind")
+    message: str = Field(description="one line for a person (the command line's error message)")
+    field: str | None = Field(description="the request or spec field it names (\"start.angle\", \"pi[1].radius\"), "
+                                          "or null")
 
 
-class _TooLarge(Exception):
-    pass
+_ERRORS = {status: {"model": Problem, "description": what} for status, what in (
+    (413, "the body is larger than max_body_bytes"), (415, "the body is not JSON"),
+    (422, "bad input, naming its field"), (503, "the request took longer than max_request_seconds (Retry-After)"),
+)}
 
 
-class BodyLimit:
-    """ASGI middleware: refuse a request body above ``max_bytes`` with 413, before it is read in full."""
+def _response(answer: Answer) -> Response:
+    return Response(content=answer.body, status_code=answer.status, media_type=answer.media_type,
+                    headers=dict(answer.headers))
 
-    def __init__(self, app, max_bytes: int):
+
+def _error(status: int, message: str, loc: list, field: str | None, kind: str = "value_error") -> Response:
+    return _response(problem(status, message, loc, field, kind))
+
+
+class _Refused(Exception):
+    def __init__(self, status: int, message: str):
+        self.status, self.message = status, message
+
+
+class RequestGuard:
+    """ASGI middleware: refuse a body that is too large (413), too slow (408) or not JSON (415), before it is read.
+
+    A body above ``limits.max_body_bytes`` is refused as soon as its size is
+    known (``Content-Length``) or passed (a chunked body), without reading the
+    rest; a body not in within ``limits.max_request_seconds`` is refused, so
+    that a client that stops sending cannot hold a request (and the
+    server's shutdown) open.  A ``POST`` to ``/api/…`` must declare
+    ``Content-Type: application/json``.
+    """
+
+    def __init__(self, app, limits: Limits):
         self.app = app
-        self.max_bytes = max_bytes
+        self.max_bytes = limits.max_body_bytes
+        self.seconds = float(limits.max_request_seconds)
 
     async def __call__(self, scope, receive, send):
         if scope["type"] != "http":
             return await self.app(scope, receive, send)
-        declared = dict(scope.get("headers") or []).get(b"content-length")
+        headers = dict(scope.get("headers") or [])
+        declared = headers.get(b"content-length")
         if declared is not None and declared.isdigit() and int(declared) > self.max_bytes:
-            return await self._refuse(send)
+            return await self._refuse(send, 413, self._too_large())
+        if scope["method"] == "POST" and scope["path"].startswith("/api/"):
+            kind = headers.get(b"content-type", b"").split(b";")[0].strip().lower()
+            if kind != b"application/json" and not kind.endswith(b"+json"):
+                text = shown(kind.decode("latin-1")) if kind else "missing"
+                return await self._refuse(send, 415, f"the request's Content-Type is {text}; send the body as "
+                                                     "JSON with Content-Type: application/json")
+        loop = asyncio.get_running_loop()
+        deadline = loop.time() + self.seconds
         seen = 0
-        started = refused = False
+        complete = started = refused = False
 
-        async def limited():
-            nonlocal seen
-            message = await receive()
+        async def guarded():
+            nonlocal seen, complete
+            if complete:  # after the body: only the disconnect, whenever it comes
+                return await receive()
+            try:
+                message = await asyncio.wait_for(receive(), max(0.0, deadline - loop.time()))
+            except TimeoutError:
+                raise _Refused(408, f"the request body did not arrive within this server's limit of "
+                                    f"{self.seconds:g} s") from None
             if message["type"] == "http.request":
                 seen += len(message.get("body", b""))
                 if seen > self.max_bytes:
-                    raise _TooLarge
+                    raise _Refused(413, self._too_large())
+                complete = not message.get("more_body", False)
             return message
 
         async def tracked(message):
-            nonlocal started, refused
-            if seen > self.max_bytes and not started:
-                # FastAPI turns the error raised while it reads the body into its own 400 answer: send 413 instead.
-                if not refused:
-                    refused = True
-                    await self._refuse(send)
+            nonlocal started
+            if refused:  # FastAPI answers the error raised while it reads the body: the refusal went first
                 return
             if message["type"] == "http.response.start":
                 started = True
             await send(message)
 
         try:
-            await self.app(scope, limited, tracked)
-        except _TooLarge:
-            if not started and not refused:
-                await self._refuse(send)
+            await self.app(scope, guarded, tracked)
+        except _Refused as refusal:
+            if not started:
+                refused = True
+                await self._refuse(send, refusal.status, refusal.message)
+        except BaseException as error:
+            # FastAPI wraps an error raised while reading the body in its own 400: refuse in its place.
+            cause = error.__cause__ if isinstance(error.__cause__, _Refused) else None
+            if cause is None or started:
+                raise
+            refused = True
+            await self._refuse(send, cause.status, cause.message)
 
-    async def _refuse(self, send):
-        message = f"the request body is larger than this server's limit of {self.max_bytes} bytes"
-        response = _error(413, message, ["body"], None)
-        await send({"type": "http.response.start", "status": 413,
+    def _too_large(self) -> str:
+        return f"the request body is larger than this server's limit of {self.max_bytes} bytes"
+
+    async def _refuse(self, send, status: int, message: str):
+        answer = problem(status, message, ["body"], None)
+        await send({"type": "http.response.start", "status": status,
                     "headers": [(b"content-type", b"application/json"),
-                                (b"content-length", str(len(response.body)).encode())]})
-        await send({"type": "http.response.body", "body": response.body})
+                                (b"content-length", str(len(answer.body)).encode())]})
+        await send({"type": "http.response.body", "body": answer.body})
 
 
-def _strict_json(value):
-    """``value`` with the non-finite floats Python's JSON reader accepts (NaN, Infinity) as text, for strict JSON."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    if isinstance(value, dict):
-        return {key: _strict_json(item) for key, item in value.items()}
-    if isinstance(value, list):
-        return [_strict_json(item) for item in value]
-    return value
+def _body_problem(cause: BaseException | None) -> tuple[int, str]:
+    """Status and message for a body FastAPI could not read or decode (it answers a bare 400 for these)."""
+    if isinstance(cause, _Refused):  # too large or too slow, found while FastAPI read the body
+        return cause.status, cause.message
+    if isinstance(cause, UnicodeDecodeError):
+        return 422, f"the request body is not UTF-8 text (byte {cause.start}); send JSON in UTF-8"
+    if isinstance(cause, RecursionError):
+        return 422, "the request body is nested too deeply; a request holds tables of numbers, not deeper structures"
+    if isinstance(cause, ValueError) and "digits" in str(cause):
+        return 422, ("the request body holds an integer of more than 4300 digits; numbers of a spec are "
+                     "64-bit (integers up to 2^63, floats up to 1.8e308)")
+    return 400, "the request body could not be read as JSON"
 
 
-def _download(name: str, data: bytes, media_type: str) -> Response:
-    return Response(content=data, media_type=media_type,
-                    headers={"Content-Disposition": f'attachment; filename="{name}"'})
+def _markdown(text: str) -> str:
+    """Docstring text for the API docs (Markdown): Sphinx roles as code, ``literals`` as `code`."""
+    text = re.sub(r":(?:mod|func|class|meth|attr|data|exc):`~?([^`]+)`",
+                  lambda m: f"`{m[1].rsplit('.', 1)[-1] if m[0].count('~') else m[1]}`", text)
+    return text.replace("``", "`")
 
 
 def _example_alignment() -> dict:
@@ -213,35 +278,48 @@ def _example_alignment() -> dict:
     return mapping
 
 
-def create_app(limits: Limits = LIMITS) -> FastAPI:
+def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAPI:
     """The FastAPI application: the page at ``/``, its files at ``/static``, the API under ``/api``.
 
     Parameters
     ----------
     limits : Limits
-        Bounds on every request (:data:`easement.web.service.LIMITS` by default).
+        Bounds on every request (:data:`easement.limits.LIMITS` by default).
+    workers : int, optional
+        Worker processes computing the answers (:class:`~easement.web.workers.WorkerPool`);
+        default: the machine's CPU count.  They start with the first request
+        that needs one and stop with the application (its lifespan's end).
     """
+    pool = WorkerPool(default_workers() if workers is None else workers, limits)
+
+    @contextlib.asynccontextmanager
+    async def lifespan(app):
+        try:
+            yield
+        finally:
+            pool.close()
+
     # FastAPIOffline: FastAPI whose /docs (Swagger UI) and /redoc load their scripts from this server, not a CDN.
     app = FastAPIOffline(
         title="easement",
         summary="Transition curves as nonparametric Bezier and B-spline curves (Sanchez-Reyes & Chacon 2018)",
-        description=__doc__.split("\n\n")[0].replace("\n", " "),
+        description="\n\n".join(_markdown(part.replace("\n", " ")) for part in __doc__.split("\n\n")
+                                   if part.startswith(("The web application", "Every error"))),
+        lifespan=lifespan,
     )
+    app.state.pool = pool
+    weakref.finalize(app, pool.close)  # an application dropped without its lifespan's end stops its workers too
 
     @app.exception_handler(EasementError)
     async def _easement_error(request: Request, error: EasementError):
-        message = " ".join(str(error).split())
-        message = message.removeprefix("spec: ")  # the command line's file-name prefix; here there is no file
-        if isinstance(error, FormatUnavailable):
-            return _error(501, message, ["body", "format"], "format")
-        field = field_of(message)
-        parts = field.replace("[", ".").replace("]", "").split(".") if field else []
-        where = ["body"] if parts[:1] and parts[0] in _REQUEST_FIELDS else ["body", "spec"]
-        return _error(422, message, where + parts, field)
+        return _response(error_answer(error))
 
     @app.exception_handler(RequestValidationError)
     async def _validation_error(request: Request, error: RequestValidationError):
-        errors = _strict_json(json.loads(json.dumps(error.errors(), default=str)))
+        errors = service.strict_json(json.loads(json.dumps(error.errors(), default=str)))
+        for entry in errors:  # a long input value is quoted by its start, as in every message
+            if "input" in entry:
+                entry["input"] = shown(entry["input"]) if not isinstance(entry["input"], (dict, list)) else None
         first = errors[0] if errors else {"loc": ["body"], "msg": "invalid request"}
         loc = [str(part) for part in first.get("loc", ())]
         where = ".".join(loc[1:]) if loc[:1] == ["body"] else ".".join(loc)
@@ -250,8 +328,24 @@ def create_app(limits: Limits = LIMITS) -> FastAPI:
             where = None
             message = (f"the request body is not valid JSON: {(first.get('ctx') or {}).get('error', 'decode error')} "
                        f"(at character {loc[1] if len(loc) > 1 else 0})")
-        return JSONResponse(status_code=422, content={"detail": errors, "message": message,
-                                                      "field": where or None})
+        return _response(problem(422, message, [], where or None, detail=errors))
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http_error(request: Request, error: StarletteHTTPException):
+        if error.status_code == 400:
+            status, message = _body_problem(error.__cause__)
+            return _error(status, message, ["body"], None)
+        message = {404: f"there is nothing at {shown(request.url.path)}",
+                   405: f"{request.method} is not allowed on {shown(request.url.path)}"}.get(
+            error.status_code, str(error.detail))
+        answer = problem(error.status_code, message, ["path"] if error.status_code in (404, 405) else ["body"], None,
+                         "http_error")
+        return Response(content=answer.body, status_code=answer.status, media_type=answer.media_type,
+                        headers=dict(error.headers or {}))
+
+    @app.exception_handler(Exception)
+    async def _defect(request: Request, error: Exception):  # last resort: the shape, no traceback in the body
+        return _response(error_answer(error))
 
     @app.get("/", include_in_schema=False)
     def page():
@@ -261,53 +355,60 @@ def create_app(limits: Limits = LIMITS) -> FastAPI:
     with resources.as_file(_STATIC) as folder:
         app.mount("/static", StaticFiles(directory=folder), name="static")
 
+    cases = service.case_specs()  # constant: found once, not per request
+    example = _example_alignment()
+
     @app.get("/api/limits", summary="The limits on one request")
     def get_limits() -> dict:
-        return {name: getattr(limits, name) for name in limits.__dataclass_fields__}
+        return limits.as_dict()
 
     @app.get("/api/cases", summary="A spec for each of the paper's cases a-e")
     def get_cases() -> dict:
-        return service.case_specs()
+        return cases
 
     @app.get("/api/examples/alignment", summary="The example road at 100 km/h")
     def get_example_alignment() -> dict:
-        return _example_alignment()
+        return example
 
-    @app.post("/api/design", summary="Design one transition and sample it for drawing")
-    def post_design(request: DesignRequest) -> dict:
-        return service.design_view(request.spec, samples=request.samples, compare=request.compare, limits=limits)
+    @app.post("/api/design", summary="Design one transition and sample it for drawing",
+              response_class=JSONResponse, responses=_ERRORS)
+    async def post_design(request: DesignRequest):
+        return _response(await pool.run("design", spec=request.spec, samples=request.samples,
+                                        compare=request.compare))
 
-    @app.post("/api/analysis", summary="Evaluate one transition at abscissae or stations")
-    def post_analysis(request: AnalysisRequest) -> dict:
-        return service.analysis_view(request.spec, x=request.x, stations=request.stations, limits=limits)
+    @app.post("/api/analysis", summary="Evaluate one transition at abscissae or stations",
+              response_class=JSONResponse, responses=_ERRORS)
+    async def post_analysis(request: AnalysisRequest):
+        return _response(await pool.run("analysis", spec=request.spec, x=request.x, stations=request.stations))
 
-    @app.post("/api/alignment", summary="Lay out, check and sample a route")
-    def post_alignment(request: AlignmentRequest) -> dict:
-        return service.alignment_view(request.spec, samples=request.samples, interval=request.interval,
-                                      limits=limits)
+    @app.post("/api/alignment", summary="Lay out, check and sample a route", response_class=JSONResponse,
+              responses=_ERRORS)
+    async def post_alignment(request: AlignmentRequest):
+        return _response(await pool.run("alignment", spec=request.spec, samples=request.samples,
+                                        interval=request.interval))
 
-    @app.post("/api/export/design", summary="A file of one transition", response_class=Response)
-    def post_export_design(request: DesignExportRequest):
-        name, data = service.export_design(request.spec, request.format, name=request.name,
-                                           options=request.options, limits=limits)
-        return _download(name, data, service.media_type(name, service.DESIGN_EXPORTS[request.format][1]))
+    @app.post("/api/export/design", summary="A file of one transition", response_class=Response,
+              responses={**_ERRORS, 501: {"model": Problem, "description": "the format's library is not installed"}})
+    async def post_export_design(request: DesignExportRequest):
+        service.check_format("design", request.format)  # 501 here, before a worker is taken
+        return _response(await pool.run("export_design", spec=request.spec, format=request.format,
+                                        name=request.name, options=request.options))
 
-    @app.post("/api/export/alignment", summary="A file of a route", response_class=Response)
-    def post_export_alignment(request: AlignmentExportRequest):
-        name, data = service.export_route(request.spec, request.format, options=request.options, limits=limits)
-        return _download(name, data, service.media_type(name, service.ALIGNMENT_EXPORTS[request.format][1]))
+    @app.post("/api/export/alignment", summary="A file of a route", response_class=Response,
+              responses={**_ERRORS, 501: {"model": Problem, "description": "the format's library is not installed"}})
+    async def post_export_alignment(request: AlignmentExportRequest):
+        service.check_format("alignment", request.format)
+        return _response(await pool.run("export_route", spec=request.spec, format=request.format,
+                                        options=request.options))
 
-    @app.post("/api/spec/parse", summary="A spec file's text as a spec object")
-    def post_spec_parse(request: SpecParseRequest) -> dict:
-        spec = service.parse_spec_text(request.text, request.syntax)
-        return {"spec": spec, "kind": service.spec_kind(spec)}
+    @app.post("/api/spec/parse", summary="A spec file's text as a spec object", response_class=JSONResponse,
+              responses=_ERRORS)
+    async def post_spec_parse(request: SpecParseRequest):
+        return _response(await pool.run("spec_parse", text=request.text, syntax=request.syntax))
 
-    @app.post("/api/spec/text", summary="A spec object as a spec file", response_class=Response)
-    def post_spec_text(request: SpecTextRequest):
-        text = service.spec_text(request.spec, request.syntax)
-        media = "application/toml" if request.syntax == "toml" else "application/json"
-        stem = service.file_stem(request.name, "spec")
-        return _download(f"{stem}.{request.syntax}", text.encode("utf-8"), media)
+    @app.post("/api/spec/text", summary="A spec object as a spec file", response_class=Response, responses=_ERRORS)
+    async def post_spec_text(request: SpecTextRequest):
+        return _response(await pool.run("spec_text", spec=request.spec, syntax=request.syntax, name=request.name))
 
-    app.add_middleware(BodyLimit, max_bytes=limits.max_body_bytes)
+    app.add_middleware(RequestGuard, limits=limits)
     return app

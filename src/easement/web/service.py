@@ -2,7 +2,7 @@ r"""What the web application computes, as plain functions: spec mappings in, JSO
 
 Every function here takes the same spec mappings as the command line
 (:mod:`easement.io.spec` for one transition, :mod:`easement.alignment.spec`
-for a route), checks the web limits (:class:`Limits`) and returns dicts of
+for a route), checks the limits of :mod:`easement.limits` and returns dicts of
 Python floats, ints, strings and lists that :func:`json.dumps` writes with
 ``allow_nan=False`` (an infinite radius is the string ``"inf"``, as in
 :func:`easement.report.summarize`).  Bad input raises
@@ -31,69 +31,24 @@ import tempfile
 import tomllib
 import zipfile
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .. import analysis
 from ..errors import EasementError, SpecError
+from ..limits import LIMITS, Limits, check_magnitudes
 
 __all__ = [
-    "Limits", "LIMITS", "DESIGN_EXPORTS", "ALIGNMENT_EXPORTS", "field_of", "design_view", "analysis_view",
+    "DESIGN_EXPORTS", "ALIGNMENT_EXPORTS", "field_of", "design_view", "analysis_view",
     "alignment_view", "export_design", "export_route", "parse_spec_text", "spec_text", "spec_kind", "case_specs",
-    "media_type", "file_stem", "FormatUnavailable",
+    "media_type", "file_stem", "strict_json", "check_format", "FormatUnavailable",
 ]
 
 
 class FormatUnavailable(EasementError):
     """An export format whose optional library is not installed on this server."""
 
-
-
-@dataclass(frozen=True)
-class Limits:
-    """Bounds on one request, so that no request can exhaust the server.
-
-    Parameters
-    ----------
-    max_body_bytes : int
-        Largest request body, bytes (a spec file is a few kB).
-    max_degree : int
-        Largest polynomial degree of a transition (the paper's cases need ≤ 7).
-    max_interior_knots : int
-        Most B-spline interior knots.
-    max_samples : int
-        Most sample points of one curve drawn or evaluated.
-    max_points : int
-        Most abscissae or stations in one analysis request.
-    max_pis : int
-        Most PIs in one alignment.
-    max_vpis : int
-        Most VPIs in one profile.
-    max_rows : int
-        Most rows of a setting-out table (CSV export, alignment table).
-    max_magnitude, min_magnitude : float
-        Every number in a spec is 0 or has a magnitude in [min_magnitude,
-        max_magnitude] (1e-12 to 1e9: metres, degrees, km/h, 1/m and 1/m² of
-        real roads lie well inside; the core computes in double precision, and
-        numbers like 1e300 m or 1e-300 m overflow there).
-    """
-
-    max_body_bytes: int = 256 * 1024
-    max_degree: int = 20
-    max_interior_knots: int = 32
-    max_samples: int = 2000
-    max_points: int = 10_000
-    max_pis: int = 100
-    max_vpis: int = 200
-    max_rows: int = 20_000
-    max_magnitude: float = 1e9
-    min_magnitude: float = 1e-12
-
-
-#: The limits :func:`easement.web.app.create_app` uses unless given others.
-LIMITS = Limits()
 
 #: Download formats of one transition: name → (file suffix, media type).
 DESIGN_EXPORTS = {
@@ -125,7 +80,8 @@ _FIELD = re.compile(
     r"|(?P<table>" + _TABLES + r")(?:\.(?P<table_key>\w+)|: (?:both )?(?P<table_key2>\w+) =| =)"
     r"|\[(?P<bracket>" + _TABLES + r")\]"
     r"|(?P<option>options\.\w+)"
-    r"|(?P<top>" + "|".join(_TOP_FIELDS) + r")(?= =| must | is | has | are |: | \()"
+    # delta = ...; interior_knots[1] = ... (a number of a list names the list)
+    r"|(?P<top>" + "|".join(_TOP_FIELDS) + r")(?:\[\d+\])?(?= =| must | is | has | are |: | \()"
     r")"
 )
 
@@ -177,11 +133,22 @@ def _inf(value: float):
 
 
 def _floats(values) -> list:
-    return [float(v) for v in np.asarray(values, dtype=float).reshape(-1)]
+    return np.asarray(values, dtype=float).reshape(-1).tolist()
 
 
 def _pairs(points) -> list:
-    return [[float(a), float(b)] for a, b in np.asarray(points, dtype=float).reshape(-1, 2)]
+    return np.asarray(points, dtype=float).reshape(-1, 2).tolist()
+
+
+def strict_json(value):
+    """``value`` with the non-finite floats TOML and Python's JSON reader accept (nan, inf) as text, for strict JSON."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, dict):
+        return {key: strict_json(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [strict_json(item) for item in value]
+    return value
 
 
 def _whole(value, field: str, low: int, high: int) -> int:
@@ -198,41 +165,12 @@ def _mapping(spec, what: str) -> Mapping:
     return spec
 
 
-def _check_magnitudes(value, limits: Limits, path: str = "") -> None:
-    """Every number in a spec mapping is 0 or of a magnitude in [min_magnitude, max_magnitude]."""
-    if isinstance(value, Mapping):
-        for key, item in value.items():
-            _check_magnitudes(item, limits, f"{path}.{key}" if path else str(key))
-        return
-    if isinstance(value, list):
-        for i, item in enumerate(value):
-            if _is_real(item):  # a list of numbers (interior_knots): name the list, and the position
-                _check_magnitude(item, limits, f"{path} has", f" at [{i}], which")
-            else:
-                _check_magnitudes(item, limits, f"{path}[{i}]")
-        return
-    if _is_real(value):
-        _check_magnitude(value, limits, f"{path} =", "")
-
-
-def _is_real(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-def _check_magnitude(value, limits: Limits, before: str, after: str) -> None:
-    size = abs(value)
-    if size != 0 and not (limits.min_magnitude <= size <= limits.max_magnitude):
-        shown = f"{value:.6g}" if isinstance(value, float) or size < 1e18 else f"an integer of {len(str(size))} digits"
-        raise SpecError(f"{before} {shown}{after} is outside this server's range of numbers: give 0 or a magnitude "
-                        f"from {limits.min_magnitude:g} to {limits.max_magnitude:g}")
-
-
 def _design_spec(mapping, limits: Limits):
     """Parse a design spec mapping with the command line's rules, then apply the web limits."""
     from ..io.spec import parse_spec
 
     mapping = _mapping(mapping, "a design spec")
-    _check_magnitudes(mapping, limits)
+    check_magnitudes(mapping, limits, SpecError)
     degree = mapping.get("degree")
     if isinstance(degree, int) and not isinstance(degree, bool) and degree > limits.max_degree:
         raise SpecError(f"spec: degree = {degree} is above this server's limit; give a degree <= {limits.max_degree}")
@@ -413,7 +351,7 @@ def _alignment_spec(mapping, limits: Limits):
     from ..alignment.spec import parse_alignment_spec
 
     mapping = _mapping(mapping, "an alignment spec")
-    _check_magnitudes(mapping, limits)
+    check_magnitudes(mapping, limits, SpecError)
     pis = mapping.get("pi")
     if isinstance(pis, list) and len(pis) > limits.max_pis:
         raise SpecError(f"pi has {len(pis)} PIs, above this server's limit of {limits.max_pis}")
@@ -477,8 +415,14 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
     summary = route_summary(route, checks, interval=_interval(interval, route, limits))
     speed = checks.criteria.speed
     elements = []
+    drawn = 0
     for e in route.horizontal.elements:
         s, points, kappa, z = element_samples(e.geometry, e.start_station, speed, samples)
+        drawn += s.size
+        if drawn > limits.max_drawing_points:  # refused before the answer grows past the bound
+            raise SpecError(f"samples = {samples} gives more than {limits.max_drawing_points} points to draw for "
+                            f"this route's {len(route.horizontal.elements)} elements, above this server's limit "
+                            f"of {limits.max_drawing_points}; give fewer samples per span, or a shorter route")
         kind = e.kind
         if kind == "transition" and e.geometry.placed.name == "general transition":
             kind = "general transition"
@@ -502,16 +446,26 @@ def media_type(name: str, default: str) -> str:
     return "application/zip" if name.endswith(".zip") else default
 
 
-def _write_one(kind: str, fmt: str, write, stem: str) -> tuple[str, bytes]:
-    """Run ``write(paths)`` in a private temporary folder; the file (or a zip of several) as bytes."""
+def check_format(kind: str, fmt: str) -> str:
+    """The file suffix of download format ``fmt`` of a ``kind`` (``"design"`` or ``"alignment"``).
+
+    An unknown format is :class:`~easement.errors.SpecError`; one whose
+    optional library is not installed here is :class:`FormatUnavailable`
+    (checked without importing the library).
+    """
     table = DESIGN_EXPORTS if kind == "design" else ALIGNMENT_EXPORTS
     if fmt not in table:
         raise SpecError(f"format = {fmt!r} is not known for a {kind}; valid formats: {', '.join(table)}")
-    suffix = table[fmt][0]
     needs = _NEEDS.get(fmt)
     if needs is not None and importlib.util.find_spec(needs[0]) is None:
         raise FormatUnavailable(f"{fmt} export needs {needs[0]}, which is not installed on this server: "
                                 f"pip install '{needs[1]}'")
+    return table[fmt][0]
+
+
+def _write_one(kind: str, fmt: str, write, stem: str) -> tuple[str, bytes]:
+    """Run ``write(paths)`` in a private temporary folder; the file (or a zip of several) as bytes."""
+    suffix = check_format(kind, fmt)
     with tempfile.TemporaryDirectory(prefix="easement-web-") as folder:
         target = Path(folder) / f"{stem}{suffix}"
         write(target)

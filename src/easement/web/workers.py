@@ -1,0 +1,360 @@
+r"""Worker processes that compute the web API's answers, each under a time limit.
+
+Designing, analysing, laying out and exporting are CPU-bound numpy and Python
+work, which cannot be interrupted from another thread: a request stuck in one
+long call would hold the server (and, in uvicorn's graceful shutdown, make it
+wait for ever).  So :mod:`easement.web.app` only reads requests and writes
+answers, in one asyncio process, and every computation runs in a
+:class:`WorkerPool` of separate processes:
+
+- a job is a name from :data:`JOBS` and its keyword arguments; the worker
+  returns the whole answer (status, media type, headers and the body already
+  encoded as bytes), so the HTTP process copies bytes and encodes nothing;
+- a job not answered within :attr:`~easement.limits.Limits.max_request_seconds`
+  (wall-clock seconds from the moment a worker takes it) is stopped by killing
+  its process (SIGKILL) and answered **503** with ``Retry-After``; a fresh
+  worker takes its place, so the other requests go on;
+- a request that waits that long for a free worker is answered 503 too (the
+  server is busy), so that no request waits without bound;
+- a worker whose resident memory exceeds ``max_worker_bytes`` after a job is
+  replaced before it takes another (memory a numpy or matplotlib call keeps is
+  returned to the system with its process);
+- a worker that dies (a crash, the kernel's out-of-memory killer) gives 503 and
+  is replaced.
+
+The workers are forked from a *forkserver* that has imported easement once
+(:mod:`multiprocessing`'s ``forkserver`` start method), so a replacement
+is ready in milliseconds and never inherits the HTTP process's threads.
+
+Errors keep one shape everywhere: :func:`problem` builds the body
+``{"detail": [{"loc": [...], "msg": ..., "type": ...}], "message": ..., "field": ...}``
+that :mod:`easement.web.app` answers for every status.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import logging
+import multiprocessing
+import os
+import pickle
+import signal
+import threading
+import traceback
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from ..errors import EasementError
+from ..limits import LIMITS, Limits
+from . import service
+
+__all__ = ["WorkerPool", "JOBS", "Answer", "problem", "error_answer", "json_answer"]
+
+log = logging.getLogger("easement.web")
+
+#: Fields of a request beside its spec: an error naming one of them is located at the body's top level.
+REQUEST_FIELDS = ("samples", "x", "stations", "interval", "options")
+
+#: What the forkserver imports once, so that every worker starts with them loaded (an optional library
+#: that is not installed is skipped): a fresh worker answers its first request without seconds of imports.
+PRELOAD = ["easement.web.workers", "easement.io.spec", "easement.report", "easement.alignment.spec",
+           "easement.alignment.report", "easement.alignment.checks", "easement.alignment.plot",
+           "easement.io.export", "easement.io.alignment_export", "matplotlib.figure", "matplotlib.backends.backend_agg",
+           "matplotlib.backends.backend_svg", "ezdxf"]
+
+
+@dataclass(frozen=True)
+class Answer:
+    """A whole HTTP answer, as a worker returns it: ``status``, ``media_type``, extra ``headers``, ``body`` bytes."""
+
+    status: int
+    media_type: str
+    body: bytes
+    headers: tuple[tuple[str, str], ...] = ()
+
+
+def problem(status: int, message: str, loc: list, field: str | None, kind: str = "value_error",
+            detail: list | None = None) -> Answer:
+    """The one error shape, as an :class:`Answer` of ``status``.
+
+    ``message`` is one line for a person, ``field`` the request or spec
+    field it names (or None), ``loc`` where that is in the body (FastAPI's
+    convention: ``["body", "spec", "start", "angle"]``); ``detail`` replaces
+    the single detail entry built from them.
+    """
+    body = {"detail": detail if detail is not None else [{"loc": loc, "msg": message, "type": kind}],
+            "message": message, "field": field}
+    return Answer(status, "application/json", _encode(body))
+
+
+def _encode(value) -> bytes:
+    return json.dumps(value, allow_nan=False, separators=(",", ":")).encode()
+
+
+def json_answer(value) -> Answer:
+    """200 with ``value`` as strict JSON (every number finite; see :mod:`easement.web.service`)."""
+    return Answer(200, "application/json", _encode(value))
+
+
+def error_answer(error: BaseException) -> Answer:
+    """The answer to an exception a job raised: 422 for bad input, 501, 503 or 500 in the one error shape.
+
+    An :class:`~easement.errors.EasementError` is bad input (422, its field
+    found by :func:`~easement.web.service.field_of`), or 501 for an export
+    whose library is not installed.  Numbers beyond double precision
+    (``ArithmeticError``) and structures nested too deeply (``RecursionError``)
+    are bad input too, as on the command line.  ``MemoryError`` is 503.
+    Anything else is a defect: 500, with the exception's type but no
+    traceback in the body (the traceback goes to the server's log).
+    """
+    if isinstance(error, EasementError):
+        message = " ".join(str(error).split()).removeprefix("spec: ")  # the command line's file-name prefix
+        if isinstance(error, service.FormatUnavailable):
+            return problem(501, message, ["body", "format"], "format")
+        field = service.field_of(message)
+        parts = field.replace("[", ".").replace("]", "").split(".") if field else []
+        where = ["body"] if parts[:1] and parts[0] in REQUEST_FIELDS else ["body", "spec"]
+        return problem(422, message, where + parts, field)
+    if isinstance(error, ArithmeticError):
+        return problem(422, "the input's numbers are beyond what double precision can compute "
+                            f"({type(error).__name__}); give values of a real road or railway", ["body"], None)
+    if isinstance(error, RecursionError):
+        return problem(422, "the input is nested too deeply; a spec holds tables of numbers, not deeper structures",
+                       ["body"], None)
+    if isinstance(error, MemoryError):
+        return problem(503, "the server ran out of memory for this request; try a smaller one",
+                       ["body"], None, "server_error")
+    return problem(500, f"internal error ({type(error).__name__}); the server's log has the details",
+                   ["body"], None, "server_error")
+
+
+# ------------------------------------------------------------------- jobs
+def _download(name: str, data: bytes, media_type: str) -> Answer:
+    return Answer(200, media_type, data, (("content-disposition", f'attachment; filename="{name}"'),))
+
+
+def _design(limits: Limits, spec, samples, compare) -> Answer:
+    return json_answer(service.design_view(spec, samples=samples, compare=compare, limits=limits))
+
+
+def _analysis(limits: Limits, spec, x, stations) -> Answer:
+    return json_answer(service.analysis_view(spec, x=x, stations=stations, limits=limits))
+
+
+def _alignment(limits: Limits, spec, samples, interval) -> Answer:
+    return json_answer(service.alignment_view(spec, samples=samples, interval=interval, limits=limits))
+
+
+def _export_design(limits: Limits, spec, format, name, options) -> Answer:
+    file_name, data = service.export_design(spec, format, name=name, options=options, limits=limits)
+    return _download(file_name, data, service.media_type(file_name, service.DESIGN_EXPORTS[format][1]))
+
+
+def _export_route(limits: Limits, spec, format, options) -> Answer:
+    file_name, data = service.export_route(spec, format, options=options, limits=limits)
+    return _download(file_name, data, service.media_type(file_name, service.ALIGNMENT_EXPORTS[format][1]))
+
+
+def _spec_parse(limits: Limits, text, syntax) -> Answer:
+    spec = service.parse_spec_text(text, syntax)
+    return json_answer({"spec": service.strict_json(spec), "kind": service.spec_kind(spec)})
+
+
+def _spec_text(limits: Limits, spec, syntax, name) -> Answer:
+    text = service.spec_text(spec, syntax)
+    media = "application/toml" if syntax == "toml" else "application/json"
+    return _download(f"{service.file_stem(name, 'spec')}.{syntax}", text.encode("utf-8"), media)
+
+
+def _sleep(limits: Limits, seconds) -> Answer:
+    """A job that only waits ``seconds`` (s) in a C call that ignores signals: the tests' stand-in for a stuck one."""
+    import time
+
+    time.sleep(seconds)
+    return json_answer({"slept": seconds})
+
+
+#: The jobs a worker runs: name → function(limits, **request fields) → :class:`Answer`.
+JOBS = {
+    "design": _design, "analysis": _analysis, "alignment": _alignment, "export_design": _export_design,
+    "export_route": _export_route, "spec_parse": _spec_parse, "spec_text": _spec_text, "sleep": _sleep,
+}
+
+
+def run_job(name: str, kwargs: Mapping, limits: Limits) -> Answer:
+    """Run job ``name`` in this process and answer, errors included (what a worker does with each job)."""
+    try:
+        return JOBS[name](limits, **kwargs)
+    except Exception as error:  # every exception becomes an answer in the one shape
+        if not isinstance(error, (EasementError, ArithmeticError, RecursionError, MemoryError)):
+            log.error("job %s failed:\n%s", name, traceback.format_exc())
+        return error_answer(error)
+
+
+def _resident_bytes() -> int:
+    """This process's resident memory (Linux ``/proc/self/statm``), bytes; 0 where unknown."""
+    try:
+        with open("/proc/self/statm", "rb") as statm:
+            return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return 0
+
+
+def _work(connection, max_worker_bytes: int) -> None:
+    """A worker's life: take a job, answer it, until the pool closes the pipe or the memory bound is passed."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl+C is the server's to handle; the pool ends the workers
+    while True:
+        try:
+            name, kwargs, limits = connection.recv()
+        except (EOFError, OSError):
+            return
+        answer = run_job(name, kwargs, limits)
+        retire = _resident_bytes() > max_worker_bytes
+        try:
+            connection.send((answer, retire))
+        except (BrokenPipeError, OSError):
+            return
+        if retire:
+            return
+
+
+# ------------------------------------------------------------------- pool
+_PRELOADED = threading.Lock()
+
+
+def _context():
+    context = multiprocessing.get_context("forkserver")
+    with _PRELOADED:
+        context.set_forkserver_preload(PRELOAD)
+    return context
+
+
+class _Worker:
+    def __init__(self, context, max_worker_bytes: int):
+        ours, theirs = context.Pipe(duplex=True)
+        self.process = context.Process(target=_work, args=(theirs, max_worker_bytes), daemon=True,
+                                       name="easement-web-worker")
+        self.process.start()
+        theirs.close()
+        self.connection = ours
+
+    def kill(self) -> None:
+        try:
+            self.process.kill()
+        except (OSError, ValueError, AttributeError):
+            pass
+        self.connection.close()
+        self.process.join(5)
+
+
+class WorkerPool:
+    """``processes`` worker processes computing jobs of :data:`JOBS`, each under the time limit of ``limits``.
+
+    Parameters
+    ----------
+    processes : int
+        Number of worker processes (at least 1), started on first use.
+    limits : Limits
+        Passed to every job; ``limits.max_request_seconds`` (s) bounds the time
+        a job may run and the time a request may wait for a free worker.
+    max_worker_bytes : int
+        A worker whose resident memory is above this after a job (bytes,
+        default 1 GiB) is replaced by a fresh one.
+    """
+
+    def __init__(self, processes: int, limits: Limits = LIMITS, *, max_worker_bytes: int = 1 << 30):
+        if isinstance(processes, bool) or not isinstance(processes, int) or processes < 1:
+            raise EasementError(f"workers = {processes!r} must be a whole number >= 1")
+        self.processes = processes
+        self.limits = limits
+        self.max_worker_bytes = max_worker_bytes
+        self._idle: asyncio.Queue | None = None
+        self._all: set[_Worker] = set()
+        self._context = None
+        self.replaced = 0  # workers replaced after a timeout, a crash or the memory bound (for tests and logs)
+
+    def _spawn(self) -> _Worker:
+        worker = _Worker(self._context, self.max_worker_bytes)
+        self._all.add(worker)
+        return worker
+
+    async def _start(self) -> None:
+        self._context = _context()
+        self._idle = asyncio.Queue()
+        loop = asyncio.get_running_loop()
+        for _ in range(self.processes):
+            self._idle.put_nowait(await loop.run_in_executor(None, self._spawn))
+
+    async def _replace(self, worker: _Worker) -> None:
+        self._all.discard(worker)
+        loop = asyncio.get_running_loop()
+        await loop.run_in_executor(None, worker.kill)
+        self.replaced += 1
+        if self._idle is not None:
+            self._idle.put_nowait(await loop.run_in_executor(None, self._spawn))
+
+    async def run(self, job: str, /, **kwargs) -> Answer:
+        """Answer ``job`` (a name of :data:`JOBS`) with ``kwargs`` in a worker: its answer, or 503 past the time limit."""
+        if self._idle is None:
+            await self._start()
+        try:
+            payload = pickle.dumps((job, kwargs, self.limits), protocol=pickle.HIGHEST_PROTOCOL)
+        except (RecursionError, pickle.PicklingError, TypeError) as error:  # a structure nested too deeply
+            return error_answer(error)
+        seconds = float(self.limits.max_request_seconds)
+        try:
+            worker = await asyncio.wait_for(self._idle.get(), seconds)
+        except TimeoutError:
+            return _unavailable(f"the server is busy: no worker was free within its limit of {seconds:g} s; "
+                                "try again")
+        loop = asyncio.get_running_loop()
+        done = loop.create_future()
+
+        def readable():
+            if not done.done():
+                done.set_result(None)
+
+        try:
+            worker.connection.send_bytes(payload)
+            loop.add_reader(worker.connection.fileno(), readable)
+            try:
+                await asyncio.wait_for(done, seconds)
+            finally:
+                loop.remove_reader(worker.connection.fileno())
+            answer, retire = worker.connection.recv()
+        except TimeoutError:
+            log.warning("job %s took longer than %g s: its worker is replaced", job, seconds)
+            await self._replace(worker)
+            return _unavailable(f"the request took longer than this server's limit of {seconds:g} s and was "
+                                "stopped; give a smaller one (fewer samples, PIs or rows)")
+        except (EOFError, OSError):
+            log.error("a worker ended during job %s (exit code %s): it is replaced", job, worker.process.exitcode)
+            await self._replace(worker)
+            return _unavailable("the worker computing this request ended unexpectedly; try again")
+        except BaseException:  # cancelled (the client went away): the worker may still be busy, replace it
+            asyncio.ensure_future(self._replace(worker))
+            raise
+        if retire:
+            asyncio.ensure_future(self._replace(worker))
+        else:
+            self._idle.put_nowait(worker)
+        return answer
+
+    def close(self) -> None:
+        """Stop every worker (they hold no state worth keeping)."""
+        for worker in list(self._all):
+            worker.kill()
+        self._all.clear()
+        self._idle = None
+
+
+def _unavailable(message: str) -> Answer:
+    answer = problem(503, message, ["body"], None, "server_error")
+    return Answer(answer.status, answer.media_type, answer.body, (("retry-after", "1"),))
+
+
+def default_workers() -> int:
+    """How many worker processes ``easement serve`` starts by default: the machine's CPU count."""
+    return max(1, os.cpu_count() or 1)
+
