@@ -486,3 +486,50 @@ def test_every_section_anchor_exists():
         anchors.add(re.sub(r"[^\w\- ]", "", heading.lower()).replace(" ", "-"))
     for anchor in re.findall(r"\]\(#([^)]+)\)", TEXT):
         assert anchor in anchors, anchor
+
+
+# ------------------------------------------------------------------ the figures' script
+def _figures():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("readme_figures", ROOT / "docs" / "figures.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_first_figure_draws_the_tutorials_curvature_and_comb():
+    """κ on the diagram is 0 on the tangents and 1/R = 1/500 1/m on the arc; the longest comb tooth is 60 m."""
+    import numpy as np
+
+    pytest.importorskip("matplotlib")
+    figure = _figures().transition_figure()
+    plan, diagram = figure.axes
+    curves = [line for line in diagram.get_lines() if len(line.get_xdata()) > 2]
+    kappa = np.concatenate([line.get_ydata() for line in curves])
+    stations = np.concatenate([line.get_xdata() for line in curves])
+    assert kappa.max() == pytest.approx(1 / 500, rel=1e-12) and np.abs(kappa[stations < 352.0]).max() == 0.0
+    on_arc = (stations > 432.6) & (stations < 745.4)  # SC to CS of the tutorial's output
+    assert on_arc.any() and np.allclose(kappa[on_arc], 1 / 500, rtol=1e-12)
+    teeth = [line.get_xydata() for line in plan.get_lines() if len(line.get_xdata()) == 2]
+    longest = max(float(np.hypot(*(b - a))) for a, b in teeth)
+    assert longest == pytest.approx(60.0, rel=1e-9)
+
+
+def test_the_conventions_figure_draws_what_it_labels():
+    """Case b of Table 3: θ0 = 45°, one inflection, κ < 0 before it and κ > 0 after, Δ = 500 m."""
+    import numpy as np
+
+    pytest.importorskip("matplotlib")
+    figures = _figures()
+    curve = figures.case_b()
+    assert curve.delta == 500.0 and float(curve.angle(0.0)) == pytest.approx(45.0, abs=1e-12)
+    assert float(curve.y(500.0)) == pytest.approx(250.0, abs=1e-9)
+    assert float(curve.angle(500.0)) == pytest.approx(np.degrees(np.arctan(0.5)), abs=1e-9)
+    assert float(curve.radius(0.0)) == pytest.approx(-1000.0, rel=1e-12)
+    (inflection,) = curve.inflections()
+    assert curve.curvature(inflection / 2) < 0 < curve.curvature((inflection + 500.0) / 2)
+    texts = " ".join(t.get_text() for axes in figures.conventions_figure().axes for t in axes.texts)
+    for label in ("θ0 = 45°", "κ < 0, R < 0", "κ > 0, R > 0", f"x = {inflection:.1f} m", "bearing 60°",
+                  "offset > 0 (left)", "0+100.000"):
+        assert label in texts, label
