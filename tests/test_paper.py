@@ -23,7 +23,7 @@ EXPECTED_FILES = {
     "fig5_case_b.svg", "fig5_case_b.png",
     "fig6_case_c.svg", "fig6_case_c.png",
     "fig7_case_e.svg", "fig7_case_e.png",
-    "index.html",
+    "index.html", "tables.txt",
 }
 
 
@@ -231,8 +231,8 @@ def test_without_figures_only_the_tables_are_printed(tmp_path):
     stream = io.StringIO()
     paper.run(tmp_path / "out", stream=stream, figures=False)
     text = stream.getvalue()
-    assert "Table 2." in text and "Table 4." in text and "Wrote" not in text
-    assert list(tmp_path.iterdir()) == []
+    assert "Table 2." in text and "Table 4." in text
+    assert [p.name for p in (tmp_path / "out").iterdir()] == ["tables.txt"]
 
 
 def test_out_dir_that_is_a_file(tmp_path):

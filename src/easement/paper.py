@@ -575,15 +575,18 @@ def run(
     comfort_limit: float = 0.6,
     stream: TextIO = sys.stdout,
     figures: bool = True,
+    *,
+    progress=None,
+    name: str = "out_dir",
 ) -> None:
-    """Reproduce the paper's Tables 2 and 4 (printed to ``stream``) and Figs. 5–7 (into ``out_dir``).
+    """Reproduce the paper's Tables 2 and 4 (printed to ``stream`` and written to ``out_dir``) and Figs. 5–7.
 
     Parameters
     ----------
     out_dir : path
-        Folder for ``fig5_case_b.svg/.png``, ``fig6_case_c.svg/.png``,
+        Folder for ``tables.txt`` (the tables as printed), and with ``figures``
+        ``fig5_case_b.svg/.png``, ``fig6_case_c.svg/.png``,
         ``fig7_case_e.svg/.png`` and ``index.html``; created if missing.
-        Unused when ``figures`` is false.
     speed_kmh : float
         Design speed in km/h for z (the paper: 120 km/h).
     comfort_limit : float
@@ -592,6 +595,11 @@ def run(
         Where the tables go (also when ``figures`` is false).
     figures : bool
         Draw the figures and the HTML page (needs matplotlib).
+    progress : callable, optional
+        Called with ``(done, total, what)`` before each long step (a figure,
+        the page), for a progress display; ``None``: silent.
+    name : str
+        What messages call ``out_dir`` (the command line says ``--out``).
 
     Every file is written atomically.  Bad parameters raise
     :class:`~easement.errors.EasementError` before anything is printed or written.
@@ -600,33 +608,43 @@ def run(
     comfort_limit = positive("comfort_limit", comfort_limit, "m/s³")
     if not isinstance(figures, bool):
         raise EasementError(f"figures = {figures!r} must be true or false")
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise EasementError(f"{name} {str(out)!r} is a file, not a folder; give a folder to write the tables"
+                            f"{' and figures' if figures else ''} into")
     plot = None
     if figures:
         from . import plot
 
         plot.require_matplotlib()  # fail now, not after the tables, if matplotlib is missing
-        out = Path(out_dir)
-        if out.exists() and not out.is_dir():
-            raise EasementError(f"out_dir = {str(out)!r} exists and is not a folder")
-
-    t2 = table2_rows()
-    t4 = table4_rows(speed_kmh, comfort_limit)
-    stream.write(_text(t2, t4))
-    if plot is None:
-        return
-
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise EasementError(f"cannot create out_dir {str(out)!r}: {exc.strerror or exc}") from None
-    written = []
-    for case in EXAMPLE_CASES:
-        rows = [r for r in t4 if r.case == case]
-        title = f"Fig. {rows[0].figure}. {_title(case)}"
-        fig = plot.transition_figure([r.curve for r in rows], speed=speed, comfort_limit=comfort_limit, title=title)
-        for suffix in (".svg", ".png"):
-            written.append(plot.save(fig, out / f"{FIGURES[case]}{suffix}"))
-    page = out / "index.html"
-    write_text(page, _html(t2, t4))
-    written.append(page)
+        raise EasementError(f"cannot create {name} {str(out)!r}: {exc.strerror or exc}") from None
+
+    t2 = table2_rows()
+    t4 = table4_rows(speed_kmh, comfort_limit)
+    text = _text(t2, t4)
+    stream.write(text)
+    tables = out / "tables.txt"
+    write_text(tables, text)
+    written = [tables]
+    if plot is not None:
+        steps = len(EXAMPLE_CASES) + 1
+        for i, case in enumerate(EXAMPLE_CASES):
+            rows = [r for r in t4 if r.case == case]
+            title = f"Fig. {rows[0].figure}. {_title(case)}"
+            if progress is not None:
+                progress(i, steps, f"drawing Fig. {rows[0].figure} (case {case})")
+            fig = plot.transition_figure([r.curve for r in rows], speed=speed, comfort_limit=comfort_limit,
+                                         title=title)
+            for suffix in (".svg", ".png"):
+                written.append(plot.save(fig, out / f"{FIGURES[case]}{suffix}"))
+        if progress is not None:
+            progress(steps - 1, steps, "writing index.html")
+        page = out / "index.html"
+        write_text(page, _html(t2, t4))
+        written.append(page)
+    if progress is not None:
+        progress(1, 1, "done")
     stream.write("\nWrote " + ", ".join(str(p) for p in written) + "\n")

@@ -93,6 +93,10 @@ Rules:
   profile and cannot have a curve.  The profile must cover the stations of
   the horizontal alignment (its last VPI at or after the end station).
 * Without ``[[pi]]`` the alignment is one straight line.
+* Every number is 0 or of a magnitude from 1e-12 to 1e9, and there are at
+  most 20,000 PIs and VPIs (:data:`easement.limits.LIMITS`, the same for the
+  command line and the web).  A transition design spec (with ``delta``,
+  ``form``, ...) is refused with a message that names ``easement design``.
 
 Every problem raises an :class:`~easement.errors.EasementError` with a
 one-line message prefixed by the file name: :class:`~easement.errors.SpecError`
@@ -128,7 +132,8 @@ from pathlib import Path
 
 from ..construct import FORMS
 from ..errors import EasementError, SpecError
-from ..io.mapping import is_number, kind, read_mapping, show
+from ..io.mapping import is_number, kind, read_mapping, show, wrong_kind
+from ..limits import LIMITS, check_magnitudes
 from .checks import DEFAULT_COMFORT_LIMIT, DEFAULT_GRAVITY, DesignCriteria
 from .horizontal import (
     DEFAULT_SHAPE,
@@ -442,7 +447,18 @@ class AlignmentSpec:
 def _parse(mapping, source: str, default_name: str) -> AlignmentSpec:
     if not isinstance(mapping, Mapping):
         raise SpecError(f"{source}: an alignment spec is a table of keys (a JSON object), not {kind(mapping)}")
+    wrong_kind(mapping, "alignment", source)
     _check_keys(mapping, TOP_KEYS, "at top level", source)
+    check_magnitudes(mapping, LIMITS, SpecError, prefix=f"{source}: ")
+    pis = mapping.get("pi")
+    if isinstance(pis, list) and len(pis) > LIMITS.max_pis:
+        raise SpecError(f"{source}: pi has {len(pis)} PIs, above easement's limit of {LIMITS.max_pis} "
+                        "(easement.limits.LIMITS.max_pis)")
+    profile = mapping.get("profile")
+    vpis = profile.get("vpi") if isinstance(profile, Mapping) else None
+    if isinstance(vpis, list) and len(vpis) > LIMITS.max_vpis:
+        raise SpecError(f"{source}: profile.vpi has {len(vpis)} VPIs, above easement's limit of {LIMITS.max_vpis} "
+                        "(easement.limits.LIMITS.max_vpis)")
     name = mapping.get("name", default_name)
     if not isinstance(name, str) or not name.strip():
         raise SpecError(f"{source}: name = {show(name)} must be a non-empty string")

@@ -178,12 +178,25 @@ FORMATS: dict[str, ExportFormat] = {suffix: f for f in _REGISTRY for suffix in f
 FORMAT_NAMES = tuple(f.name for f in _REGISTRY)
 
 
-def _format_of(path: Path) -> ExportFormat:
+def suffix_of(path, valid, what: str = "export") -> str:
+    """The lower-case suffix of ``path`` if it is one of ``valid``, else one line saying what would be valid.
+
+    A folder is named as a folder (not as a file without a suffix), so that
+    ``--export somefolder`` and ``--plot somefolder`` read alike.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise EasementError(f"cannot {what} {str(path)!r}: it is a folder; give a file name in it, "
+                            f"with one of the suffixes {', '.join(valid)}")
     suffix = path.suffix.lower()
-    if suffix not in FORMATS:
-        raise EasementError(f"cannot export {str(path)!r}: unknown suffix {path.suffix or '(none)'!r}; "
-                            f"valid suffixes: {', '.join(FORMATS)}")
-    return FORMATS[suffix]
+    if suffix not in valid:
+        raise EasementError(f"cannot {what} {str(path)!r}: unknown suffix {path.suffix or '(none)'!r}; "
+                            f"valid suffixes: {', '.join(valid)}")
+    return suffix
+
+
+def _format_of(path: Path) -> ExportFormat:
+    return FORMATS[suffix_of(path, FORMATS)]
 
 
 def _folder(path: Path) -> Path:

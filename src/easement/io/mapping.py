@@ -25,8 +25,13 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from ..errors import EasementError, SpecError
+from ..limits import LIMITS, MAX_DEPTH, Limits, shown
 
-__all__ = ["SYNTAXES", "parse_mapping", "read_mapping", "show", "kind", "is_number"]
+__all__ = ["SYNTAXES", "parse_mapping", "read_mapping", "show", "kind", "is_number", "spec_kind", "ALIGNMENT_KEYS",
+           "DESIGN_KEYS"]
+
+_TOO_MANY_DIGITS = ("a number has thousands of digits; numbers here are 64-bit (integers up to 2^63, floats up to "
+                    "1.8e308)")
 
 #: File syntaxes and the suffix of each.
 SYNTAXES = {"toml": ".toml", "json": ".json"}
@@ -68,6 +73,39 @@ def is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+#: Top-level keys only an alignment spec has (:mod:`easement.alignment.spec`).
+ALIGNMENT_KEYS = ("pi", "e_max", "f_max", "profile", "start_station", "g")
+#: Top-level keys only a design spec has (:mod:`easement.io.spec`).
+DESIGN_KEYS = ("delta", "form", "case", "degree", "interior_knots", "place")
+
+
+def spec_kind(mapping) -> str | None:
+    """``"alignment"`` or ``"design"`` for a mapping with keys only that kind of spec has, else None.
+
+    >>> spec_kind({"pi": [], "speed_kmh": 100}), spec_kind({"delta": 559.0}), spec_kind({"speed_kmh": 100})
+    ('alignment', 'design', None)
+    """
+    if not isinstance(mapping, Mapping):
+        return None
+    if any(key in mapping for key in ALIGNMENT_KEYS):
+        return "alignment"
+    if any(key in mapping for key in DESIGN_KEYS):
+        return "design"
+    return None
+
+
+def wrong_kind(mapping, expected: str, source: str, error: type[EasementError] = SpecError) -> None:
+    """Refuse a spec of the other kind with a message that says which it is and which command reads it."""
+    found = spec_kind(mapping)
+    if found is None or found == expected:
+        return
+    keys = [k for k in (ALIGNMENT_KEYS if found == "alignment" else DESIGN_KEYS) if k in mapping]
+    what = {"alignment": "an alignment spec (a route laid out from PIs)", "design": "a transition design spec"}
+    command = {"alignment": "easement alignment", "design": "easement design"}
+    raise error(f"{source}: this is {what[found]}, not {what[expected]} (it has {', '.join(map(repr, keys))}); "
+                f"read it with {command[found]!r}")
+
+
 class _DuplicateKey(Exception):
     pass
 
@@ -81,29 +119,36 @@ def _unique_keys(pairs):
     return out
 
 
-def _huge_integer(value, path: str = ""):
-    """``(path, digits)`` of the first integer beyond 64 bits in a parsed file (JSON has no bound), or None."""
-    if isinstance(value, dict):
-        for key, item in value.items():
-            found = _huge_integer(item, f"{path}.{key}" if path else str(key))
-            if found:
-                return found
-    elif isinstance(value, list):
-        for i, item in enumerate(value):
-            found = _huge_integer(item, f"{path}[{i}]")
-            if found:
-                return found
-    elif isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 2**63:
-        return path, len(str(abs(value)))
-    return None
+def _walk(value):
+    """``(path, item, depth)`` for every value in a parsed file, iteratively (no recursion on deep nesting)."""
+    stack = [("", value, 0)]
+    while stack:
+        path, item, depth = stack.pop()
+        yield path, item, depth
+        if isinstance(item, dict):
+            stack.extend((f"{path}.{key}" if path else str(key), child, depth + 1) for key, child in item.items())
+        elif isinstance(item, list):
+            stack.extend((f"{path}[{i}]", child, depth + 1) for i, child in enumerate(item))
+
+
+def _check_parsed(mapping, name: str, error: type[EasementError]) -> None:
+    """Nesting deeper than :data:`easement.limits.MAX_DEPTH` and integers beyond 64 bits are ``error``."""
+    for path, item, depth in _walk(mapping):
+        if depth > MAX_DEPTH:
+            raise error(f"{name}: {path} is nested more than {MAX_DEPTH} levels deep; a spec holds tables of "
+                        "numbers and text, not deeper structures")
+        if isinstance(item, int) and not isinstance(item, bool) and abs(item) >= 2**63:
+            raise error(f"{name}: {path} = {shown(item)} is too large for a number of this file; numbers here "
+                        "are 64-bit (integers up to 2^63, floats up to 1.8e308)")
 
 
 def parse_mapping(data: bytes | str, syntax: str, name: str, *, error: type[EasementError] = SpecError):
     """The keys and values of a file's contents (``syntax`` ``"toml"`` or ``"json"``), called ``name`` in messages.
 
     Text that is not UTF-8, a syntax error (with its line and column), a JSON
-    key given twice, nesting too deep and an integer beyond 64 bits are
-    ``error``; the caller checks what the mapping holds.
+    key given twice, nesting deeper than :data:`easement.limits.MAX_DEPTH`
+    levels and an integer beyond 64 bits are ``error``; the caller checks what
+    the mapping holds.
     """
     if syntax not in SYNTAXES:
         raise error(f"syntax = {syntax!r} is not known; valid: {', '.join(map(repr, SYNTAXES))}")
@@ -119,6 +164,10 @@ def parse_mapping(data: bytes | str, syntax: str, name: str, *, error: type[Ease
             mapping = tomllib.loads(text)
         except tomllib.TOMLDecodeError as problem:
             raise error(f"{name}: invalid TOML: {' '.join(str(problem).split())}") from None
+        except RecursionError:
+            raise error(f"{name}: invalid TOML: nested too deeply (a spec nests at most {MAX_DEPTH} levels)") from None
+        except ValueError:  # an integer of more digits than Python converts (int_max_str_digits)
+            raise error(f"{name}: invalid TOML: {_TOO_MANY_DIGITS}") from None
     else:
         try:
             mapping = json.loads(text, object_pairs_hook=_unique_keys)
@@ -127,34 +176,30 @@ def parse_mapping(data: bytes | str, syntax: str, name: str, *, error: type[Ease
         except _DuplicateKey as problem:
             raise error(f"{name}: invalid JSON: key {problem.args[0]!r} is given twice") from None
         except RecursionError:
-            raise error(f"{name}: invalid JSON: nested too deeply") from None
-    where = _huge_integer(mapping)
-    if where is not None:
-        raise error(f"{name}: {where[0]} = an integer of {where[1]} digits is too large for a number of this file; "
-                    "numbers here are 64-bit (integers up to 2^63, floats up to 1.8e308)")
+            raise error(f"{name}: invalid JSON: nested too deeply (a spec nests at most {MAX_DEPTH} levels)") from None
+        except ValueError:  # an integer of more digits than Python converts (int_max_str_digits)
+            raise error(f"{name}: invalid JSON: {_TOO_MANY_DIGITS}") from None
+    _check_parsed(mapping, name, error)
     return mapping
 
 
 def read_mapping(path: str | os.PathLike, *, what: str = "spec file", suffixes=tuple(SYNTAXES.values()),
-                 error: type[EasementError] = SpecError) -> tuple[dict, str]:
+                 error: type[EasementError] = SpecError, limits: Limits = LIMITS) -> tuple[dict, str]:
     """Read a TOML or JSON file (by suffix) into a mapping: ``(mapping, name)``.
 
-    A missing or unreadable file and a suffix not in ``suffixes`` are ``error``
-    with a one-line message that calls the file ``what``; the contents are
-    parsed by :func:`parse_mapping`.
+    A missing or unreadable file, one that is not a regular file (a FIFO, a
+    device), one larger than ``limits.max_file_bytes`` and a suffix not in
+    ``suffixes`` are ``error`` with a one-line message that calls the file
+    ``what`` (:func:`easement.io.files.read_bytes`); the contents are parsed
+    by :func:`parse_mapping`.
     """
+    from .files import read_bytes
+
     path = Path(path)
     name = str(path)
     suffix = path.suffix.lower()
     if suffix not in suffixes:
         raise error(f"{what} {name!r} has suffix {path.suffix or '(none)'!r}; valid suffixes: {', '.join(suffixes)}")
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise error(f"{what} {name!r} does not exist") from None
-    except IsADirectoryError:
-        raise error(f"{what} {name!r} is a folder, not a file") from None
-    except OSError as problem:
-        raise error(f"cannot read {what} {name!r}: {problem.strerror or problem}") from None
+    data = read_bytes(path, what=what, limits=limits, error=error)
     syntax = "toml" if suffix == ".toml" else "json"
     return parse_mapping(data, syntax, name, error=error), name

@@ -43,6 +43,11 @@ Rules:
 * Numbers are TOML/JSON integers or floats (booleans are not numbers); they
   must be finite (TOML's ``nan`` and ``inf`` are refused), except ``radius``,
   which may be ``inf``, ``-inf`` or the string ``"inf"`` for zero curvature.
+  Every number is 0 or of a magnitude from 1e-12 to 1e9
+  (:data:`easement.limits.LIMITS`, the same for the Python API, the command
+  line and the web).
+* An alignment spec (with ``pi``, ``e_max``, ...) is refused with a message
+  that says so and names ``easement alignment``.
 * ``smooth`` is ``true`` or ``false``; ``smooth = true`` needs the angle and the
   radius (or curvature) at the same end, and so does ``curvature_rate``.
 * With ``case``, give only the quantities the case imposes; its fixed values
@@ -86,7 +91,8 @@ from ..construct import FORMS, design, layout
 from ..curves import TransitionCurve
 from ..errors import EasementError, SpecError
 from ..placement import PlacedCurve, Placement
-from .mapping import is_number, kind, read_mapping, show
+from ..limits import LIMITS, check_magnitudes
+from .mapping import is_number, kind, read_mapping, show, wrong_kind
 
 __all__ = [
     "DesignSpec", "parse_spec", "load_spec", "spec_to_dict", "TOP_KEYS", "END_KEYS", "PLACE_KEYS", "SUFFIXES",
@@ -254,7 +260,9 @@ def _place(table, source: str) -> Placement:
 def _parse(mapping, source: str) -> DesignSpec:
     if not isinstance(mapping, Mapping):
         raise SpecError(f"{source}: a spec is a table of keys (a JSON object), not {kind(mapping)}")
+    wrong_kind(mapping, "design", source)
     _check_keys(mapping, TOP_KEYS, "at top level", source)
+    check_magnitudes(mapping, LIMITS, SpecError, prefix=f"{source}: ")
 
     form = mapping.get("form", "bezier")
     if not isinstance(form, str):
