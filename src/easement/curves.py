@@ -14,6 +14,7 @@ array of abscissae in metres and runs the same vectorized code for both.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import NamedTuple
@@ -157,7 +158,7 @@ class TransitionCurve:
             return np.zeros(x.shape)
         last = self._widths.size - 1
         s = np.searchsorted(self._breaks, flat, side=side) - 1
-        s = np.clip(s, 0, last)
+        s = np.minimum(np.maximum(s, 0), last)  # np.clip's value, at a fraction of its call overhead
         u = (flat - self._breaks[s]) / self._widths[s]
         return bernstein.evaluate_rows(self._by_order[order][s], u).reshape(x.shape)
 
@@ -474,6 +475,10 @@ class TransitionCurve:
 
         Returns an ``(S, degree + 1)`` array; row s holds :math:`c_0 … c_n` (units
         m^(1-j)) valid on span s, in the global local-frame x (not shifted per span).
+        On the first span :math:`c_j = y^{(j)}(0) / j!`: where the start's
+        conditions fix a derivative (:meth:`~easement.conditions.EndCondition.derivatives`),
+        that coefficient is the condition's value exactly, not its rounding
+        through the Bernstein form (a given y0 = 0 is 0, not -8.3e-22).
         """
         rows = []
         for s in range(self._widths.size):
@@ -481,6 +486,12 @@ class TransitionCurve:
             shift = Polynomial([-self._breaks[s] / self._widths[s], 1.0 / self._widths[s]])
             coef = local(shift).coef
             rows.append(np.pad(coef, (0, self.degree + 1 - coef.size)))
+        rows = np.array(rows, dtype=float).reshape(self._widths.size, self.degree + 1)
+        start = getattr(self.conditions, "start", None)
+        if start is not None:
+            for j, value in start.derivatives().items():
+                if j <= self.degree:
+                    rows[0, j] = value / math.factorial(j)
         return readonly(rows)
 
     def nurbs(self) -> NurbsData:

@@ -201,13 +201,13 @@ def _span_samples(curve, samples: int):
     return np.concatenate(xs), np.concatenate(sides)
 
 
-def _one_sided(f, x, left):
-    """``f(x, side)`` with the left limit where ``left`` is True and the right one elsewhere."""
-    right = np.asarray(f(x, "right"), dtype=float)
+def _one_sided(curve, x, left, order: int):
+    """d^order y/dx^order at ``x`` (m): the left limit where ``left`` is True, the right one elsewhere."""
+    values = np.asarray(curve.derivative(x, order, "right"), dtype=float)
     if np.any(left):
-        right = right.copy()
-        right[left] = np.asarray(f(x[left], "left"), dtype=float)
-    return right
+        values = values.copy()
+        values[left] = curve.derivative(x[left], order, "left")
+    return values
 
 
 def _curve_view(spec, curve, samples: int) -> dict:
@@ -216,12 +216,16 @@ def _curve_view(spec, curve, samples: int) -> dict:
 
     summary = summarize(curve, spec.speed, spec.comfort_limit)
     x, left = _span_samples(curve, samples)
-    kappa = _one_sided(curve.curvature, x, left)
-    z = _one_sided(lambda u, side: curve.z(u, spec.speed, side), x, left)
-    rate = _one_sided(curve.curvature_rate, x, left)
-    points = curve.point(x)
+    # y and its first three derivatives once, each with its one-sided limit at the knots; κ, dκ/dl and z
+    # from them with the formulas the curve's own methods use (easement.analysis, Eq. 16).
+    y = np.asarray(curve.derivative(x, 0), dtype=float)
+    d1, d2, d3 = (_one_sided(curve, x, left, order) for order in (1, 2, 3))
+    kappa = analysis.curvature(d1, d2)
+    rate = analysis.curvature_rate(d1, d2, d3)
+    z = analysis.z(d1, d2, d3, spec.speed)
+    points = np.column_stack([x, y])
     # Comb teeth per unit scale, from the one-sided κ (a tooth is scale · |κ| m long, on the convex side).
-    comb = analysis.comb_tips(points, curve.derivative(x, 1), kappa, 1.0) - points
+    comb = analysis.comb_tips(points, d1, kappa, 1.0) - points
     end_x = np.array([0.0, curve.delta])
     end_y = np.asarray(curve.y(end_x), dtype=float)
     end_angle = np.asarray(curve.angle(end_x), dtype=float)
@@ -230,7 +234,7 @@ def _curve_view(spec, curve, samples: int) -> dict:
         **summary,
         "samples": {
             "x": _floats(x),
-            "y": _floats(points[:, 1]),
+            "y": _floats(y),
             "station": _floats(curve.station(x)),
             "curvature": _floats(kappa),
             "curvature_rate": _floats(rate),
