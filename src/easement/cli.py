@@ -8,7 +8,7 @@
                          [--comfort-limit 0.6] [--tolerance 1e-9] [--json]
    easement paper [--out DIR] [--speed-kmh 120] [--comfort-limit 0.6] [--no-figures]
    easement alignment SPEC [--json] [--plot FILE] [--export PATH ...] [--interval M] [--strict]
-   easement serve [--host 127.0.0.1] [--port 8000]
+   easement serve [--host 127.0.0.1] [--port 8000] [--workers N]
    easement --version
 
 ``design`` reads a spec file (see :mod:`easement.io.spec`), designs the curve
@@ -195,6 +195,9 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--host", default="127.0.0.1", metavar="HOST",
                        help="address to listen on (default: %(default)s, this machine only)")
     serve.add_argument("--port", type=_port, default=8000, metavar="PORT", help="TCP port (default: %(default)s)")
+    serve.add_argument("--workers", type=_serve_workers, default=None, metavar="N",
+                       help="worker processes computing the answers, each request under a time limit "
+                       "(default: the number of CPUs)")
     serve.set_defaults(run=_serve)
     return parser
 
@@ -359,6 +362,27 @@ def _alignment(args) -> int:
     return EXIT_VIOLATIONS if args.strict and not checks.passed else EXIT_OK
 
 
+def _serve_workers(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 1 <= value <= 256:
+        raise argparse.ArgumentTypeError(f"{text!r} must be a number of processes from 1 to 256")
+    return value
+
+
+def _is_loopback(host: str) -> bool:
+    import ipaddress
+
+    if host.lower() in ("localhost", "localhost."):
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:  # a host name: it may resolve to anything
+        return False
+
+
 def _serve(args) -> int:
     import socket
 
@@ -377,9 +401,17 @@ def _serve(args) -> int:
             probe.bind((args.host, args.port))
     except OSError as error:
         raise EasementError(f"cannot listen on {args.host}:{args.port}: {error.strerror or error}") from None
+    if not _is_loopback(args.host):
+        print(f"easement: warning: --host {args.host} lets other machines reach this server, which has no "
+              "authentication: anyone who can reach the port can use it; serve on 127.0.0.1 (the default) "
+              "unless this network is trusted", file=sys.stderr)
     print(f"easement: serving the designer at http://{args.host}:{args.port}/ (API docs at /docs); "
           "press Ctrl+C to stop", file=sys.stderr)
-    uvicorn.run(create_app(), host=args.host, port=args.port, log_level="warning")
+    # One asyncio process reads and answers; the computations run in --workers processes, each request under
+    # LIMITS.max_request_seconds (easement.web.workers).  A request still open 2 s after SIGTERM or Ctrl+C
+    # is cancelled, so that a client that stops sending cannot hold the shutdown.
+    uvicorn.run(create_app(workers=args.workers), host=args.host, port=args.port, log_level="warning",
+                timeout_graceful_shutdown=2)
     return EXIT_OK
 
 
