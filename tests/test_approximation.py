@@ -1,0 +1,151 @@
+"""easement.approximation: a design as a spline of lower degree, its ends kept, its deviation certified.
+
+The deviation is checked against scipy's BSpline sampled densely and polished
+by ``minimize_scalar``; the end conditions against the design's own position,
+angle and curvature.
+"""
+
+import math
+
+import numpy as np
+import pytest
+import scipy.interpolate as si
+import scipy.optimize as so
+
+from easement import design
+from easement.approximation import (
+    DEFAULT_TOLERANCE,
+    MAX_DEGREE,
+    Approximation,
+    approximate,
+    check_max_degree,
+    check_tolerance,
+    metres,
+)
+from easement.curves import TransitionCurve
+from easement.errors import EasementError
+from easement.limits import LIMITS
+from easement.reference import example_conditions
+
+CASES = [("b", "bezier"), ("c", "bezier"), ("e", "bezier"), ("e", "bspline")]  # degrees 4, 5, 7, 4
+
+
+def measured_deviation(curve: TransitionCurve, other: TransitionCurve) -> float:
+    """max |y - s| over x by scipy: 2000 samples per span of the union of knots, each local peak polished."""
+    a = si.BSpline(curve.delta * curve.knots, curve.ordinates, curve.degree)
+    b = si.BSpline(other.delta * other.knots, other.ordinates, other.degree)
+    breaks = np.unique(np.concatenate([a.t, b.t]))
+    best = 0.0
+    for lo, hi in zip(breaks[:-1], breaks[1:]):
+        x = np.linspace(lo, hi, 2001)
+        g = np.abs(a(x) - b(x))
+        best = max(best, float(g.max()))
+        for i in np.flatnonzero((g[1:-1] >= g[:-2]) & (g[1:-1] >= g[2:])) + 1:
+            res = so.minimize_scalar(lambda t: -abs(float(a(t) - b(t))), bounds=(x[i - 1], x[i + 1]),
+                                     method="bounded", options={"xatol": 1e-12})
+            best = max(best, -float(res.fun))
+    return best
+
+
+@pytest.mark.parametrize("case, form", CASES)
+@pytest.mark.parametrize("tolerance", [1e-3, 1e-4, 1e-6])
+def test_cubic_within_tolerance_and_certified(case, form, tolerance):
+    curve = design(example_conditions(case), form)
+    a = approximate(curve, 3, tolerance)
+    assert isinstance(a, Approximation) and not a.exact
+    assert a.curve.degree == 3 and a.curve.form == "bspline" and a.curve.delta == curve.delta
+    assert a.deviation <= tolerance
+    assert a.deviation == pytest.approx(measured_deviation(curve, a.curve), abs=1e-9)
+    assert abs(float(curve.y(a.x) - a.curve.y(a.x))) == pytest.approx(a.deviation, abs=1e-12)
+
+
+@pytest.mark.parametrize("case, form", CASES)
+def test_ends_keep_position_tangent_and_curvature(case, form):
+    curve = design(example_conditions(case), form)
+    a = approximate(curve, 3)
+    for x in (0.0, curve.delta):
+        assert float(a.curve.y(x)) == pytest.approx(float(curve.y(x)), abs=1e-12)
+        assert float(a.curve.angle(x)) == pytest.approx(float(curve.angle(x)), abs=1e-10)  # degrees
+        assert float(a.curve.curvature(x)) == pytest.approx(float(curve.curvature(x)), rel=1e-8, abs=1e-14)
+
+
+def test_control_points_are_nonparametric():
+    curve = design(example_conditions("c"), "bezier")
+    a = approximate(curve, 3)
+    points = a.curve.control_points
+    from easement.kernels import bspline
+
+    np.testing.assert_allclose(points[:, 0], curve.delta * bspline.greville(a.curve.knots, 3), rtol=0, atol=1e-12)
+    assert np.all(np.diff(a.curve.knots) >= 0) and np.all(np.unique(a.curve.knots, return_counts=True)[1][1:-1] == 1)
+
+
+@pytest.mark.parametrize("degree", [1, 2, 4])
+def test_other_degrees(degree):
+    curve = design(example_conditions("e"), "bezier")  # septic
+    a = approximate(curve, degree, 1e-3)
+    assert a.curve.degree == degree
+    assert a.deviation <= 1e-3
+    assert a.deviation == pytest.approx(measured_deviation(curve, a.curve), abs=1e-9)
+
+
+def test_a_curve_of_lower_degree_is_exact():
+    curve = design(example_conditions("c"), "bspline")  # cubic
+    a = approximate(curve, 3)
+    assert a.exact and a.curve is curve and a.deviation == 0.0
+    assert a.describe() == "exact SPLINE of degree 3 (at most 3 asked)"
+    assert approximate(curve, 7).exact
+
+
+def test_describe_names_degree_deviation_and_tolerance():
+    curve = design(example_conditions("c"), "bezier")
+    a = approximate(curve, 3, 1e-4)
+    assert a.describe() == (f"cubic approximation of the degree-5 curve, max deviation {metres(a.deviation)} m "
+                            f"at x = {a.x:.3f} m (tolerance 0.0001 m)")
+
+
+def test_metres():
+    assert metres(4.1037e-05) == "0.000041"
+    assert metres(1.23e-9) == "1.2e-09"
+    assert metres(0.0) == "0"
+
+
+@pytest.mark.parametrize("bad", [0, 8, -3, 3.0, True, "3", None, 10**40])
+def test_bad_degree(bad):
+    with pytest.raises(EasementError, match=r"^max_degree = .* must be a whole number from 1 to 7"):
+        check_max_degree(bad)
+    curve = design(example_conditions("c"), "bezier")
+    with pytest.raises(EasementError, match="max_degree"):
+        approximate(curve, bad)
+
+
+@pytest.mark.parametrize("bad", [0, -1e-4, math.nan, math.inf, "0.1", True, 1e-300, 1e300])
+def test_bad_tolerance(bad):
+    with pytest.raises(EasementError, match=r"^tolerance = "):
+        check_tolerance(bad)
+    curve = design(example_conditions("c"), "bezier")
+    with pytest.raises(EasementError, match=r"^spline_tolerance = "):
+        approximate(curve, 3, bad, name="spline_tolerance")
+
+
+def test_too_tight_a_tolerance_is_refused_with_the_deviation_reached():
+    curve = design(example_conditions("e"), "bezier")
+    with pytest.raises(EasementError, match=r"^tolerance = 1e-09 m is too tight for a cubic approximation of the "
+                                            r"curve \(degree 7, 1030.67 m\): \d+ spans reach only .* m and more than "
+                                            r"40 are not allowed; give a larger tolerance$"):
+        approximate(curve, 3, 1e-9, max_spans=40)
+
+
+def test_no_spans_left():
+    curve = design(example_conditions("c"), "bezier")
+    with pytest.raises(EasementError, match="use up the 50000 spans one drawing may hold"):
+        approximate(curve, 3, 1e-4, max_spans=2, what="transition 9")
+
+
+def test_not_a_curve():
+    with pytest.raises(EasementError, match="not a TransitionCurve"):
+        approximate("c", 3)
+
+
+def test_defaults():
+    assert DEFAULT_TOLERANCE == 1e-4 and MAX_DEGREE == 7
+    assert LIMITS.max_approximation_spans < LIMITS.max_control_points  # an approximation reads back
