@@ -147,12 +147,39 @@ def test_spatial_and_nesting_structure(written):
     assert set(aggregates.RelatedObjects) == {site, alignment}
     assert [r.RelatingStructure for r in alignment.ReferencedInStructures] == [site]
     assert alignment.ContainedInStructure == ()
-    (nest,) = alignment.IsNestedBy
-    assert nest.RelatedObjects == (written.horizontal,)
+    layouts, referents = alignment.IsNestedBy  # the layout, then the stationing (as a route's)
+    assert layouts.RelatedObjects == (written.horizontal,)
+    assert [r.is_a() for r in referents.RelatedObjects] == ["IfcReferent"]
     assert all(s.is_a("IfcAlignmentSegment") for s in written.layout)
     assert [s.DesignParameters.is_a() for s in written.layout] == ["IfcAlignmentHorizontalSegment"] * len(
         written.layout
     )
+
+
+def test_stationing_referent(written):
+    """buildingSMART's rule ALB010: the stationing is an IfcReferent at the start, with Pset_Stationing."""
+    (referent,) = written.model.by_type("IfcReferent")
+    assert referent.PredefinedType == "STATION" and referent.Name == "0+000.000"
+    location = referent.ObjectPlacement.RelativePlacement.Location
+    assert location.DistanceAlong.wrappedValue == 0.0 and location.BasisCurve == written.composite
+    np.testing.assert_array_equal(referent.ObjectPlacement.CartesianPosition.Location.Coordinates,
+                                  [PLACEMENT.easting, PLACEMENT.northing, 0.0])
+    (definition,) = referent.IsDefinedBy
+    assert definition.RelatingPropertyDefinition.Name == "Pset_Stationing"
+    (station,) = definition.RelatingPropertyDefinition.HasProperties
+    assert (station.Name, station.NominalValue.is_a(), station.NominalValue.wrappedValue) == (
+        "Station", "IfcLengthMeasure", 0.0)
+
+
+@pytest.mark.parametrize("station, name", [(1000.0, "1+000.000"), (12345.678, "12+345.678"), (-250.5, "-0+250.500")])
+def test_start_station_referent(tmp_path, station, name):
+    path = tmp_path / "stationed.ifc"
+    write_ifc(path, PlacedCurve(design(reference.example_conditions("c"), "bezier"), PLACEMENT), start_station=station)
+    model = ifcopenshell.open(str(path))  # kept: its instances live as long as it does
+    (referent,) = model.by_type("IfcReferent")
+    (definition,) = referent.IsDefinedBy
+    (value,) = definition.RelatingPropertyDefinition.HasProperties
+    assert (referent.Name, value.NominalValue.wrappedValue) == (name, station)
 
 
 def test_business_logic_and_geometry_agree(written):
@@ -450,6 +477,10 @@ CURVE = design(reference.example_conditions("c"), "bezier")
         ("x.ifc", {"max_segment_length": "long"}, "max_segment_length"),
         ("x.ifc", {"curvature_tolerance": -1e-9}, "curvature_tolerance"),
         ("x.ifc", {"curvature_tolerance": float("inf")}, "curvature_tolerance"),
+        ("x.ifc", {"start_station": float("nan")}, "start_station"),
+        ("x.ifc", {"start_station": "1+000"}, "start_station"),
+        ("x.ifc", {"start_station": True}, "start_station"),
+        ("x.ifc", {"start_station": 1e12}, "start_station"),
     ],
 )
 def test_bad_arguments(tmp_path, name, kwargs, field):
@@ -523,3 +554,78 @@ def test_replaces_an_existing_file(tmp_path):
     assert ifcopenshell.open(str(target)).schema_identifier == "IFC4X3_ADD2"
     assert [p.name for p in tmp_path.iterdir()] == ["x.ifc"]
     assert os.path.getsize(target) > 1000
+
+
+# ------------------------------------------------------------------ reading back
+def test_exact_curve_property_set(written):
+    """The exact data, read with IfcOpenShell's own property-set utility: the curve's doubles, bit for bit."""
+    import ifcopenshell.util.element
+
+    psets = ifcopenshell.util.element.get_psets(written.alignment)
+    data = psets[ifc.CURVE_PSET]
+    curve, p = written.curve, PLACEMENT
+    assert (data["FormatVersion"], data["Form"], data["Degree"]) == (ifc.CURVE_PSET_VERSION, curve.form, curve.degree)
+    assert data["Delta"] == curve.delta
+    assert list(data["Knots"]) == list(curve.knots) and list(data["Ordinates"]) == list(curve.ordinates)
+    assert (data["PlacementEasting"], data["PlacementNorthing"], data["PlacementBearing"]) == (
+        p.easting, p.northing, p.bearing)
+
+
+def test_read_ifc_round_trip(written):
+    read = ifc.read_ifc(written.path)
+    nurbs = written.placed.nurbs()
+    assert read.degree == nurbs.degree
+    np.testing.assert_array_equal(read.knots, nurbs.knots)
+    np.testing.assert_array_equal(read.control_points, nurbs.control_points)
+    assert read.source == f"{written.path}: IfcAlignment {written.placed.name!r}"
+    loaded = ifc.load_ifc(written.path, name=written.placed.name)
+    c = loaded.curve
+    assert (c.form, c.degree, c.delta, loaded.placement) == (written.curve.form, written.curve.degree,
+                                                              written.curve.delta, PLACEMENT)
+    np.testing.assert_array_equal(c.knots, written.curve.knots)
+    np.testing.assert_array_equal(c.ordinates, written.curve.ordinates)
+
+
+def _edit(path: Path, tmp_path: Path, old: str, new: str) -> Path:
+    text = path.read_text(encoding="utf-8")
+    assert old in text, old
+    target = tmp_path / f"edited-{len(list(tmp_path.iterdir()))}.ifc"
+    target.write_text(text.replace(old, new, 1), encoding="utf-8")
+    return target
+
+
+def test_read_ifc_refuses_bad_files(tmp_path):
+    path = tmp_path / "c.ifc"
+    write_ifc(path, PlacedCurve(design(reference.example_conditions("c"), "bspline"), PLACEMENT, name="c"))
+    text = path.read_text(encoding="utf-8")
+    cases = [
+        (_edit(path, tmp_path, "'Easement_TransitionCurve'", "'Other'"), "holds no easement transition"),
+        (_edit(path, tmp_path, "IFCLABEL('bspline')", "IFCLABEL('spline')"), "Form = 'spline' is not known"),
+        (_edit(path, tmp_path, "IFCINTEGER(1)", "IFCINTEGER(7)"), "FormatVersion = 7"),
+    ]
+    for bad, words in cases:
+        with pytest.raises(EasementError, match=words):
+            ifc.read_ifc(bad)
+    # The geometry moved 1 m: the exact curve no longer belongs to it.
+    easting = repr(PLACEMENT.easting)
+    assert text.count(f"({easting},") >= 1
+    moved = _edit(path, tmp_path, f"IFCCARTESIANPOINT(({easting},", f"IFCCARTESIANPOINT(({PLACEMENT.easting + 1!r},")
+    with pytest.raises(EasementError, match=r"geometry's start point is 1 m from the exact curve's .*edited"):
+        ifc.read_ifc(moved)
+    with pytest.raises(EasementError, match="no transition named 'd'; the file holds 'c'"):
+        ifc.read_ifc(path, name="d")
+    with pytest.raises(EasementError, match="does not exist"):
+        ifc.read_ifc(tmp_path / "none.ifc")
+    (tmp_path / "text.ifc").write_text("not an IFC file\n")
+    with pytest.raises(EasementError, match="is not a readable IFC file"):
+        ifc.read_ifc(tmp_path / "text.ifc")
+    with pytest.raises(EasementError, match="is not a file"):
+        ifc.read_ifc(tmp_path)
+
+
+def test_read_ifc_needs_ifcopenshell(tmp_path, monkeypatch):
+    path = tmp_path / "c.ifc"
+    write_ifc(path, CURVE)
+    monkeypatch.setitem(sys.modules, "ifcopenshell", None)
+    with pytest.raises(EasementError, match=r"^reading IFC file .* needs ifcopenshell: pip install 'easement\[ifc\]'$"):
+        ifc.read_ifc(path)

@@ -85,6 +85,14 @@ Transition codes
   the closing segment is ``DISCONTINUOUS`` (express rule
   ``IfcCompositeCurve.CurveContinuous``: exactly one in an open curve).
 
+Exact transitions
+-----------------
+The first ``IfcAlignmentSegment`` of each transition carries the property
+set ``Easement_TransitionCurve`` (:meth:`~easement.io.ifc.IfcBuilder.curve_pset`):
+the element's curve and placement bit for bit, its ``Element`` name
+(``"element 3"``, as LandXML names it) and ``Reverse``;
+:func:`easement.io.ifc.read_ifc` reads any of them by that name.
+
 Representations and stationing
 ------------------------------
 Horizontal only: ``Axis``/``Curve2D`` with the ``IfcCompositeCurve``.  With
@@ -93,7 +101,8 @@ with the ``IfcCompositeCurve`` and ``Axis``/``Curve3D`` with the
 ``IfcGradientCurve`` whose ``BaseCurve`` it is.  The start station is an
 ``IfcReferent`` (``PredefinedType`` ``STATION``) at distance along 0 on the
 composite curve (``IfcLinearPlacement``, with the start point as its
-Cartesian position), nested in the alignment, with ``Pset_Stationing.Station``.
+Cartesian position), nested in the alignment, with ``Pset_Stationing.Station``
+(:meth:`~easement.io.ifc.IfcBuilder.station_referent`, as a single transition's).
 """
 
 from __future__ import annotations
@@ -106,7 +115,6 @@ from typing import NamedTuple
 import numpy as np
 
 from ..alignment.elements import CircularArc, Line, Transition
-from ..alignment.stationing import format_station
 from ..checks import positive
 from ..errors import EasementError
 from ..placement import PlacedCurve, Placement
@@ -477,7 +485,7 @@ def _model(ifcopenshell, horizontal, profile, plan, levels, project_name, alignm
 
     # Horizontal: business logic and geometry, segment by segment, then the closing segment.
     layout_h = b.root("IfcAlignmentHorizontal", Name=f"{alignment_name} horizontal")
-    curves, logic = [], []
+    curves, logic, described = [], [], set()
     for i, seg in enumerate(plan):
         if seg.kind == "LINE":
             geometry = b.line_segment(seg.start_point, seg.start_direction, seg.length, seg.transition)
@@ -498,6 +506,10 @@ def _model(ifcopenshell, horizontal, profile, plan, levels, project_name, alignm
                                 StartPoint=geometry.Placement.Location, StartDirection=seg.start_direction,
                                 StartRadiusOfCurvature=seg.start_radius, EndRadiusOfCurvature=seg.end_radius,
                                 SegmentLength=seg.length, PredefinedType=seg.kind)))
+        if seg.kind == "CUBIC" and seg.element not in described:  # a transition's exact data, on its first segment
+            described.add(seg.element)
+            element = horizontal.geometry[seg.element]
+            b.curve_pset(logic[-1], element.placed, element=f"element {seg.element}", reverse=element.reverse)
     end = horizontal.geometry[-1]
     end_direction = _reduce(end.end_direction)
     closing = b.line_segment(end.end_point, end_direction, 0.0, "DISCONTINUOUS")
@@ -557,22 +569,8 @@ def _model(ifcopenshell, horizontal, profile, plan, levels, project_name, alignm
     alignment.Representation = f.create_entity("IfcProductDefinitionShape", Representations=tuple(representations))
 
     # The start station: an IfcReferent at distance along 0 on the composite curve.
-    start_point = horizontal.geometry[0].start_point
-    linear = f.create_entity(
-        "IfcLinearPlacement",
-        RelativePlacement=f.create_entity("IfcAxis2PlacementLinear", Location=f.create_entity(
-            "IfcPointByDistanceExpression", DistanceAlong=b.length(0.0), BasisCurve=composite)),
-        CartesianPosition=f.create_entity("IfcAxis2Placement3D", Location=f.create_entity(
-            "IfcCartesianPoint", Coordinates=(float(start_point[0]), float(start_point[1]),
-                                              float(profile.elevation(horizontal.start_station))
-                                              if profile is not None else 0.0))),
-    )
-    referent = b.root("IfcReferent", Name=format_station(horizontal.start_station),
-                      Description="start station of the alignment", ObjectPlacement=linear, PredefinedType="STATION")
-    station = f.create_entity("IfcPropertySingleValue", Name="Station",
-                              NominalValue=f.create_entity("IfcLengthMeasure", float(horizontal.start_station)))
-    pset = b.root("IfcPropertySet", Name="Pset_Stationing", HasProperties=(station,))
-    b.root("IfcRelDefinesByProperties", RelatedObjects=(referent,), RelatingPropertyDefinition=pset)
+    elevation = float(profile.elevation(horizontal.start_station)) if profile is not None else 0.0
+    referent = b.station_referent(composite, horizontal.geometry[0].start_point, horizontal.start_station, elevation)
 
     # Relationships: project ⊃ {site, alignment}; alignment nests its layouts (horizontal first) and,
     # in a second nest, its referents; each layout nests its segments in order.

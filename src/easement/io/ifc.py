@@ -4,7 +4,7 @@ r"""IFC 4.3 alignments: a placed transition curve as an ``IfcAlignment`` (IFC4X3
 4.3 horizontal alignment whose geometry is the transition **exactly**: one
 ``IfcPolynomialCurve`` per polynomial span (or piece of one).  It uses
 IfcOpenShell, an optional dependency (``pip install 'easement[ifc]'``),
-imported only when a file is written.  :func:`horizontal_segments` computes
+imported only when a file is written or read.  :func:`horizontal_segments` computes
 what goes into the file (design parameters and polynomial coefficients of
 every segment) without IfcOpenShell.
 
@@ -35,6 +35,21 @@ What the file holds
   (positive: turning left; 0: infinite), arc length, and the predefined
   type ``CUBIC`` (see below); the last is a ``LINE`` of length 0 at the end
   point, with the end direction.
+* Stationing: an ``IfcReferent`` (``PredefinedType`` ``STATION``) at
+  distance along 0 on the composite curve (``IfcLinearPlacement``, with the
+  start point as its Cartesian position), nested in the alignment in a
+  second ``IfcRelNests``, named by the start station (``0+000.000``) and
+  with ``Pset_Stationing.Station`` = ``start_station`` (m), as
+  :mod:`easement.io.alignment_ifc` writes a route's (buildingSMART's rule
+  ALB010 wants an alignment's stationing stated so).
+* Exact data: the property set :data:`CURVE_PSET` (``Easement_TransitionCurve``)
+  of the alignment holds the curve and its placement as easement defines
+  them (form, degree, Δ, knots, ordinates, easting, northing, bearing:
+  :meth:`IfcBuilder.curve_pset`), every number as the double it is.
+  :func:`read_ifc` and :func:`load_ifc` read it back bit for bit (and
+  check it against the geometry), so that ``easement analyze`` takes the
+  files easement writes; the geometry below stays the authoritative shape
+  for every other reader.
 * Geometry: the alignment's ``Axis``/``Curve2D`` representation is an
   ``IfcCompositeCurve`` with one ``IfcCurveSegment`` per segment plus the
   zero-length ``IfcLine`` segment that IFC 4.3 alignments end with.  A
@@ -79,6 +94,7 @@ shape.  Each segment's ``Description`` says so.
 from __future__ import annotations
 
 import math
+import numbers
 import os
 from pathlib import Path
 from typing import NamedTuple
@@ -88,11 +104,17 @@ import numpy as np
 from ..curves import TransitionCurve
 from ..checks import positive
 from ..errors import EasementError
+from ..limits import check_magnitude, shown
 from ..placement import PlacedCurve, as_placed
 from .atomic import atomic_path
 
 __all__ = [
     "write_ifc",
+    "read_ifc",
+    "load_ifc",
+    "CURVE_PSET",
+    "CURVE_PSET_VERSION",
+    "MATCH_TOLERANCE",
     "horizontal_segments",
     "HorizontalSegment",
     "IfcBuilder",
@@ -114,6 +136,15 @@ PRECISION = 1e-6
 
 #: Most segments :func:`horizontal_segments` makes (a guard against a tiny ``max_segment_length``).
 MAX_SEGMENTS = 10_000
+
+#: Name of the property set that holds a transition's exact data (a custom set: not ``Pset_``).
+CURVE_PSET = "Easement_TransitionCurve"
+
+#: Version of that property set's contents.
+CURVE_PSET_VERSION = 1
+
+#: Largest accepted distance (m) between the exact curve's ends and the geometry's, on reading.
+MATCH_TOLERANCE = 1e-3
 
 _CONTINUITY = {0: "CONTINUOUS", 1: "CONTSAMEGRADIENT", 2: "CONTSAMEGRADIENTSAMECURVATURE"}
 
@@ -181,6 +212,14 @@ def _tolerance(value) -> float:
     return number
 
 
+
+
+def _station(value) -> float:
+    """A start station in m: a finite real number within easement's range (:mod:`easement.limits`)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
+        raise EasementError(f"start_station = {shown(value)} must be a finite number in m")
+    check_magnitude("start_station", value)
+    return float(value)
 
 
 def _ifc_radius(kappa: float, tolerance: float) -> float:
@@ -355,6 +394,7 @@ def write_ifc(
     crs_name: str | None = None,
     max_segment_length: float | None = 200.0,
     curvature_tolerance: float = 1e-12,
+    start_station: float = 0.0,
 ) -> None:
     """Write a placed transition curve to an IFC 4.3 file as an exact horizontal alignment.
 
@@ -382,6 +422,9 @@ def write_ifc(
     curvature_tolerance : float
         Curvatures of magnitude at most this many 1/m count as zero
         (:func:`horizontal_segments`).
+    start_station : float
+        Station of the start point, m: the ``IfcReferent`` of the stationing
+        (``Pset_Stationing.Station``).
 
     Raises
     ------
@@ -396,10 +439,12 @@ def write_ifc(
     project_name = _name("project_name", project_name)
     alignment_name = _name("alignment_name", alignment_name, optional=True) or _name("placed.name", placed.name)
     crs_name = _name("crs_name", crs_name, optional=True)
+    station = _station(start_station)
     segments = horizontal_segments(placed, max_segment_length, curvature_tolerance)
     ifcopenshell = require_ifcopenshell()
     try:
-        model = _model(ifcopenshell, placed, segments, project_name, alignment_name, crs_name, target.name)
+        model = _model(ifcopenshell, placed, segments, project_name, alignment_name, crs_name, target.name,
+                       station)
         text = model.to_string()
     except (RuntimeError, ValueError, TypeError) as err:  # ifcopenshell's own errors, wrapped
         raise EasementError(f"cannot build the IFC model for {os.fspath(path)!r}: {err}") from None
@@ -547,13 +592,84 @@ class IfcBuilder:
             ParentCurve=parent,
         )
 
+    def station_referent(self, basis_curve, start_point, station: float, elevation: float = 0.0):
+        """The ``IfcReferent`` of the start station, at distance along 0 on ``basis_curve``.
+
+        IFC 4.3 states an alignment's stationing with referents (buildingSMART
+        rule ALB010 warns about an alignment without one): ``PredefinedType``
+        ``STATION``, an ``IfcLinearPlacement`` at ``DistanceAlong`` 0 on the
+        horizontal ``IfcCompositeCurve`` with ``start_point`` (E, N, m) and
+        ``elevation`` (m) as its Cartesian position, named by the station
+        (``1+000.000``) and carrying ``Pset_Stationing.Station`` =
+        ``station`` (m).  The caller nests it in the alignment.
+        """
+        from ..alignment.stationing import format_station
+
+        f = self.file
+        linear = f.create_entity(
+            "IfcLinearPlacement",
+            RelativePlacement=f.create_entity("IfcAxis2PlacementLinear", Location=f.create_entity(
+                "IfcPointByDistanceExpression", DistanceAlong=self.length(0.0), BasisCurve=basis_curve)),
+            CartesianPosition=f.create_entity("IfcAxis2Placement3D", Location=f.create_entity(
+                "IfcCartesianPoint", Coordinates=(float(start_point[0]), float(start_point[1]), float(elevation)))),
+        )
+        referent = self.root("IfcReferent", Name=format_station(station), Description="start station of the alignment",
+                             ObjectPlacement=linear, PredefinedType="STATION")
+        value = f.create_entity("IfcPropertySingleValue", Name="Station",
+                                NominalValue=f.create_entity("IfcLengthMeasure", float(station)))
+        pset = self.root("IfcPropertySet", Name="Pset_Stationing", HasProperties=(value,))
+        self.root("IfcRelDefinesByProperties", RelatedObjects=(referent,), RelatingPropertyDefinition=pset)
+        return referent
+
+    def curve_pset(self, product, placed: PlacedCurve, element: str | None = None, reverse: bool | None = None):
+        """Attach :data:`CURVE_PSET`, the exact curve and placement of a transition, to ``product``.
+
+        Properties: ``FormatVersion`` (:data:`CURVE_PSET_VERSION`), ``Form``,
+        ``Degree``, ``Delta`` (m), ``Knots`` (the full clamped vector on
+        [0, 1]), ``Ordinates`` (m, the local frame), ``PlacementEasting``,
+        ``PlacementNorthing`` (m) and ``PlacementBearing`` (degrees clockwise
+        from grid north of local +x, an ``IfcReal``: the project's angle unit
+        is the radian), every number as the double it is; for a transition
+        of a route also ``Element`` (``"element 3"``, as LandXML names it)
+        and ``Reverse`` (travelled from x = Δ back to 0).
+        """
+        f = self.file
+        curve, p = placed.curve, placed.placement
+
+        def single(name, kind, value, description=None):
+            text = {} if description is None else {"Specification": description}
+            return f.create_entity("IfcPropertySingleValue", Name=name, NominalValue=f.create_entity(kind, value),
+                                   **text)
+
+        def listed(name, kind, values, description):
+            return f.create_entity("IfcPropertyListValue", Name=name, Specification=description,
+                                   ListValues=tuple(f.create_entity(kind, float(v)) for v in values))
+
+        properties = [
+            single("FormatVersion", "IfcInteger", CURVE_PSET_VERSION),
+            single("Form", "IfcLabel", curve.form),
+            single("Degree", "IfcInteger", int(curve.degree)),
+            single("Delta", "IfcLengthMeasure", float(curve.delta), "abscissa of the end point in the local frame"),
+            listed("Knots", "IfcReal", curve.knots, "full clamped knot vector on [0, 1]"),
+            listed("Ordinates", "IfcLengthMeasure", curve.ordinates, "control-point ordinates in the local frame"),
+            single("PlacementEasting", "IfcLengthMeasure", float(p.easting), "start of the local frame"),
+            single("PlacementNorthing", "IfcLengthMeasure", float(p.northing), "start of the local frame"),
+            single("PlacementBearing", "IfcReal", float(p.bearing), "degrees clockwise from grid north of local +x"),
+        ]
+        if element is not None:
+            properties += [single("Element", "IfcLabel", element), single("Reverse", "IfcBoolean", bool(reverse))]
+        pset = self.root("IfcPropertySet", Name=CURVE_PSET, Description="the exact transition curve (easement)",
+                         HasProperties=tuple(properties))
+        self.root("IfcRelDefinesByProperties", RelatedObjects=(product,), RelatingPropertyDefinition=pset)
+        return pset
+
     def finish(self, alignment) -> None:
         """Project ⊃ {site, alignment} (``IfcRelAggregates``); the site references the alignment."""
         self.root("IfcRelAggregates", RelatingObject=self.project, RelatedObjects=(self.site, alignment))
         self.root("IfcRelReferencedInSpatialStructure", RelatingStructure=self.site, RelatedElements=(alignment,))
 
 
-def _model(ifcopenshell, placed, segments, project_name, alignment_name, crs_name, file_name):
+def _model(ifcopenshell, placed, segments, project_name, alignment_name, crs_name, file_name, start_station):
     """The IFC model (an ``ifcopenshell.file``) of the placed curve and its segments."""
     b = IfcBuilder(ifcopenshell, file_name, project_name, crs_name)
     f = b.file
@@ -628,10 +744,258 @@ def _model(ifcopenshell, placed, segments, project_name, alignment_name, crs_nam
         Items=(f.create_entity("IfcCompositeCurve", Segments=tuple(curve_segments), SelfIntersect=False),),
     )
     alignment.Representation = f.create_entity("IfcProductDefinitionShape", Representations=(axis,))
+    referent = b.station_referent(axis.Items[0], placed.point(0.0), start_station)
+    b.curve_pset(alignment, placed)
 
     # Relationships: project ⊃ {site, alignment}; site references the alignment;
-    # alignment nests its horizontal layout, which nests the segments in order.
+    # alignment nests its horizontal layout and, in a second nest, its referent;
+    # the layout nests the segments in order.
     b.finish(alignment)
     b.root("IfcRelNests", RelatingObject=alignment, RelatedObjects=(horizontal,))
+    b.root("IfcRelNests", RelatingObject=alignment, RelatedObjects=(referent,))
     b.root("IfcRelNests", RelatingObject=horizontal, RelatedObjects=tuple(layout_segments))
     return f
+
+
+# ------------------------------------------------------------------- reading
+class _Found(NamedTuple):
+    """One transition of a file, with the product its property set describes."""
+
+    label: str          # what ``name=`` matches: the alignment's name, or the route element's
+    product: object     # the IfcAlignment (single transition) or the route's IfcAlignmentSegment
+    values: dict        # property name → value (a float, int, str, bool or tuple of floats)
+
+
+def _open(path, limits):
+    """The ``ifcopenshell.file`` of ``path`` and its name for messages; :class:`FormatError` if it cannot be read."""
+    from ..errors import FormatError
+
+    name = str(os.fspath(path))
+    file = Path(name)
+    if not file.exists():
+        raise FormatError(f"IFC file {name!r} does not exist")
+    if not file.is_file():
+        raise FormatError(f"IFC file {name!r} is not a file")
+    size = file.stat().st_size
+    if size > limits.max_file_bytes:
+        raise FormatError(f"IFC file {name!r} is {size} bytes; easement reads files of at most "
+                          f"{limits.max_file_bytes} bytes")
+    try:
+        import ifcopenshell
+    except ImportError:
+        raise FormatError(f"reading IFC file {name!r} needs ifcopenshell: pip install 'easement[ifc]'") from None
+    try:
+        model = ifcopenshell.open(name)
+    except (ifcopenshell.Error, RuntimeError, OSError, ValueError) as err:
+        detail = " ".join(str(err).split()) or type(err).__name__
+        raise FormatError(f"{name!r} is not a readable IFC file: {detail}") from None
+    if not model.schema_identifier.upper().startswith("IFC4X3"):
+        raise FormatError(f"{name!r} is an {model.schema_identifier} file; easement reads IFC 4.3 (IFC4X3) "
+                          "alignments")
+    return model, name
+
+
+def _value(prop):
+    if prop.is_a("IfcPropertyListValue"):
+        return tuple(v.wrappedValue for v in (prop.ListValues or ()))
+    if prop.is_a("IfcPropertySingleValue") and prop.NominalValue is not None:
+        return prop.NominalValue.wrappedValue
+    return None
+
+
+def _transitions(model) -> list[_Found]:
+    """Every product carrying :data:`CURVE_PSET`, in the order of the file."""
+    found = []
+    for rel in model.by_type("IfcRelDefinesByProperties"):
+        pset = rel.RelatingPropertyDefinition
+        if not (pset.is_a("IfcPropertySet") and pset.Name == CURVE_PSET):
+            continue
+        values = {prop.Name: _value(prop) for prop in pset.HasProperties or ()}
+        for product in rel.RelatedObjects:
+            label = values.get("Element") if isinstance(values.get("Element"), str) else product.Name
+            found.append(_Found(str(label or "transition"), product, values))
+    return found
+
+
+def _number(values: dict, key: str, where: str) -> float:
+    from ..errors import FormatError
+
+    value = values.get(key)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise FormatError(f"{where}: property {key} = {shown(value)} must be a finite number")
+    return float(value)
+
+
+def _numbers(values: dict, key: str, where: str, most: int) -> np.ndarray:
+    from ..errors import FormatError
+
+    value = values.get(key)
+    if not isinstance(value, tuple) or len(value) > most:
+        size = "missing" if value is None else f"{len(value)} values" if isinstance(value, tuple) else shown(value)
+        raise FormatError(f"{where}: property {key} must be a list of at most {most} numbers, not {size}")
+    if not all(isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in value):
+        raise FormatError(f"{where}: property {key} must hold finite numbers")
+    return np.array(value, dtype=float)
+
+
+def _placed(found: _Found, source: str, limits):
+    """The transition of ``found`` rebuilt (forwards) and checked against the file's geometry."""
+    from ..construct import FORMS
+    from ..errors import FormatError
+    from ..placement import Placement
+
+    where = f"{source}: {CURVE_PSET} of {found.product.is_a()} {found.label!r}"
+    values = found.values
+    version = values.get("FormatVersion")
+    if version != CURVE_PSET_VERSION:
+        raise FormatError(f"{where}: FormatVersion = {shown(version)}; this easement reads version "
+                          f"{CURVE_PSET_VERSION}")
+    form = values.get("Form")
+    if form not in FORMS:
+        raise FormatError(f"{where}: Form = {shown(form)} is not known; valid forms: {', '.join(map(repr, FORMS))}")
+    degree = values.get("Degree")
+    if isinstance(degree, bool) or not isinstance(degree, int) or not 1 <= degree <= limits.max_degree:
+        raise FormatError(f"{where}: Degree = {shown(degree)} must be a whole number from 1 to {limits.max_degree}")
+    knots = _numbers(values, "Knots", where, limits.max_knots)
+    ordinates = _numbers(values, "Ordinates", where, limits.max_control_points)
+    reverse = values.get("Reverse", False)
+    if not isinstance(reverse, bool):
+        raise FormatError(f"{where}: Reverse = {shown(reverse)} must be true or false")
+    try:
+        curve = TransitionCurve(form, degree, _number(values, "Delta", where), knots, ordinates)
+        placement = Placement(_number(values, "PlacementEasting", where), _number(values, "PlacementNorthing", where),
+                              _number(values, "PlacementBearing", where))
+    except EasementError as error:
+        if isinstance(error, FormatError):
+            raise
+        raise FormatError(f"{where}: {error}") from None
+    if reverse:  # in the direction of travel, as the geometry runs (and LandXML and DXF give a route's)
+        from ..alignment.elements import Transition
+
+        forward = Transition(PlacedCurve(curve, placement), True).forward().placed
+        curve, placement = forward.curve, forward.placement
+    placed = PlacedCurve(curve, placement, found.label)
+    ends = placed.point([0.0, curve.delta])
+    for what, want, got in (("start", ends[0], _start_of(found.product)), ("end", ends[1], _end_of(found.product))):
+        if got is None:
+            continue
+        gap = math.hypot(*(np.asarray(got[:2], dtype=float) - want))
+        if not gap <= MATCH_TOLERANCE:
+            raise FormatError(f"{where}: the geometry's {what} point is {gap:.6g} m from the exact curve's "
+                              f"(tolerance {MATCH_TOLERANCE:g} m): the file was edited after easement wrote it")
+    return placed
+
+
+def _composite(alignment):
+    """The horizontal ``IfcCompositeCurve`` of an alignment's representations (the base of a gradient curve)."""
+    for rep in (alignment.Representation.Representations if alignment.Representation else ()):
+        for item in rep.Items:
+            if item.is_a("IfcGradientCurve"):
+                return item.BaseCurve
+            if item.is_a("IfcCompositeCurve"):
+                return item
+    return None
+
+
+def _start_of(product):
+    if product.is_a("IfcAlignmentSegment"):
+        return product.DesignParameters.StartPoint.Coordinates
+    composite = _composite(product)
+    return None if composite is None else composite.Segments[0].Placement.Location.Coordinates
+
+
+def _end_of(product):
+    if product.is_a("IfcAlignmentSegment"):
+        return None  # the start is checked; the element's end lies in a later segment
+    composite = _composite(product)
+    return None if composite is None else composite.Segments[-1].Placement.Location.Coordinates
+
+
+def load_ifc(path: str | os.PathLike, name: str | None = None, *, limits=None) -> PlacedCurve:
+    """The exact placed transition of an IFC file written by easement.
+
+    Reads :func:`write_ifc`'s files (the :data:`CURVE_PSET` of the
+    ``IfcAlignment``) and :func:`~easement.io.alignment_ifc.write_alignment_ifc`'s
+    (one on the first ``IfcAlignmentSegment`` of each transition), and
+    checks the curve against the geometry: its start (and, for a single
+    transition, its end) must be where the ``IfcCompositeCurve`` starts and
+    ends, to :data:`MATCH_TOLERANCE`.  IfcOpenShell is imported here (``pip
+    install 'easement[ifc]'``).
+
+    Parameters
+    ----------
+    path : path-like
+    name : str, optional
+        Which transition, when the file holds several: the alignment's name
+        (single transition) or the route element's, ``"element 3"`` (as
+        :func:`~easement.io.landxml.read_landxml` names them).  Default: the
+        first in the file.
+    limits : Limits, optional
+        Bounds on the file's size and the curve's degree, knots and control
+        points; default :data:`easement.limits.LIMITS`.
+
+    Returns
+    -------
+    PlacedCurve
+        Knots, ordinates and placement bit for bit, named by its label; a
+        route's exit transition (``Reverse``) in the direction of travel, as
+        its geometry runs
+        (:meth:`~easement.alignment.elements.Transition.forward`).
+
+    Raises
+    ------
+    FormatError
+        Missing, unreadable or too large file, not IFC 4.3, ifcopenshell
+        missing, no easement transition in it (or none of that ``name``), a
+        bad property, or geometry that does not match the curve.
+    """
+    return _load(path, name, limits)[0]
+
+
+def read_ifc(path: str | os.PathLike, name: str | None = None, *, limits=None):
+    """The exact NURBS of an IFC file written by easement, in map coordinates (see :func:`load_ifc`).
+
+    Returns
+    -------
+    SplineData
+        ``degree``, full ``knots`` on [0, 1], ``control_points`` ``(N + 1, 2)``
+        (easting, northing, m), unit ``weights``; ``source`` names the file
+        and the transition, and says how many there are when the file holds
+        several and none was named.
+    """
+    from .nurbs import SplineData
+
+    placed, source = _load(path, name, limits)
+    nurbs = placed.nurbs()
+    return SplineData(nurbs.degree, nurbs.knots, nurbs.control_points, nurbs.weights, source=source)
+
+
+def _load(path, name, limits):
+    from ..errors import FormatError
+    from ..limits import LIMITS
+
+    limits = LIMITS if limits is None else limits
+    if name is not None and (not isinstance(name, str) or not name.strip()):
+        raise FormatError(f"name = {shown(name)} must be the non-empty name of a transition in the file, or None")
+    model, source = _open(path, limits)
+    found = _transitions(model)
+    if not found:
+        raise FormatError(f"{source!r} holds no easement transition (no {CURVE_PSET} property set): not written "
+                          "by easement, or re-saved by a program that dropped it")
+    labels = [f.label for f in found]
+    listed = ", ".join(shown(label) for label in labels[:8]) + (
+        f" and {len(labels) - 8} more" if len(labels) > 8 else "")
+    note = ""
+    if name is None:
+        chosen = found[0]
+        if len(found) > 1:
+            note = f" (the first of {len(found)} transitions: {listed}; name= picks another)"
+    else:
+        matches = [f for f in found if f.label == name]
+        if not matches:
+            raise FormatError(f"{source!r}: no transition named {shown(name)}; the file holds {listed}")
+        if len(matches) > 1:
+            raise FormatError(f"{source!r}: {len(matches)} transitions are named {shown(name)}")
+        chosen = matches[0]
+    placed = _placed(chosen, repr(source), limits)
+    return placed, f"{source}: {chosen.product.is_a()} {chosen.label!r}{note}"
