@@ -316,10 +316,13 @@ def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAP
 
     @app.exception_handler(RequestValidationError)
     async def _validation_error(request: Request, error: RequestValidationError):
-        errors = service.strict_json(json.loads(json.dumps(error.errors(), default=str)))
-        for entry in errors:  # a long input value is quoted by its start, as in every message
-            if "input" in entry:
-                entry["input"] = shown(entry["input"]) if not isinstance(entry["input"], (dict, list)) else None
+        errors = []
+        for entry in error.errors():
+            entry = dict(entry)
+            value = entry.pop("input", None)  # may be long or deeply nested: quoted by its start, never walked
+            entry["input"] = None if value is None or isinstance(value, (dict, list)) else shown(value)
+            errors.append(entry)
+        errors = service.strict_json(json.loads(json.dumps(errors, default=str)))
         first = errors[0] if errors else {"loc": ["body"], "msg": "invalid request"}
         loc = [str(part) for part in first.get("loc", ())]
         where = ".".join(loc[1:]) if loc[:1] == ["body"] else ".".join(loc)
