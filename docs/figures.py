@@ -10,12 +10,12 @@ that easement designs here through its public API:
     diagram κ (1/m) over the station (m): 0 on the tangents, rising through
     the entry transition to 1/R on the arc and back to 0 through the exit.
 ``conventions.png``
-    The sign conventions.  Left: the paper's case b (Table 3: Δ = 500 m,
-    θ0 = 45°, R0 = −1000 m, yn = 250 m, θn = 26.57°) in its local frame — x
-    along the chord from the start to x = Δ, y up, the tangent angle θ
-    counter-clockwise from +x, κ < 0 (R < 0) where the graph is concave and
-    turns right, κ > 0 (R > 0) where it is convex and turns left, the
-    inflection between.  Right: the same curve placed on the map with a
+    The sign conventions.  Left: a reverse curve of the paper's case c (G2
+    at both ends: Δ = 500 m, θ0 = 50°, R0 = −500 m, yn = 0, θn = −20°,
+    Rn = 300 m) in its local frame — x along the chord from the start to
+    x = Δ, y up, the tangent angle θ counter-clockwise from +x (θn < 0 is
+    clockwise), κ < 0 (R < 0) where the graph is concave and turns right,
+    κ > 0 (R > 0) where it is convex and turns left, the inflection between.  Right: the same curve placed on the map with a
     spec's ``[place]`` (easting, northing of the start, bearing of local +x
     clockwise from grid north), its stations (arc length from the start) and
     the sign of an offset (left positive).
@@ -42,7 +42,7 @@ from easement import EndCondition, design, preset  # noqa: E402
 from easement.alignment import format_station, load_alignment_spec  # noqa: E402
 from easement.placement import Placement  # noqa: E402
 
-__all__ = ["TUTORIAL", "transition_figure", "conventions_figure", "case_b", "main"]
+__all__ = ["TUTORIAL", "transition_figure", "conventions_figure", "reverse_curve", "main"]
 
 #: The tutorial's alignment spec, drawn by :func:`transition_figure`.
 TUTORIAL = ROOT / "examples" / "tutorial.toml"
@@ -50,8 +50,11 @@ TUTORIAL = ROOT / "examples" / "tutorial.toml"
 #: Dots per inch of the PNG files.
 DPI = 100
 
-#: Where :func:`conventions_figure` places the case b curve: start (E, N) in m and bearing of local +x in degrees.
-PLACE = Placement(easting=5000.0, northing=3000.0, bearing=60.0)
+#: Where :func:`conventions_figure` places the reverse curve: start (E, N) in m and bearing of local +x in degrees.
+PLACE = Placement(easting=5000.0, northing=3000.0, bearing=70.0)
+
+#: Station (m from the start) where :func:`conventions_figure` shows the sign of an offset.
+OFFSET_STATION = 250.0
 
 _COLOURS = {"line": "0.35", "transition": "tab:blue", "arc": "tab:red"}
 
@@ -62,17 +65,18 @@ def _figure(width_in: float, height_in: float):
     return Figure(figsize=(width_in, height_in), dpi=DPI, layout="constrained")
 
 
-def case_b():
-    """The paper's case b (Table 3, Fig. 5) as a Bézier quartic: the curve of the conventions figure.
+def reverse_curve():
+    """The curve of the conventions figure: a reverse curve of the paper's case c, as a Bézier quintic.
 
     Returns
     -------
     TransitionCurve
-        Δ = 500 m; start y0 = 0 m, θ0 = 45°, R0 = −1000 m; end yn = 250 m,
-        θn = atan(1/2) = 26.565°.
+        Δ = 500 m; start y0 = 0 m, θ0 = 50°, R0 = −500 m (turning right);
+        end yn = 0 m (so x runs along the chord), θn = −20°, Rn = 300 m
+        (turning left).
     """
-    return design(preset("b", 500.0, EndCondition.make(angle=45.0, radius=-1000.0),
-                         EndCondition.make(y=250.0, angle=math.degrees(math.atan(0.5)))), "bezier")
+    return design(preset("c", 500.0, EndCondition.make(angle=50.0, radius=-500.0),
+                         EndCondition.make(y=0.0, angle=-20.0, radius=300.0)), "bezier")
 
 
 def transition_figure(spec_path=TUTORIAL, *, comb_length_m: float = 60.0, step_m: float = 1.0):
@@ -161,7 +165,7 @@ def _arc(axes, centre, radius, start_deg, end_deg, **style):
 
 
 def conventions_figure():
-    """The sign conventions, drawn on the paper's case b (:func:`case_b`).
+    """The sign conventions, drawn on :func:`reverse_curve`.
 
     Returns
     -------
@@ -170,50 +174,54 @@ def conventions_figure():
         the inflection and Δ.  Right: the curve placed with :data:`PLACE` in map
         coordinates (E, N in m) with the bearing, stations and offset sign.
     """
-    curve = case_b()
+    curve = reverse_curve()
     delta = curve.delta
     x = np.linspace(0.0, delta, 401)
     y = curve.y(x)
     k = curve.curvature(x)
     (inflection,) = curve.inflections()
 
-    figure = _figure(10.0, 4.6)
-    local, plan = figure.subplots(1, 2, width_ratios=[1.0, 1.0])
+    figure = _figure(9.0, 7.8)
+    local, plan = figure.subplots(2, 1, height_ratios=[1.0, 1.25])
 
     # ---- local frame
+    scale = 45.0 / float(np.abs(k).max())  # the longest comb tooth is 45 m
     for mask, colour, text, where in ((x <= inflection, "tab:orange", "κ < 0, R < 0: concave,\nturns right (clockwise)",
-                                       (300.0, 75.0)),
-                                      (x >= inflection, "tab:green", "κ > 0, R > 0: convex,\nturns left", (330.0, 300.0))):
+                                       (20.0, 185.0)),
+                                      (x >= inflection, "tab:green", "κ > 0, R > 0:\nconvex, turns left",
+                                       (515.0, 95.0))):
         local.plot(x[mask], y[mask], color=colour, lw=2.4)
-        base, tips = curve.comb(x[mask][::8], scale=4.0e4)
+        base, tips = curve.comb(x[mask][::6], scale=scale)
         local.plot(np.stack([base[:, 0], tips[:, 0]]), np.stack([base[:, 1], tips[:, 1]]), color=colour, lw=0.6)
         local.text(*where, text, fontsize=8.5, color=colour)
     local.plot(inflection, curve.y(inflection), "ko", ms=4)
     local.annotate(f"inflection, κ = 0\n(x = {inflection:.1f} m)", (inflection, curve.y(inflection)),
-                   xytext=(-4, -30), textcoords="offset points", fontsize=8.5, ha="center")
-    local.annotate("", (delta * 1.12, 0), (0, 0), arrowprops={"arrowstyle": "->", "lw": 1.2})
-    local.annotate("", (0, delta * 0.7), (0, 0), arrowprops={"arrowstyle": "->", "lw": 1.2})
-    local.text(delta * 1.12, -12, "+x", ha="right", va="top", fontsize=10)
-    local.text(10, delta * 0.7, "+y", va="top", fontsize=10)
-    local.plot([delta, delta], [0, y[-1]], color="0.6", lw=0.7, ls=":")
-    local.annotate("", (delta, -30), (0, -30), arrowprops={"arrowstyle": "<->", "lw": 0.8, "color": "0.3"})
-    local.text(delta / 2, -38, f"Δ = {delta:.0f} m: x of the end point", ha="center", va="top", fontsize=8.5)
+                   xytext=(10, 4), textcoords="offset points", fontsize=8.5, ha="left")
+    local.annotate("", (delta * 1.3, 0), (0, 0), arrowprops={"arrowstyle": "->", "lw": 1.2})
+    local.annotate("", (0, 235.0), (0, 0), arrowprops={"arrowstyle": "->", "lw": 1.2})
+    local.text(delta * 1.3, 8, "+x", ha="right", va="bottom", fontsize=10)
+    local.text(10, 235.0, "+y", va="top", fontsize=10)
+    local.annotate("", (delta, -75), (0, -75), arrowprops={"arrowstyle": "<->", "lw": 0.8, "color": "0.3"})
+    local.plot([delta, delta], [-85, 0], color="0.6", lw=0.7, ls=":")
+    local.text(delta / 2, -82, f"Δ = {delta:.0f} m along the chord (y0 = yn = 0)", ha="center", va="top",
+               fontsize=8.5)
     theta0 = float(curve.angle(0.0))
     local.plot([0, 120 * math.cos(math.radians(theta0))], [0, 120 * math.sin(math.radians(theta0))],
                color="0.3", lw=0.8, ls="--")
-    _arc(local, (0, 0), 85, 0, theta0, color="0.2", lw=1.0)
-    local.text(95, 8, f"θ0 = {theta0:.0f}° (tangent angle,\ncounter-clockwise from +x)", fontsize=8)
+    _arc(local, (0, 0), 70, 0, theta0, color="0.2", lw=1.0)
+    local.text(80, 6, f"θ0 = {theta0:.0f}° (tangent angle,\ncounter-clockwise from +x)", fontsize=8)
     thetan = float(curve.angle(delta))
-    end = (delta, y[-1])
-    local.plot([end[0], end[0] + 90], [end[1], end[1]], color="0.6", lw=0.7, ls=":")
-    _arc(local, end, 70, 0, thetan, color="0.2", lw=1.0)
-    local.text(end[0] + 78, end[1] + 8, f"θn = {thetan:.2f}°", fontsize=8)
+    end = (delta, float(y[-1]))
+    local.plot([end[0], end[0] + 110 * math.cos(math.radians(thetan))],
+               [end[1], end[1] + 110 * math.sin(math.radians(thetan))], color="0.3", lw=0.8, ls="--")
+    _arc(local, end, 80, thetan, 0, color="0.2", lw=1.0)
+    local.text(end[0] + 88, end[1] - 22, f"θn = {thetan:.0f}°\n(clockwise)", fontsize=8, va="top")
     local.set_aspect("equal")
-    local.set_xlim(-30, delta * 1.32)
-    local.set_ylim(-85, delta * 0.74)
+    local.set_xlim(-30, delta * 1.34)
+    local.set_ylim(-110, 250)
     local.set_xlabel("x (m)")
     local.set_ylabel("y (m)")
-    local.set_title(f"local frame: the graph y(x) (case b, Bézier degree {curve.degree})", fontsize=10)
+    local.set_title(f"local frame: the graph y(x) (case c, Bézier degree {curve.degree})", fontsize=10)
 
     # ---- map
     p = PLACE.to_map(np.stack([x, y], axis=-1))
@@ -228,8 +236,12 @@ def conventions_figure():
     plan.annotate("", north, origin, arrowprops={"arrowstyle": "->", "lw": 1.0, "color": "0.4"})
     plan.text(north[0], north[1] + 10, "grid north", ha="center", fontsize=8.5, color="0.3")
     _arc(plan, origin, 110, 90, 90 - PLACE.bearing, color="0.2", lw=1.0)
-    plan.text(origin[0] + 55, origin[1] + 112, f"bearing {PLACE.bearing:.0f}° of local +x\n(clockwise from north)",
-              fontsize=8)
+    middle = math.radians(PLACE.bearing / 2)
+    plan.text(*(origin + 122.0 * np.array([math.sin(middle), math.cos(middle)])), f"β = {PLACE.bearing:.0f}°",
+              fontsize=8.5)
+    plan.text(0.98, 0.04, "β: the bearing of local +x, clockwise from grid north\n"
+              "local +y: 90° counter-clockwise from +x", transform=plan.transAxes, ha="right", va="bottom",
+              fontsize=8.5)
     plan.plot(*origin, "ko", ms=4)
     plan.annotate(f"start: easting {PLACE.easting:.0f}, northing {PLACE.northing:.0f}", origin, xytext=(10, -4),
                   textcoords="offset points", fontsize=8, va="top")
@@ -240,7 +252,7 @@ def conventions_figure():
         across = _left(PLACE.bearing - float(curve.angle(xs)))
         plan.plot(*np.stack([point - 12.0 * across, point + 12.0 * across]).T, color="k", lw=1.2)
         plan.annotate(format_station(station), point - 14.0 * across, fontsize=7.5, ha="left", va="top")
-    xs = float(curve.x_at_station(300.0))
+    xs = float(curve.x_at_station(OFFSET_STATION))
     foot = PLACE.to_map(curve.point(xs))
     left = _left(PLACE.bearing - float(curve.angle(xs)))   # the local angle is counter-clockwise, bearings clockwise
     for sign, text in ((1.0, "offset > 0 (left)"), (-1.0, "offset < 0 (right)")):
@@ -253,8 +265,8 @@ def conventions_figure():
                   textcoords="offset points", fontsize=8, va="top")
     every = np.concatenate([p, [origin + 230.0 * np.array([0.0, 1.0]), origin + 180.0 * axes[1]]])
     (e0, n0), (e1, n1) = every.min(axis=0), every.max(axis=0)
-    plan.set_xlim(e0 - 60.0, e1 + 140.0)
-    plan.set_ylim(n0 - 60.0, n1 + 40.0)
+    plan.set_xlim(e0 - 120.0, e1 + 160.0)
+    plan.set_ylim(n0 - 60.0, n1 + 90.0)
     plan.set_aspect("equal", adjustable="box")
     plan.ticklabel_format(useOffset=False, style="plain")
     plan.set_xlabel("easting (m)")

@@ -517,19 +517,22 @@ def test_the_first_figure_draws_the_tutorials_curvature_and_comb():
 
 
 def test_the_conventions_figure_draws_what_it_labels():
-    """Case b of Table 3: θ0 = 45°, one inflection, κ < 0 before it and κ > 0 after, Δ = 500 m."""
+    """A case c reverse curve: x along the chord (y0 = yn = 0), θ0 = 50°, θn = −20°, κ < 0 then κ > 0, Δ = 500 m."""
     import numpy as np
 
     pytest.importorskip("matplotlib")
     figures = _figures()
-    curve = figures.case_b()
-    assert curve.delta == 500.0 and float(curve.angle(0.0)) == pytest.approx(45.0, abs=1e-12)
-    assert float(curve.y(500.0)) == pytest.approx(250.0, abs=1e-9)
-    assert float(curve.angle(500.0)) == pytest.approx(np.degrees(np.arctan(0.5)), abs=1e-9)
-    assert float(curve.radius(0.0)) == pytest.approx(-1000.0, rel=1e-12)
+    curve = figures.reverse_curve()
+    assert curve.delta == 500.0 and float(curve.y(0.0)) == 0.0 and float(curve.y(500.0)) == pytest.approx(0.0, abs=1e-9)
+    assert float(curve.angle(0.0)) == pytest.approx(50.0, abs=1e-12)
+    assert float(curve.angle(500.0)) == pytest.approx(-20.0, abs=1e-12)
+    assert float(curve.radius(0.0)) == pytest.approx(-500.0, rel=1e-12)
+    assert float(curve.radius(500.0)) == pytest.approx(300.0, rel=1e-12)
     (inflection,) = curve.inflections()
-    assert curve.curvature(inflection / 2) < 0 < curve.curvature((inflection + 500.0) / 2)
+    x = np.linspace(0.0, 500.0, 1001)
+    k = curve.curvature(x)
+    assert np.all(k[x < inflection - 1e-6] < 0) and np.all(k[x > inflection + 1e-6] > 0)
     texts = " ".join(t.get_text() for axes in figures.conventions_figure().axes for t in axes.texts)
-    for label in ("θ0 = 45°", "κ < 0, R < 0", "κ > 0, R > 0", f"x = {inflection:.1f} m", "bearing 60°",
-                  "offset > 0 (left)", "0+100.000"):
+    for label in ("θ0 = 50°", "θn = -20°", "κ < 0, R < 0", "κ > 0, R > 0", f"x = {inflection:.1f} m", "β = 70°",
+                  "clockwise from grid north", "offset > 0 (left)", "0+100.000", "along the chord"):
         assert label in texts, label
