@@ -462,3 +462,27 @@ def test_segment_limit_cuts_long_polynomials():
     assert sum(s.kind == "CUBIC" for s in whole) == spans
     assert sum(s.length for s in short) == pytest.approx(h.length, rel=1e-13)
     assert alignment_ifc.CONTINUITY_CODES["G3"] == "CONTSAMEGRADIENTSAMECURVATURE"
+
+
+def test_exact_transitions_on_their_first_segments(written):
+    """Each transition's first IfcAlignmentSegment carries its exact curve (Easement_TransitionCurve), no other."""
+    import ifcopenshell.util.element
+
+    segments = written.layouts[0].IsNestedBy[0].RelatedObjects
+    carried = {}
+    for i, segment in enumerate(segments):
+        data = ifcopenshell.util.element.get_psets(segment).get("Easement_TransitionCurve")
+        if data is not None:
+            carried[data["Element"]] = (i, data)
+    first = {}
+    for i, seg in enumerate(written.plan):
+        if seg.kind == "CUBIC":
+            first.setdefault(seg.element, i)
+    assert sorted(carried) == sorted(f"element {k}" for k in first)
+    for k, i in first.items():
+        index, data = carried[f"element {k}"]
+        g = written.h.geometry[k]
+        assert index == i and data["Reverse"] is g.reverse and data["Degree"] == g.curve.degree
+        assert list(data["Knots"]) == list(g.curve.knots) and list(data["Ordinates"]) == list(g.curve.ordinates)
+        assert (data["PlacementEasting"], data["PlacementNorthing"], data["PlacementBearing"]) == (
+            g.placed.placement.easting, g.placed.placement.northing, g.placed.placement.bearing)
