@@ -329,8 +329,9 @@ def _parse(root: ET.Element, name: str, wanted) -> tuple[PlacedCurve, str]:
         from .alignment_landxml import _read_element
 
         where = f"{name}: Alignment {chosen.alignment.get('name')!r}"
-        transition = _read_element(chosen.node, chosen.index, where)
-        placed = PlacedCurve(transition.placed.curve, transition.placed.placement, chosen.label)
+        # In the direction of travel, as the IrregularLine (and a route's DXF and IFC geometry) runs.
+        forward = _read_element(chosen.node, chosen.index, where).forward().placed
+        placed = PlacedCurve(forward.curve, forward.placement, chosen.label)
         return placed, f"Alignment {chosen.alignment.get('name')!r}, IrregularLine {chosen.label!r}{note}"
     alignment, feature = chosen.alignment, chosen.node
     values = {}
@@ -419,7 +420,11 @@ def load_landxml(path: str | os.PathLike, name: str | None = None) -> PlacedCurv
     -------
     PlacedCurve
         The knots, ordinates and placement of the Feature bit for bit; named
-        after its alignment (single transition) or its route element.
+        after its alignment (single transition) or its route element.  A
+        route's transition is given in the direction of travel
+        (:meth:`~easement.alignment.elements.Transition.forward`: an exit
+        transition, stored travelled from x = Δ back to 0, as the exactly
+        reversed curve), as its ``IrregularLine`` runs.
 
     Raises
     ------

@@ -7,8 +7,11 @@ suffix                        reader
                               or ``layer`` picks one when there are several)
 ``.step``, ``.stp``           :func:`easement.io.step.read_step`
 ``.iges``, ``.igs``           :func:`easement.io.iges.read_iges`
-``.xml``                      :func:`easement.io.landxml.read_landxml`
+``.xml``                      :func:`easement.io.landxml.read_landxml` (a single
+                              transition or a route; ``name`` picks one)
 ``.json``                     :func:`easement.io.design_json.read_design_json`
+``.ifc``                      :func:`easement.io.ifc.read_ifc` (a single transition or a
+                              route; ``name`` picks one; needs ``easement[ifc]``)
 ============================  ==========================================================
 
 Suffixes are matched without regard to case.  The readers are imported only
@@ -37,20 +40,30 @@ READERS = {
     ".igs": ("iges", "read_iges"),
     ".xml": ("landxml", "read_landxml"),
     ".json": ("design_json", "read_design_json"),
+    ".ifc": ("ifc", "read_ifc"),
 }
 
+#: The suffixes whose files may hold several named curves (``name=``).
+NAMED = (".xml", ".ifc")
 
-def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: str | None = None) -> SplineData:
+
+def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: str | None = None,
+                name: str | None = None) -> SplineData:
     """Read the B-spline curve in ``path``, dispatching on its suffix.
 
     Parameters
     ----------
     path : str or path-like
-        A ``.dxf``, ``.step``/``.stp``, ``.iges``/``.igs``, ``.xml`` (LandXML)
-        or ``.json`` (easement design) file.
+        A ``.dxf``, ``.step``/``.stp``, ``.iges``/``.igs``, ``.xml`` (LandXML),
+        ``.json`` (easement design) or ``.ifc`` (IFC 4.3) file.
     handle, layer : str, optional
         DXF only: the handle of the SPLINE entity, or the layer to take it
         from.  Given for another format they are an error.
+    name : str, optional
+        LandXML and IFC only: which transition to read when the file holds
+        several (a route): the alignment's name for a single transition,
+        the route element's (``"element 3"``) for one of a route.  Without
+        it the first is read, and ``source`` says how many there are.
 
     Returns
     -------
@@ -61,14 +74,16 @@ def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: st
     ------
     FormatError
         Unknown suffix (the message lists the valid ones), a missing file, a
-        ``handle``/``layer`` for a format other than DXF, or whatever the
+        ``handle``/``layer`` for a format other than DXF (``name`` for one
+        other than LandXML and IFC), or whatever the
         reader finds wrong with the file.
 
     >>> read_spline("alignment.dwg")
     Traceback (most recent call last):
     ...
-    easement.errors.FormatError: 'alignment.dwg' has suffix '.dwg'; valid suffixes: .dxf, .step, .stp, .iges, .igs, .xml, .json
+    easement.errors.FormatError: 'alignment.dwg' has suffix '.dwg'; valid suffixes: .dxf, .step, .stp, .iges, .igs, .xml, .json, .ifc
     """
+    curve_name = name
     path = Path(path)
     name = str(path)
     suffix = path.suffix.lower()
@@ -80,13 +95,17 @@ def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: st
     for option, value in (("handle", handle), ("layer", layer)):
         if value is not None and not dxf:
             raise FormatError(f"{option} = {value!r} applies to DXF files only, not to {suffix} file {name!r}")
+    if curve_name is not None and suffix not in NAMED:
+        raise FormatError(f"name = {curve_name!r} applies to LandXML and IFC files only, not to {suffix} file "
+                          f"{name!r}")
     if not path.exists():
         raise FormatError(f"{name!r} does not exist")
     if path.is_dir():
         raise FormatError(f"{name!r} is a folder, not a file")
     module, function = READERS[suffix]
     reader = getattr(importlib.import_module(f"{__package__}.{module}"), function)
-    spline = reader(path, handle=handle, layer=layer) if dxf else reader(path)
+    options = {"handle": handle, "layer": layer} if dxf else {"name": curve_name} if suffix in NAMED else {}
+    spline = reader(path, **options)
     if not isinstance(spline, SplineData):  # a reader's contract, not user input
         raise TypeError(f"{module}.{function} returned {type(spline).__name__}, not SplineData")
     return spline
