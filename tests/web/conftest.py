@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import shutil
 import socket
+import sys
 import tempfile
 import threading
 import time
@@ -36,6 +37,19 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _warm_up(base: str) -> None:
+    """Design the paper's case c once, so that the server's worker processes are running before a test waits
+    (5 s) for its first answer."""
+    import json
+    import urllib.request
+
+    with urllib.request.urlopen(f"{base}/api/cases", timeout=30) as answer:
+        spec = json.load(answer)["c"]["spec"]
+    request = urllib.request.Request(f"{base}/api/design", data=json.dumps({"spec": spec}).encode(),
+                                     headers={"Content-Type": "application/json"})
+    urllib.request.urlopen(request, timeout=60).close()
+
+
 @pytest.fixture(scope="session")
 def live_server():
     """Base URL (``http://127.0.0.1:PORT``) of an easement server running in a thread for the session."""
@@ -51,6 +65,7 @@ def live_server():
         if time.monotonic() > deadline or not thread.is_alive():
             raise RuntimeError("the test server did not start")
         time.sleep(0.05)
+    _warm_up(f"http://127.0.0.1:{port}")
     yield f"http://127.0.0.1:{port}"
     server.should_exit = True
     thread.join(10)
@@ -76,6 +91,80 @@ def browser():
             browser = playwright.chromium.launch(executable_path=executable, args=CHROMIUM_FLAGS)
             yield browser
             browser.close()
+
+
+_NO_IFCOPENSHELL = """\
+# easement's browser tests: this server has no ifcopenshell (find_spec answers None, import fails).
+import sys
+sys.modules["ifcopenshell"] = None
+"""
+
+_SERVE = """\
+import sys, uvicorn
+from easement.web.app import create_app
+uvicorn.run(create_app(), host="127.0.0.1", port=int(sys.argv[1]), log_level="warning")
+"""
+
+
+@pytest.fixture(scope="session")
+def server_without_ifcopenshell():
+    """Base URL of an easement server, in its own process, that cannot write IFC: its exports answer 501.
+
+    A ``sitecustomize`` module on its ``PYTHONPATH`` sets ``sys.modules["ifcopenshell"] = None`` in the
+    server and in every process it starts (its workers), however they look for the library.
+    """
+    import subprocess
+    import urllib.request
+
+    with tempfile.TemporaryDirectory(prefix="easement-no-ifc-") as folder:
+        with open(os.path.join(folder, "sitecustomize.py"), "w") as f:
+            f.write(_NO_IFCOPENSHELL)
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (folder, env.get("PYTHONPATH")) if p)
+        port = _free_port()
+        process = subprocess.Popen([sys.executable, "-c", _SERVE, str(port)], env=env)
+        base = f"http://127.0.0.1:{port}"
+        try:
+            deadline = time.monotonic() + 30
+            while True:
+                try:
+                    urllib.request.urlopen(f"{base}/api/limits", timeout=2).close()
+                    break
+                except OSError:
+                    if time.monotonic() > deadline or process.poll() is not None:
+                        raise RuntimeError("the test server without ifcopenshell did not start") from None
+                    time.sleep(0.1)
+            _warm_up(base)
+            yield base
+        finally:
+            process.terminate()
+            process.wait(10)
+
+
+@pytest.fixture
+def new_page(browser, live_server):
+    """A factory of pages of any viewport, ``new_page(width, height, base_url=live_server)``; an uncaught
+    script error fails the test.
+
+    Console errors are collected in ``page.console_errors`` (the browser logs every 4xx/5xx answer there, so
+    a test that provokes one checks them itself).
+    """
+    contexts, errors = [], []
+
+    def make(width: int = 1400, height: int = 900, base_url: str = live_server):
+        context = browser.new_context(viewport={"width": width, "height": height}, accept_downloads=True,
+                                      base_url=base_url)
+        contexts.append(context)
+        page = context.new_page()
+        page.console_errors = []
+        page.on("pageerror", lambda error: errors.append(str(error)))
+        page.on("console", lambda m: page.console_errors.append(m.text) if m.type == "error" else None)
+        return page
+
+    yield make
+    for context in contexts:
+        context.close()
+    assert not errors, f"the page raised errors: {errors}"
 
 
 @pytest.fixture

@@ -871,3 +871,78 @@ def test_plan_zoom_by_keyboard_and_its_limits(page):
     page.keyboard.press("Enter")
     out = view_width(page, fitted.width * 1.5)
     assert out.centre == pytest.approx(fitted.centre, abs=1e-6)
+
+
+# ------------------------------------------------------------ what a newcomer sees
+def test_every_column_of_the_tables_is_shown_at_1400_px(page, example):
+    """The check tables (transition lengths, vertical curves) and the others: no column cut, no hidden scroll."""
+    route, _, summary = example
+    open_view(page)
+    page.locator("#alignment-tables").scroll_into_view_if_needed()
+    tables = page.eval_on_selector_all("#alignment-tables .card", """cards => cards.map(card => {
+        const box = card.querySelector(".table-scroll"), r = box.getBoundingClientRect();
+        return {title: card.querySelector("h2").textContent, scroll: box.scrollWidth, client: box.clientWidth,
+                right: r.right, heads: [...card.querySelectorAll("th")].map(th => ({
+                    text: th.textContent, scroll: th.scrollWidth, client: th.clientWidth,
+                    right: th.getBoundingClientRect().right}))};
+    })""")
+    titles = [t["title"] for t in tables]
+    assert "Transition lengths (Shortt: L ≥ v³ / (R z_limit))" in titles and "Vertical curves" in titles
+    for t in tables:
+        assert t["scroll"] <= t["client"], t["title"]  # the table fits its card: nothing to scroll to
+        for th in t["heads"]:
+            assert th["scroll"] <= th["client"] and th["right"] <= t["right"] + 0.5, (t["title"], th["text"])
+    heads = {t["title"].split(" (")[0]: [th["text"] for th in t["heads"]] for t in tables}
+    assert heads["Transition lengths"][-1] == "L min (m)"
+    assert heads["Vertical curves"][-2:] == ["A (%)", "K (m/%)"]
+    # The two last columns of the vertical curves hold easement's A = g_out - g_in (%) and K = L / |A| (m/%).
+    shown = page.eval_on_selector_all("#alignment-tables .card", """cards => cards
+        .filter(c => c.querySelector("h2").textContent === "Vertical curves")
+        .flatMap(c => [...c.querySelectorAll("tbody tr")].map(r => [...r.cells].slice(-2).map(d => d.textContent)))""")
+    curves = summary["profile"]["curves"]
+    assert len(shown) == len(curves) == 2
+    for (a, k), c in zip(shown, curves):
+        assert float(a.replace("\u2212", "-")) == pytest.approx(c["grade_out_percent"] - c["grade_in_percent"], abs=5e-4)
+        assert float(k) == pytest.approx(c["length"] / abs(c["grade_out_percent"] - c["grade_in_percent"]), abs=0.05)
+
+
+def test_a_tablet_shows_the_checks_and_the_plan_on_its_first_screen(new_page, example):
+    route, _, summary = example
+    page = new_page(800, 1000)
+    open_view(page)
+    screen = page.viewport_size
+    for selector in ("#alignment-status", "#alignment-plan"):
+        box = page.locator(selector).bounding_box()
+        assert box["y"] >= 0 and box["y"] + box["height"] <= screen["height"], selector
+        assert box["x"] >= 0 and box["x"] + box["width"] <= screen["width"], selector
+    assert page.locator("#alignment-plan").bounding_box()["height"] > 200
+    expect(page.locator("#alignment-status")).to_have_text("PASS")
+    # The plan is drawn at its screen width, whole: the first and the last key point inside its frame.
+    plan = page.locator("#alignment-plan").bounding_box()
+    labels = page.eval_on_selector_all("#alignment-plan circle.key-point", """els => els.map(e => {
+        const r = e.getBoundingClientRect(); return [e.dataset.label, r.x + r.width / 2, r.y + r.height / 2]; })""")
+    assert [labels[0][0], labels[-1][0]] == [summary["key_points"][0]["label"], summary["key_points"][-1]["label"]]
+    for _, x, y in (labels[0], labels[-1]):
+        assert plan["x"] < x < plan["x"] + plan["width"] and plan["y"] < y < plan["y"] + plan["height"]
+    assert page.evaluate("document.documentElement.scrollWidth") <= 800
+    assert page.console_errors == []
+
+
+def test_an_export_the_server_cannot_write_says_so_at_its_button(new_page, server_without_ifcopenshell):
+    page = new_page(1400, 900, base_url=server_without_ifcopenshell)
+    open_view(page)
+    button = page.locator("#alignment-exports button[data-format='ifc']")
+    button.click()
+    status = page.locator("#alignment-export-status.warn")
+    status.wait_for()
+    message = "ifc export needs ifcopenshell, which is not installed on this server: pip install 'easement[ifc]'"
+    assert status.text_content() == message
+    screen = {"x": 0, "y": 0, **page.viewport_size}
+    for box in (status.bounding_box(), button.bounding_box()):
+        assert box["x"] >= 0 and box["y"] >= 0 and box["x"] + box["width"] <= screen["width"] \
+            and box["y"] + box["height"] <= screen["height"]
+    gap = status.bounding_box()["y"] - (button.bounding_box()["y"] + button.bounding_box()["height"])
+    assert 0 <= gap < 60
+    assert button.text_content() == "IFC — not on this server" and button.get_attribute("title") == message
+    assert page.locator("#alignment-exports button.unavailable").count() == 1
+    assert [e for e in page.console_errors if "501" not in e] == []

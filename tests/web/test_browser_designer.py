@@ -7,7 +7,10 @@ read back with ezdxf.
 
 from __future__ import annotations
 
+import base64
+import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -298,3 +301,126 @@ def test_the_page_and_the_api_docs_need_no_internet(page, live_server):
     page.wait_for_selector(".opblock-summary-path[data-path='/api/design']")
     assert "easement" in page.text_content(".title")
     assert outside == []
+
+
+# ------------------------------------------------------------ what a newcomer sees
+def _design_url(spec: dict, compare: bool = False) -> str:
+    view = {"comb": True, "combScale": 0, "compare": compare, "equal": False}
+    state = base64.urlsafe_b64encode(json.dumps({"spec": spec, "view": view}).encode()).decode().rstrip("=")
+    return f"/#design={state}"
+
+
+def _overlap(a: dict, b: dict) -> bool:
+    """Whether two bounding boxes (Playwright's x, y, width, height in CSS px) share any area."""
+    return (a["x"] < b["x"] + b["width"] and b["x"] < a["x"] + a["width"]
+            and a["y"] < b["y"] + b["height"] and b["y"] < a["y"] + a["height"])
+
+
+def _inside(box: dict, outer: dict) -> bool:
+    return (box["x"] >= outer["x"] and box["y"] >= outer["y"] and box["x"] + box["width"] <= outer["x"] + outer["width"]
+            and box["y"] + box["height"] <= outer["y"] + outer["height"])
+
+
+def _viewport(page) -> dict:
+    return {"x": 0, "y": 0, **page.viewport_size}
+
+
+@pytest.mark.parametrize("width, height", [(1400, 900), (1024, 768)])
+def test_the_legend_leaves_the_ends_and_the_handles_free(new_page, width, height):
+    """Cases a–e as B-splines with the Bézier overlaid: the legend covers no handle and no control point."""
+    from easement.web.service import case_specs
+
+    specs = case_specs()
+    for kase in "abcde":
+        page = new_page(width, height)
+        page.goto(_design_url({**specs[kase]["spec"], "form": "bspline"}, compare=True))
+        _wait_drawn(page)
+        page.wait_for_function("document.querySelectorAll('#curve-chart circle.control-point.other').length > 0")
+        # The legend wherever the page draws it (before this fix: a box in the plot's top right corner).
+        legend = page.locator("#curve-legend, #curve-chart g.legend").first.bounding_box()
+        assert legend is not None and legend["width"] > 100
+        marks = page.eval_on_selector_all(
+            "#curve-chart .handle, #curve-chart circle.control-point",
+            "els => els.map(e => { const r = e.getBoundingClientRect();"
+            " return {id: e.id || e.getAttribute('class') + ' ' + e.dataset.index, x: r.x, y: r.y,"
+            " width: r.width, height: r.height}; })")
+        ids = {m["id"] for m in marks}
+        assert "delta-handle" in ids  # the square at the end point
+        if kase == "b":  # the end tangent is given, so it has its handle
+            assert "end-angle-handle" in ids
+        covered = [m["id"] for m in marks if _overlap(legend, m)]
+        assert covered == [], (kase, width, covered)
+        page.close()
+
+
+def test_the_y_exaggeration_is_said_on_the_figure(page):
+    """The note's factor is the ratio of the drawn scales (px per m in y / in x), read from the control points."""
+    page.goto("/")
+    revision = _wait_drawn(page)
+
+    def drawn_ratio() -> float:
+        points = page.eval_on_selector_all(
+            "#curve-chart circle.control-point[data-form='bezier']",
+            "els => els.map(e => [Number(e.dataset.x), Number(e.dataset.y), Number(e.getAttribute('cx')),"
+            " Number(e.getAttribute('cy'))])")
+        x, y, px, py = np.array(points).T
+        sx = np.polyfit(x, px, 1)[0]  # px per m, from the markers' positions
+        sy = -np.polyfit(y, py, 1)[0]
+        return sy / sx
+
+    note = page.locator("#curve-scale-note")
+    assert note.is_visible() and _inside(note.bounding_box(), _viewport(page))
+    match = re.fullmatch(r"y × ([\d.]+) \((exaggerated|compressed)\)", note.text_content())
+    assert match, note.text_content()
+    ratio = drawn_ratio()
+    assert ratio > 1.5 and match[2] == "exaggerated"  # case c on a 1400 px page: y drawn about 2.3 times as large
+    shown = float(match[1])
+    assert abs(shown - ratio) <= 0.5 * 10 ** (math.floor(math.log10(ratio)) - 2) + 1e-12  # 3 significant digits
+
+    # The switch is on the figure, in view; with it, the drawing is true to scale and says so.
+    switch = page.locator("#equal-scale")
+    assert _inside(switch.bounding_box(), page.locator("#curve-figure").bounding_box())
+    assert _inside(switch.bounding_box(), _viewport(page))
+    switch.check()
+    _wait_drawn(page, revision)
+    assert note.text_content() == "y × 1 (true to scale)"
+    assert drawn_ratio() == pytest.approx(1.0, rel=1e-9)
+
+
+def test_a_tablet_shows_the_figure_and_the_case_on_its_first_screen(new_page):
+    page = new_page(800, 1000)
+    page.goto("/")
+    _wait_drawn(page)
+    screen = _viewport(page)
+    figure = page.locator("#curve-chart").bounding_box()
+    assert figure["height"] > 250 and _inside(figure, screen)  # the whole curve chart, not only its top
+    assert _inside(page.locator("#equal-scale").bounding_box(), screen)
+    assert _inside(page.locator("#case").bounding_box(), screen)  # and the form begins below it
+    assert page.evaluate("document.documentElement.scrollWidth") <= 800
+    assert page.console_errors == []
+
+
+def test_an_export_the_server_cannot_write_says_so_at_its_button(new_page, server_without_ifcopenshell):
+    page = new_page(1400, 900, base_url=server_without_ifcopenshell)
+    page.goto("/")
+    _wait_drawn(page)
+    button = page.locator("#design-exports button[data-format='ifc']")
+    button.click()
+    status = page.locator("#export-status.warn")
+    status.wait_for()
+    message = status.text_content()
+    assert message == ("ifc export needs ifcopenshell, which is not installed on this server: "
+                       "pip install 'easement[ifc]'")
+    screen, near, at = _viewport(page), status.bounding_box(), button.bounding_box()
+    assert _inside(near, screen) and _inside(at, screen)
+    assert 0 <= near["y"] - (at["y"] + at["height"]) < 60  # just below the row of buttons
+    # The button says so, with the server's reason as its title; the other formats are untouched.
+    assert "unavailable" in button.get_attribute("class")
+    assert button.text_content() == "IFC — not on this server"
+    assert button.get_attribute("title") == message
+    assert page.locator("#design-exports button.unavailable").count() == 1
+    assert [e for e in page.console_errors if "501" not in e] == []
+    # The Alignment view learns it too: its IFC button is marked when it opens.
+    page.click("#tab-alignment")
+    page.wait_for_selector("#alignment-view[data-state=ready]", state="attached")
+    assert page.locator("#alignment-exports button[data-format='ifc']").text_content() == "IFC — not on this server"

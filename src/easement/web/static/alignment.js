@@ -19,8 +19,8 @@
 // zooms to it.
 
 import {
-  ApiError, Chart, api, copyText, download, fmt, fmtSig, fmtStation, hashValue, html, latestOnly, niceTicks,
-  openTextFile, setHashValue, svg,
+  ApiError, Chart, api, copyText, download, exportOutcome, fmt, fmtSig, fmtStation, hashValue, html, latestOnly,
+  markUnavailable, niceTicks, openTextFile, setHashValue, svg,
 } from "./common.js";
 
 const KIND_CLASS = { line: "el-line", arc: "el-arc", transition: "el-transition", "general transition": "el-general" };
@@ -321,8 +321,8 @@ class AlignmentView {
     const exportFields = html("fieldset", {}, [
       html("legend", {}, [], "Export"),
       this.exportButtons,
+      this.exportStatus,  // right below the buttons, so that what became of a press is seen beside it
       html("label", { class: "row" }, ["CSV setting-out interval (m)", this.intervalInput]),
-      this.exportStatus,
     ]);
 
     this.form = html("form", { class: "sidebar", id: "alignment-form", autocomplete: "off", novalidate: true }, [
@@ -381,6 +381,7 @@ class AlignmentView {
     this.charts = html("div", { class: "al-charts" }, [this.planBox, this.kappaBox, this.zBox, this.profileBox]);
     this.content = html("div", { class: "content" }, [this.report, this.charts, this.tables]);
     s.replaceChildren(this.form, this.content);
+    markUnavailable(s);  // the formats the designer has already found this server cannot write
     this.tooltip = document.getElementById("tooltip");
 
     this.wire();
@@ -648,11 +649,12 @@ class AlignmentView {
       el.addEventListener("pointerleave", () => this.hover(null));
     }
     this.wirePlan();
+    // Redrawn when the plan's width changes (observed on its figure: on a narrow screen .content has no box).
     let width = 0;
     new ResizeObserver(() => {
-      const w = this.content.clientWidth;
+      const w = this.planBox.clientWidth;
       if (w && Math.abs(w - width) > 1) { width = w; if (this.result) requestAnimationFrame(() => this.draw()); }
-    }).observe(this.content);
+    }).observe(this.planBox);
   }
 
   /** Zoom and pan of the plan: wheel (and pinch), drag, the zoom buttons, and keys on the focused plan. */
@@ -1034,9 +1036,10 @@ class AlignmentView {
     this.exportStatus.textContent = `Writing ${format.toUpperCase()}…`;
     try {
       const name = await download("/api/export/alignment", body);
-      this.exportStatus.textContent = `Saved ${name}.`;
+      exportOutcome(this.exportStatus, format, `Saved ${name}.`);
     } catch (error) {
-      this.fail(error, this.exportStatus);
+      if (!(error instanceof ApiError)) throw error;
+      exportOutcome(this.exportStatus, format, error.message, error);
     }
   }
 

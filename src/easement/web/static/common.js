@@ -83,7 +83,8 @@ export function extent(values, pad = 0.05) {
 // ------------------------------------------------------------------ charts
 /**
  * A chart in an <svg>: linear scales from data units to pixels, axes with ticks and labels, and layers.
- * The svg's viewBox is its pixel size, so drawings scale with the page.
+ * The svg's viewBox is its pixel size, so drawings scale with the page. Each grid line carries its axis and
+ * data value (data-axis, data-value), so the scales can be read back from the drawing.
  */
 export class Chart {
   constructor(el, { width = 900, height = 360, margin = { top: 16, right: 20, bottom: 42, left: 64 } } = {}) {
@@ -137,12 +138,13 @@ export class Chart {
     const [x0, x1, y0, y1] = this.domain;
     for (const t of niceTicks(x0, x1, xticks)) {
       const px = this.x(t);
-      svg("line", { x1: px, x2: px, y1: i.y0, y2: i.y1, class: "grid" }, axes);
+      svg("line", { x1: px, x2: px, y1: i.y0, y2: i.y1, class: "grid", "data-axis": "x", "data-value": t }, axes);
       svg("text", { x: px, y: i.y1 + 16, class: "tick", "text-anchor": "middle" }, axes, xfmt(t));
     }
     for (const t of niceTicks(y0, y1, yticks)) {
       const py = this.y(t);
-      svg("line", { x1: i.x0, x2: i.x1, y1: py, y2: py, class: t === 0 ? "grid zero" : "grid" }, axes);
+      svg("line", { x1: i.x0, x2: i.x1, y1: py, y2: py, class: t === 0 ? "grid zero" : "grid", "data-axis": "y",
+        "data-value": t }, axes);
       svg("text", { x: i.x0 - 6, y: py + 4, class: "tick", "text-anchor": "end" }, axes, yfmt(t));
     }
     svg("text", { x: (i.x0 + i.x1) / 2, y: this.height - 6, class: "axis-label", "text-anchor": "middle" },
@@ -322,4 +324,37 @@ export async function copyText(text) {
     document.execCommand("copy");
     area.remove();
   }
+}
+
+// ---------------------------------------------------------- export buttons
+/** Formats this server cannot write, learnt from its 501 answers: format → the server's reason. */
+const unavailableFormats = new Map();
+
+/** Mark the export buttons (elements with data-format) under root whose format the server cannot write. */
+export function markUnavailable(root = document) {
+  for (const button of root.querySelectorAll("button[data-format]")) {
+    const reason = unavailableFormats.get(button.dataset.format);
+    if (!reason || button.classList.contains("unavailable")) continue;
+    button.classList.add("unavailable");
+    button.title = reason;
+    button.setAttribute("aria-description", reason);
+    button.appendChild(html("span", { class: "why" }, [], " — not on this server"));
+  }
+}
+
+/**
+ * Say what became of pressing the export button of `format`: `text` in the status line beside the buttons,
+ * whose fieldset is scrolled into view.
+ *
+ * With `error` (an ApiError) the line is a warning; an answer 501 (the server lacks the format's optional
+ * library) also marks every button of that format on the page, with the server's reason.
+ */
+export function exportOutcome(status, format, text, error = null) {
+  status.classList.toggle("warn", error !== null);
+  status.textContent = text;
+  if (error && error.status === 501) {
+    unavailableFormats.set(format, error.message);
+    markUnavailable();
+  }
+  (status.closest("fieldset") || status).scrollIntoView({ block: "nearest" });
 }

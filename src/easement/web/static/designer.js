@@ -3,8 +3,8 @@
 // redraws the curve, its control polygon, the curvature comb, z along the curve and the numbers.
 // The spec and the view options live in the URL hash under "design", so a link reopens the design.
 import {
-  ApiError, Chart, api, copyText, download, extent, fmt, fmtSig, hashValue, html, latestOnly, openTextFile,
-  setHashValue, svg,
+  ApiError, Chart, api, copyText, download, exportOutcome, extent, fmt, fmtSig, hashValue, html, latestOnly,
+  openTextFile, setHashValue, svg,
 } from "./common.js";
 
 const DEFAULT_CASE = "c";
@@ -280,25 +280,40 @@ function draw() {
     curveChart.label(p.x, p.y, "E", { dx: 8, dy: 14, cls: "label" }, marks);
   }
   drawHandles(main);
-  legend(curveChart, [
+  legend([
     ["curve", `${main.form === "bezier" ? "Bézier" : "B-spline"}, degree ${main.degree}`],
     ...(designs[1] ? [["curve other", `${designs[1].form === "bezier" ? "Bézier" : "B-spline"}, degree ${designs[1].degree}`]] : []),
     ["polygon", "control polygon"],
     ...(state.view.comb ? [["comb-envelope", "curvature comb"]] : []),
   ]);
+  scaleNote();
   drawZ(designs);
 }
 
-function legend(chart, rows) {
-  const i = chart.inner;
-  const g = svg("g", { class: "legend" }, chart.overlay);
-  const width = 190, height = 8 + 17 * rows.length;
-  svg("rect", { x: i.x1 - width - 8, y: i.y0 + 8, width, height, class: "bg", rx: 3 }, g);
-  rows.forEach(([cls, text], n) => {
-    const y = i.y0 + 8 + 13 + 17 * n;
-    svg("line", { x1: i.x1 - width, x2: i.x1 - width + 26, y1: y - 4, y2: y - 4, class: cls, fill: "none" }, g);
-    svg("text", { x: i.x1 - width + 32, y }, g, text);
-  });
+/** The legend, in a row above the figure: it never hides the curve's ends or the handles. */
+function legend(rows) {
+  root.querySelector("#curve-legend").replaceChildren(...rows.map(([cls, text]) => {
+    const swatch = svg("svg", { class: "swatch", width: 30, height: 12, viewBox: "0 0 30 12", "aria-hidden": "true" });
+    svg("line", { x1: 1, x2: 29, y1: 6, y2: 6, class: cls, fill: "none" }, swatch);
+    return html("span", { class: "legend-item" }, [swatch, text]);
+  }));
+}
+
+/**
+ * Say on the figure how much y is stretched against x: the ratio of the axes' scales (px per m in y over px
+ * per m in x), 1 with "equal scale".
+ */
+function scaleNote() {
+  const [x0, x1, y0, y1] = curveChart.domain, i = curveChart.inner;
+  const factor = ((i.y1 - i.y0) / (y1 - y0)) / ((i.x1 - i.x0) / (x1 - x0));
+  const note = root.querySelector("#curve-scale-note");
+  const even = Math.abs(factor - 1) < 5e-4;
+  note.textContent = even ? "y × 1 (true to scale)"
+    : `y × ${fmtSig(factor, 3)} (${factor > 1 ? "exaggerated" : "compressed"})`;
+  note.dataset.factor = String(factor);
+  note.classList.toggle("distorted", !even);
+  note.title = even ? "one metre is as long in y as in x"
+    : `one metre in y is drawn ${fmtSig(factor, 3)} times as long as one metre in x`;
 }
 
 function drawZ(designs) {
@@ -512,13 +527,16 @@ async function openSpec() {
 
 async function exportAs(format) {
   const status = root.querySelector("#export-status");
+  status.classList.remove("warn");
   status.textContent = `writing ${format.toUpperCase()}…`;
   try {
     const name = await download("/api/export/design", { spec: readForm(), format, name: "transition" });
-    status.textContent = `saved ${name}`;
+    exportOutcome(status, format, `saved ${name}`);
   } catch (error) {
     if (!(error instanceof ApiError)) throw error;
-    status.textContent = `${format.toUpperCase()}: ${error.message}`;
+    // A 501 names the format itself ("ifc export needs ifcopenshell, …"); other messages are about the spec.
+    const text = error.status === 501 ? error.message : `${format.toUpperCase()}: ${error.message}`;
+    exportOutcome(status, format, text, error);
   }
 }
 
@@ -529,11 +547,13 @@ export async function initDesigner(section) {
   curveChart = new Chart(section.querySelector("#curve-chart"), { width: 960, height: 420 });
   zChart = new Chart(section.querySelector("#z-chart"), { width: 960, height: 230 });
   tooltips();
+  // Redrawn when the figure's width changes (observed on the figure: on a narrow screen .content has no box).
   let width = 0;
+  const figure = section.querySelector("#curve-figure");
   new ResizeObserver(() => {
-    const w = section.querySelector(".content").clientWidth;
+    const w = figure.clientWidth;
     if (w && Math.abs(w - width) > 1) { width = w; if (state.result && !state.frozen) requestAnimationFrame(draw); }
-  }).observe(section.querySelector(".content"));
+  }).observe(figure);
   state.cases = (await api("/api/cases"));
   const saved = hashValue("design");
   if (saved && saved.spec) {
@@ -569,7 +589,7 @@ export async function initDesigner(section) {
   section.querySelector("#save-json").addEventListener("click", () => saveSpec("json"));
   section.querySelector("#copy-link").addEventListener("click", async () => {
     await copyText(location.href);
-    root.querySelector("#export-status").textContent = "link copied";
+    exportOutcome(root.querySelector("#export-status"), "link", "link copied");
   });
   for (const button of section.querySelectorAll("#design-exports button")) {
     button.addEventListener("click", () => exportAs(button.dataset.format));
@@ -590,9 +610,9 @@ async function saveSpec(syntax) {
   const status = root.querySelector("#export-status");
   try {
     const name = await download("/api/spec/text", { spec: readForm(), syntax, name: "transition" });
-    status.textContent = `saved ${name}`;
+    exportOutcome(status, syntax, `saved ${name}`);
   } catch (error) {
     if (!(error instanceof ApiError)) throw error;
-    status.textContent = error.message;
+    exportOutcome(status, syntax, error.message, error);
   }
 }
