@@ -1,0 +1,176 @@
+"""The worker pool of the web server (easement.web.workers): time limit, replacement, memory bound, answers.
+
+Each test drives a real :class:`~easement.web.workers.WorkerPool` (forked
+processes) from asyncio.  References: the curve the core designs in this
+process (:func:`easement.io.spec.parse_spec`), the exit status a SIGKILLed
+process has on POSIX (−9), and the statuses of RFC 9110.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import signal
+import time
+from dataclasses import replace
+
+import pytest
+
+from easement.errors import EasementError, SpecError
+from easement.io.spec import parse_spec
+from easement.limits import LIMITS
+from easement.web import service
+from easement.web.workers import JOBS, WorkerPool, error_answer, run_job
+
+CASE_C = service.case_specs()["c"]["spec"]
+
+
+def run(coroutine):
+    return asyncio.run(coroutine)
+
+
+def test_a_design_in_a_worker_is_the_cores():
+    async def go():
+        pool = WorkerPool(1)
+        try:
+            return await pool.run("design", spec=CASE_C, samples=20, compare=False)
+        finally:
+            pool.close()
+
+    answer = run(go())
+    assert answer.status == 200 and answer.media_type == "application/json"
+    view = json.loads(answer.body)
+    curve = parse_spec(CASE_C).design()
+    assert view["designs"][0]["control_points"] == curve.control_points.tolist()
+    assert view["designs"][0]["length"] == curve.length()
+
+
+def test_a_stuck_job_is_killed_at_the_limit_and_its_worker_replaced():
+    async def go():
+        pool = WorkerPool(1, replace(LIMITS, max_request_seconds=0.5))
+        try:
+            await pool.run("design", spec=CASE_C, samples=2, compare=False)  # the pool is up
+            (first,) = pool._all
+            t0 = time.monotonic()
+            stuck = await pool.run("sleep", seconds=60)  # a C call (time.sleep) that would hold a thread
+            waited = time.monotonic() - t0
+            after = await pool.run("design", spec=CASE_C, samples=2, compare=False)
+            return stuck, waited, after, first.process.exitcode, pool.replaced
+        finally:
+            pool.close()
+
+    stuck, waited, after, exitcode, replaced = run(go())
+    assert stuck.status == 503 and dict(stuck.headers)["retry-after"] == "1"
+    assert json.loads(stuck.body)["message"].startswith("the request took longer than this server's limit of 0.5 s")
+    assert 0.4 < waited < 10
+    assert exitcode == -signal.SIGKILL and replaced == 1
+    assert after.status == 200
+
+
+def test_waiting_for_a_busy_worker_is_bounded_too():
+    async def go():
+        pool = WorkerPool(1, replace(LIMITS, max_request_seconds=0.5))
+        try:
+            await pool.run("sleep", seconds=0)
+            busy = await pool._idle.get()  # the only worker, taken as a long job would take it
+            t0 = time.monotonic()
+            answer = await pool.run("sleep", seconds=0)
+            waited = time.monotonic() - t0
+            pool._idle.put_nowait(busy)
+            return answer, waited, await pool.run("sleep", seconds=0)
+        finally:
+            pool.close()
+
+    answer, waited, after = run(go())
+    assert answer.status == 503 and 0.4 < waited < 5
+    assert json.loads(answer.body)["message"] == ("the server is busy: no worker was free within its limit of "
+                                                  "0.5 s; try again")
+    assert after.status == 200
+
+
+def test_a_worker_that_dies_is_503_and_replaced():
+    async def go():
+        pool = WorkerPool(1)
+        try:
+            await pool.run("sleep", seconds=0)
+            (worker,) = pool._all
+            job = asyncio.ensure_future(pool.run("sleep", seconds=30))
+            await asyncio.sleep(0.3)
+            worker.process.kill()  # as the kernel's out-of-memory killer would
+            answer = await job
+            return answer, pool.replaced, await pool.run("sleep", seconds=0)
+        finally:
+            pool.close()
+
+    answer, replaced, after = run(go())
+    assert answer.status == 503 and json.loads(answer.body)["message"].startswith("the worker computing this")
+    assert replaced == 1 and after.status == 200
+
+
+def test_a_worker_above_the_memory_bound_is_replaced_after_its_answer():
+    async def go():
+        pool = WorkerPool(1, max_worker_bytes=1)  # every worker is above 1 byte: each retires after one job
+        try:
+            answers = [await pool.run("design", spec=CASE_C, samples=2, compare=False) for _ in range(3)]
+            await asyncio.sleep(0)  # let the last replacement be scheduled
+            for _ in range(100):
+                if pool.replaced == 3:
+                    break
+                await asyncio.sleep(0.05)
+            return answers, pool.replaced
+        finally:
+            pool.close()
+
+    answers, replaced = run(go())
+    assert [a.status for a in answers] == [200, 200, 200] and replaced == 3
+
+
+def test_a_nesting_too_deep_to_send_is_422():
+    deep = []
+    for _ in range(5000):
+        deep = [deep]
+
+    async def go():
+        pool = WorkerPool(1)
+        try:
+            return await pool.run("design", spec={"delta": deep}, samples=2, compare=False)
+        finally:
+            pool.close()
+
+    answer = run(go())
+    assert answer.status == 422 and "nested too deeply" in json.loads(answer.body)["message"]
+
+
+@pytest.mark.parametrize("error, status, message, field, loc", [
+    (SpecError("spec: start.angle = 95 degrees is not a tangent angle"), 422,
+     "start.angle = 95 degrees is not a tangent angle", "start.angle", ["body", "spec", "start", "angle"]),
+    (SpecError("samples = 1 is out of range"), 422, "samples = 1 is out of range", "samples", ["body", "samples"]),
+    (service.FormatUnavailable("ifc export needs ifcopenshell"), 501, "ifc export needs ifcopenshell", "format",
+     ["body", "format"]),
+    (OverflowError("(34, 'Numerical result out of range')"), 422,
+     "the input's numbers are beyond what double precision can compute (OverflowError); give values of a real "
+     "road or railway", None, ["body"]),
+    (RecursionError("maximum recursion depth exceeded"), 422,
+     "the input is nested too deeply; a spec holds tables of numbers, not deeper structures", None, ["body"]),
+    (MemoryError(), 503, "the server ran out of memory for this request; try a smaller one", None, ["body"]),
+    (KeyError("/home/secret"), 500, "internal error (KeyError); the server's log has the details", None, ["body"]),
+])
+def test_error_answers(error, status, message, field, loc):
+    answer = error_answer(error)
+    body = json.loads(answer.body)
+    assert answer.status == status and body == {"detail": [{"loc": loc, "msg": message, "type": body["detail"][0]["type"]}],
+                                                "message": message, "field": field}
+
+
+def test_run_job_answers_bad_input_in_the_shape():
+    answer = run_job("design", {"spec": {**CASE_C, "delta": -1}, "samples": 2, "compare": False}, LIMITS)
+    body = json.loads(answer.body)
+    assert answer.status == 422 and body["field"] == "delta"
+    assert set(JOBS) >= {"design", "analysis", "alignment", "export_design", "export_route", "spec_parse",
+                         "spec_text"}
+
+
+def test_workers_must_be_a_positive_whole_number():
+    for bad in (0, -1, 1.5, True, "2"):
+        with pytest.raises(EasementError, match="workers = .* must be a whole number >= 1"):
+            WorkerPool(bad)
