@@ -358,6 +358,8 @@ def test_the_tutorial_writes_the_drawing_and_table_it_describes(ran):
     turn = 45.0 - 2.0 * math.degrees(math.atan(0.5 * 80.0 / 500.0))
     assert (arc.dxf.end_angle - arc.dxf.start_angle) % 360.0 == pytest.approx(turn, abs=1e-9)
     assert [(s.dxftype(), s.dxf.degree, len(s.control_points)) for s in splines] == [("SPLINE", 4, 5)] * 2
+    labels_drawn = [e.dxf.text.split()[0] for e in by_layer["ALIGNMENT_KEY_POINTS"] if e.dxftype() == "TEXT"]
+    assert labels_drawn == ["POB", "TS", "SC", "CS", "ST", "POE"] and doc.header["$INSUNITS"] == 6  # metres
     with open(folder / "tut.csv", newline="", encoding="utf-8") as stream:
         rows = list(csv.DictReader(stream))
     stations = [float(r["station_m"]) for r in rows]
@@ -435,6 +437,16 @@ def test_every_extra_named_exists():
     named = {name.strip() for m in EXTRA_NAMED.finditer(TEXT) for name in m.group(1).split(",")}
     assert {"plot", "dxf", "ifc", "web", "all", "test"} <= named
     assert named <= set(EXTRAS), sorted(named - set(EXTRAS))
+
+
+def test_the_extras_table_lists_what_each_extra_installs():
+    """The README's table of extras: each runtime extra's 'adds' column names exactly its libraries."""
+    rows = dict(re.findall(r"^\| `(\w+)` \| ([^|]+) \|", TEXT, flags=re.M))
+    aliases = {"opencascade": "cadquery-ocp-novtk"}
+    for extra in ("plot", "dxf", "ifc", "fast", "web"):
+        named = {aliases.get(n.strip().lower(), n.strip().lower()) for n in rows[extra].split(",")}
+        assert named == installs({extra}), extra
+    assert set(rows) >= {"plot", "dxf", "ifc", "fast", "web", "all", "test"}
 
 
 def test_every_optional_library_of_the_runtime_extras_is_known():
