@@ -346,6 +346,42 @@ def _range(a: float, b: float) -> str:
     return f"{format_station(a)} to {format_station(b)}"
 
 
+class _Analyses:
+    """What the checks ask of each transition curve, computed once per curve in one :func:`check_alignment`.
+
+    A long route shares one curve between every element with the same
+    transition (the layout designs each set of parameters once), so its
+    extrema and the abscissa intervals past a limit are found once.  Keyed by
+    the curve object (kept alive here, so its ``id`` is not reused).
+    """
+
+    def __init__(self, speed: float):
+        self.speed = speed
+        self._memo: dict = {}
+
+    def _get(self, curve, what, compute):
+        key = (id(curve), what)
+        if key not in self._memo:
+            self._memo[key] = (curve, compute())
+        return self._memo[key][1]
+
+    def max_abs_curvature(self, curve) -> tuple[float, float]:
+        return self._get(curve, "kappa", curve.max_abs_curvature)
+
+    def max_abs_z(self, curve) -> tuple[float, float]:
+        return self._get(curve, "z", lambda: curve.max_abs_z(self.speed))
+
+    def intervals(self, curve, what, f, peak: float) -> list[tuple[float, float]]:
+        """Abscissa intervals (m) of ``curve`` where ``f(x) > 0`` (``what`` names f for the memo)."""
+        def compute():
+            samples = 32 * max(curve.degree, 1) * (curve.breakpoints.size - 1)
+            before = 1e-12 * curve.delta
+            hints = np.concatenate([curve.breakpoints, curve.breakpoints - before, [peak, peak - before]])
+            return _intervals(f, 0.0, curve.delta, hints, samples)
+
+        return self._get(curve, what, compute)
+
+
 def _element_name(e) -> str:
     """``'line'``, ``'arc'``, or the transition's own name (``'entry transition'``, …, as the layout names them)."""
     return e.geometry.placed.name if e.kind == "transition" else e.kind
@@ -373,35 +409,31 @@ def _station_of(element, start: float, x) -> np.ndarray:
     return start + (element.length - arc if element.reverse else arc)
 
 
-def _transition_ranges(element, start: float, f, peak: float) -> list[tuple[float, float]]:
-    """Station ranges where ``f(x) > 0`` on a transition element, in station order.
+def _transition_ranges(element, start: float, intervals) -> list[tuple[float, float]]:
+    """Station ranges, in station order, of the abscissa ``intervals`` (m) of a transition element.
 
-    ``peak`` is the abscissa (m) of the largest f.  The grid of the sign
+    The intervals come from :meth:`_Analyses.intervals`: the grid of the sign
     changes holds the knots, points just before them (f may jump at a knot,
     and is evaluated on the span to the right there) and the peak.
     """
-    curve = element.curve
-    samples = 32 * max(curve.degree, 1) * (curve.breakpoints.size - 1)
-    before = 1e-12 * curve.delta
-    hints = np.concatenate([curve.breakpoints, curve.breakpoints - before, [peak, peak - before]])
     ranges = []
-    for lo, hi in _intervals(f, 0.0, curve.delta, hints, samples):
+    for lo, hi in intervals:
         s = _station_of(element, start, [lo, hi])
         ranges.append((float(s.min()), float(s.max())))
     return sorted(ranges)
 
 
-def _element_check(alignment: HorizontalAlignment, e, criteria: DesignCriteria) -> ElementCheck:
+def _element_check(alignment: HorizontalAlignment, e, criteria: DesignCriteria, analyses: _Analyses) -> ElementCheck:
     v = criteria.speed
     g = e.geometry
     name = _element_name(e)
     stretches: tuple = ()
     if isinstance(g, Transition):
         curve = g.curve
-        xk, k = curve.max_abs_curvature()  # never 0: a transition ends on an arc or turns between tangents
+        xk, k = analyses.max_abs_curvature(curve)  # never 0: a transition ends on an arc or turns between tangents
         radius = 1.0 / abs(k)
         radius_station = float(_station_of(g, e.start_station, xk))
-        xz, z = curve.max_abs_z(v)
+        xz, z = analyses.max_abs_z(curve)
         z_station = float(_station_of(g, e.start_station, xz))
         general = e.pi is not None and isinstance(alignment.pis[e.pi].curve, GeneralTransitionSpec)
         if general:
@@ -426,14 +458,16 @@ def _element_check(alignment: HorizontalAlignment, e, criteria: DesignCriteria) 
     )
 
 
-def _radius_violations(alignment, checks, criteria, rtol) -> list[Violation]:
+def _radius_violations(alignment, checks, criteria, rtol, analyses: _Analyses) -> list[Violation]:
     out = []
     limit = criteria.min_radius
     kappa_limit = 1.0 / limit
-    for pi in range(len(alignment.pis)):
-        members = [(e, c) for e, c in zip(alignment.elements, checks) if e.pi == pi]
-        if not members:
-            continue
+    by_pi: dict[int, list] = {}  # the elements of each PI, in one pass over the alignment
+    for e, c in zip(alignment.elements, checks):
+        if e.pi is not None:
+            by_pi.setdefault(e.pi, []).append((e, c))
+    for pi in sorted(by_pi):
+        members = by_pi[pi]
         smallest = min(c.min_radius for _, c in members)
         if not smallest < limit * (1.0 - rtol):
             continue
@@ -448,9 +482,10 @@ def _radius_violations(alignment, checks, criteria, rtol) -> list[Violation]:
                     ranges.append((e.start_station, e.end_station))
             elif isinstance(g, Transition):
                 curve = g.curve
-                ranges += _transition_ranges(g, e.start_station,
-                                             lambda x, c=curve: np.abs(c.curvature(x)) - kappa_limit,
-                                             curve.max_abs_curvature()[0])
+                within = analyses.intervals(curve, ("kappa", kappa_limit),
+                                            lambda x, c=curve: np.abs(c.curvature(x)) - kappa_limit,
+                                            analyses.max_abs_curvature(curve)[0])
+                ranges += _transition_ranges(g, e.start_station, within)
         first = min(r[0] for r in ranges)
         last = max(r[1] for r in ranges)
         message = (
@@ -480,7 +515,7 @@ def _length_violations(checks, criteria, rtol) -> list[Violation]:
     return out
 
 
-def _comfort_violations(alignment, checks, criteria, rtol) -> list[Violation]:
+def _comfort_violations(alignment, checks, criteria, rtol, analyses: _Analyses) -> list[Violation]:
     out = []
     v, limit = criteria.speed, criteria.comfort_limit
     for e, c in zip(alignment.elements, checks):
@@ -489,8 +524,9 @@ def _comfort_violations(alignment, checks, criteria, rtol) -> list[Violation]:
         curve = e.geometry.curve
         # The peak is past the limit by definition; the rest of the range around it:
         ranges = [(c.max_z_station, c.max_z_station)]
-        ranges += _transition_ranges(e.geometry, e.start_station, lambda x, cv=curve: np.abs(cv.z(x, v)) - limit,
-                                     curve.max_abs_z(v)[0])
+        within = analyses.intervals(curve, ("z", limit), lambda x, cv=curve: np.abs(cv.z(x, v)) - limit,
+                                    analyses.max_abs_z(curve)[0])
+        ranges += _transition_ranges(e.geometry, e.start_station, within)
         first, last = min(r[0] for r in ranges), max(r[1] for r in ranges)
         message = (
             f"comfort at pi[{c.pi}] {c.name} (element {c.index}), {_range(first, last)}: "
@@ -592,10 +628,11 @@ def check_alignment(alignment, criteria: DesignCriteria, *, rtol: float = 1e-9, 
         _tolerance("acceleration_tolerance", acceleration_tolerance, "m/s^2"),
         _tolerance("z_tolerance", z_tolerance, "m/s^3"),
     )
-    checks = tuple(_element_check(horizontal, e, criteria) for e in horizontal.elements)
-    violations = _radius_violations(horizontal, checks, criteria, rtol)
+    analyses = _Analyses(criteria.speed)
+    checks = tuple(_element_check(horizontal, e, criteria, analyses) for e in horizontal.elements)
+    violations = _radius_violations(horizontal, checks, criteria, rtol, analyses)
     violations += _length_violations(checks, criteria, rtol)
-    violations += _comfort_violations(horizontal, checks, criteria, rtol)
+    violations += _comfort_violations(horizontal, checks, criteria, rtol, analyses)
     joints = []
     for joint in horizontal.joints:
         record, violation = _joint_check(horizontal, joint, criteria, tolerances)

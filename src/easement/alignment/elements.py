@@ -188,52 +188,52 @@ class Element:
         return s.reshape(shape)[()], foot.reshape(shape + (2,)), direction.reshape(shape)[()]
 
     # ------------------------------------------------------------ ends
-    @property
+    @cached_property
     def start_point(self) -> np.ndarray:
         """Map point at s = 0, m."""
         return readonly(self._point(np.array(0.0)))
 
-    @property
+    @cached_property
     def end_point(self) -> np.ndarray:
         """Map point at s = L, m."""
         return readonly(self._point(np.array(self.length)))
 
-    @property
+    @cached_property
     def start_direction(self) -> float:
         """Direction at s = 0, radians counter-clockwise from east."""
         return float(self._direction(np.array(0.0)))
 
-    @property
+    @cached_property
     def end_direction(self) -> float:
         """Direction at s = L, radians counter-clockwise from east (continuous from :attr:`start_direction`)."""
         return float(self._direction(np.array(self.length)))
 
-    @property
+    @cached_property
     def start_bearing(self) -> float:
         """Bearing at s = 0, degrees clockwise from grid north, [0, 360)."""
         return float(bearing_from_direction(self.start_direction))
 
-    @property
+    @cached_property
     def end_bearing(self) -> float:
         """Bearing at s = L, degrees clockwise from grid north, [0, 360)."""
         return float(bearing_from_direction(self.end_direction))
 
-    @property
+    @cached_property
     def start_curvature(self) -> float:
         """Signed curvature at s = 0, 1/m."""
         return float(self._curvature(np.array(0.0)))
 
-    @property
+    @cached_property
     def end_curvature(self) -> float:
         """Signed curvature at s = L, 1/m."""
         return float(self._curvature(np.array(self.length)))
 
-    @property
+    @cached_property
     def start_curvature_rate(self) -> float:
         """dκ/ds at s = 0, 1/m²."""
         return float(self._curvature_rate(np.array(0.0)))
 
-    @property
+    @cached_property
     def end_curvature_rate(self) -> float:
         """dκ/ds at s = L, 1/m²."""
         return float(self._curvature_rate(np.array(self.length)))
@@ -471,9 +471,11 @@ class Transition(Element):
         curve = self.curve
         arc = self.length - s if self.reverse else s
         arc = np.clip(arc, 0.0, self.length)
-        x = np.asarray(curve.x_at_station(arc), dtype=float).reshape(arc.shape)
-        # The ends are exact, without the iteration's tolerance.
-        x = np.where(arc == 0.0, 0.0, np.where(arc == self.length, curve.delta, x))
+        # The ends are exact, without the iteration's tolerance (and without iterating).
+        x = np.where(arc == 0.0, 0.0, np.where(arc == self.length, curve.delta, np.nan))
+        inner = np.isnan(x)
+        if inner.any():
+            x[inner] = curve.x_at_station(arc[inner])
         return x
 
     def abscissa(self, s):

@@ -576,12 +576,25 @@ def _plan_arc(spec: ArcSpec, where, pi_xy, u_in, u_out, turn, deflection) -> _Pl
     return _Plan(t, t, build, f"use a smaller radius than {r:g} m", "radius", r)
 
 
-def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection, shape_tolerance) -> _Plan:
+def _designed(designs: dict, spec: TransitionSpec, radius: float, turn: int, shape_tolerance: float, where: str):
+    """``(curve, geometry)`` of a transition, designed once per layout for each set of parameters.
+
+    Long routes repeat their transitions (standard radii and lengths): the
+    curve, immutable, is shared by every element that has the same spec,
+    radius and turn, and so are the analyses it caches.
+    """
+    key = (spec, radius, turn, shape_tolerance)
+    if key not in designs:
+        curve = design_transition(spec, radius, turn, shape_tolerance=shape_tolerance, where=where)
+        designs[key] = (curve, transition_geometry(curve, radius))
+    return designs[key]
+
+
+def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection, shape_tolerance,
+              designs: dict) -> _Plan:
     r = spec.radius
-    entry = design_transition(spec.entry, r, turn, shape_tolerance=shape_tolerance, where=f"{where} entry transition")
-    exit_ = design_transition(spec.exit, r, -turn, shape_tolerance=shape_tolerance, where=f"{where} exit transition")
-    g1 = transition_geometry(entry, r)
-    g2 = transition_geometry(exit_, r)
+    entry, g1 = _designed(designs, spec.entry, r, turn, shape_tolerance, f"{where} entry transition")
+    exit_, g2 = _designed(designs, spec.exit, r, -turn, shape_tolerance, f"{where} exit transition")
     arc_angle = deflection - g1.angle - g2.angle
     if arc_angle <= 0:
         raise LayoutError(
@@ -805,7 +818,7 @@ class HorizontalAlignment(StationedPath):
             legs.append(v / length)
             lengths.append(length)
 
-        plans = []
+        plans, designs = [], {}
         for i, pi in enumerate(pis):
             where = names[i + 1]
             u_in, u_out = legs[i], legs[i + 1]
@@ -828,7 +841,7 @@ class HorizontalAlignment(StationedPath):
             if isinstance(spec, ArcSpec):
                 plan = _plan_arc(spec, where, xy, u_in, u_out, turn, deflection)
             elif isinstance(spec, TransitionArcTransitionSpec):
-                plan = _plan_tat(spec, where, xy, u_in, u_out, turn, deflection, stol)
+                plan = _plan_tat(spec, where, xy, u_in, u_out, turn, deflection, stol, designs)
             else:
                 plan = _plan_general(spec, where, xy, u_in, u_out, turn, deflection)
             plans.append((plan, turn, deflection))
@@ -929,11 +942,17 @@ class HorizontalAlignment(StationedPath):
         keys = np.array([m[0] for m in merged])
         regular = self.regular_stations(interval)
         if regular.size:
-            near = np.min(np.abs(regular[:, None] - keys[None, :]), axis=1) <= COINCIDENT
+            # The key points on either side of each regular station (both sorted): O((m + k) log k).
+            at = np.searchsorted(keys, regular)
+            near = np.zeros(regular.shape, dtype=bool)
+            for side in (at - 1, at):
+                inside = (side >= 0) & (side < keys.size)
+                near[inside] |= np.abs(regular[inside] - keys[side[inside]]) <= COINCIDENT
             regular = regular[~near]
-        rows = [(s, "/".join(labels)) for s, labels in merged] + [(float(s), "") for s in regular]
-        rows.sort(key=lambda r: r[0])
-        return np.array([r[0] for r in rows]), [r[1] for r in rows]
+        stations = np.concatenate([keys, regular])
+        labels = ["/".join(labels) for _, labels in merged] + [""] * regular.size
+        order = np.argsort(stations, kind="stable")
+        return stations[order], [labels[i] for i in order.tolist()]
 
     def setting_out(self, interval: float, offsets=()) -> list[SettingOutRow]:
         """The setting-out table: every ``interval`` m of round station plus the key points.

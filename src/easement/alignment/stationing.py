@@ -44,6 +44,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import DomainError, EasementError
+from ..limits import LIMITS, Limits, shown
 from ..values import readonly
 from .elements import Element, bearing_from_direction
 
@@ -53,13 +54,10 @@ __all__ = [
     "format_station",
     "parse_station",
     "COINCIDENT",
-    "MAX_ROWS",
 ]
 
 #: Stations closer than this (m) are one setting-out row.
 COINCIDENT = 1e-9
-#: Largest number of regular stations a table may have (a guard against a mistyped interval).
-MAX_ROWS = 1_000_000
 
 _STATION = re.compile(r"^\s*([+-]?)(\d+)\+(\d{3})(\.\d*)?\s*$")
 _PLAIN = re.compile(r"^\s*[+-]?(\d+(\.\d*)?|\.\d+)\s*$")
@@ -194,15 +192,19 @@ class StationedPath:
 
     # -------------------------------------------------------------- lengths
     @cached_property
+    def element_lengths(self) -> np.ndarray:
+        """Lengths of the elements, ``(n,)``, m."""
+        return readonly(np.array([e.length for e in self.geometry], dtype=float))
+
+    @cached_property
     def element_stations(self) -> np.ndarray:
         """Stations of the element starts and of the end, ``(n + 1,)``, m."""
-        lengths = np.array([e.length for e in self.geometry])
-        return readonly(self.start_station + np.concatenate([[0.0], np.cumsum(lengths)]))
+        return readonly(self.start_station + np.concatenate([[0.0], np.cumsum(self.element_lengths)]))
 
-    @property
+    @cached_property
     def length(self) -> float:
-        """Total arc length, m."""
-        return float(sum(e.length for e in self.geometry))
+        """Total arc length, m (the sum of the element lengths)."""
+        return float(sum(self.element_lengths.tolist()))
 
     @property
     def end_station(self) -> float:
@@ -239,18 +241,22 @@ class StationedPath:
     def _locate(self, st: np.ndarray):
         starts = self.element_stations
         index = np.clip(np.searchsorted(starts, st, side="right") - 1, 0, len(self.geometry) - 1)
-        lengths = np.array([e.length for e in self.geometry])
-        s = np.clip(st - starts[index], 0.0, lengths[index])
+        s = np.clip(st - starts[index], 0.0, self.element_lengths[index])
         return index, s
 
     def _evaluate(self, station, method: str, trailing: tuple = ()) -> np.ndarray:
         st = self._stations(station)
         index, s = self._locate(st)
-        out = np.empty(st.shape + trailing)
-        for i in np.unique(index):
-            mask = index == i
-            out[mask] = getattr(self.geometry[i], method)(s[mask])
-        return out
+        flat_index, flat_s = index.reshape(-1), s.reshape(-1)
+        out = np.empty((flat_index.size,) + trailing)
+        # One call per element that holds stations, on its run of the stations sorted by element:
+        # O(m log m + elements hit) for m stations, never m times the number of elements.
+        order = np.argsort(flat_index, kind="stable")
+        sorted_index = flat_index[order]
+        cuts = np.flatnonzero(np.diff(sorted_index)) + 1
+        for run in np.split(order, cuts) if order.size else ():
+            out[run] = getattr(self.geometry[int(flat_index[run[0]])], method)(flat_s[run])
+        return out.reshape(st.shape + trailing)
 
     # ------------------------------------------------------ station queries
     def point(self, station) -> np.ndarray:
@@ -351,20 +357,32 @@ class StationedPath:
         return station.reshape(shape)[()], offset.reshape(shape)[()]
 
     # ----------------------------------------------------- regular stations
-    def regular_stations(self, interval: float) -> np.ndarray:
+    def regular_stations(self, interval: float, limits: Limits = LIMITS) -> np.ndarray:
         """Every whole multiple of ``interval`` (m, > 0) strictly between the start and end stations.
 
         Round chainages, as set out in the field: with ``start_station = 1003.2``
-        and ``interval = 10`` they are 1010, 1020, …
+        and ``interval = 10`` they are 1010, 1020, …  More than
+        ``limits.max_rows`` of them is an error, raised before anything is
+        allocated.
         """
         interval = _finite("interval", interval, "m", positive=True)
-        first = math.floor(self.start_station / interval) + 1
-        last = math.ceil(self.end_station / interval) - 1
-        if last - first + 1 > MAX_ROWS:
+        estimate = self.length / interval
+        ends = (self.start_station / interval, self.end_station / interval)
+        if not all(math.isfinite(e) for e in ends):
+            raise EasementError(f"interval = {shown(interval)} m is too small for stations of "
+                                f"{shown(max(abs(self.start_station), abs(self.end_station)))} m: use a larger interval")
+        first = last = 0
+        if estimate <= limits.max_rows + 1:
+            first = math.floor(ends[0]) + 1
+            last = math.ceil(ends[1]) - 1
+        if estimate > limits.max_rows + 1 or last - first + 1 > limits.max_rows:
+            count = (f"{last - first + 1}" if estimate <= limits.max_rows + 1
+                     else f"about {estimate:.6g}" if math.isfinite(estimate) else "too many")
             raise EasementError(
-                f"interval = {interval!r} m gives {last - first + 1} stations on {self.length:.3f} m; at most "
-                f"{MAX_ROWS} are allowed: use a larger interval"
+                f"interval = {shown(interval)} m gives {count} stations on {self.length:.3f} m; at most "
+                f"{limits.max_rows} are allowed (max_rows): use a larger interval, at least "
+                f"{self.length / limits.max_rows:.6g} m"
             )
-        values = np.arange(first, last + 1) * interval
+        values = (float(first) + np.arange(max(0, last - first + 1), dtype=float)) * interval
         keep = (values > self.start_station + COINCIDENT) & (values < self.end_station - COINCIDENT)
         return values[keep]

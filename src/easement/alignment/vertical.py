@@ -418,6 +418,9 @@ class VerticalCurve:
         candidates = [c.breakpoints]
         for seg in c.segments():
             third = Polynomial(bernstein.to_power(seg.ordinates)).deriv(3)
+            # Round-off leaves a tiny leading coefficient where y''' is of lower degree (a symmetric
+            # quintic's y''' is linear): drop it, or the companion matrix loses the real root.
+            third = third.trim(1e-12 * float(np.max(np.abs(third.coef))))
             if not np.any(third.coef):
                 continue
             roots = third.roots() if third.degree() > 0 else np.empty(0)
