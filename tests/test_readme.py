@@ -548,3 +548,16 @@ def test_the_conventions_figure_draws_what_it_labels():
     for label in ("θ0 = 50°", "θn = -20°", "κ < 0, R < 0", "κ > 0, R > 0", f"x = {inflection:.1f} m", "β = 70°",
                   "clockwise from grid north", "offset > 0 (left)", "0+100.000", "along the chord"):
         assert label in texts, label
+
+
+def test_the_python_example_runs_and_gives_table_4():
+    """The README's Python block runs as shown; its commented values are the paper's Table 4 (case c)."""
+    import numpy as np
+
+    (block,) = [b for b in BLOCKS if b.language == "python"]
+    scope: dict = {}
+    exec(compile("\n".join(block.lines), f"README.md:{block.line}", "exec"), scope)  # noqa: S102
+    ordinates = scope["bezier"].control_points[:, 1] / 559
+    assert np.allclose(ordinates, [0, 1 / 15, 0.1004, 0.0562, 0, 0], atol=5e-5)
+    assert scope["spline"].paper_knots.tolist() == pytest.approx([0, 0, 0, 1 / 3, 2 / 3, 1, 1, 1], abs=1e-15)
+    assert (scope["e"].count(), scope["e"].minimal_degree()) == (8, 7)
