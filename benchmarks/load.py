@@ -1,0 +1,246 @@
+"""Load on ``easement serve``: many clients designing single transitions at once, over loopback.
+
+    python benchmarks/load.py                       # 20 clients for 30 s, workers = CPU count
+    python benchmarks/load.py --clients 50 --seconds 10 --workers 2
+    python benchmarks/load.py --url http://127.0.0.1:8000   # a server already running
+
+Starts ``easement serve`` (a subprocess, on a free port of 127.0.0.1) unless
+``--url`` names one, waits until it answers, and runs ``--clients``
+concurrent clients for ``--seconds`` (at most 600).  Each client keeps one
+HTTP/1.1 connection alive and posts ``POST /api/design`` requests one after
+the other, each a different spec: the paper's case c (G2 data at both ends)
+with random Δ, end angles and radii, as a Bézier curve or a cubic B-spline,
+200 samples (the page's default), drawn from a few thousand bodies made
+before the run, so that no cache can answer for the server.  The clients
+are asyncio coroutines writing and reading raw HTTP/1.1 on sockets in this
+one process (no HTTP library), so that the load generator costs little CPU
+itself; its CPU time is printed beside the server's.
+
+Prints the requests answered, their statuses, the throughput (requests/s)
+and the latency percentiles p50, p90, p99 and the maximum (ms, from writing
+a request to having read its whole answer), the CPU seconds of this process
+and of the server (with its worker processes), and the load average before
+the run, which says how busy the machine was.  ``--json FILE`` also writes
+them as JSON.  Asserts nothing: speed is measured here, never in the tests.
+Traffic goes to 127.0.0.1 only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import math
+import os
+import random
+import socket
+import subprocess
+import sys
+import time
+import urllib.parse
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def bodies(count: int, samples: int, seed: int = 2018) -> list[bytes]:
+    """``count`` different design requests: case c with random Δ (m), end angles (degrees) and radii (m)."""
+    rng = random.Random(seed)
+    out = []
+    for _ in range(count):
+        spec = {
+            "case": "c", "form": rng.choice(["bezier", "bspline"]),
+            "delta": round(rng.uniform(150.0, 900.0), 3),
+            "start": {"angle": round(rng.uniform(2.0, 25.0), 6), "radius": round(-rng.uniform(600.0, 3000.0), 3)},
+            "end": {"y": 0.0, "angle": round(rng.uniform(-3.0, 3.0), 6), "radius": round(rng.uniform(300.0, 3000.0), 3)},
+            "speed_kmh": rng.choice([80.0, 100.0, 120.0]), "comfort_limit": 0.6,
+        }
+        out.append(json.dumps({"spec": spec, "samples": samples}).encode())
+    return out
+
+
+def _request(host: str, port: int, path: str, body: bytes) -> bytes:
+    return (f"POST {path} HTTP/1.1\r\nHost: {host}:{port}\r\nContent-Type: application/json\r\n"
+            f"Content-Length: {len(body)}\r\n\r\n").encode() + body
+
+
+async def _answer(reader: asyncio.StreamReader) -> int:
+    """Read one HTTP/1.1 answer (with Content-Length); its status."""
+    head = await reader.readuntil(b"\r\n\r\n")
+    lines = head.decode("latin-1").split("\r\n")
+    status = int(lines[0].split(" ", 2)[1])
+    length = 0
+    for line in lines[1:]:
+        name, _, value = line.partition(":")
+        if name.strip().lower() == "content-length":
+            length = int(value)
+    if length:
+        await reader.readexactly(length)
+    return status
+
+
+async def _client(host, port, requests, stop_at, latencies, statuses, failures):
+    reader, writer = await asyncio.open_connection(host, port)
+    loop = asyncio.get_running_loop()
+    try:
+        i = 0
+        while loop.time() < stop_at:
+            data = requests[i % len(requests)]
+            i += 1
+            t0 = time.perf_counter()
+            writer.write(data)
+            try:
+                status = await _answer(reader)
+            except (asyncio.IncompleteReadError, ConnectionError) as error:
+                failures.append(type(error).__name__)
+                writer.close()
+                reader, writer = await asyncio.open_connection(host, port)
+                continue
+            latencies.append(time.perf_counter() - t0)
+            statuses[status] = statuses.get(status, 0) + 1
+    finally:
+        writer.close()
+
+
+def _percentile(sorted_values: list[float], q: float) -> float:
+    """The q-th percentile (0-100) by the nearest-rank method."""
+    if not sorted_values:
+        return math.nan
+    rank = max(1, math.ceil(q / 100 * len(sorted_values)))
+    return sorted_values[rank - 1]
+
+
+def _tree_cpu(pid: int, own: bool = False) -> float:
+    """CPU seconds (user + system) of process ``pid`` and every live descendant, from /proc (Linux).
+
+    With ``own``, of ``pid`` alone (the HTTP process, without its workers).
+    """
+    ticks = os.sysconf("SC_CLK_TCK")
+    parents, cpu = {}, {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        parents[int(entry)] = int(fields[1])
+        cpu[int(entry)] = (int(fields[11]) + int(fields[12])) / ticks
+    if own:
+        return cpu.get(pid, 0.0)
+    total, todo = 0.0, [pid]
+    while todo:
+        p = todo.pop()
+        total += cpu.get(p, 0.0)
+        todo.extend(child for child, parent in parents.items() if parent == p)
+    return total
+
+
+async def _run(host, port, requests, clients, seconds):
+    latencies: list[float] = []
+    statuses: dict[int, int] = {}
+    failures: list[str] = []
+    loop = asyncio.get_running_loop()
+    stop_at = loop.time() + seconds
+    t0 = time.perf_counter()
+    await asyncio.gather(*(_client(host, port, requests[k::clients], stop_at, latencies, statuses, failures)
+                           for k in range(clients)))
+    return time.perf_counter() - t0, latencies, statuses, failures
+
+
+def _wait(host: str, port: int, process, timeout: float = 60.0) -> None:
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            with socket.create_connection((host, port), timeout=1):
+                return
+        except OSError:
+            if process is not None and process.poll() is not None:
+                raise SystemExit(f"easement serve ended: {process.communicate()[1]}")
+            if time.monotonic() > deadline:
+                raise SystemExit("easement serve did not start listening")
+            time.sleep(0.1)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--clients", type=int, default=20, help="concurrent keep-alive clients (default 20)")
+    parser.add_argument("--seconds", type=float, default=30.0, help="length of the run, s (default 30, at most 600)")
+    parser.add_argument("--workers", type=int, default=None, help="easement serve --workers (default: CPU count)")
+    parser.add_argument("--samples", type=int, default=200, help="samples per design (default 200, the page's)")
+    parser.add_argument("--bodies", type=int, default=5000, help="different request bodies (default 5000)")
+    parser.add_argument("--url", help="a server already running on 127.0.0.1 (default: start one)")
+    parser.add_argument("--json", help="also write the figures to this JSON file")
+    args = parser.parse_args(argv)
+    if not (1 <= args.clients <= 1000 and 0 < args.seconds <= 600 and 1 <= args.bodies <= 100_000):
+        parser.error("give 1-1000 clients, 0-600 seconds and 1-100000 bodies")
+    process = None
+    if args.url:
+        parsed = urllib.parse.urlsplit(args.url)
+        host, port = parsed.hostname, parsed.port or 80
+        if host not in ("127.0.0.1", "localhost", "::1"):
+            parser.error("--url must be a server on this machine (127.0.0.1)")
+    else:
+        host, port = "127.0.0.1", _free_port()
+        command = [sys.executable, "-m", "easement", "serve", "--port", str(port)]
+        if args.workers:
+            command += ["--workers", str(args.workers)]
+        env = dict(os.environ)
+        if (ROOT / "src").is_dir():
+            env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT / "src"), env.get("PYTHONPATH")]))
+        process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        _wait(host, port, process)
+        requests = [_request(host, port, "/api/design", body) for body in bodies(args.bodies, args.samples)]
+        # Warm up: every worker designs once (first imports, first allocations), not counted.
+        asyncio.run(_run(host, port, requests[-50:], min(args.clients, 8), 2.0))
+        load = os.getloadavg()
+        server_cpu0 = _tree_cpu(process.pid) if process else math.nan
+        http_cpu0 = _tree_cpu(process.pid, own=True) if process else math.nan
+        own_cpu0 = time.process_time()
+        elapsed, latencies, statuses, failures = asyncio.run(
+            _run(host, port, requests, args.clients, args.seconds))
+        own_cpu = time.process_time() - own_cpu0
+        server_cpu = (_tree_cpu(process.pid) - server_cpu0) if process else math.nan
+        http_cpu = (_tree_cpu(process.pid, own=True) - http_cpu0) if process else math.nan
+    finally:
+        if process is not None:
+            process.terminate()
+            try:
+                process.wait(15)
+            except subprocess.TimeoutExpired:
+                process.kill()
+    latencies.sort()
+    result = {
+        "clients": args.clients, "seconds": round(elapsed, 3), "workers": args.workers or os.cpu_count(),
+        "samples": args.samples, "requests": len(latencies), "statuses": statuses, "connection_errors": len(failures),
+        "throughput_per_s": len(latencies) / elapsed,
+        "p50_ms": 1e3 * _percentile(latencies, 50), "p90_ms": 1e3 * _percentile(latencies, 90),
+        "p99_ms": 1e3 * _percentile(latencies, 99), "max_ms": 1e3 * (latencies[-1] if latencies else math.nan),
+        "client_cpu_s": own_cpu, "server_cpu_s": server_cpu,
+        "server_http_process_cpu_s": http_cpu, "load_average_before": load,
+        "cpus": os.cpu_count(),
+    }
+    print(f"{result['requests']} requests in {elapsed:.1f} s from {args.clients} clients "
+          f"(server: {result['workers']} workers; statuses {statuses}; {len(failures)} connection errors)")
+    print(f"throughput {result['throughput_per_s']:.1f} requests/s   latency p50 {result['p50_ms']:.1f} ms   "
+          f"p90 {result['p90_ms']:.1f} ms   p99 {result['p99_ms']:.1f} ms   max {result['max_ms']:.1f} ms")
+    per = 1e3 * server_cpu / max(1, len(latencies))
+    print(f"CPU: server {server_cpu:.1f} s ({per:.1f} ms a request; its HTTP process {http_cpu:.1f} s), this load "
+          f"generator {own_cpu:.1f} s; load average before the run "
+          f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} CPUs")
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
