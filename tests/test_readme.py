@@ -561,3 +561,35 @@ def test_the_python_example_runs_and_gives_table_4():
     assert np.allclose(ordinates, [0, 1 / 15, 0.1004, 0.0562, 0, 0], atol=5e-5)
     assert scope["spline"].paper_knots.tolist() == pytest.approx([0, 0, 0, 1 / 3, 2 / 3, 1, 1, 1], abs=1e-15)
     assert (scope["e"].count(), scope["e"].minimal_degree()) == (8, 7)
+
+
+# ------------------------------------------------------------------ the README's layout for a newcomer
+def test_the_readme_starts_with_what_an_engineer_needs():
+    """Title, what it is for, quick start, the first figure, the tutorial, the cases, the conventions; reference last."""
+    order = [TEXT.index(s) for s in ("# easement", "## Quick start", "![", "## Tutorial", "## Which case when",
+                                     "## Sign conventions", "## Reference")]
+    assert order == sorted(order)
+    assert TEXT.index("docs/figures/transition.png") < TEXT.index("## Tutorial") < TEXT.index("easement alignment")
+    intro = TEXT[TEXT.index("\n") + 1:TEXT.index("## Quick start")].strip()
+    assert "\n\n" not in intro and len(intro) < 600 and "road" in intro and "railway" in intro  # one short paragraph
+    for section in ("### Python API", "### Command line", "### Export formats", "### Spec files", "### Alignments",
+                    "### Web designer", "### Speed at scale", "### Architecture"):
+        assert TEXT.index(section) > TEXT.index("## Reference"), section
+
+
+def test_the_case_table_agrees_with_table_2():
+    """The 'which case when' rows: Bézier degree m − 1 and the B-spline degree and knots, computed by easement."""
+    from easement import EndCondition, preset
+    from easement.conditions import CASES, REQUIRED
+
+    value = {"y": 20.0, "angle": 5.0, "curvature": 1e-3, "curvature_rate": 0.0}
+    words = {3: "cubic", 4: "quartic"}
+    table = TEXT[TEXT.index("## Which case when"):TEXT.index("## Sign conventions")]
+    rows = dict(re.findall(r"^\| \*\*([a-e])\*\* \|(.*)$", table, flags=re.M))
+    assert sorted(rows) == list("abcde")
+    for case, (start, end, _) in CASES.items():
+        ends = [EndCondition(**{k: value[k] for k, v in pattern.items() if v is REQUIRED}) for pattern in (start, end)]
+        conditions = preset(case, 100.0, *ends)
+        degree, knots = conditions.bspline_layout()
+        cell = rows[case].split("|")[2].strip()
+        assert cell == f"{conditions.minimal_degree()}; {words[degree]}, {knots} knot{'s' if knots > 1 else ''}", case
