@@ -122,7 +122,10 @@ def server_without_ifcopenshell():
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(p for p in (folder, env.get("PYTHONPATH")) if p)
         port = _free_port()
-        process = subprocess.Popen([sys.executable, "-c", _SERVE, str(port)], env=env)
+        log_path = os.path.join(folder, "server.log")
+        with open(log_path, "wb") as log:
+            process = subprocess.Popen([sys.executable, "-c", _SERVE, str(port)], env=env,
+                                       stdout=subprocess.DEVNULL, stderr=log)
         base = f"http://127.0.0.1:{port}"
         try:
             deadline = time.monotonic() + 30
@@ -132,13 +135,19 @@ def server_without_ifcopenshell():
                     break
                 except OSError:
                     if time.monotonic() > deadline or process.poll() is not None:
-                        raise RuntimeError("the test server without ifcopenshell did not start") from None
+                        with open(log_path, errors="replace") as log:
+                            raise RuntimeError("the test server without ifcopenshell did not start: "
+                                               + log.read()[-2000:]) from None
                     time.sleep(0.1)
             _warm_up(base)
             yield base
         finally:
             process.terminate()
-            process.wait(10)
+            try:
+                process.wait(10)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait(10)
 
 
 @pytest.fixture
