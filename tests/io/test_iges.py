@@ -1,5 +1,6 @@
 """IGES files: OpenCascade reads ours exactly; ours reads OpenCascade's and hand-made ones; every error."""
 
+import dataclasses
 import datetime as dt
 import os
 import re
@@ -13,6 +14,7 @@ from easement import design, reference
 from easement.errors import EasementError
 from easement.io import iges
 from easement.io.iges import RESOLUTION, iges_text, read_iges, write_iges
+from easement.limits import LIMITS
 from easement.placement import Placement, PlacedCurve
 
 from . import occ
@@ -472,7 +474,7 @@ def test_clamped_knots_are_required(tmp_path):
 
 
 def test_unreadable_files(tmp_path):
-    with pytest.raises(EasementError, match="cannot read IGES file .*nope.igs"):
+    with pytest.raises(EasementError, match="IGES file .*nope.igs' does not exist"):
         read_iges(tmp_path / "nope.igs")
     with pytest.raises(EasementError, match="must be a file path"):
         read_iges(None)
@@ -522,3 +524,59 @@ def test_failing_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatc
         write_iges(target, placed())
     assert target.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["a.igs"]
+
+
+# ------------------------------------------------------------------ limits
+def spy_fields(monkeypatch):
+    """How many fields each free-format parse returned: proves what was parsed and what was not."""
+    returned = []
+    real = iges._Reader.fields
+
+    def spy(self, *args, **kwargs):
+        out = real(self, *args, **kwargs)
+        returned.append(len(out))
+        return out
+
+    monkeypatch.setattr(iges._Reader, "fields", spy)
+    return returned
+
+
+def test_a_million_control_points_are_refused_by_k_before_parsing(tmp_path, monkeypatch):
+    """A whole entity 126 with 10**6 control points (all zero, knots 0, weights 1): refused from K."""
+    n, degree = 10**6, 3
+    data = f"{n - 1},{degree},0,0,1,0," + "0," * (n + degree + 1) + "1," * n + "0," * (3 * n) + "0,1,0,0,1"
+    path = write_hand(tmp_path, hand_iges([curve_entity([data])]), "million.igs")
+    returned = spy_fields(monkeypatch)
+    with pytest.raises(EasementError) as caught:
+        read_iges(path)
+    assert str(caught.value) == (
+        f"IGES file {str(path)!r}: entity 126 (Directory Entry 1): K = 999999 is 1000000 control points, more than "
+        "the limit max_control_points = 100000 (a reader reads more with "
+        "limits=dataclasses.replace(easement.limits.LIMITS, max_control_points=...))")
+    assert max(returned) < 30  # the Global section and the first 3 fields of the curve: not its 5 million
+
+
+def test_limits_can_be_raised_to_read_a_larger_curve(tmp_path):
+    """A quadratic of 30 control points (k, k², 0) mm with knots 0, 0, 0, 1, ..., 28, 28, 28."""
+    n = 30
+    knots = [0, 0] + list(range(n - 1)) + [n - 2, n - 2]
+    coordinates = [c for k in range(n) for c in (k, k * k, 0)]
+    params = [n - 1, 2, 1, 0, 1, 0] + knots + [1] * n + coordinates + [0, n - 2, 0, 0, 1]
+    path = write_hand(tmp_path, hand_iges([curve_entity(params)]))
+    with pytest.raises(EasementError, match="K = 29 is 30 control points, more than the limit max_control_points = 29"):
+        read_iges(path, limits=dataclasses.replace(LIMITS, max_control_points=29))
+    with pytest.raises(EasementError, match="K = 29 and M = 2 are 33 knots, more than the limit max_knots = 32"):
+        read_iges(path, limits=dataclasses.replace(LIMITS, max_knots=32))
+    with pytest.raises(EasementError, match="degree M = 2, more than the limit max_degree = 1"):
+        read_iges(path, limits=dataclasses.replace(LIMITS, max_degree=1))
+    spline = read_iges(path, limits=dataclasses.replace(LIMITS, max_control_points=30, max_knots=33))
+    k = np.arange(n, dtype=float)
+    np.testing.assert_array_equal(spline.control_points, np.column_stack([k, k * k]) / 1000)
+    np.testing.assert_array_equal(spline.knots, knots)
+
+
+def test_directory_entries_are_counted(tmp_path):
+    path = write_hand(tmp_path, hand_iges([curve_entity(), curve_entity()]))
+    with pytest.raises(EasementError, match=r"2 Directory Entries, more than the limit max_entities = 1 "):
+        read_iges(path, limits=dataclasses.replace(LIMITS, max_entities=1))
+    assert read_iges(path, limits=dataclasses.replace(LIMITS, max_entities=2)).degree == 2

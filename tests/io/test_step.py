@@ -1,5 +1,6 @@
 """STEP files: OpenCascade reads ours exactly; ours reads OpenCascade's and hand-made ones; every error."""
 
+import dataclasses
 import datetime as dt
 import os
 import re
@@ -13,6 +14,7 @@ from easement import design, reference
 from easement.errors import EasementError
 from easement.io import step
 from easement.io.step import SCHEMA, read_step, step_text, write_step
+from easement.limits import LIMITS
 from easement.placement import Placement, PlacedCurve
 
 from . import occ
@@ -486,9 +488,9 @@ def test_malformed_entities(tmp_path, body, message):
 
 
 def test_unreadable_files(tmp_path):
-    with pytest.raises(EasementError, match="cannot read STEP file .*nope.step"):
+    with pytest.raises(EasementError, match="STEP file .*nope.step' does not exist"):
         read_step(tmp_path / "nope.step")
-    with pytest.raises(EasementError, match="cannot read STEP file"):
+    with pytest.raises(EasementError, match="STEP file .* is a folder, not a file"):
         read_step(tmp_path)
     with pytest.raises(EasementError, match="must be a file path"):
         read_step(3.5)
@@ -541,3 +543,100 @@ def test_failing_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatc
         write_step(target, placed())
     assert target.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["a.step"]
+
+
+# ------------------------------------------------------------------ limits
+def bspline_step(points, mults, knots, degree=2) -> str:
+    """A STEP file of one B-spline whose control points are ``points`` (a list of #refs) over the CARTESIAN_POINTs #1-#3."""
+    curve = (f"#4=B_SPLINE_CURVE_WITH_KNOTS('c',{degree},({','.join(points)}),.UNSPECIFIED.,.F.,.F.,"
+             f"({','.join(map(str, mults))}),({','.join(map(repr, knots))}),.UNSPECIFIED.);")
+    start, end = MINIMAL.split("#4=")
+    return start + curve + end[end.index("\n") + 1:]
+
+
+def count_parsed(monkeypatch):
+    """The numbers of the entity instances the reader parses."""
+    parsed = []
+    real = step._StepFile._parse
+
+    def spy(self, number, body):
+        parsed.append(number)
+        return real(self, number, body)
+
+    monkeypatch.setattr(step._StepFile, "_parse", spy)
+    return parsed
+
+
+def test_a_knot_multiplicity_of_a_billion_is_refused_without_allocating(tmp_path):
+    import tracemalloc
+
+    path = tmp_path / "mult.step"
+    path.write_text(MINIMAL.replace("(3,3)", "(3,1000000000)"))
+    tracemalloc.start()
+    try:
+        with pytest.raises(EasementError) as caught:
+            read_step(path)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert str(caught.value) == (
+        f"STEP file {str(path)!r}: #4 B_SPLINE_CURVE_WITH_KNOTS: the knot multiplicities (largest 1000000000) add up "
+        "to 1000000003 knots, more than the limit max_knots = 100200 (a reader reads more with "
+        "limits=dataclasses.replace(easement.limits.LIMITS, max_knots=...))")
+    assert peak < 2_000_000  # np.repeat would have asked for 8 GB
+
+
+def test_a_million_control_points_are_refused_by_their_count_before_parsing(tmp_path, monkeypatch):
+    n = 10**6
+    path = tmp_path / "million.step"
+    path.write_text(bspline_step(["#2"] * n, [3] + [1] * (n - 3) + [3], [float(k) for k in range(n - 1)]))
+    parsed = count_parsed(monkeypatch)
+    with pytest.raises(EasementError, match=r"million.step': #4 B_SPLINE_CURVE_WITH_KNOTS has 1000000 control "
+                                            r"points, more than the limit max_control_points = 100000 "):
+        read_step(path)
+    assert parsed == []  # refused from the text: not even the curve was parsed
+
+
+def test_too_many_list_items_are_refused_before_parsing(tmp_path, monkeypatch):
+    """Few control points, but a million multiplicities: refused from the text by the commas."""
+    n = 10**6
+    path = tmp_path / "items.step"
+    path.write_text(bspline_step(["#1", "#2", "#3"], [1] * n, [0.0] * n))
+    parsed = count_parsed(monkeypatch)
+    with pytest.raises(EasementError, match=r"#4 B_SPLINE_CURVE_WITH_KNOTS has 2000009 parameters and list items, "
+                                            r"more than the 400416 of a curve of max_control_points = 100000 and "
+                                            r"max_knots = 100200"):
+        read_step(path)
+    assert parsed == []
+
+
+def test_limits_can_be_raised_to_read_a_larger_curve(tmp_path):
+    """201 control points (x = k m, y = k² mm) of a clamped quadratic: refused at 200, read exactly at 201."""
+    n = 201
+    points = [f"#{10 + k}=CARTESIAN_POINT('',({k}.,{k * k}.,0.));" for k in range(n)]
+    text = bspline_step([f"#{10 + k}" for k in range(n)], [3] + [1] * (n - 3) + [3], [float(k) for k in range(n - 1)])
+    path = tmp_path / "larger.step"
+    path.write_text(text.replace("#4=", "\n".join(points) + "\n#4="))
+    small = dataclasses.replace(LIMITS, max_control_points=200)
+    with pytest.raises(EasementError, match="has 201 control points, more than the limit max_control_points = 200"):
+        read_step(path, limits=small)
+    with pytest.raises(EasementError, match="add up to 204 knots, more than the limit max_knots = 203"):
+        read_step(path, limits=dataclasses.replace(LIMITS, max_knots=203))
+    spline = read_step(path, limits=dataclasses.replace(small, max_control_points=201))
+    k = np.arange(n, dtype=float)
+    np.testing.assert_array_equal(spline.control_points, np.column_stack([k, k * k]) / 1000)  # the file is in mm
+    np.testing.assert_array_equal(spline.knots, np.concatenate([[0, 0], np.arange(n - 1), [n - 2, n - 2]]))
+    assert read_step(path).control_points.shape == (n, 2)  # the default limits take it too
+
+
+def test_entity_instances_are_counted(tmp_path):
+    path = minimal(tmp_path)
+    with pytest.raises(EasementError, match=r"7 entity instances at #7, more than the limit max_entities = 6 "):
+        read_step(path, limits=dataclasses.replace(LIMITS, max_entities=6))
+    assert read_step(path, limits=dataclasses.replace(LIMITS, max_entities=7)).degree == 2
+
+
+def test_a_degree_beyond_the_limit(tmp_path):
+    path = minimal(tmp_path)
+    with pytest.raises(EasementError, match=r"degree 2 is more than the limit max_degree = 1 "):
+        read_step(path, limits=dataclasses.replace(LIMITS, max_degree=1))

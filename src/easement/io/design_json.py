@@ -43,7 +43,9 @@ the format name and version, that the required keys are present and no
 unknown key is, every shape (``N + 1 = len(knots) − degree − 1`` control
 points of two numbers), unit weights, that the local abscissae are the
 Greville abscissae (to ``1e-9 Δ``) and that the map points are the placed
-local points (to ``1e-6`` m).  Any problem is an
+local points (to ``1e-6`` m), and before any list is converted, that the
+file and its lists keep to the reader's ``limits`` (file size, knots,
+control points, degree).  Any problem is an
 :class:`~easement.errors.FormatError` whose one-line message starts with
 the file name.
 
@@ -71,8 +73,10 @@ from ..construct import FORMS
 from ..curves import TransitionCurve
 from ..errors import EasementError, FormatError
 from ..kernels import bspline
+from ..limits import LIMITS, Limits
 from ..placement import PlacedCurve, Placement
 from .atomic import write_text
+from .files import over_limit
 from .nurbs import SplineData
 
 __all__ = ["write_design_json", "read_design_json", "load_design_json", "FORMAT", "VERSION",
@@ -160,10 +164,10 @@ def write_design_json(path: str | os.PathLike, placed: PlacedCurve, spec=None) -
 
 
 # ------------------------------------------------------------------- reading
-def _load(path) -> tuple[dict, str]:
+def _load(path, limits: Limits) -> tuple[dict, str]:
     from .mapping import read_mapping
 
-    doc, name = read_mapping(path, what="design file", suffixes=(".json",), error=FormatError)
+    doc, name = read_mapping(path, what="design file", suffixes=(".json",), error=FormatError, limits=limits)
     if not isinstance(doc, dict):
         raise FormatError(f"{name}: a design file is a JSON object, not {type(doc).__name__}")
     return doc, name
@@ -210,7 +214,13 @@ def _points(value, field: str, count: int, name: str) -> np.ndarray:
     return np.array([[_number(c, f"{field}[{i}]", name) for c in point] for i, point in enumerate(value)], dtype=float)
 
 
-def _parse(doc: dict, name: str):
+def _check_count(value, field: str, bound: str, limits: Limits, name: str) -> None:
+    """Refuse a list longer than ``getattr(limits, bound)`` before its items are converted."""
+    if isinstance(value, list) and len(value) > getattr(limits, bound):
+        raise FormatError(f"{name}: {field} has {len(value)} items, " + over_limit(bound, limits))
+
+
+def _parse(doc: dict, name: str, limits: Limits = LIMITS):
     """A checked design document → (curve, placement, map points, spec, element name)."""
     from .spec import parse_spec
 
@@ -244,6 +254,11 @@ def _parse(doc: dict, name: str):
     degree = nurbs["degree"]
     if isinstance(degree, bool) or not isinstance(degree, int) or degree < 1:
         raise FormatError(f"{name}: nurbs.degree = {json.dumps(degree)[:60]} must be a whole number >= 1")
+    if degree > limits.max_degree:
+        raise FormatError(f"{name}: nurbs.degree = {degree} is " + over_limit("max_degree", limits))
+    _check_count(nurbs["knots"], "nurbs.knots", "max_knots", limits, name)
+    for key in ("control_points_local", "control_points_map", "weights"):
+        _check_count(nurbs[key], f"nurbs.{key}", "max_control_points", limits, name)
     knots = _numbers(nurbs["knots"], "nurbs.knots", name)
     try:
         bspline.validate(knots, degree)
@@ -287,8 +302,12 @@ def _parse(doc: dict, name: str):
     return curve, placement, knots, mapped, spec, element
 
 
-def read_design_json(path: str | os.PathLike) -> SplineData:
+def read_design_json(path: str | os.PathLike, *, limits: Limits = LIMITS) -> SplineData:
     """The NURBS of a design file in map coordinates, as written (exact).
+
+    ``limits`` bound the file's size (``max_file_bytes``; a regular file
+    only) and the lengths of its lists (``max_knots``, ``max_control_points``)
+    and its degree (``max_degree``), checked before any list is converted.
 
     Returns
     -------
@@ -303,17 +322,19 @@ def read_design_json(path: str | os.PathLike) -> SplineData:
         Missing or unreadable file, invalid JSON, wrong format or version,
         missing or unknown keys, bad shapes or values (see the module docstring).
     """
-    doc, name = _load(path)
-    curve, _, knots, mapped, _, _ = _parse(doc, name)
-    return SplineData(curve.degree, knots, mapped, np.ones(mapped.shape[0]), source=name)
+    doc, name = _load(path, limits)
+    curve, _, knots, mapped, _, _ = _parse(doc, name, limits)
+    return SplineData(curve.degree, knots, mapped, np.ones(mapped.shape[0]), source=name, limits=limits)
 
 
-def load_design_json(path: str | os.PathLike) -> tuple[PlacedCurve, "DesignSpec | None"]:  # noqa: F821
+def load_design_json(path: str | os.PathLike, *, limits: Limits = LIMITS
+                     ) -> tuple[PlacedCurve, "DesignSpec | None"]:  # noqa: F821
     """The placed curve of a design file and its spec (``None`` if the file has none).
 
     The curve has the stored knots and ordinates bit for bit, the stored
     placement and name, and the spec's conditions (so summaries show its case).
+    ``limits`` as for :func:`read_design_json`.
     """
-    doc, name = _load(path)
-    curve, placement, _, _, spec, element = _parse(doc, name)
+    doc, name = _load(path, limits)
+    curve, placement, _, _, spec, element = _parse(doc, name, limits)
     return PlacedCurve(curve, placement, element), spec

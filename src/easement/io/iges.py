@@ -57,6 +57,13 @@ its control points (a B-spline is invariant under affine maps), then the
 coordinates are converted to metres by the units flag (:data:`UNITS`;
 flag 3 names the unit in the units name).  The model space scale is not
 applied, as CAD readers do not.
+
+The reader keeps to its ``limits`` (:class:`~easement.limits.Limits`): a
+regular file of at most ``max_file_bytes`` (:func:`easement.io.files.read_bytes`),
+at most ``max_entities`` Directory Entries, and a curve whose K + 1 control
+points, K + M + 2 knots and degree M are within ``max_control_points``,
+``max_knots`` and ``max_degree``, checked on its first two parameters before
+the others are parsed.
 """
 
 from __future__ import annotations
@@ -71,8 +78,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import EasementError, FormatError
+from ..limits import LIMITS, Limits
 from ..placement import PlacedCurve
 from .atomic import file_path, write_bytes
+from .files import over_limit, read_bytes
 from .header import header_arguments
 from .nurbs import SplineData
 
@@ -285,12 +294,10 @@ class _Hollerith(str):
 
 
 class _Reader:
-    def __init__(self, path):
+    def __init__(self, path, limits: Limits = LIMITS):
         self.name = file_path(path)
-        try:
-            raw = Path(self.name).read_bytes()
-        except OSError as err:
-            raise FormatError(f"cannot read IGES file {self.name!r}: {err.strerror or err}") from None
+        self.limits = limits
+        raw = read_bytes(self.name, what="IGES file", limits=limits)
         text = raw.decode("latin-1")
         lines = re.split(r"\r\n|\r|\n", text)  # not str.splitlines: a Hollerith string may hold \x0c or \x85
         if len(lines) == 1 and len(text) > 80 and len(text) % 80 == 0:  # records without line breaks
@@ -337,10 +344,14 @@ class _Reader:
                                  f"{len(self.sections[letter])} (is it cut short?)")
 
     # ------------------------------------------------------------ free format
-    def fields(self, text: str, pos: int, where: str, pd: str, rd: str) -> list:
-        """Free-format fields from ``pos`` to the record delimiter: Holleriths as strings, the rest as text."""
+    def fields(self, text: str, pos: int, where: str, pd: str, rd: str, most: int | None = None) -> list:
+        """Free-format fields from ``pos`` to the record delimiter: Holleriths as strings, the rest as text.
+
+        With ``most``, stop after that many fields (the record may go on).
+        """
         out = []
-        while True:
+        delimiter = re.compile(f"[{re.escape(pd)}{re.escape(rd)}]")
+        while most is None or len(out) < most:
             while pos < len(text) and text[pos] == " ":
                 pos += 1
             m = _HOLLERITH.match(text, pos)
@@ -356,16 +367,16 @@ class _Reader:
                 if pos >= len(text) or text[pos] not in (pd, rd):
                     raise self.error(f"{where}: delimiter expected after Hollerith string {value!r}")
             else:
-                end = pos
-                while end < len(text) and text[end] not in (pd, rd):
-                    end += 1
-                if end >= len(text):
+                found = delimiter.search(text, pos)
+                if found is None:
                     raise self.error(f"{where}: no record delimiter {rd!r} at the end")
+                end = found.start()
                 out.append(text[pos:end].strip())
                 pos = end
             if text[pos] == rd:
                 return out
             pos += 1
+        return out
 
     def global_section(self) -> list:
         """The Global section's parameters, from the delimiters (1 and 2) on: strings and number texts."""
@@ -399,6 +410,8 @@ class _Reader:
         lines = self.sections["D"]
         if len(lines) % 2:
             raise self.error(f"Directory Entry section has {len(lines)} lines; entries take 2 lines each")
+        if len(lines) // 2 > self.limits.max_entities:
+            raise self.error(f"{len(lines) // 2} Directory Entries, " + over_limit("max_entities", self.limits))
         entries = []
         for i in range(0, len(lines), 2):
             first, second = lines[i], lines[i + 1]
@@ -422,7 +435,8 @@ class _Reader:
             entries.append(entry)
         return entries
 
-    def parameters(self, entry: dict) -> list:
+    def parameters(self, entry: dict, most: int | None = None) -> list:
+        """The parameters of ``entry`` (after its type); with ``most``, only the first ``most`` of them."""
         lines = self.sections["P"]
         start, count = entry["pd"], entry["count"]
         where = f"entity {entry['type']} (Directory Entry {entry['number']})"
@@ -436,7 +450,7 @@ class _Reader:
                 raise self.error(f"Parameter Data line {start + k}: Directory Entry pointer {pointer!r} in "
                                  f"columns 66-72, {entry['number']} expected")
         text = "".join(line[:64] for line in chunk)
-        values = self.fields(text, 0, where, self.pd, self.rd)
+        values = self.fields(text, 0, where, self.pd, self.rd, None if most is None else most + 1)
         if not values or _int(values[0]) != entry["type"]:
             raise self.error(f"{where}: its Parameter Data start with {values[:1]}, not the entity type")
         return values[1:]
@@ -501,13 +515,35 @@ def _transform(reader: _Reader, entries: dict, pointer: int, depth: int = 0) -> 
     return matrix
 
 
-def read_iges(path) -> SplineData:
+def _check_size(reader: _Reader, where: str, head: list) -> None:
+    """Refuse a curve whose K and M (the first two parameters, ``head``) exceed the limits, before it is parsed."""
+    if len(head) < 2:
+        return  # too few parameters: the full parse says so
+    k, degree = _int(head[0]), _int(head[1])
+    if k is None or degree is None:
+        return  # not integers: the full parse says so
+    limits = reader.limits
+    if degree > limits.max_degree:
+        raise reader.error(f"{where}: degree M = {degree}, " + over_limit("max_degree", limits))
+    if k + 1 > limits.max_control_points:
+        raise reader.error(f"{where}: K = {k} is {k + 1} control points, " + over_limit("max_control_points", limits))
+    if k + degree + 2 > limits.max_knots:
+        raise reader.error(f"{where}: K = {k} and M = {degree} are {k + degree + 2} knots, "
+                           + over_limit("max_knots", limits))
+
+
+def read_iges(path, *, limits: Limits = LIMITS) -> SplineData:
     """Read the first rational B-spline curve (entity 126) of an IGES file, in metres.
 
     Parameters
     ----------
     path : str or os.PathLike
         An IGES file in the fixed ASCII form (any version).
+    limits : Limits
+        Bounds on the file (``max_file_bytes``, ``max_entities`` Directory
+        Entries) and on the curve (``max_control_points``, ``max_knots``,
+        ``max_degree``): K and M are read and checked before the rest of the
+        entity's parameters.
 
     Returns
     -------
@@ -528,13 +564,14 @@ def read_iges(path) -> SplineData:
     Raises
     ------
     FormatError
-        If the file is missing, not fixed-format IGES, malformed (the message
+        If the file is missing, not a regular file, beyond the limits, not
+        fixed-format IGES, malformed (the message
         names the line or entity), cut short (the Terminate counts disagree),
         has no entity 126, uses unknown units, or the curve's parameter range
         [V0, V1] is only part of its knot range, or the curve is not a valid
         clamped B-spline.
     """
-    reader = _Reader(path)
+    reader = _Reader(path, limits)
     params = reader.global_section()
     factor, unit = _units(reader, params)
     entries = reader.directory()
@@ -548,6 +585,7 @@ def read_iges(path) -> SplineData:
         raise reader.error(f"no rational B-spline curve (entity 126); its entity types are {types}")
     entry = model[0]
     where = f"entity 126 (Directory Entry {entry['number']})"
+    _check_size(reader, where, reader.parameters(entry, most=2))
     values = reader.parameters(entry)
     if len(values) < 6:
         raise reader.error(f"{where}: K, M and PROP1-4 expected, got {len(values)} parameters")
@@ -585,6 +623,6 @@ def read_iges(path) -> SplineData:
     label = f" {entry['label']!r}" if entry["label"] else ""
     source = f"{reader.name}: {where}{label} (units {unit})"
     try:
-        return SplineData(degree, knots, xyz, weights, source=source)
+        return SplineData(degree, knots, xyz, weights, source=source, limits=limits)
     except EasementError as err:
         raise reader.error(f"{where}: {err}") from None

@@ -62,6 +62,13 @@ through its ``LENGTH_MEASURE_WITH_UNIT``.  Whatever trims the curve
 elsewhere (an ``EDGE_CURVE`` between vertices) is not applied; a
 ``TRIMMED_CURVE`` that cuts the curve short by parameter values is an error,
 not silently ignored.
+
+The reader keeps to its ``limits`` (:class:`~easement.limits.Limits`): a
+regular file of at most ``max_file_bytes`` (:func:`easement.io.files.read_bytes`),
+at most ``max_entities`` entity instances, and a curve of at most
+``max_control_points`` control points and ``max_knots`` knots *counted with
+their multiplicities*, refused from the text of the curve before its lists
+are parsed or its knots expanded (a multiplicity of 10⁹ costs nothing).
 """
 
 from __future__ import annotations
@@ -76,8 +83,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import EasementError, FormatError
+from ..limits import LIMITS, Limits
 from ..placement import PlacedCurve
 from .atomic import file_path, write_bytes
+from .files import over_limit, read_bytes
 from .header import header_arguments
 from .nurbs import SplineData
 
@@ -395,12 +404,10 @@ class _Instance(dict):
 class _StepFile:
     """The entity instances of a STEP file, parsed on demand."""
 
-    def __init__(self, path):
+    def __init__(self, path, limits: Limits = LIMITS):
         self.name = file_path(path)
-        try:
-            raw = Path(self.name).read_bytes()
-        except OSError as err:
-            raise FormatError(f"cannot read STEP file {self.name!r}: {err.strerror or err}") from None
+        self.limits = limits
+        raw = read_bytes(self.name, what="STEP file", limits=limits)
         try:
             text = raw.decode("utf-8")
         except UnicodeDecodeError:
@@ -462,6 +469,9 @@ class _StepFile:
         if m is None:
             raise self.error(f"malformed entity instance {_clip(statement)!r}: '#<number> = ...' expected")
         number = int(m.group(1))
+        if len(self.bodies) >= self.limits.max_entities:
+            raise self.error(f"{len(self.bodies) + 1} entity instances at #{number}, "
+                             + over_limit("max_entities", self.limits))
         if number in self.bodies:
             raise self.error(f"entity #{number} is defined twice")
         self.bodies[number] = m.group(2).strip()
@@ -577,6 +587,7 @@ class _Parser:
 
 # ---------------------------------------------------------------- the curve
 _BSPLINE = re.compile(r"\bB_SPLINE_CURVE_WITH_KNOTS\s*\(", re.I)
+_STRING = re.compile(r"'(?:[^']|'')*'")
 _OTHER_SPLINES = re.compile(r"\b(B_SPLINE_CURVE|BEZIER_CURVE|UNIFORM_CURVE|QUASI_UNIFORM_CURVE)\s*\(", re.I)
 
 
@@ -637,6 +648,41 @@ def _curve_fields(step: _StepFile, instance: _Instance) -> dict:
         raise step.error(f"{where}: {len(knots)} distinct knots need as many multiplicities >= 1, got {mults}")
     return {"where": where, "name": name if isinstance(name, str) else "", "degree": degree,
             "points": points, "mults": mults, "knots": knots, "weights": weights}
+
+
+def _check_size(step: _StepFile, number: int, bare: str, keyword: str = "B_SPLINE_CURVE_WITH_KNOTS") -> None:
+    """Refuse spline instance ``number`` if its text (``bare``: strings emptied) holds more than the limits allow.
+
+    Counted on the text, before the instance is parsed: its references are
+    its control points, and its list items (the commas between them) are
+    its control points, weights, multiplicities and distinct knots.
+    """
+    limits = step.limits
+    refs = bare.count("#")
+    if refs > limits.max_control_points:
+        raise step.error(f"#{number} {keyword} has {refs} control points, "
+                         + over_limit("max_control_points", limits))
+    items = bare.count(",") + 1
+    most = 2 * limits.max_control_points + 2 * limits.max_knots + 16
+    if items > most:
+        raise step.error(f"#{number} {keyword} has {items} parameters and list items, more than "
+                         f"the {most} of a curve of max_control_points = {limits.max_control_points} and "
+                         f"max_knots = {limits.max_knots} (a reader reads more with limits=dataclasses.replace("
+                         "easement.limits.LIMITS, max_control_points=..., max_knots=...))")
+
+
+def _first_curve(step: _StepFile) -> int | None:
+    """The number of the first B_SPLINE_CURVE_WITH_KNOTS instance, checked for its size before it is parsed."""
+    for n, body in step.bodies.items():
+        if not _BSPLINE.search(body):
+            continue
+        bare = _STRING.sub("''", body)
+        if not _BSPLINE.search(bare):  # the keyword was inside a string
+            continue
+        _check_size(step, n, bare)
+        if "B_SPLINE_CURVE_WITH_KNOTS" in step[n]:
+            return n
+    return None
 
 
 def _point(step: _StepFile, ref: Ref, where: str) -> list[float]:
@@ -763,13 +809,17 @@ def _check_trims(step: _StepFile, curve: int, first: float, last: float) -> None
                              f"knot range [{first!r}, {last!r}]; easement reads whole splines only")
 
 
-def read_step(path) -> SplineData:
+def read_step(path, *, limits: Limits = LIMITS) -> SplineData:
     """Read the first B-spline curve of a STEP file, in metres.
 
     Parameters
     ----------
     path : str or os.PathLike
         A STEP (ISO 10303-21) file of any application protocol.
+    limits : Limits
+        Bounds on the file (``max_file_bytes``, ``max_entities``) and on the
+        curve (``max_control_points``, ``max_knots`` with multiplicities,
+        ``max_degree``), checked before any list is expanded.
 
     Returns
     -------
@@ -792,17 +842,18 @@ def read_step(path) -> SplineData:
     Raises
     ------
     FormatError
-        If the file is missing, not ISO 10303-21, malformed (the message
+        If the file is missing, not a regular file, larger than the limits
+        allow, not ISO 10303-21, malformed (the message
         names the entity), cut short, has no B-spline curve with knots
         (or only forms easement does not read), or no length unit, or if the
         curve is not a valid clamped B-spline or is trimmed to part of its
         knot range.
     """
-    step = _StepFile(path)
-    found = next((n for n, body in step.bodies.items()
-                  if _BSPLINE.search(body) and "B_SPLINE_CURVE_WITH_KNOTS" in step[n]), None)
+    step = _StepFile(path, limits)
+    found = _first_curve(step)
     if found is None:
         other = next((n for n, body in step.bodies.items() if _OTHER_SPLINES.search(body)
+                      and _check_size(step, n, _STRING.sub("''", body), "spline") is None
                       and step.keywords_of(n) & {"B_SPLINE_CURVE", "BEZIER_CURVE", "UNIFORM_CURVE",
                                                  "QUASI_UNIFORM_CURVE"}), None)
         if other is not None:
@@ -811,6 +862,13 @@ def read_step(path) -> SplineData:
         raise step.error("no B_SPLINE_CURVE_WITH_KNOTS entity")
     fields = _curve_fields(step, step[found])
     where = fields["where"]
+    if len(fields["points"]) > limits.max_control_points:
+        raise step.error(f"{where}: {len(fields['points'])} control points, "
+                         + over_limit("max_control_points", limits))
+    total = sum(fields["mults"])  # before np.repeat: a multiplicity of 10**9 is 8 GB of knots
+    if total > limits.max_knots:
+        raise step.error(f"{where}: the knot multiplicities (largest {max(fields['mults'])}) add up to {total} "
+                         "knots, " + over_limit("max_knots", limits))
     points = [_point(step, ref, where) for ref in fields["points"]]
     if len({len(p) for p in points}) != 1:
         raise step.error(f"{where}: the control points mix 2-D and 3-D coordinates")
@@ -833,6 +891,6 @@ def read_step(path) -> SplineData:
     unit = "m" if factor == 1 else f"{float(factor)!r} m"
     source = f"{step.name}: {where} {fields['name']!r} (length unit {unit}, context #{context})"
     try:
-        return SplineData(degree, knots, xyz, weights, source=source)
+        return SplineData(degree, knots, xyz, weights, source=source, limits=limits)
     except EasementError as err:
         raise step.error(f"{where}: {err}") from None
