@@ -447,6 +447,11 @@ def test_the_extras_table_lists_what_each_extra_installs():
         named = {aliases.get(n.strip().lower(), n.strip().lower()) for n in rows[extra].split(",")}
         assert named == installs({extra}), extra
     assert set(rows) >= {"plot", "dxf", "ifc", "fast", "web", "all", "test"}
+    assert rows["all"].strip() == "all of the above"
+    above, plus = rows["test"].split(" plus ")
+    assert above.strip() == "the above"
+    named = {aliases.get(n.strip().lower(), n.strip().lower()) for n in plus.split(",")}
+    assert named | installs(set(RUNTIME_EXTRAS)) == installs({"test"})
 
 
 def test_every_optional_library_of_the_runtime_extras_is_known():
