@@ -310,7 +310,6 @@ function scaleNote() {
   const even = Math.abs(factor - 1) < 5e-4;
   note.textContent = even ? "y × 1 (true to scale)"
     : `y × ${fmtSig(factor, 3)} (${factor > 1 ? "exaggerated" : "compressed"})`;
-  note.dataset.factor = String(factor);
   note.classList.toggle("distorted", !even);
   note.title = even ? "one metre is as long in y as in x"
     : `one metre in y is drawn ${fmtSig(factor, 3)} times as long as one metre in x`;
