@@ -4,6 +4,7 @@
 
    easement design SPEC [--json] [--plot FILE] [--export FILE ...] [--interval 10] [--start-station 0]
                         [--chord-tolerance 0.001] [--dxf-comb] [--dxf-polyline-tolerance M]
+                        [--dxf-max-degree N] [--dxf-spline-tolerance M]
    easement analyze FILE [--handle H] [--layer L] [--speed-kmh 120 | --speed M/S]
                          [--comfort-limit 0.6] [--tolerance 1e-9] [--json]
    easement paper [--out DIR] [--speed-kmh 120] [--comfort-limit 0.6] [--no-figures]
@@ -20,8 +21,11 @@ suffix (:mod:`easement.io.export`): ``.dxf``, ``.step``/``.stp``,
 ``.iges``/``.igs``, ``.ifc``, ``.xml`` (LandXML, polyline within
 ``--chord-tolerance`` m plus the exact curve), ``.csv`` (setting out every
 ``--interval`` m from station ``--start-station``), ``.json`` (design file)
-or ``.svg``/``.png``/``.pdf`` (figure); ``--dxf-comb`` and
-``--dxf-polyline-tolerance`` go to the DXF writer.  Every target is checked
+or ``.svg``/``.png``/``.pdf`` (figure); ``--dxf-comb``,
+``--dxf-polyline-tolerance``, ``--dxf-max-degree`` and ``--dxf-spline-tolerance``
+go to the DXF writer (with ``--dxf-max-degree``, a line on stderr per ``.dxf``
+states what it holds: ``c.dxf: cubic approximation of the degree-5 curve, max
+deviation 0.000097 m at x = 17.421 m (tolerance 0.0001 m)``).  Every target is checked
 before the design starts and the files are written all-or-nothing.  ``analyze`` reads one
 B-spline from a file (:func:`easement.io.read.read_spline`), decides whether
 it is a nonparametric curve in some frame (:func:`easement.recognize.recognize`)
@@ -39,7 +43,8 @@ adds the setting-out table every M m plus the key points; ``--plot`` writes
 the figure (:func:`easement.alignment.plot.alignment_figure`); ``--export PATH``
 (repeatable) writes the route through
 :func:`easement.io.alignment_export.export_alignment` (``--interval`` is also
-the CSV setting-out interval), every target checked before the layout starts.  Violations of the design checks are reported, not
+the CSV setting-out interval; ``--dxf-max-degree``, ``--dxf-spline-tolerance``
+and ``--dxf-polyline-tolerance`` go to the DXF writer), every target checked before the layout starts.  Violations of the design checks are reported, not
 errors: the status is 0, or 1 with ``--strict``.  ``serve`` runs the web designer
 (:func:`easement.web.app.create_app`) with uvicorn at http://HOST:PORT/ until
 interrupted; it needs ``easement[web]``, and a port in use is an error.
@@ -97,6 +102,17 @@ def _finite(text: str) -> float:
     return value
 
 
+def _degree(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 1 <= value <= 7:
+        raise argparse.ArgumentTypeError(f"{text!r} must be a whole number from 1 to 7 (3 for CAD programs "
+                                         "limited to cubic splines)")
+    return value
+
+
 def _port(text: str) -> int:
     try:
         value = int(text)
@@ -136,6 +152,11 @@ def _parser() -> argparse.ArgumentParser:
     design.add_argument("--dxf-comb", action="store_true", help="DXF: also draw the curvature comb")
     design.add_argument("--dxf-polyline-tolerance", type=_positive, metavar="M",
                         help="DXF: also draw a polyline within M metres of the curve")
+    design.add_argument("--dxf-max-degree", type=_degree, metavar="N",
+                        help="DXF: write a curve of a higher degree as a spline of degree N (1-7) within "
+                        "--dxf-spline-tolerance; 3 for CAD programs limited to cubic splines (LibreCAD)")
+    design.add_argument("--dxf-spline-tolerance", type=_positive, metavar="M",
+                        help="DXF: largest deviation of that spline from the design in m (default: 0.0001)")
     design.set_defaults(run=_design)
 
     analyze = commands.add_parser(
@@ -183,6 +204,14 @@ def _parser() -> argparse.ArgumentParser:
     alignment.add_argument("--interval", type=_positive, metavar="M",
                            help="also print the setting-out table every M m plus the key points (and give M to "
                            "the exports)")
+    alignment.add_argument("--dxf-max-degree", type=_degree, metavar="N",
+                           help="DXF: write transitions and vertical curves of a higher degree as splines of "
+                           "degree N (1-7) within --dxf-spline-tolerance; 3 for CAD programs limited to cubic "
+                           "splines (LibreCAD)")
+    alignment.add_argument("--dxf-spline-tolerance", type=_positive, metavar="M",
+                           help="DXF: largest deviation of those splines from the design in m (default: 0.0001)")
+    alignment.add_argument("--dxf-polyline-tolerance", type=_positive, metavar="M",
+                           help="DXF: also draw the plan as a polyline within M metres of the alignment")
     alignment.add_argument("--strict", action="store_true",
                            help="exit with status 1 when a design check is violated (default: 0, violations are "
                            "only reported)")
@@ -213,6 +242,8 @@ _EXPORT_OPTIONS = (
     ("chord_tolerance", ("landxml",), "chord_tolerance"),
     ("dxf_comb", ("dxf",), "comb"),
     ("dxf_polyline_tolerance", ("dxf",), "polyline_tolerance"),
+    ("dxf_max_degree", ("dxf",), "max_degree"),
+    ("dxf_spline_tolerance", ("dxf",), "spline_tolerance"),
 )
 
 
@@ -268,12 +299,24 @@ def _design(args) -> int:
         from .placement import PlacedCurve
 
         export_all(exports, PlacedCurve(curve, spec.placement, Path(args.spec).stem), spec=spec, options=options)
+        _report_dxf(exports, args.dxf_max_degree)
     if plot is not None:
         title = f"{Path(args.spec).name}: {curve.form}, degree {curve.degree}"
         figure = plot.transition_figure([curve], speed=spec.speed, comfort_limit=spec.comfort_limit, title=title)
         plot.save(figure, target)
     sys.stdout.write(text + "\n")
     return EXIT_OK
+
+
+def _report_dxf(paths, max_degree) -> None:
+    """With --dxf-max-degree: one line on stderr per .dxf written, what it holds in place of the design."""
+    if max_degree is None:
+        return
+    from .io.dxf import approximation_note
+
+    for path in paths:
+        if Path(path).suffix.lower() == ".dxf":
+            sys.stderr.write(f"{path}: {approximation_note(path)}\n")
 
 
 def _analyze(args) -> int:
@@ -342,6 +385,13 @@ def _alignment(args) -> int:
             raise EasementError("alignment export is not available in this build") from None
         if args.interval is not None and any(Path(p).suffix.lower() == ".csv" for p in args.export):
             options = {"csv": {"interval": args.interval}}
+    dxf = {option: getattr(args, "dxf_" + option) for option in ("max_degree", "spline_tolerance", "polyline_tolerance")
+           if getattr(args, "dxf_" + option) is not None}
+    if dxf:
+        if not any(Path(p).suffix.lower() == ".dxf" for p in args.export):
+            flag = "--dxf-" + next(iter(dxf)).replace("_", "-")
+            raise EasementError(f"{flag} applies to .dxf exports only, and no such --export PATH is given")
+        options = {**(options or {}), "dxf": dxf}
     spec = load_alignment_spec(args.spec)  # reads and validates; writes nothing
     if exporter is not None:
         # Before the layout, so that bad input leaves no file; the spec's profile decides whether a
@@ -353,7 +403,8 @@ def _alignment(args) -> int:
     summary = route_summary(route, checks, interval=args.interval)
     text = json.dumps(summary, indent=2, allow_nan=False) if args.json else format_route_summary(summary)
     if exporter is not None:
-        exporter.export_alignment(args.export, route, options=options)
+        written = exporter.export_alignment(args.export, route, options=options)
+        _report_dxf(written, args.dxf_max_degree)
     if plot is not None:
         from .alignment.plot import alignment_figure
 

@@ -145,7 +145,9 @@ def test_transitions_exactly_and_evaluated(plan):
         assert np.hypot(*(points[-1, :2] - g.end_point)) <= ULPS
         s = np.linspace(0.0, g.length, 101)
         tool = e.construction_tool()
-        evaluated = np.array([tuple(tool.point(float(x)))[:2] for x in forward.abscissa(s)])
+        # The forward element's length may differ from the element's in the last ulp (the reversed curve).
+        along = np.minimum(s, forward.length)
+        evaluated = np.array([tuple(tool.point(float(x)))[:2] for x in forward.abscissa(along)])
         assert np.hypot(*(evaluated - g.point(s)).T).max() <= ULPS
     assert found >= 2
     reversed_exits = [r for r in route.horizontal.elements if r.kind == "transition" and r.geometry.reverse]
@@ -305,3 +307,199 @@ def test_plan_and_profile_all_or_nothing(tmp_path, monkeypatch):
     assert len(calls) == 2
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.dxf"]
     assert (tmp_path / "x.dxf").read_text() == "old plan"
+
+
+# ------------------------------------------------ for CAD programs limited to cubics
+CUBIC_TOLERANCE = 1e-4  # m, the default
+POLYLINE = 0.01  # m
+
+
+@pytest.fixture(scope="module")
+def cubic(tmp_path_factory):
+    """The road with every spline of degree > 3 as a cubic, and a polyline of the plan."""
+    folder = tmp_path_factory.mktemp("alignment_dxf_cubic")
+    route = road()
+    written = write_alignment_dxf(folder / "road.dxf", route, station_interval=100.0,
+                                  vertical_exaggeration=EXAGGERATION, max_degree=3, polyline_tolerance=POLYLINE)
+    return route, [ezdxf.readfile(p) for p in written], written
+
+
+def gap_by_scipy(design_curve, knots, ordinates, degree):
+    """max |y(x) - s(x)| by scipy: dense samples on every span, each peak polished."""
+    import scipy.interpolate as si
+    import scipy.optimize as so
+
+    a = si.BSpline(design_curve.delta * design_curve.knots, design_curve.ordinates, design_curve.degree)
+    b = si.BSpline(knots, ordinates, degree)
+    best = 0.0
+    breaks = np.unique(np.concatenate([a.t, b.t]))
+    for lo, hi in zip(breaks[:-1], breaks[1:]):
+        x = np.linspace(lo, hi, 401)
+        g = np.abs(a(x) - b(x))
+        best = max(best, float(g.max()))
+        for i in np.flatnonzero((g[1:-1] >= g[:-2]) & (g[1:-1] >= g[2:])) + 1:
+            res = so.minimize_scalar(lambda t: -abs(float(a(t) - b(t))), bounds=(x[i - 1], x[i + 1]),
+                                     method="bounded", options={"xatol": 1e-12})
+            best = max(best, -float(res.fun))
+    return best
+
+
+def test_cubic_route_has_no_spline_above_degree_3(cubic):
+    route, docs, _ = cubic
+    degrees = [e.dxf.degree for doc in docs for e in doc.modelspace().query("SPLINE")]
+    assert degrees and max(degrees) <= 3
+    # ... where the exact drawing has quartic to septic transitions and vertical curves.
+    exact = [r.geometry.curve.degree for r in route.horizontal.elements if r.kind == "transition"]
+    exact += [e.curve.curve.degree for e in route.profile.elements if e.curve is not None]
+    assert max(exact) == 7 and len(degrees) == len(exact)
+    for doc in docs:
+        assert (doc.header["$INSUNITS"], doc.header["$MEASUREMENT"], doc.header["$LUNITS"]) == (6, 1, 2)
+        auditor = doc.audit()
+        assert not auditor.has_errors and not auditor.has_fixes
+
+
+def test_cubic_route_lines_and_arcs_unchanged(cubic, drawings):
+    _, docs, _ = cubic
+    _, written = drawings["road"]
+    exact = ezdxf.readfile(written[0])
+
+    def lines_and_arcs(doc):
+        out = []
+        for e in doc.modelspace():
+            if e.dxftype() == "LINE" and e.dxf.layer == "ALIGNMENT_LINE":
+                out.append(("LINE", tuple(e.dxf.start), tuple(e.dxf.end)))
+            elif e.dxftype() == "ARC":
+                out.append(("ARC", tuple(e.dxf.center), e.dxf.radius, e.dxf.start_angle, e.dxf.end_angle))
+        return out
+
+    assert lines_and_arcs(docs[0]) == lines_and_arcs(exact) and lines_and_arcs(exact)
+
+
+def test_cubic_route_transitions_within_the_tolerance(cubic):
+    route, docs, _ = cubic
+    splines = [e for e in elements_of(docs[0]) if e.dxftype() == "SPLINE"]
+    rows = [r for r in route.horizontal.elements if r.kind == "transition"]
+    assert len(splines) == len(rows)
+    deviations = []
+    for e, row in zip(splines, rows):
+        forward = row.geometry.forward()
+        curve, placement = forward.placed.curve, forward.placed.placement
+        points = np.array([tuple(p)[:2] for p in e.control_points])
+        exact = forward.placed.nurbs().control_points
+        # The ends are the design's, exactly: the joins with the lines and arcs are untouched.
+        np.testing.assert_array_equal(points[[0, -1]], exact[[0, -1]])
+        tags = [t.value for t in e.get_xdata(dxf.XDATA_APPID)]
+        assert tags[:3] == ["approximation", curve.degree, CUBIC_TOLERANCE]
+        local = placement.to_local(points)
+        knots = np.array(e.knots)
+        assert knots[0] == 0.0 and knots[-1] == curve.delta
+        measured = gap_by_scipy(curve, knots, local[:, 1], 3)
+        # Map coordinates of 4.6e6 m carry ~1e-9 m of rounding into the local ordinates.
+        assert measured <= CUBIC_TOLERANCE + 1e-8
+        assert tags[3] == pytest.approx(measured, abs=1e-8)
+        assert tags[3] <= CUBIC_TOLERANCE
+        deviations.append(tags[3])
+    props = dict(docs[0].header.custom_vars.properties)
+    assert float(props["easement_spline_deviation"]) == max(deviations)
+    assert props["easement_spline_max_degree"] == "3" and float(props["easement_spline_tolerance"]) == 1e-4
+    notes = [t for t in docs[0].modelspace().query("TEXT") if t.dxf.layer == "ALIGNMENT_NOTE"]
+    assert [t.dxf.text for t in notes] == [props["easement_spline_note"]]
+    from easement.approximation import metres
+
+    assert props["easement_spline_note"] == (f"{len(rows)} of {len(rows)} transitions as cubic approximations, "
+                                             f"max deviation {metres(max(deviations))} m (tolerance 0.0001 m)")
+
+
+def test_cubic_route_vertical_curves_within_the_tolerance(cubic):
+    route, docs, _ = cubic
+    profile_doc = docs[1]
+    splines = [e for e in profile_doc.modelspace().query("SPLINE")]
+    curves = [e.curve for e in route.profile.elements if e.curve is not None]
+    assert len(splines) == len(curves)
+    for e, vc in zip(splines, curves):
+        points = np.array([tuple(p)[:2] for p in e.control_points])
+        local = np.column_stack([points[:, 0] - vc.bvc, points[:, 1] / EXAGGERATION - vc.datum])
+        if vc.curve.degree <= 3:  # the parabola: exact, no XDATA
+            assert not e.has_xdata(dxf.XDATA_APPID) and e.dxf.degree == vc.curve.degree
+            continue
+        tags = [t.value for t in e.get_xdata(dxf.XDATA_APPID)]
+        measured = gap_by_scipy(vc.curve, np.array(e.knots), local[:, 1], 3)
+        assert tags[3] <= CUBIC_TOLERANCE and measured <= CUBIC_TOLERANCE + 1e-9
+        assert tags[3] == pytest.approx(measured, abs=1e-9)
+    assert dxf.approximation_note(cubic[2][1]).startswith("2 of 3 vertical curves as cubic approximations")
+
+
+def test_route_polyline_within_the_tolerance(cubic):
+    route, docs, _ = cubic
+    (line,) = [e for e in docs[0].modelspace().query("LWPOLYLINE") if e.dxf.layer == "ALIGNMENT_POLYLINE"]
+    assert docs[0].layers.get("ALIGNMENT_POLYLINE").color == 5
+    vertices = np.array(line.get_points("xy"))
+    h = route.horizontal
+    np.testing.assert_array_equal(vertices[0], h.elements[0].geometry.start_point)
+    assert np.hypot(*(vertices[-1] - h.elements[-1].geometry.end_point)) <= ULPS
+    # Every vertex is a point of the alignment (its nearest element point is itself).
+    nearest = np.min([np.hypot(*(r.geometry.project(vertices)[1] - vertices).T) for r in h.elements], axis=0)
+    assert nearest.max() <= 1e-6
+    # The alignment is nowhere farther than the tolerance from the polyline: 0.5 m samples, each to its
+    # nearest segment.
+    stations = np.linspace(h.start_station, h.end_station, int(h.length / 0.5) + 1)
+    samples = h.point(stations)
+    a, b = vertices[:-1], vertices[1:]
+    worst = 0.0
+    for chunk in np.array_split(samples, 20):
+        d = b - a
+        t = np.clip(((chunk[:, None, :] - a) * d).sum(-1) / (d * d).sum(-1), 0.0, 1.0)
+        dist = np.hypot(*(chunk[:, None, :] - (a + t[..., None] * d)).transpose(2, 0, 1)).min(axis=1)
+        worst = max(worst, float(dist.max()))
+    assert worst <= POLYLINE
+    assert worst > POLYLINE / 10  # not a needlessly fine polyline
+
+
+def test_arc_chords_closed_form():
+    from easement.alignment.elements import CircularArc
+
+    arc = CircularArc((0.0, 0.0), 0.0, 1 / 500.0, 300.0)  # R = 500 m, 300 m long
+    n = alignment_dxf._arc_chords(arc, 0.01)
+    sagitta = lambda k: 500.0 * (1 - math.cos(300.0 / (2 * k * 500.0)))  # noqa: E731
+    assert sagitta(n) <= 0.01 < sagitta(n - 1)
+    # A tolerance beyond R: chords of at most a half circle (sagitta <= R), 2 rad in one, 4 rad in two.
+    assert alignment_dxf._arc_chords(CircularArc((0.0, 0.0), 0.0, 1 / 5.0, 10.0), 50.0) == 1
+    assert alignment_dxf._arc_chords(CircularArc((0.0, 0.0), 0.0, 1 / 5.0, 20.0), 50.0) == 2
+
+
+def test_polyline_vertex_cap(monkeypatch):
+    monkeypatch.setattr(alignment_dxf, "MAX_VERTICES", 50)
+    with pytest.raises(EasementError, match=r"^polyline_tolerance = 0.001 m needs more than 50 vertices on this "
+                                            r"alignment; use a larger tolerance$"):
+        alignment_dxf.alignment_polyline(road().horizontal, 0.001)
+
+
+def test_exact_route_with_max_degree_7(tmp_path):
+    written = write_alignment_dxf(tmp_path / "r.dxf", plain(), max_degree=7)
+    doc = ezdxf.readfile(written[0])
+    assert not doc.modelspace().query("TEXT[layer=='ALIGNMENT_NOTE']")
+    assert dxf.approximation_note(written[0]) == "exact SPLINEs: every one of the 2 transitions has degree 7 or less"
+    assert all(not e.has_xdata(dxf.XDATA_APPID) for e in doc.modelspace().query("SPLINE"))
+
+
+def test_route_span_budget_is_shared(tmp_path, monkeypatch):
+    import dataclasses
+
+    from easement import limits
+
+    monkeypatch.setattr(alignment_dxf, "LIMITS", dataclasses.replace(limits.LIMITS, max_approximation_spans=25))
+    with pytest.raises(EasementError, match=r"^spline_tolerance = 0.0001 m is too tight"):
+        write_alignment_dxf(tmp_path / "r.dxf", road(), max_degree=3)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"max_degree": 0}, r"^max_degree = 0 must be a whole number from 1 to 7"),
+    ({"max_degree": 3, "spline_tolerance": -1.0}, r"^spline_tolerance = -1.0 must be a finite number > 0 in m$"),
+    ({"spline_tolerance": 0.01}, r"^spline_tolerance = 0.01 m applies only with max_degree"),
+    ({"polyline_tolerance": 0.0}, r"^polyline_tolerance = 0.0 must be a finite number > 0 in m$"),
+])
+def test_bad_approximation_arguments(tmp_path, kwargs, message):
+    with pytest.raises(EasementError, match=message):
+        write_alignment_dxf(tmp_path / "x.dxf", road(), **kwargs)
+    assert list(tmp_path.iterdir()) == []

@@ -622,3 +622,230 @@ def test_write_replaces_existing_file(tmp_path):
     write_dxf(target, placed("e", "bezier"))
     assert only(ezdxf.readfile(target), "SPLINE").dxf.degree == 7
     assert [p.name for p in tmp_path.iterdir()] == ["road.dxf"]
+
+
+# ------------------------------------------- for CAD programs limited to cubics
+def file_spline_local(path, placement):
+    """The file's SPLINE in the local frame: (degree, knots on [0, Δ], local control points, entity)."""
+    entity = only(ezdxf.readfile(path), "SPLINE")
+    points = np.array([tuple(p)[:2] for p in entity.control_points])
+    return entity.dxf.degree, np.array(entity.knots), placement.to_local(points), entity
+
+
+def measured_gap(design_curve, knots, ordinates, degree):
+    """max |y(x) - s(x)| by scipy: dense samples on every span of both knot vectors, each peak polished."""
+    import scipy.interpolate as si
+    import scipy.optimize as so
+
+    a = si.BSpline(design_curve.delta * design_curve.knots, design_curve.ordinates, design_curve.degree)
+    b = si.BSpline(knots, ordinates, degree)
+    breaks = np.unique(np.concatenate([a.t, b.t]))
+    best = 0.0
+    for lo, hi in zip(breaks[:-1], breaks[1:]):
+        x = np.linspace(lo, hi, 1001)
+        g = np.abs(a(x) - b(x))
+        best = max(best, float(g.max()))
+        for i in np.flatnonzero((g[1:-1] >= g[:-2]) & (g[1:-1] >= g[2:])) + 1:
+            res = so.minimize_scalar(lambda t: -abs(float(a(t) - b(t))), bounds=(x[i - 1], x[i + 1]),
+                                     method="bounded", options={"xatol": 1e-12})
+            best = max(best, -float(res.fun))
+    return best
+
+
+@pytest.mark.parametrize("case, form", [("b", "bezier"), ("c", "bezier"), ("e", "bezier"), ("e", "bspline")])
+@pytest.mark.parametrize("tolerance", [None, 1e-5])
+def test_cubic_spline_within_the_tolerance_read_back(tmp_path, case, form, tolerance):
+    curve = design(example_conditions(case), form)
+    origin = Placement()  # at the origin: the file's local ordinates carry no map-coordinate rounding
+    path = tmp_path / "c.dxf"
+    report = write_dxf(path, PlacedCurve(curve, origin, "c"), max_degree=3, spline_tolerance=tolerance)
+    tol = 1e-4 if tolerance is None else tolerance
+    degree, knots, local, entity = file_spline_local(path, origin)
+    assert degree == 3 and curve.degree > 3
+    assert knots[0] == 0.0 and knots[-1] == curve.delta
+    # Nonparametric: control abscissae over the Greville abscissae, so the parameter is x (m).
+    np.testing.assert_allclose(local[:, 0], bspline.greville(knots, 3), rtol=0, atol=1e-9)
+    measured = measured_gap(curve, knots, local[:, 1], 3)
+    assert measured <= tol
+    assert report.deviation == pytest.approx(measured, abs=1e-9)
+    # The same numbers in the file: XDATA on the SPLINE, header properties, the note.
+    xdata = [tag.value for tag in entity.get_xdata(dxf.XDATA_APPID)]
+    assert xdata == ["approximation", curve.degree, tol, report.deviation, report.x]
+    doc = ezdxf.readfile(path)
+    props = dict(doc.header.custom_vars.properties)
+    assert props["easement_spline_max_degree"] == "3"
+    assert float(props["easement_spline_tolerance"]) == tol
+    assert float(props["easement_spline_deviation"]) == report.deviation
+    assert props["easement_spline_note"] == report.describe() == dxf.approximation_note(path)
+    note = only(doc, "TEXT")
+    assert note.dxf.layer == "TRANSITION_NOTE" and note.dxf.text == report.describe()
+    assert note.dxf.height == pytest.approx(curve.delta / 100)
+    assert doc.header["$INSUNITS"] == 6 and doc.header["$MEASUREMENT"] == 1 and doc.header["$LUNITS"] == 2
+
+
+def test_cubic_spline_in_map_coordinates_ends_and_layers(tmp_path):
+    p = placed("c", "bezier")
+    path = tmp_path / "c.dxf"
+    report = write_dxf(path, p, max_degree=3, comb=True, comb_count=COMB_COUNT, polyline_tolerance=TOLERANCE)
+    doc = ezdxf.readfile(path)
+    spline = only(doc, "SPLINE")
+    points = np.array([tuple(q)[:2] for q in spline.control_points])
+    exact = p.nurbs().control_points
+    assert spline.dxf.degree == 3
+    # Start and end points are the design's, exactly as placed.
+    np.testing.assert_array_equal(points[[0, -1]], exact[[0, -1]])
+    # The control polygon is the one of the SPLINE written; the comb and polyline those of the design.
+    polygon = [e for e in doc.modelspace().query("LWPOLYLINE") if e.dxf.layer == "TRANSITION_CONTROL"][0]
+    np.testing.assert_array_equal(np.array(polygon.get_points("xy")), points)
+    teeth = [e for e in doc.modelspace().query("LINE") if e.dxf.layer == "TRANSITION_COMB"]
+    assert len(teeth) == COMB_COUNT
+    line = [e for e in doc.modelspace().query("LWPOLYLINE") if e.dxf.layer == "TRANSITION_POLYLINE"][0]
+    x = polyline_abscissae(p.curve, TOLERANCE)
+    np.testing.assert_array_equal(np.array(line.get_points("xy")), p.point(x))
+    assert report.deviation <= 1e-4
+    assert doc.audit().has_errors is False
+
+
+def test_max_degree_at_or_above_the_curve_degree_writes_it_exactly(tmp_path):
+    p = placed("c", "bezier")  # quintic
+    for max_degree in (5, 7):
+        path = tmp_path / f"c{max_degree}.dxf"
+        report = write_dxf(path, p, max_degree=max_degree)
+        assert report.exact and report.deviation == 0.0
+        doc = ezdxf.readfile(path)
+        spline = only(doc, "SPLINE")
+        assert spline.dxf.degree == 5 and not spline.has_xdata(dxf.XDATA_APPID)
+        np.testing.assert_array_equal(np.array([tuple(q)[:2] for q in spline.control_points]),
+                                      p.nurbs().control_points)
+        assert not doc.modelspace().query("TEXT")
+        props = dict(doc.header.custom_vars.properties)
+        assert props["easement_spline_deviation"] == "0.0"
+        assert props["easement_spline_note"] == f"exact SPLINE of degree 5 (at most {max_degree} asked)"
+    assert write_dxf(tmp_path / "plain.dxf", p) is None
+    assert dxf.approximation_note(tmp_path / "plain.dxf") is None
+
+
+@pytest.mark.parametrize("options", [{}, {"max_degree": 3}, {"max_degree": 1, "spline_tolerance": 0.01},
+                                     {"comb": True, "polyline_tolerance": 0.01}])
+def test_every_dxf_declares_metres(tmp_path, options):
+    path = tmp_path / "u.dxf"
+    write_dxf(path, placed("e", "bezier"), **options)
+    doc = ezdxf.readfile(path)
+    assert (doc.header["$INSUNITS"], doc.header["$MEASUREMENT"], doc.header["$LUNITS"]) == (6, 1, 2)
+    tags = raw_tags(path)
+    at = tags.index((9, "$INSUNITS"))
+    assert tags[at + 1] == (70, "6")  # as a plain tag reader sees it
+
+
+def test_approximated_file_is_analysed_as_the_cubic(tmp_path, capsys):
+    from easement.cli import main
+
+    path = tmp_path / "c.dxf"
+    write_dxf(path, placed("c", "bezier"), max_degree=3)
+    assert main(["analyze", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "a nonparametric curve y(x)" in out and "Transition curve: bspline, degree 3" in out
+    data = read_dxf(path)
+    assert data.degree == 3
+
+
+@pytest.mark.parametrize(
+    "keywords, message",
+    [
+        ({"max_degree": 0}, r"^max_degree = 0 must be a whole number from 1 to 7"),
+        ({"max_degree": 8}, r"^max_degree = 8 must be a whole number from 1 to 7"),
+        ({"max_degree": 3.0}, r"^max_degree = 3.0 must be a whole number"),
+        ({"max_degree": True}, r"^max_degree = True must be a whole number"),
+        ({"max_degree": 3, "spline_tolerance": 0.0}, r"^spline_tolerance = 0.0 must be a finite number > 0 in m$"),
+        ({"max_degree": 3, "spline_tolerance": float("nan")}, r"^spline_tolerance = nan must be a finite number"),
+        ({"max_degree": 3, "spline_tolerance": 1e-300}, r"^spline_tolerance = 1e-300 is outside easement's range"),
+        ({"spline_tolerance": 1e-3}, r"^spline_tolerance = 0.001 m applies only with max_degree"),
+        ({"max_degree": 1, "spline_tolerance": 1e-9}, r"^spline_tolerance = 1e-09 m is too tight for a linear "
+                                                      r"approximation of the curve \(degree 4, 500 m\): \d+ spans "
+                                                      r"reach only .* m and more than 60 are not allowed"),
+    ],
+)
+def test_bad_approximation_arguments(tmp_path, monkeypatch, keywords, message):
+    import dataclasses
+
+    from easement import approximation
+
+    monkeypatch.setattr(approximation, "LIMITS", dataclasses.replace(approximation.LIMITS, max_approximation_spans=60))
+    with pytest.raises(EasementError, match=message):
+        write_dxf(tmp_path / "x.dxf", placed("b", "bezier"), **keywords)
+    assert list(tmp_path.iterdir()) == []
+
+
+SPEC = """delta = 559.0
+[start]
+y = 0.0
+angle = 18.43494882292201
+radius = -995.0
+[end]
+y = 0.0
+angle = 0.0
+radius = 497.5
+[place]
+easting = 431250.5
+northing = 4581000.25
+bearing = 63.5
+"""
+
+
+def test_cli_reports_the_certified_deviation(tmp_path, capsys):
+    from easement.cli import main
+
+    spec = tmp_path / "c.toml"
+    spec.write_text(SPEC)
+    target = tmp_path / "c.dxf"
+    code = main(["design", str(spec), "--export", str(target), "--export", str(tmp_path / "c.step"),
+                 "--dxf-max-degree", "3", "--dxf-spline-tolerance", "0.0001"])
+    out, err = capsys.readouterr()
+    assert code == 0 and out
+    entity = only(ezdxf.readfile(target), "SPLINE")
+    assert entity.dxf.degree == 3
+    tags = [tag.value for tag in entity.get_xdata(dxf.XDATA_APPID)]
+    assert err == f"{target}: {dxf.approximation_note(target)}\n"
+    assert err.startswith(f"{target}: cubic approximation of the degree-5 curve, max deviation ")
+    from easement.approximation import metres
+
+    assert f"max deviation {metres(tags[3])} m at x = {tags[4]:.3f} m (tolerance 0.0001 m)" in err
+
+
+@pytest.mark.parametrize("argv, usage", [
+    (["--dxf-max-degree", "0"], True),
+    (["--dxf-max-degree", "cubic"], True),
+    (["--dxf-spline-tolerance", "-1", "--dxf-max-degree", "3"], True),
+    (["--dxf-spline-tolerance", "1e-3"], False),  # without --dxf-max-degree
+    (["--dxf-max-degree", "3", "--dxf-spline-tolerance", "1e-300"], False),
+    (["--dxf-max-degree", "1", "--dxf-spline-tolerance", "1e-9"], False),
+])
+def test_cli_bad_approximation_options(tmp_path, capsys, monkeypatch, argv, usage):
+    import dataclasses
+
+    from easement import approximation
+    from easement.cli import main
+
+    monkeypatch.setattr(approximation, "LIMITS", dataclasses.replace(approximation.LIMITS, max_approximation_spans=60))
+
+    spec = tmp_path / "c.toml"
+    spec.write_text(SPEC)
+    code = main(["design", str(spec), "--export", str(tmp_path / "c.dxf"), *argv])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and "Traceback" not in err
+    if usage:
+        assert "usage: easement design" in err and "--dxf-" in err.splitlines()[-1]
+    else:
+        assert len(err.splitlines()) == 1 and err.startswith("easement: error: spline_tolerance = ")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.toml"]
+
+
+def test_cli_approximation_option_needs_a_dxf_export(tmp_path, capsys):
+    from easement.cli import main
+
+    spec = tmp_path / "c.toml"
+    spec.write_text(SPEC)
+    code = main(["design", str(spec), "--export", str(tmp_path / "c.csv"), "--dxf-max-degree", "3"])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""
+    assert err == "easement: error: --dxf-max-degree applies to .dxf exports only, and no such --export FILE is given\n"

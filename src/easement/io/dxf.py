@@ -44,6 +44,35 @@ What :func:`write_dxf` writes
   of the curve whose chords are nowhere farther than ``polyline_tolerance``
   metres from the curve (:func:`easement.polyline.polyline_abscissae`).
 
+For CAD programs limited to cubic splines
+-----------------------------------------
+LibreCAD, and other programs that draw SPLINEs of degree 3 at most, silently
+leave out a SPLINE of degree 4 to 7.  With ``max_degree`` (``easement design
+--dxf-max-degree 3``) a curve of a higher degree is written instead as the
+nonparametric B-spline of that degree of
+:func:`easement.approximation.approximate`: within ``spline_tolerance``
+metres of the design everywhere (default 1e-4 m, 0.1 mm), with the design's
+position, tangent and (from degree 3) curvature at both ends, knots on
+[0, Δ] as above, so that the file still reads back as a curve y(x)
+(``easement analyze`` then analyses the approximation).  Its deviation — the
+maximum vertical gap, found exactly, which bounds the distance between the
+two curves — is stated in the file three times:
+
+* **XDATA** of application ``EASEMENT`` (:data:`XDATA_APPID`) on the SPLINE:
+  ``(1000, "approximation")``, ``(1070, design degree)``, ``(1040, tolerance
+  in m)``, ``(1040, deviation in m)``, ``(1040, x of the deviation in m)``;
+* **custom header properties** (``$CUSTOMPROPERTY``, :data:`NOTE_PROPERTIES`):
+  ``easement_spline_max_degree``, ``easement_spline_tolerance`` and
+  ``easement_spline_deviation`` (m, ``repr`` of the float) and
+  ``easement_spline_note``, the sentence :func:`approximation_note` returns;
+* a **TEXT** with that sentence on layer ``TRANSITION_NOTE`` (white), Δ/100
+  high, below the lower left corner of the drawing.
+
+A curve of degree ``max_degree`` or lower is written exactly as always; the
+header properties then say so (deviation 0) and no TEXT is added.  The
+control polygon drawn is the one of the SPLINE written; the comb and the
+polyline are those of the design.
+
 The file is written atomically (:func:`~easement.io.atomic.atomic_path`): on
 any error the target is untouched and no temporary file is left.
 """
@@ -55,6 +84,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..approximation import DEFAULT_TOLERANCE, Approximation, approximate, check_max_degree, check_tolerance
 from ..checks import positive
 from ..errors import EasementError, FormatError
 from ..polyline import polyline_abscissae
@@ -72,6 +102,12 @@ __all__ = [
     "DXF_VERSION",
     "LAYERS",
     "INSUNITS",
+    "XDATA_APPID",
+    "NOTE_PROPERTIES",
+    "approximation_options",
+    "mark_approximation",
+    "state_approximations",
+    "approximation_note",
 ]
 
 #: The DXF version written: R2013 (``AC1027``).
@@ -83,7 +119,14 @@ LAYERS = {
     "TRANSITION_CONTROL": 8,
     "TRANSITION_COMB": 3,
     "TRANSITION_POLYLINE": 5,
+    "TRANSITION_NOTE": 7,
 }
+
+#: Application name of the XDATA on an approximating SPLINE.
+XDATA_APPID = "EASEMENT"
+#: Custom header properties stating the approximation of a drawing: (max degree, tolerance m, deviation m, note).
+NOTE_PROPERTIES = ("easement_spline_max_degree", "easement_spline_tolerance", "easement_spline_deviation",
+                   "easement_spline_note")
 
 #: ``$INSUNITS`` code → (name, metres per unit).  Exact definitions: the
 #: international inch is 0.0254 m, the US survey foot 1200/3937 m.
@@ -133,12 +176,7 @@ def require_ezdxf():
     return ezdxf
 
 
-# ----------------------------------------------------------------- polyline
 # -------------------------------------------------------------------- write
-
-
-
-
 def _flag(name: str, value) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise EasementError(f"{name} = {value!r} must be True or False")
@@ -154,7 +192,9 @@ def write_dxf(
     comb_scale: float | None = None,
     comb_count: int = 100,
     polyline_tolerance: float | None = None,
-) -> None:
+    max_degree: int | None = None,
+    spline_tolerance: float | None = None,
+) -> Approximation | None:
     """Write a placed transition curve to a DXF file as an exact SPLINE, in metres.
 
     See the module documentation for what the file holds.  The SPLINE's
@@ -182,12 +222,26 @@ def write_dxf(
         If given, also draw on layer ``TRANSITION_POLYLINE`` a polyline through
         points of the curve with chord error at most this many metres
         (:func:`easement.polyline.polyline_abscissae`).
+    max_degree : int, optional
+        1 to 7: write a curve of a higher degree as its approximation of this
+        degree (3 for CAD programs limited to cubic splines); see the module
+        documentation.  Default: the exact curve, whatever its degree.
+    spline_tolerance : float, optional
+        m, > 0: the largest deviation of that approximation from the design
+        (default 1e-4 m); only with ``max_degree``.
+
+    Returns
+    -------
+    Approximation or None
+        With ``max_degree``: what was written in place of the design and its
+        certified deviation (:meth:`~easement.approximation.Approximation.describe`
+        is the note of the file); otherwise ``None``.
 
     Raises
     ------
     EasementError
-        Bad arguments, ezdxf missing, or the file cannot be written; the
-        target is then untouched.
+        Bad arguments, a ``spline_tolerance`` too tight to reach, ezdxf
+        missing, or the file cannot be written; the target is then untouched.
     """
     name = file_path(path)
     placed = as_placed(placed)
@@ -199,10 +253,15 @@ def write_dxf(
         raise EasementError(f"comb_count = {comb_count!r} must be a whole number >= 2")
     if polyline_tolerance is not None:
         polyline_tolerance = positive("polyline_tolerance", polyline_tolerance, "m")
+    max_degree, spline_tolerance = approximation_options(max_degree, spline_tolerance)
     ezdxf = require_ezdxf()
 
     curve, placement = placed.curve, placed.placement
-    nurbs = placed.nurbs()
+    approximation = None
+    if max_degree is not None:
+        approximation = approximate(curve, max_degree, spline_tolerance, name="spline_tolerance")
+    written = placed if approximation is None else PlacedCurve(approximation.curve, placement, placed.name)
+    nurbs = written.nurbs()
 
     doc = new_drawing(ezdxf)
     msp = doc.modelspace()
@@ -212,7 +271,9 @@ def write_dxf(
             doc.layers.add(name, color=LAYERS[name])
         return {"layer": name}
 
-    add_spline(msp, nurbs.degree, curve.delta * nurbs.knots, nurbs.control_points, layer("TRANSITION"))
+    spline = add_spline(msp, nurbs.degree, curve.delta * nurbs.knots, nurbs.control_points, layer("TRANSITION"))
+    if approximation is not None and not approximation.exact:
+        mark_approximation(doc, spline, approximation)
 
     if control_polygon:
         msp.add_lwpolyline(nurbs.control_points.tolist(), format="xy", dxfattribs=layer("TRANSITION_CONTROL"))
@@ -228,8 +289,82 @@ def write_dxf(
     if polyline_tolerance is not None:
         x = polyline_abscissae(curve, polyline_tolerance, name="polyline_tolerance")
         msp.add_lwpolyline(placed.point(x).tolist(), format="xy", dxfattribs=layer("TRANSITION_POLYLINE"))
+    if approximation is not None:
+        state_approximations(doc, [approximation], max_degree, spline_tolerance, approximation.describe(),
+                             curve.delta / 100.0, "TRANSITION_NOTE", LAYERS["TRANSITION_NOTE"])
 
     save_drawing(ezdxf, doc, name)
+    return approximation
+
+
+def approximation_options(max_degree, spline_tolerance) -> tuple[int | None, float | None]:
+    """Checked ``max_degree`` and ``spline_tolerance`` of a DXF writer: ``(None, None)`` or ``(degree, m)``.
+
+    ``spline_tolerance`` defaults to :data:`~easement.approximation.DEFAULT_TOLERANCE`
+    and is an error without ``max_degree`` (it would do nothing).
+    """
+    if max_degree is None:
+        if spline_tolerance is not None:
+            raise EasementError(f"spline_tolerance = {spline_tolerance!r} m applies only with max_degree "
+                                "(--dxf-max-degree), which is not given")
+        return None, None
+    degree = check_max_degree(max_degree, "max_degree")
+    tolerance = DEFAULT_TOLERANCE if spline_tolerance is None else check_tolerance(spline_tolerance,
+                                                                                   "spline_tolerance")
+    return degree, tolerance
+
+
+def mark_approximation(doc, spline, approximation: Approximation) -> None:
+    """Attach the XDATA of :data:`XDATA_APPID` to an approximating SPLINE (see the module documentation)."""
+    if XDATA_APPID not in doc.appids:
+        doc.appids.new(XDATA_APPID)
+    spline.set_xdata(XDATA_APPID, [
+        (1000, "approximation"),
+        (1070, int(approximation.design_degree)),
+        (1040, float(approximation.tolerance)),
+        (1040, float(approximation.deviation)),
+        (1040, float(approximation.x)),
+    ])
+
+
+def state_approximations(doc, approximations, max_degree: int, tolerance: float, note: str, height: float,
+                         layer: str, colour: int) -> None:
+    """State the approximations of a drawing in its header properties and, if any, in a TEXT note.
+
+    The custom header properties :data:`NOTE_PROPERTIES` get ``max_degree``,
+    ``tolerance`` (m), the largest deviation (m, 0 if every curve is exact)
+    and ``note``; when a curve was approximated, ``note`` is also written as
+    a TEXT ``height`` m high on ``layer`` (colour ``colour``), below the lower
+    left corner of what the drawing holds so far.
+    """
+    import ezdxf.bbox
+
+    deviation = max((a.deviation for a in approximations), default=0.0)
+    for key, value in zip(NOTE_PROPERTIES, (str(max_degree), repr(float(tolerance)), repr(float(deviation)), note)):
+        doc.header.custom_vars.append(key, value)
+    if not any(not a.exact for a in approximations):
+        return
+    msp = doc.modelspace()
+    box = ezdxf.bbox.extents(msp)
+    if layer not in doc.layers:
+        doc.layers.add(layer, color=colour)
+    text = msp.add_text(note, height=height, dxfattribs={"layer": layer})
+    text.set_placement((box.extmin.x, box.extmin.y - 2.0 * height, 0.0))
+
+
+def approximation_note(path) -> str | None:
+    """The approximation note of a DXF file easement wrote (``easement_spline_note``), or ``None``.
+
+    What ``easement design`` and ``easement alignment`` print for a ``.dxf``
+    export with ``--dxf-max-degree``.
+    """
+    ezdxf = require_ezdxf()
+    name = file_path(path)
+    try:
+        doc = ezdxf.readfile(name)
+    except (ezdxf.DXFError, *_PARSE_ERRORS) as err:
+        raise FormatError(f"{name!r} is not a readable DXF file: {str(err).strip() or type(err).__name__}") from None
+    return doc.header.custom_vars.get(NOTE_PROPERTIES[3])
 
 
 def new_drawing(ezdxf):
