@@ -65,6 +65,9 @@ class EndCondition:
     angle: float | None = None
     curvature: float | None = None
     curvature_rate: float | None = None
+    #: The signed radius as given (m), where the curvature was given as a radius: reports show 497.5, not
+    #: 1 / (1 / 497.5) = 497.49999999999994.  Not compared: the curvature is the condition.
+    given_radius: float | None = field(default=None, compare=False, repr=False)
 
     @classmethod
     def make(
@@ -92,6 +95,7 @@ class EndCondition:
                 f"{label}: both radius = {radius!r} and curvature = {curvature!r} are given; "
                 "give one of them (curvature = 1 / radius)"
             )
+        given_radius = None
         if radius is not None:
             if isinstance(radius, str) and radius.strip().lower() in ("inf", "+inf", "-inf", "infinity"):
                 curvature = 0.0
@@ -110,6 +114,7 @@ class EndCondition:
                         "or \"inf\" for zero curvature"
                     )
                 curvature = 0.0 if math.isinf(r) else 1.0 / r
+                given_radius = None if math.isinf(r) else r
         if not isinstance(smooth, bool):
             raise ConditionError(f"{label}.smooth = {smooth!r} must be true or false")
         if smooth:
@@ -127,7 +132,7 @@ class EndCondition:
             ("curvature_rate", curvature_rate, "1/m^2"),
         ):
             values[name] = None if value is None else finite(f"{label}.{name}", value, unit, ConditionError)
-        condition = cls(**values)
+        condition = cls(**values, given_radius=given_radius)
         condition.check(label)
         return condition
 
@@ -169,9 +174,11 @@ class EndCondition:
 
     @property
     def radius(self) -> float | None:
-        """Signed radius in metres (``inf`` for zero curvature), or ``None``."""
+        """Signed radius in metres (``inf`` for zero curvature; as given where it was given), or ``None``."""
         if self.curvature is None:
             return None
+        if self.given_radius is not None:
+            return self.given_radius
         return math.inf if self.curvature == 0 else 1.0 / self.curvature
 
     @property
@@ -278,6 +285,7 @@ class Conditions:
                 angle=None if c.angle is None else -c.angle,
                 curvature=c.curvature,
                 curvature_rate=None if c.curvature_rate is None else -c.curvature_rate,
+                given_radius=c.given_radius,
             )
 
         return Conditions(self.delta, flip(self.end), flip(self.start), self.case)
@@ -351,5 +359,7 @@ def preset(case: str, delta: float, start: EndCondition | None = None, end: EndC
                 )
             else:
                 values[name] = value
+        if given.given_radius is not None and values.get("curvature") == given.curvature:
+            values["given_radius"] = given.given_radius
         ends.append(replace(EndCondition(), **values))
     return Conditions(delta, ends[0], ends[1], case=key)

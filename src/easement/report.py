@@ -67,7 +67,7 @@ def _radius(curvature: float):
 def _end(end) -> dict:
     out = {name: float(getattr(end, name)) for name in end.given}
     if "curvature" in out:
-        out["radius"] = _radius(out["curvature"])
+        out["radius"] = _radius(out["curvature"]) if end.given_radius is None else float(end.given_radius)
     return out
 
 
@@ -199,5 +199,19 @@ def format_summary(summary: dict) -> str:
     ]
     for span in s["power_coefficients"]:
         lines.append(f"  x in [{span['x_start']:.4f}, {span['x_end']:.4f}] m")
-        lines += [f"    c{j:<2} {c: .12e}" for j, c in enumerate(span["coefficients"])]
+        lines += [f"    c{j:<2} {c: .12e}" for j, c in enumerate(_meaningful(span))]
     return "\n".join(lines)
+
+
+def _meaningful(span: dict) -> list[float]:
+    r"""A span's power coefficients with those that add less than 1e-13 of the span's largest term set to 0.
+
+    Term j contributes at most :math:`|c_j| X^j` on the span (X its largest
+    \|x\|); below 1e-13 of the largest term it is rounding noise (a
+    coefficient that is 0 by construction printed as -8.3e-22), and the text
+    shows 0.  The JSON summary keeps every digit.
+    """
+    reach = max(abs(span["x_start"]), abs(span["x_end"]))
+    terms = [abs(c) * reach**j for j, c in enumerate(span["coefficients"])]
+    largest = max(terms, default=0.0)
+    return [0.0 if t < 1e-13 * largest else c for c, t in zip(span["coefficients"], terms)]

@@ -81,7 +81,11 @@ def test_round_trip_with_spec(tmp_path):
 
 
 @settings(max_examples=40, deadline=None)
-@given(easting=st.floats(-1e7, 1e7), northing=st.floats(-1e7, 1e7), bearing=st.floats(-720, 720),
+def _in_range(low, high):  # numbers easement takes (easement.limits): 0, or of a magnitude from 1e-12 to 1e9
+    return st.floats(low, high).map(lambda v: 0.0 if abs(v) < 1e-12 else v)
+
+
+@given(easting=_in_range(-1e7, 1e7), northing=_in_range(-1e7, 1e7), bearing=_in_range(-720, 720),
        delta=st.floats(1.0, 5000.0), angle=st.floats(-60, 60).filter(lambda a: a == 0 or abs(a) > 1e-6),
        y_end=st.floats(-100, 100).filter(lambda y: y == 0 or abs(y) > 1e-6))
 def test_random_round_trips_are_bit_exact(tmp_path_factory, easting, northing, bearing, delta, angle, y_end):
@@ -223,7 +227,7 @@ def short_point(doc):
 
 
 def bad_spec(doc):
-    doc["spec"]["start"]["raduis"] = doc["spec"]["start"].pop("curvature")
+    doc["spec"]["start"]["raduis"] = doc["spec"]["start"].pop("radius")
 
 
 BAD = [

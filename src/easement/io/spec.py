@@ -358,6 +358,9 @@ def _end_dict(end: EndCondition) -> dict:
         value = getattr(end, name)
         if value is not None:
             out[name] = value
+    if end.given_radius is not None:  # as given: 497.5 reads back as 497.5, its curvature as 1 / 497.5
+        del out["curvature"]
+        out["radius"] = end.given_radius
     if end.curvature_rate == 0.0:
         out["smooth"] = True
     elif end.curvature_rate is not None:
@@ -368,8 +371,8 @@ def _end_dict(end: EndCondition) -> dict:
 def spec_to_dict(spec: DesignSpec) -> dict:
     """The spec as a JSON-ready mapping that :func:`parse_spec` reads back to an equal spec.
 
-    Curvatures are written as ``curvature`` (1/m, exact) rather than
-    ``radius``, and the speed in m/s; ``place`` only if the placement is not
+    Curvatures are written as the ``radius`` they were given as (m), else as
+    ``curvature`` (1/m, exact), and the speed in m/s; ``place`` only if the placement is not
     the default (identity) one.
 
     >>> spec = parse_spec({"delta": 100, "start": {"y": 0, "angle": 10}, "end": {"y": 5}})
