@@ -52,6 +52,17 @@ knot span they are chosen adaptively with a verified bound (see
 :func:`easement.polyline.chord_error_bound`), so that no point of the curve is farther than
 ``chord_tolerance`` from the polyline and no vertex of the polyline farther
 than that from the curve.
+
+:func:`read_landxml` and :func:`load_landxml` also read the route files of
+:mod:`easement.io.alignment_landxml`: each transition of a route is an
+``IrregularLine`` whose ``Feature name="element"`` holds its exact curve.
+A file with several curves (several alignments, or a route) gives the one
+``name`` picks (the alignment's name, or the route element's, ``"element
+3"``), or else the first, with a ``source`` that says how many there are and
+names them (as :func:`easement.io.dxf.read_dxf` takes the first SPLINE).
+The file is valid LandXML 1.2: ``Units/Metric`` carries every attribute the
+schema requires (:data:`METRIC_UNITS`), checked in the tests against the
+schema (``tests/data/landxml/``).
 """
 
 from __future__ import annotations
