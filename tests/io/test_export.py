@@ -311,3 +311,120 @@ def test_default_placement_file(tmp_path):
     export(tmp_path / "b.json", PlacedCurve(curve))
     placed, spec = load_design_json(tmp_path / "b.json")
     assert spec is None and placed.placement == Placement()
+
+
+# ------------------------------------------- staging that outlives no process (issue 10)
+SLOW_EXPORT = """
+import sys, time
+from easement.io import step
+
+real = step.write_step
+
+def slow(path, placed, **options):  # the real writer, then a pause while the staged file waits for its rename
+    real(path, placed, **options)
+    print("staged", flush=True)
+    time.sleep(120)
+
+step.write_step = slow
+from easement.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+STAGING = ".easement-export-"
+
+
+def spec_file(folder):
+    from tests.test_spec import CASE_C_TOML
+
+    path = folder / "c.toml"
+    path.write_text(CASE_C_TOML, encoding="utf-8")
+    return path
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGKILL is POSIX")
+def test_an_export_killed_half_way_leaves_nothing_after_the_next_export(tmp_path, capsys):
+    """A real ``kill -9`` of ``easement design --export``: no target; a live export keeps its staging; the next one cleans."""
+    import signal
+    import subprocess
+
+    from easement.cli import main
+    from easement.io.spec import load_spec
+    from easement.io.step import read_step
+
+    spec = spec_file(tmp_path)
+    argv = [sys.executable, "-c", SLOW_EXPORT, "design", str(spec), "--export", str(tmp_path / "c.json"),
+            "--export", str(tmp_path / "c.step")]
+    child = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = child.stdout.readline()  # returns once the slow writer has staged its file (or the child died)
+        assert line == "staged\n", child.stderr.read()
+        (staging,) = [p for p in tmp_path.iterdir() if p.name.startswith(STAGING)]
+        assert (staging / "c.step").is_file()
+        # Another export into the same folder while the first runs: the live owner's folder stays.
+        assert main(["design", str(spec), "--export", str(tmp_path / "other.csv")]) == 0
+        assert staging.is_dir() and (staging / "c.step").is_file()
+        os.kill(child.pid, signal.SIGKILL)
+        assert child.wait(timeout=20) == -signal.SIGKILL
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+        child.stdout.close()
+        child.stderr.close()
+    # All or nothing: neither target exists; the killed process could not remove its staging folder.
+    assert listing(tmp_path) == sorted(["c.toml", "other.csv", staging.name])
+    assert main(["design", str(spec), "--export", str(tmp_path / "c.step")]) == 0
+    capsys.readouterr()
+    assert listing(tmp_path) == ["c.step", "c.toml", "other.csv"]  # the stale staging folder is gone
+    expected = load_spec(spec).placed().nurbs()
+    got = read_step(tmp_path / "c.step")  # and the target is whole: the exact design
+    np.testing.assert_array_equal(got.control_points, expected.control_points)
+    np.testing.assert_array_equal(got.knots, expected.knots * load_spec(spec).design().delta)
+
+
+def test_staging_folders_without_a_lock_are_removed_when_old_and_ownerless(tmp_path):
+    """The rule for folders whose lock cannot be tested (an older easement's, or a kill before the lock)."""
+    import time
+
+    from easement.io.atomic import STALE_SECONDS, remove_stale, staging_folder
+
+    old = time.time() - 2 * STALE_SECONDS
+    dead_pid = 2**22 + 1  # above Linux's pid_max (4194304): no process has it
+    folders = {name: tmp_path / name for name in (
+        f"{STAGING}k3j4h5g6",  # tempfile.mkdtemp's, as easement made them before: no pid, no lock
+        f"{STAGING}{dead_pid}-0a1b2c", f"{STAGING}{os.getpid()}-0a1b2c", f"{STAGING}fresh")}
+    for name, path in folders.items():
+        path.mkdir()
+        (path / "half.step").write_text("partial")
+        if name != f"{STAGING}fresh":
+            os.utime(path, (old, old))
+    (tmp_path / f"{STAGING}file").write_text("not a folder")
+    removed = remove_stale(tmp_path)
+    assert sorted(p.name for p in removed) == sorted([f"{STAGING}k3j4h5g6", f"{STAGING}{dead_pid}-0a1b2c"])
+    assert listing(tmp_path) == sorted([f"{STAGING}{os.getpid()}-0a1b2c", f"{STAGING}fresh", f"{STAGING}file"])
+    # A folder whose lock is held by a live process (this one) is never removed, however old.
+    with staging_folder(tmp_path) as mine:
+        os.utime(mine, (old, old))
+        assert remove_stale(tmp_path) == [] and mine.is_dir()
+    assert not mine.exists()
+    # A lock that can be taken (its owner is gone) removes the folder at once, however young.
+    dead = tmp_path / f"{STAGING}{os.getpid()}-ffffff"
+    dead.mkdir()
+    (dead / ".owner").write_bytes(b"")
+    assert remove_stale(tmp_path) == [dead]
+
+
+def test_a_failed_export_leaves_no_staging_and_the_old_target(tmp_path, monkeypatch):
+    from easement.io import step
+
+    target = tmp_path / "c.step"
+    target.write_text("old")
+
+    def broken(path, placed, **options):
+        path.write_text("half")
+        raise EasementError("disk on fire")
+
+    monkeypatch.setattr(step, "write_step", broken)
+    with pytest.raises(EasementError, match="disk on fire"):
+        export_all([tmp_path / "c.json", target], PLACED, spec=SPEC)
+    assert listing(tmp_path) == ["c.step"] and target.read_text() == "old"

@@ -27,7 +27,11 @@ before anything is designed or written.  :func:`export` writes one file;
 atomically) into a hidden staging folder beside its target and only when
 every one has succeeded are they renamed into place (:func:`write_staged`,
 which the alignment exports of :mod:`easement.io.alignment_export` use too;
-:func:`check_target` is the folder check they share).
+:func:`check_target` is the folder check they share).  A staging folder is
+locked by its process, and every export first removes the ones no live
+process owns (:mod:`easement.io.atomic`), so that an export killed half-way
+(``kill -9``) leaves neither a partial target nor, after the next export, its
+staging folder.
 
 Writers are imported lazily, so an optional library that is missing is an
 :class:`~easement.errors.EasementError` naming the extra to install, raised by
@@ -36,20 +40,20 @@ the check, not an import error at start-up.
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.util
 import inspect
 import os
 import secrets
-import shutil
 import sys
-import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import EasementError
 from ..placement import PlacedCurve
+from .atomic import staging_folder
 
 __all__ = ["ExportFormat", "FORMATS", "FORMAT_NAMES", "check_export_path", "check_target", "claim_target",
            "check_exports", "export", "export_all", "write_staged", "write_figure"]
@@ -364,14 +368,17 @@ def write_staged(jobs: Sequence) -> list[Path]:
         Every target, in order.
 
     Each folder that holds a target gets one staging folder
-    (``.easement-export-*``), which is removed in every case.  If any writer
-    fails, or does not write a file it should, nothing is renamed and no
-    target is touched; only after every job has succeeded are the staged
-    files renamed onto their targets (``os.replace``, atomic per file).
+    (``.easement-export-<pid>-*``, :func:`easement.io.atomic.staging_folder`),
+    which is removed in every case; staging folders that earlier exports
+    killed half-way left there, and that no live process owns, are removed
+    first (:func:`easement.io.atomic.remove_stale`).  If any writer fails, or
+    does not write a file it should, nothing is renamed and no target is
+    touched; only after every job has succeeded are the staged files renamed
+    onto their targets (``os.replace``, atomic per file).
     """
     staging: dict[Path, Path] = {}
     staged = []
-    try:
+    with contextlib.ExitStack() as folders_in_use:
         for targets, write, description in jobs:
             targets = tuple(Path(t) for t in targets)
             folders = {_folder(t) for t in targets}
@@ -379,7 +386,7 @@ def write_staged(jobs: Sequence) -> list[Path]:
                 raise EasementError(f"{description} files {[str(t) for t in targets]} must be in one folder")
             (folder,) = folders
             if folder not in staging:
-                staging[folder] = Path(tempfile.mkdtemp(prefix=".easement-export-", dir=folder))
+                staging[folder] = folders_in_use.enter_context(staging_folder(folder))
             tmp = [staging[folder] / t.name for t in targets]
             write(tuple(tmp))
             for path, target in zip(tmp, targets):
@@ -388,7 +395,4 @@ def write_staged(jobs: Sequence) -> list[Path]:
                 staged.append((path, target))
         for tmp, target in staged:
             os.replace(tmp, target)
-    finally:
-        for folder in staging.values():
-            shutil.rmtree(folder, ignore_errors=True)
     return [target for _, target in staged]
