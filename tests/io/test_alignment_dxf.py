@@ -503,3 +503,59 @@ def test_bad_approximation_arguments(tmp_path, kwargs, message):
     with pytest.raises(EasementError, match=message):
         write_alignment_dxf(tmp_path / "x.dxf", road(), **kwargs)
     assert list(tmp_path.iterdir()) == []
+
+
+RAILWAY = __import__("pathlib").Path(__file__).parent.parent.parent / "examples" / "railway.toml"
+
+
+def test_cli_alignment_cubic_dxf_reports_each_drawing(tmp_path, capsys):
+    from easement.cli import main
+
+    target = tmp_path / "r.dxf"
+    code = main(["alignment", str(RAILWAY), "--export", str(target), "--export", str(tmp_path / "r.csv"),
+                 "--dxf-max-degree", "3", "--dxf-polyline-tolerance", "0.01"])
+    out, err = capsys.readouterr()
+    assert code == 0 and out
+    profile = tmp_path / "r_profile.dxf"
+    assert err == (f"{target}: {dxf.approximation_note(target)}\n"
+                   f"{profile}: {dxf.approximation_note(profile)}\n")
+    assert "transitions as cubic approximations, max deviation" in err
+    for path in (target, profile):
+        doc = ezdxf.readfile(path)
+        assert max(e.dxf.degree for e in doc.modelspace().query("SPLINE")) == 3
+        assert doc.header["$INSUNITS"] == 6
+        deviations = [e.get_xdata(dxf.XDATA_APPID)[3].value for e in doc.modelspace().query("SPLINE")
+                      if e.has_xdata(dxf.XDATA_APPID)]
+        assert deviations and max(deviations) <= 1e-4
+    plan = ezdxf.readfile(target)
+    assert len([e for e in plan.modelspace().query("LWPOLYLINE") if e.dxf.layer == "ALIGNMENT_POLYLINE"]) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.csv", "r.dxf", "r_profile.dxf"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--export", "{tmp}/r.csv", "--dxf-max-degree", "3"],
+     "easement: error: --dxf-max-degree applies to .dxf exports only, and no such --export PATH is given\n"),
+    (["--dxf-polyline-tolerance", "0.01"],
+     "easement: error: --dxf-polyline-tolerance applies to .dxf exports only, and no such --export PATH is given\n"),
+    (["--export", "{tmp}/r.dxf", "--dxf-spline-tolerance", "0.001"],
+     "easement: error: spline_tolerance = 0.001 m applies only with max_degree (--dxf-max-degree), which is not "
+     "given\n"),
+])
+def test_cli_alignment_bad_dxf_options(tmp_path, capsys, argv, message):
+    from easement.cli import main
+
+    code = main(["alignment", str(RAILWAY), *[a.format(tmp=tmp_path) for a in argv]])
+    out, err = capsys.readouterr()
+    assert (code, out, err) == (2, "", message)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("flag, value", [("--dxf-max-degree", "8"), ("--dxf-max-degree", "three"),
+                                         ("--dxf-spline-tolerance", "0"), ("--dxf-polyline-tolerance", "nan")])
+def test_cli_alignment_dxf_option_values_are_usage_errors(tmp_path, capsys, flag, value):
+    from easement.cli import main
+
+    code = main(["alignment", str(RAILWAY), "--export", str(tmp_path / "r.dxf"), flag, value])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and "usage: easement alignment" in err and flag in err.splitlines()[-1]
+    assert list(tmp_path.iterdir()) == []
