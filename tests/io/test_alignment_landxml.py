@@ -17,7 +17,7 @@ from easement.io.alignment_landxml import (
     read_alignment_landxml,
     write_alignment_landxml,
 )
-from easement.io.landxml import NAMESPACE, write_landxml
+from easement.io.landxml import NAMESPACE, read_landxml, write_landxml
 from easement.placement import PlacedCurve, Placement
 from easement.reference import example_conditions
 
@@ -230,6 +230,21 @@ def test_edited_geometry_is_refused(files, tmp_path):
     moved = edited(path, tmp_path, old, f"<Start>{start[1] + 0.5!r} {start[0]!r}</Start>")
     with pytest.raises(EasementError, match=r"element 2 <Curve>: Start is 0\.5 m from the easement Feature's arc"):
         read_alignment_landxml(moved)
+
+
+def test_a_transition_read_alone_is_checked_as_the_route_reader_checks_it(files, tmp_path):
+    """read_landxml (easement analyze) takes a route's transition; an edited one is refused the same way."""
+    route, path, _ = files["road"]
+    index = next(e.index for e in route.horizontal.elements if e.kind == "transition")
+    start = [float(v) for v in route.horizontal.geometry[index].start_point]
+    old = f"<Start>{start[1]!r} {start[0]!r}</Start>"
+    moved = edited(path, tmp_path, old, f"<Start>{start[1]!r} {start[0] + 0.25!r}</Start>")
+    with pytest.raises(EasementError, match=rf"element {index} <IrregularLine>: Start is 0\.25 m from the easement "
+                                            "Feature's transition"):
+        read_landxml(moved, name=f"element {index}")
+    target = edited(path, tmp_path, 'label="form" value="bspline"', 'label="form" value="nurbs"')
+    with pytest.raises(EasementError, match="Property form = 'nurbs' is not known"):
+        read_landxml(target)
 
 
 def test_edited_vertical_curve_is_refused(files, tmp_path):
