@@ -874,9 +874,11 @@ def test_plan_zoom_by_keyboard_and_its_limits(page):
 
 
 # ------------------------------------------------------------ what a newcomer sees
-def test_every_column_of_the_tables_is_shown_at_1400_px(page, example):
+@pytest.mark.parametrize("width, height", [(1400, 900), (1024, 768)])
+def test_every_column_of_the_tables_is_shown(new_page, example, width, height):
     """The check tables (transition lengths, vertical curves) and the others: no column cut, no hidden scroll."""
     route, _, summary = example
+    page = new_page(width, height)
     open_view(page)
     page.locator("#alignment-tables").scroll_into_view_if_needed()
     tables = page.eval_on_selector_all("#alignment-tables .card", """cards => cards.map(card => {
