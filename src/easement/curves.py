@@ -155,11 +155,15 @@ class TransitionCurve:
         flat = x.reshape(-1)
         if order > self.degree:
             return np.zeros(x.shape)
+        coef = self._by_order[order]
+        if coef.shape[0] == 1:  # one span (a Bézier curve): no search, no gather; the same arithmetic
+            u = (flat - self._breaks[0]) / self._widths[0]
+            return bernstein.evaluate_rows(np.broadcast_to(coef[0], (flat.size, coef.shape[1])), u).reshape(x.shape)
         last = self._widths.size - 1
         s = np.searchsorted(self._breaks, flat, side=side) - 1
         s = np.minimum(np.maximum(s, 0), last)  # np.clip's value, at a fraction of its call overhead
         u = (flat - self._breaks[s]) / self._widths[s]
-        return bernstein.evaluate_rows(self._by_order[order][s], u).reshape(x.shape)
+        return bernstein.evaluate_rows(coef[s], u).reshape(x.shape)
 
     def derivative(self, x, order: int = 0, side: str = "right"):
         """:math:`d^j y / dx^j` at abscissae ``x`` (m); units m^(1-j).
