@@ -103,10 +103,12 @@ import numpy as np
 
 from ..curves import TransitionCurve
 from ..checks import positive
-from ..errors import EasementError
-from ..limits import check_magnitude, shown
-from ..placement import PlacedCurve, as_placed
+from ..construct import FORMS
+from ..errors import EasementError, FormatError
+from ..limits import LIMITS, check_magnitude, shown
+from ..placement import PlacedCurve, Placement, as_placed
 from .atomic import atomic_path
+from .nurbs import SplineData
 
 __all__ = [
     "write_ifc",
@@ -768,7 +770,6 @@ class _Found(NamedTuple):
 
 def _open(path, limits):
     """The ``ifcopenshell.file`` of ``path`` and its name for messages; :class:`FormatError` if it cannot be read."""
-    from ..errors import FormatError
 
     name = str(os.fspath(path))
     file = Path(name)
@@ -818,7 +819,6 @@ def _transitions(model) -> list[_Found]:
 
 
 def _number(values: dict, key: str, where: str) -> float:
-    from ..errors import FormatError
 
     value = values.get(key)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
@@ -827,7 +827,6 @@ def _number(values: dict, key: str, where: str) -> float:
 
 
 def _numbers(values: dict, key: str, where: str, most: int) -> np.ndarray:
-    from ..errors import FormatError
 
     value = values.get(key)
     if not isinstance(value, tuple) or len(value) > most:
@@ -840,9 +839,6 @@ def _numbers(values: dict, key: str, where: str, most: int) -> np.ndarray:
 
 def _placed(found: _Found, source: str, limits):
     """The transition of ``found`` rebuilt (forwards) and checked against the file's geometry."""
-    from ..construct import FORMS
-    from ..errors import FormatError
-    from ..placement import Placement
 
     where = f"{source}: {CURVE_PSET} of {found.product.is_a()} {found.label!r}"
     values = found.values
@@ -963,7 +959,6 @@ def read_ifc(path: str | os.PathLike, name: str | None = None, *, limits=None):
         and the transition, and says how many there are when the file holds
         several and none was named.
     """
-    from .nurbs import SplineData
 
     placed, source = _load(path, name, limits)
     nurbs = placed.nurbs()
@@ -971,8 +966,6 @@ def read_ifc(path: str | os.PathLike, name: str | None = None, *, limits=None):
 
 
 def _load(path, name, limits):
-    from ..errors import FormatError
-    from ..limits import LIMITS
 
     limits = LIMITS if limits is None else limits
     if name is not None and (not isinstance(name, str) or not name.strip()):
