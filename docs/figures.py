@@ -10,19 +10,22 @@ that easement designs here through its public API:
     diagram κ (1/m) over the station (m): 0 on the tangents, rising through
     the entry transition to 1/R on the arc and back to 0 through the exit.
 ``conventions.png``
-    The sign conventions.  Left: a reverse curve of the paper's case c (G2
+    The sign conventions.  Top: a reverse curve of the paper's case c (G2
     at both ends: Δ = 500 m, θ0 = 50°, R0 = −500 m, yn = 0, θn = −20°,
     Rn = 300 m) in its local frame — x along the chord from the start to
     x = Δ, y up, the tangent angle θ counter-clockwise from +x (θn < 0 is
     clockwise), κ < 0 (R < 0) where the graph is concave and turns right,
-    κ > 0 (R > 0) where it is convex and turns left, the inflection between.  Right: the same curve placed on the map with a
-    spec's ``[place]`` (easting, northing of the start, bearing of local +x
-    clockwise from grid north), its stations (arc length from the start) and
-    the sign of an offset (left positive).
+    κ > 0 (R > 0) where it is convex and turns left, the inflection between,
+    with the curvature comb.  Bottom: the same curve placed on the map with
+    a spec's ``[place]`` (easting, northing of the start, bearing β of local
+    +x clockwise from grid north), its stations (arc length from the start)
+    and the sign of an offset (left positive).
 
-Needs matplotlib (``pip install -e '.[plot]'``).  The figures are small
-(< 150 kB each) so that they can be committed; the tests check that every
-image the README links exists.
+Needs matplotlib (``pip install -e '.[plot]'``).  Each file is written to a
+hidden temporary name and renamed, so a failed run leaves no half-written
+figure.  The figures are small (< 150 kB each) so that they can be committed;
+``tests/test_readme.py`` checks the curvature, comb and labels they draw and
+that every image the README links exists.
 """
 
 from __future__ import annotations
@@ -170,8 +173,8 @@ def conventions_figure():
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the local frame (x, y in m) with θ, the signed curvature and radius,
-        the inflection and Δ.  Right: the curve placed with :data:`PLACE` in map
+        Top: the local frame (x, y in m) with θ, the signed curvature and radius,
+        the inflection and Δ.  Bottom: the curve placed with :data:`PLACE` in map
         coordinates (E, N in m) with the bearing, stations and offset sign.
     """
     curve = reverse_curve()
@@ -288,9 +291,12 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     for name, make in (("transition.png", transition_figure), ("conventions.png", conventions_figure)):
         target = out / name
-        partial = target.with_name(target.name + ".part.png")
-        make().savefig(partial, dpi=DPI)
-        partial.replace(target)
+        partial = target.with_name(f".{target.stem}.part.png")  # then renamed: never a half-written figure
+        try:
+            make().savefig(partial, dpi=DPI)
+            partial.replace(target)
+        finally:
+            partial.unlink(missing_ok=True)
         print(f"{target}: {target.stat().st_size / 1000:.0f} kB")
     return 0
 
