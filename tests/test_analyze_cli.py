@@ -2,6 +2,7 @@
 parametric analysis; files written here by ezdxf directly, by the project's own writers where
 they exist, or replaced by recording fakes to test the dispatch alone."""
 
+import dataclasses
 import importlib.util
 import json
 import math
@@ -16,8 +17,10 @@ import pytest
 from easement.cli import main
 from easement.errors import EasementError
 from easement.io.nurbs import SplineData
+from easement.io import read
 from easement.io.read import READERS, read_spline
 from easement.io.spec import load_spec
+from easement.limits import LIMITS
 
 from .test_spec import CASE_C_TOML
 
@@ -125,7 +128,10 @@ def test_read_spline_dispatches_on_the_suffix(tmp_path, fake_readers, suffix, mo
     assert read_spline(str(path)) is spline
     ((got, called_with, options),) = calls
     assert got == module and Path(called_with) == path
-    assert options == ({"handle": None, "layer": None} if module == "dxf" else {})
+    expected = {"limits": LIMITS} | ({"handle": None, "layer": None} if module == "dxf" else {})
+    if suffix.lower() in getattr(read, "NAMED", ()):  # files that may hold several curves
+        expected["name"] = None
+    assert options == expected
 
 
 def test_read_spline_passes_handle_and_layer_to_dxf(tmp_path, fake_readers):
@@ -133,7 +139,10 @@ def test_read_spline_passes_handle_and_layer_to_dxf(tmp_path, fake_readers):
     path = tmp_path / "a.dxf"
     path.write_text("x", encoding="utf-8")
     read_spline(path, handle="2F", layer="ROAD")
-    assert calls[0][2] == {"handle": "2F", "layer": "ROAD"}
+    assert calls[0][2] == {"handle": "2F", "layer": "ROAD", "limits": LIMITS}
+    small = dataclasses.replace(LIMITS, max_knots=10)
+    read_spline(path, limits=small)
+    assert calls[1][2]["limits"] is small
 
 
 def test_read_spline_errors(tmp_path, fake_readers):
@@ -159,7 +168,7 @@ def test_read_spline_errors(tmp_path, fake_readers):
 
 def test_a_reader_that_breaks_its_contract(tmp_path, monkeypatch):
     fake = types.ModuleType("easement.io.step")
-    fake.read_step = lambda path: {"degree": 3}
+    fake.read_step = lambda path, limits: {"degree": 3}
     monkeypatch.setitem(sys.modules, "easement.io.step", fake)
     path = tmp_path / "a.step"
     path.write_text("x", encoding="utf-8")
@@ -412,3 +421,146 @@ def test_python_dash_m(tmp_path, spec_file, capsys):
     bad = subprocess.run([sys.executable, "-m", "easement", "analyze", str(tmp_path / "x.dwg")],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and bad.stdout == "" and bad.stderr.count("\n") == 1
+
+
+# ------------------------------------------ bounded time and memory (issue 10)
+def run_cli_subprocess(argv, memory_bytes=None, timeout=20):
+    """``python -m easement`` in a child (optionally with its address space capped); its peak RSS in kB too."""
+    script = ("import resource, sys\n"
+              f"limit = {memory_bytes!r}\n"
+              "if limit: resource.setrlimit(resource.RLIMIT_AS, (limit, limit))\n"
+              "from easement.cli import main\n"
+              "code = main(sys.argv[1:])\n"
+              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+              "sys.exit(code)\n")
+    done = subprocess.run([sys.executable, "-c", script, *map(str, argv)], capture_output=True, text=True,
+                          timeout=timeout)
+    return done.returncode, done.stdout, done.stderr
+
+
+posix_only = pytest.mark.skipif(not hasattr(__import__("os"), "mkfifo") or not Path("/dev/zero").exists(),
+                                reason="FIFOs and /dev/zero are POSIX")
+
+
+@posix_only
+@pytest.mark.parametrize("name", ["f.xml", "f.json", "f.step", "f.iges", "f.dxf"])
+def test_analyze_a_fifo_is_one_line_at_once(tmp_path, name):
+    import os
+
+    path = tmp_path / name
+    os.mkfifo(path)
+    code, out, err = run_cli_subprocess(["analyze", path])  # a blocking open would hang: timeout=20 fails it
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+    assert err.startswith("easement: error: ") and f"{str(path)!r} is a named pipe (FIFO), not a regular file" in err
+
+
+@posix_only
+@pytest.mark.parametrize("name", ["f.xml", "f.json", "f.step"])
+def test_analyze_a_fifo_in_process(tmp_path, capsys, name):
+    import os
+    import threading
+
+    path = tmp_path / name
+    os.mkfifo(path)
+
+    def unblock():  # if the reader blocked in open(), a writer releases it: the test then fails, not hangs
+        try:
+            os.close(os.open(path, os.O_WRONLY | os.O_NONBLOCK))
+        except OSError:
+            pass
+
+    watchdog = threading.Timer(15.0, unblock)
+    watchdog.start()
+    try:
+        assert_one_line_error(*run(capsys, "analyze", path), name, "is a named pipe (FIFO), not a regular file")
+    finally:
+        watchdog.cancel()
+
+
+@posix_only
+def test_analyze_a_link_to_dev_zero_is_one_line_in_little_memory(tmp_path, capsys):
+    path = tmp_path / "z.json"
+    path.symlink_to("/dev/zero")
+    # Capped at 1 GiB of address space: reading /dev/zero to the end would end in a MemoryError traceback.
+    code, out, err = run_cli_subprocess(["analyze", path], memory_bytes=1 << 30)
+    assert code == 2 and err.count("\n") == 1 and "is a character device (such as /dev/zero)" in err, err
+    assert int(out) < 300_000  # peak resident set of the whole interpreter, kB
+    import tracemalloc
+
+    tracemalloc.start()
+    try:
+        assert_one_line_error(*run(capsys, "analyze", path), "z.json", "not a regular file")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 2_000_000
+
+
+def test_analyze_a_step_knot_multiplicity_of_a_billion(tmp_path, capsys):
+    from .io.test_step import MINIMAL
+
+    path = tmp_path / "mult.step"
+    path.write_text(MINIMAL.replace("(3,3)", "(3,1000000000)"))
+    code, out, err = run_cli_subprocess(["analyze", path], memory_bytes=1 << 30)  # 8 GB of knots cannot fit
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+    assert "#4 B_SPLINE_CURVE_WITH_KNOTS" in err and "1000000003 knots, more than the limit max_knots = 100200" in err
+    assert_one_line_error(*run(capsys, "analyze", path), "mult.step", "max_knots = 100200")
+
+
+def million_point_design_json(path, n=10**6):
+    """A design file whose lists hold n control points (written as text: the count is what is checked)."""
+    knots = "[0.0, 0.0, 0.0, 0.0, " + "0.5, " * (n - 4) + "1.0, 1.0, 1.0, 1.0]"
+    points = "[" + "[0.0, 0.0], " * (n - 1) + "[0.0, 0.0]]"
+    weights = "[" + "1.0, " * (n - 1) + "1.0]"
+    path.write_text('{"format": "easement-design", "version": 1, "curve": {"form": "bspline", "delta": 100.0}, '
+                    f'"nurbs": {{"degree": 3, "knots": {knots}, "control_points_local": {points}, '
+                    f'"control_points_map": {points}, "weights": {weights}}}, '
+                    '"placement": {"easting": 0.0, "northing": 0.0, "bearing": 90.0}}')
+    return path
+
+
+def test_analyze_a_json_file_with_too_many_control_points(tmp_path, capsys, monkeypatch):
+    """One control point more than the limit (a million cost 20 s in the generic checks of the JSON itself)."""
+    from easement.io import design_json
+
+    path = million_point_design_json(tmp_path / "many.json", LIMITS.max_control_points + 1)
+    converted = []
+    monkeypatch.setattr(design_json, "_numbers", lambda *args: converted.append(args) or np.zeros(0))
+    assert_one_line_error(*run(capsys, "analyze", path), "many.json",
+                          "nurbs.control_points_local has 100001 items, more than the limit max_control_points = "
+                          "100000")
+    assert converted == []  # refused by the count, before a number was converted
+
+
+def test_analyze_a_step_file_with_a_million_control_points(tmp_path, capsys, monkeypatch):
+    from easement.io import step
+
+    from .io.test_step import bspline_step, count_parsed
+
+    n = 10**6
+    path = tmp_path / "million.step"
+    path.write_text(bspline_step(["#2"] * n, [3] + [1] * (n - 3) + [3], [float(k) for k in range(n - 1)]))
+    parsed = count_parsed(monkeypatch)
+    assert_one_line_error(*run(capsys, "analyze", path), "million.step",
+                          "#4 B_SPLINE_CURVE_WITH_KNOTS has 1000000 control points, more than the limit "
+                          "max_control_points = 100000")
+    assert parsed == [] and step  # nothing was parsed
+
+
+def test_read_spline_limits_let_a_larger_file_through(tmp_path, spec_file):
+    """The design's own file: refused below its counts, read exactly at them (JSON, STEP, IGES, LandXML)."""
+    from easement.io.export import export
+
+    spec = load_spec(spec_file)
+    nurbs = spec.placed().nurbs()
+    points, knots = len(nurbs.control_points), len(nurbs.knots)  # 6 and 12: the quintic of case c
+    for suffix in (".json", ".step", ".iges", ".xml"):
+        path = tmp_path / f"c{suffix}"
+        export(path, spec.placed(), spec=spec)
+        tight = dataclasses.replace(LIMITS, max_control_points=points - 1)
+        with pytest.raises(EasementError, match=f"more than the limit max_control_points = {points - 1}"):
+            read_spline(path, limits=tight)
+        with pytest.raises(EasementError, match=f"more than the limit max_knots = {knots - 1}"):
+            read_spline(path, limits=dataclasses.replace(LIMITS, max_knots=knots - 1))
+        got = read_spline(path, limits=dataclasses.replace(tight, max_control_points=points, max_knots=knots))
+        np.testing.assert_allclose(got.control_points, nurbs.control_points, rtol=0, atol=1e-9 * 559.0)

@@ -445,7 +445,7 @@ def test_fit_point_only_spline_is_interpolated(tmp_path):
 def test_read_missing_file_and_folder(tmp_path):
     with pytest.raises(EasementError, match=r"DXF file '.*nope\.dxf' does not exist"):
         read_dxf(tmp_path / "nope.dxf")
-    with pytest.raises(EasementError, match="is not a file"):
+    with pytest.raises(EasementError, match=r"DXF file '.*' is a folder, not a file"):
         read_dxf(tmp_path)
 
 

@@ -419,7 +419,7 @@ def _xyz(points: np.ndarray) -> list[tuple[float, float, float]]:
 
 
 # --------------------------------------------------------------------- read
-def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> SplineData:
+def read_dxf(path, *, handle: str | None = None, layer: str | None = None, limits=None) -> SplineData:
     """Read a SPLINE from a DXF file, in metres.
 
     Parameters
@@ -432,6 +432,11 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> Sp
         Take the first SPLINE on this layer (layer names are compared without
         regard to case, as in CAD programs).  With ``handle`` too, the
         SPLINE must be on this layer.
+    limits : Limits, optional
+        Bounds on the file's size (a regular file of at most
+        ``max_file_bytes``, read by :func:`easement.io.files.read_bytes`) and
+        on the SPLINE's control points, fit points and knots, checked before
+        any array is built; :data:`easement.limits.LIMITS` by default.
 
     Without ``handle`` or ``layer``, the first SPLINE in model space is read.
     Only model-space SPLINEs are read (block definitions and paper space have
@@ -463,16 +468,30 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> Sp
         the SPLINE's data are not a valid clamped B-spline.
     """
     name = file_path(path)
-    file = Path(name)
-    if not file.exists():
-        raise FormatError(f"DXF file {name!r} does not exist")
-    if not file.is_file():
-        raise FormatError(f"DXF file {name!r} is not a file")
     ezdxf = require_ezdxf()
-    from ezdxf.entities import Spline
+    import io
 
-    try:
-        doc = ezdxf.readfile(name)
+    from ezdxf.entities import Spline
+    from ezdxf.filemanagement import dxf_stream_info
+    from ezdxf.lldxf.validator import is_dxf_stream
+
+    from ..limits import LIMITS
+    from .files import over_limit, read_bytes
+
+    limits = LIMITS if limits is None else limits
+    data = read_bytes(name, what="DXF file", limits=limits)  # a regular file of bounded size, never a FIFO
+    try:  # as ezdxf.readfile does, from the bytes read
+        if data.startswith(b"AutoCAD Binary DXF\r\n\x1a\x00"):
+            from ezdxf.document import Drawing
+            from ezdxf.lldxf.tagger import binary_tags_loader
+
+            doc = Drawing.load(binary_tags_loader(data))
+        else:
+            if not is_dxf_stream(io.TextIOWrapper(io.BytesIO(data), encoding="utf-8", errors="ignore")):
+                raise OSError(f"File {name!r} is not a DXF file.")
+            info = dxf_stream_info(io.TextIOWrapper(io.BytesIO(data), encoding="utf-8", errors="ignore"))
+            doc = ezdxf.read(io.TextIOWrapper(io.BytesIO(data), encoding=info.encoding, errors="surrogateescape"))
+        doc.filename = name
     except (ezdxf.DXFError, *_PARSE_ERRORS) as err:
         detail = str(err).strip() or type(err).__name__
         raise FormatError(f"{name!r} is not a readable DXF file: {detail}") from None
@@ -491,6 +510,11 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> Sp
     else:
         note = unit if factor == 1.0 else f"{unit}, converted to metres"
 
+    for what, count, bound in (("control points", len(entity.control_points), "max_control_points"),
+                               ("fit points", len(entity.fit_points), "max_control_points"),
+                               ("knots", len(entity.knots), "max_knots")):
+        if count > getattr(limits, bound):
+            raise FormatError(f"{where} has {count} {what}, " + over_limit(bound, limits))
     try:
         degree = int(entity.dxf.degree)
         points = np.array([tuple(p) for p in entity.control_points], dtype=float).reshape(-1, 3)
@@ -521,7 +545,7 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None) -> Sp
         points = points[:, :2]
     source = f"{where} ({note})"
     try:
-        return SplineData(degree, knots, points, weights if weights.size else None, source)
+        return SplineData(degree, knots, points, weights if weights.size else None, source, limits=limits)
     except EasementError as err:
         if source in str(err):
             raise

@@ -224,20 +224,18 @@ def write_landxml(path: str | os.PathLike, placed: PlacedCurve, *, chord_toleran
 
 
 # ------------------------------------------------------------------- reading
-def _parse_file(path) -> tuple[ET.Element, str]:
+def _parse_file(path, limits=None) -> tuple[ET.Element, str]:
+    from ..limits import LIMITS
+    from .files import read_bytes
+
     path = Path(path)
     name = str(path)
-    if path.is_dir():
-        raise FormatError(f"LandXML file {name!r} is a folder, not a file")
+    # A regular file of at most limits.max_file_bytes, never a FIFO or a device (io.files).
+    data = read_bytes(path, what="LandXML file", limits=LIMITS if limits is None else limits)
     try:
-        with open(path, "rb") as handle:
-            root = ET.parse(handle).getroot()
-    except FileNotFoundError:
-        raise FormatError(f"LandXML file {name!r} does not exist") from None
+        root = ET.fromstring(data)
     except ET.ParseError as error:
         raise FormatError(f"{name}: malformed XML: {' '.join(str(error).split())}") from None
-    except OSError as error:
-        raise FormatError(f"cannot read LandXML file {name!r}: {error.strerror or error}") from None
     tag = root.tag
     if not tag.endswith("LandXML"):
         raise FormatError(f"{name}: the root element is <{tag}>, not <LandXML>: not a LandXML file")
@@ -449,10 +447,14 @@ def load_landxml(path: str | os.PathLike, name: str | None = None) -> PlacedCurv
     return _parse(root, source, _wanted(name))[0]
 
 
-def read_landxml(path: str | os.PathLike, name: str | None = None) -> SplineData:
+def read_landxml(path: str | os.PathLike, name: str | None = None, *, limits=None) -> SplineData:
     """The exact NURBS of a LandXML file written by easement, in map coordinates.
 
-    Parameters are those of :func:`load_landxml`.
+    Parameters are those of :func:`load_landxml`, and ``limits``
+    (:data:`easement.limits.LIMITS` by default): the file is a regular file
+    of at most ``max_file_bytes``, and the Feature's ``knots``, ``ordinates``
+    and ``degree`` are counted against ``max_knots``, ``max_control_points``
+    and ``max_degree`` before they are converted.
 
     Returns
     -------
@@ -462,11 +464,27 @@ def read_landxml(path: str | os.PathLike, name: str | None = None) -> SplineData
         and the curve (and, when the file holds several and none was named,
         says so and lists them).
     """
-    root, source = _parse_file(path)
+    from ..limits import LIMITS
+    from .files import over_limit
+
+    limits = LIMITS if limits is None else limits
+    root, source = _parse_file(path, limits)
+    bounds = {"knots": "max_knots", "ordinates": "max_control_points", "degree": "max_degree"}
+    for prop in root.iter(_q("Property")):  # counted, not converted: split at most bound + 1 times
+        label = prop.get("label")
+        if label in bounds:
+            bound = getattr(limits, bounds[label])
+            text = prop.get("value") or ""
+            if label == "degree" and text.strip().isdigit() and (len(text.strip()) > 9 or int(text) > bound):
+                raise FormatError(f"{source}: Feature property degree = {shown(text.strip())} is "
+                                  + over_limit("max_degree", limits))
+            if label != "degree" and len(text.split(maxsplit=bound)) > bound:
+                raise FormatError(f"{source}: Feature property {label} has "
+                                  + over_limit(bounds[label], limits, " numbers"))
     placed, where = _parse(root, source, _wanted(name))
     nurbs = placed.nurbs()
     return SplineData(nurbs.degree, nurbs.knots, nurbs.control_points, nurbs.weights,
-                      source=f"{source}: {where}")
+                      source=f"{source}: {where}", limits=limits)
 
 
 def _wanted(name):

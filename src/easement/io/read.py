@@ -18,6 +18,17 @@ Suffixes are matched without regard to case.  The readers are imported only
 when needed (the DXF one needs the optional ezdxf: ``pip install
 'easement[dxf]'``).  Every reader returns a :class:`~easement.io.nurbs.SplineData`
 in metres.
+
+Every reader takes ``limits`` (:class:`~easement.limits.Limits`, default
+:data:`~easement.limits.LIMITS`) and keeps to them: it reads regular files
+only, no larger than ``max_file_bytes`` (:func:`easement.io.files.read_bytes`:
+a FIFO or ``/dev/zero`` is refused at once), and counts the control points
+(``max_control_points``), the knots with their multiplicities (``max_knots``)
+and, for STEP and IGES, the entities of the file (``max_entities``) before it
+builds any array from them.  :func:`dataclasses.replace` makes limits that
+let a larger file through::
+
+    read_spline("big.step", limits=replace(LIMITS, max_control_points=10**6, max_knots=10**6 + 4))
 """
 
 from __future__ import annotations
@@ -27,6 +38,7 @@ import os
 from pathlib import Path
 
 from ..errors import FormatError
+from ..limits import LIMITS, Limits
 from .nurbs import SplineData
 
 __all__ = ["READERS", "read_spline"]
@@ -48,7 +60,7 @@ NAMED = (".xml", ".ifc")
 
 
 def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: str | None = None,
-                name: str | None = None) -> SplineData:
+                name: str | None = None, limits: Limits = LIMITS) -> SplineData:
     """Read the B-spline curve in ``path``, dispatching on its suffix.
 
     Parameters
@@ -64,6 +76,9 @@ def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: st
         several (a route): the alignment's name for a single transition,
         the route element's (``"element 3"``) for one of a route.  Without
         it the first is read, and ``source`` says how many there are.
+    limits : Limits
+        The bounds on the file's size (bytes), entities, control points,
+        knots and degree the reader keeps to.
 
     Returns
     -------
@@ -75,7 +90,8 @@ def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: st
     FormatError
         Unknown suffix (the message lists the valid ones), a missing file, a
         ``handle``/``layer`` for a format other than DXF (``name`` for one
-        other than LandXML and IFC), or whatever the
+        other than LandXML and IFC), a path that is not a
+        regular file, a file or a curve beyond ``limits``, or whatever the
         reader finds wrong with the file.
 
     >>> read_spline("alignment.dwg")
@@ -105,7 +121,7 @@ def read_spline(path: str | os.PathLike, *, handle: str | None = None, layer: st
     module, function = READERS[suffix]
     reader = getattr(importlib.import_module(f"{__package__}.{module}"), function)
     options = {"handle": handle, "layer": layer} if dxf else {"name": curve_name} if suffix in NAMED else {}
-    spline = reader(path, **options)
+    spline = reader(path, limits=limits, **options)
     if not isinstance(spline, SplineData):  # a reader's contract, not user input
         raise TypeError(f"{module}.{function} returned {type(spline).__name__}, not SplineData")
     return spline
