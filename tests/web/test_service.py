@@ -212,3 +212,28 @@ def test_parse_spec_text_errors_name_the_text_not_a_file():
         parse_spec_text("[1, 2]", "json")
     with pytest.raises(SpecError, match="syntax = 'yaml' is not known"):
         parse_spec_text("a: 1", "yaml")
+
+
+def test_a_number_of_a_list_names_the_list():
+    # easement.limits.check_magnitudes names the element (interior_knots[1]); the page marks the list's field.
+    with pytest.raises(SpecError) as caught:
+        service.design_view({**CASE_C, "form": "bspline", "interior_knots": [0.3, 1e-13]})
+    message = str(caught.value)
+    assert message.startswith("interior_knots[1] = 1e-13 is outside easement's range of numbers")
+    assert field_of(message) == "interior_knots"
+
+
+def test_the_alignment_drawing_is_bounded():
+    from dataclasses import replace
+
+    from easement.limits import LIMITS
+
+    # The example road at 2 samples per span draws 16 points per arc (at least) and 2 per line: 11 elements.
+    drawn = sum(len(e["stations"]) for e in service.alignment_view(ROAD, samples=2)["drawing"]["elements"])
+    assert service.alignment_view(ROAD, samples=2, limits=replace(LIMITS, max_drawing_points=drawn))
+    with pytest.raises(SpecError) as caught:
+        service.alignment_view(ROAD, samples=2, limits=replace(LIMITS, max_drawing_points=drawn - 1))
+    assert str(caught.value) == (f"samples = 2 gives more than {drawn - 1} points to draw for this route's 11 "
+                                 f"elements, above this server's limit of {drawn - 1}; give fewer samples per span, "
+                                 "or a shorter route")
+    assert field_of(str(caught.value)) == "samples"
