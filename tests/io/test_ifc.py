@@ -612,6 +612,14 @@ def test_read_ifc_refuses_bad_files(tmp_path):
     moved = _edit(path, tmp_path, f"IFCCARTESIANPOINT(({easting},", f"IFCCARTESIANPOINT(({PLACEMENT.easting + 1!r},")
     with pytest.raises(EasementError, match=r"geometry's start point is 1 m from the exact curve's .*edited"):
         ifc.read_ifc(moved)
+    # No geometry at all: the alignment's representation removed.
+    model = ifcopenshell.open(str(path))
+    (alignment,) = model.by_type("IfcAlignment")
+    alignment.Representation = None
+    bare = tmp_path / "bare.ifc"
+    model.write(str(bare))
+    with pytest.raises(EasementError, match="has no start point or geometry where easement writes one"):
+        ifc.read_ifc(bare)
     with pytest.raises(EasementError, match="no transition named 'd'; the file holds 'c'"):
         ifc.read_ifc(path, name="d")
     with pytest.raises(EasementError, match="does not exist"):

@@ -770,7 +770,6 @@ class _Found(NamedTuple):
 
 def _open(path, limits):
     """The ``ifcopenshell.file`` of ``path`` and its name for messages; :class:`FormatError` if it cannot be read."""
-
     name = str(os.fspath(path))
     file = Path(name)
     if not file.exists():
@@ -819,7 +818,6 @@ def _transitions(model) -> list[_Found]:
 
 
 def _number(values: dict, key: str, where: str) -> float:
-
     value = values.get(key)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
         raise FormatError(f"{where}: property {key} = {shown(value)} must be a finite number")
@@ -827,7 +825,6 @@ def _number(values: dict, key: str, where: str) -> float:
 
 
 def _numbers(values: dict, key: str, where: str, most: int) -> np.ndarray:
-
     value = values.get(key)
     if not isinstance(value, tuple) or len(value) > most:
         size = "missing" if value is None else f"{len(value)} values" if isinstance(value, tuple) else shown(value)
@@ -839,7 +836,6 @@ def _numbers(values: dict, key: str, where: str, most: int) -> np.ndarray:
 
 def _placed(found: _Found, source: str, limits):
     """The transition of ``found`` rebuilt (forwards) and checked against the file's geometry."""
-
     where = f"{source}: {CURVE_PSET} of {found.product.is_a()} {found.label!r}"
     values = found.values
     version = values.get("FormatVersion")
@@ -872,7 +868,12 @@ def _placed(found: _Found, source: str, limits):
         curve, placement = forward.curve, forward.placement
     placed = PlacedCurve(curve, placement, found.label)
     ends = placed.point([0.0, curve.delta])
-    for what, want, got in (("start", ends[0], _start_of(found.product)), ("end", ends[1], _end_of(found.product))):
+    try:
+        points = (("start", ends[0], _start_of(found.product)), ("end", ends[1], _end_of(found.product)))
+    except (AttributeError, TypeError, IndexError):  # an entity or attribute the writer puts there is missing
+        raise FormatError(f"{where}: the {found.product.is_a()} has no start point or geometry where easement "
+                          "writes one: the file was edited after easement wrote it") from None
+    for what, want, got in points:
         if got is None:
             continue
         gap = math.hypot(*(np.asarray(got[:2], dtype=float) - want))
@@ -894,17 +895,17 @@ def _composite(alignment):
 
 
 def _start_of(product):
+    """(E, N) where the product's geometry starts (AttributeError if it has none)."""
     if product.is_a("IfcAlignmentSegment"):
         return product.DesignParameters.StartPoint.Coordinates
-    composite = _composite(product)
-    return None if composite is None else composite.Segments[0].Placement.Location.Coordinates
+    return _composite(product).Segments[0].Placement.Location.Coordinates
 
 
 def _end_of(product):
+    """(E, N) where a single transition's geometry ends (its closing segment); ``None`` for a route's segment."""
     if product.is_a("IfcAlignmentSegment"):
         return None  # the start is checked; the element's end lies in a later segment
-    composite = _composite(product)
-    return None if composite is None else composite.Segments[-1].Placement.Location.Coordinates
+    return _composite(product).Segments[-1].Placement.Location.Coordinates
 
 
 def load_ifc(path: str | os.PathLike, name: str | None = None, *, limits=None) -> PlacedCurve:
