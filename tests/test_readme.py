@@ -397,6 +397,25 @@ def test_the_tutorials_case_d_figures(length, peak, passes):
     assert check_alignment(route, parsed.criteria).passed is passes
 
 
+def test_the_synopsis_lists_every_option_of_every_command():
+    """The README's command-line synopsis names exactly the options ``easement COMMAND --help`` shows."""
+    (synopsis,) = [b for b in BLOCKS if b.language == "text" and b.lines and b.lines[0].startswith("easement paper")]
+    listed: dict[str, set[str]] = {}
+    command = None
+    for line in synopsis.lines:
+        if line.startswith("easement "):
+            command = line.split()[1]
+        listed.setdefault(command, set()).update(re.findall(r"--[a-z][a-z-]*", line))
+    assert listed.pop("--version") == {"--version"}
+    assert set(listed) == {"paper", "design", "analyze", "alignment", "serve"}
+    for command, options in listed.items():
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            assert main([command, "--help"]) == 0
+        usage = out.getvalue().split("\n\n")[0]
+        assert options == set(re.findall(r"--[a-z][a-z-]*", usage)) - {"--help"}, command
+
+
 # ------------------------------------------------------------------ (3) shown output is printed output
 @pytest.mark.parametrize("index", [i for i, c in enumerate(COMMANDS) if c.shown],
                          ids=lambda i: COMMANDS[i].text[:70])
