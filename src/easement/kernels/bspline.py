@@ -244,7 +244,12 @@ def insert_knot(knots, degree: int, coef, value: float, times: int = 1):
 
 
 def to_bezier(knots, degree: int, coef) -> tuple[np.ndarray, np.ndarray]:
-    """Split a spline into its Bézier segments by knot insertion.
+    """Split a spline into its Bézier segments (The NURBS Book, A5.6, DecomposeCurve).
+
+    One pass over the knots: each interior knot is raised to multiplicity
+    ``p`` by knot insertion confined to the segment it closes, so the work is
+    :math:`O(S p^2)` for S segments (inserting them one by one into the whole
+    spline would be :math:`O(S^2)`).
 
     Returns
     -------
@@ -256,9 +261,30 @@ def to_bezier(knots, degree: int, coef) -> tuple[np.ndarray, np.ndarray]:
     u = np.asarray(knots, dtype=float)
     c = np.asarray(coef, dtype=float)
     p = degree
-    inner, counts = np.unique(u[p + 1 : -(p + 1)], return_counts=True)
-    for value, count in zip(inner, counts):
-        u, c = insert_knot(u, p, c, float(value), p - int(count))
+    m = u.size - 1
+    inner = np.unique(u[p + 1 : -(p + 1)])
     breaks = np.concatenate([u[:1], inner, u[-1:]])
-    segments = np.stack([c[s * p : s * p + p + 1] for s in range(breaks.size - 1)])
+    segments = np.empty((breaks.size - 1, p + 1) + c.shape[1:])
+    segments[0] = c[: p + 1]
+    a, b, nb = p, p + 1, 0
+    while b < m:
+        i = b
+        while b < m and u[b + 1] == u[b]:
+            b += 1
+        mult = b - i + 1
+        if mult < p:
+            numer = u[b] - u[a]
+            alphas = [numer / (u[a + j] - u[a]) for j in range(mult + 1, p + 1)]  # alphas[j - mult - 1]
+            r = p - mult
+            for j in range(1, r + 1):
+                save, first = r - j, mult + j
+                for k in range(p, first - 1, -1):
+                    alpha = alphas[k - first]
+                    segments[nb, k] = alpha * segments[nb, k] + (1.0 - alpha) * segments[nb, k - 1]
+                if b < m:
+                    segments[nb + 1, save] = segments[nb, p]
+        nb += 1
+        if b < m:
+            segments[nb, p - mult :] = c[b - mult : b + 1]
+            a, b = b, b + 1
     return breaks, segments
