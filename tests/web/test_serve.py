@@ -35,7 +35,7 @@ def test_serve_answers_the_page_and_the_api():
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     try:
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 120  # the workers' first start imports easement: slow on a loaded machine
         while True:
             try:
                 status, kind, body = _get(f"http://127.0.0.1:{port}/")
@@ -140,7 +140,7 @@ def test_sigterm_ends_the_server_even_with_a_body_that_never_arrives():
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     try:
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 120  # the workers' first start imports easement: slow on a loaded machine
         while True:
             try:
                 _get(f"http://127.0.0.1:{port}/api/limits")

@@ -287,13 +287,14 @@ def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAP
         Bounds on every request (:data:`easement.limits.LIMITS` by default).
     workers : int, optional
         Worker processes computing the answers (:class:`~easement.web.workers.WorkerPool`);
-        default: the machine's CPU count.  They start with the first request
-        that needs one and stop with the application (its lifespan's end).
+        default: the machine's CPU count.  They start with the application's
+        lifespan (or with the first request that needs one) and stop at its end.
     """
     pool = WorkerPool(default_workers() if workers is None else workers, limits)
 
     @contextlib.asynccontextmanager
     async def lifespan(app):
+        await pool.start()  # the server listens once it can compute
         try:
             yield
         finally:

@@ -254,16 +254,16 @@ class WorkerPool:
     Parameters
     ----------
     processes : int
-        Number of worker processes (at least 1), started on first use.
+        Number of worker processes (at least 1), started by :meth:`start` or on first use.
     limits : Limits
         Passed to every job; ``limits.max_request_seconds`` (s) bounds the time
         a job may run and the time a request may wait for a free worker.
     max_worker_bytes : int
         A worker whose resident memory is above this after a job (bytes,
-        default 1 GiB) is replaced by a fresh one.
+        default 512 MiB) is replaced by a fresh one.
     """
 
-    def __init__(self, processes: int, limits: Limits = LIMITS, *, max_worker_bytes: int = 1 << 30):
+    def __init__(self, processes: int, limits: Limits = LIMITS, *, max_worker_bytes: int = 512 << 20):
         if isinstance(processes, bool) or not isinstance(processes, int) or processes < 1:
             raise EasementError(f"workers = {processes!r} must be a whole number >= 1")
         self.processes = processes
@@ -279,7 +279,15 @@ class WorkerPool:
         self._all.add(worker)
         return worker
 
-    async def _start(self) -> None:
+    async def start(self) -> None:
+        """Start the worker processes (and the forkserver, once per process), unless they are running.
+
+        The first start imports :data:`PRELOAD` in the forkserver: seconds,
+        paid here rather than by a request (which would count them against
+        its time limit).  :meth:`run` starts the pool itself if needed.
+        """
+        if self._idle is not None:
+            return
         self._context = _context()
         self._idle = asyncio.Queue()
         loop = asyncio.get_running_loop()
@@ -297,7 +305,7 @@ class WorkerPool:
     async def run(self, job: str, /, **kwargs) -> Answer:
         """Answer ``job`` (a name of :data:`JOBS`) with ``kwargs`` in a worker: its answer, or 503 past the time limit."""
         if self._idle is None:
-            await self._start()
+            await self.start()
         try:
             payload = pickle.dumps((job, kwargs, self.limits), protocol=pickle.HIGHEST_PROTOCOL)
         except (RecursionError, pickle.PicklingError, TypeError) as error:  # a structure nested too deeply
