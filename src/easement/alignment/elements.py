@@ -467,6 +467,58 @@ class Transition(Element):
             ax = -ax
         return math.atan2(ax[1], ax[0])
 
+    @cached_property
+    def _ends(self) -> tuple:
+        """``(points, d1, d2, d3)`` at the element's start and end (in the order of travel), from one
+        evaluation per derivative order of the curve at x = 0 and x = Δ (a joint needs all of them)."""
+        curve = self.curve
+        x = np.array([curve.delta, 0.0]) if self.reverse else np.array([0.0, curve.delta])
+        return (self.placed.point(x),) + tuple(np.asarray(curve.derivative(x, j), dtype=float) for j in (1, 2, 3))
+
+    @cached_property
+    def start_point(self) -> np.ndarray:
+        """Map point at s = 0, m."""
+        return readonly(self._ends[0][0])
+
+    @cached_property
+    def end_point(self) -> np.ndarray:
+        """Map point at s = L, m."""
+        return readonly(self._ends[0][1])
+
+    @cached_property
+    def start_direction(self) -> float:
+        """Direction at s = 0, radians counter-clockwise from east."""
+        return float(self._frame_direction + np.arctan(self._ends[1][:1])[0])
+
+    @cached_property
+    def end_direction(self) -> float:
+        """Direction at s = L, radians counter-clockwise from east (continuous from :attr:`start_direction`)."""
+        return float(self._frame_direction + np.arctan(self._ends[1][1:])[0])
+
+    def _end_curvature(self, i: int) -> float:
+        k = float(analysis.curvature(self._ends[1][i:i + 1], self._ends[2][i:i + 1])[0])
+        return -k if self.reverse else k
+
+    @cached_property
+    def start_curvature(self) -> float:
+        """Signed curvature at s = 0, 1/m."""
+        return self._end_curvature(0)
+
+    @cached_property
+    def end_curvature(self) -> float:
+        """Signed curvature at s = L, 1/m."""
+        return self._end_curvature(1)
+
+    @cached_property
+    def start_curvature_rate(self) -> float:
+        """dκ/ds at s = 0, 1/m² (the end spans of the curve: no knot at its ends)."""
+        return float(analysis.curvature_rate(*(d[:1] for d in self._ends[1:]))[0])
+
+    @cached_property
+    def end_curvature_rate(self) -> float:
+        """dκ/ds at s = L, 1/m²."""
+        return float(analysis.curvature_rate(*(d[1:] for d in self._ends[1:]))[0])
+
     def _abscissa(self, s: np.ndarray) -> np.ndarray:
         curve = self.curve
         arc = self.length - s if self.reverse else s

@@ -370,7 +370,8 @@ class StationedPath:
         ends = (self.start_station / interval, self.end_station / interval)
         if not all(math.isfinite(e) for e in ends):
             raise EasementError(f"interval = {shown(interval)} m is too small for stations of "
-                                f"{shown(max(abs(self.start_station), abs(self.end_station)))} m: use a larger interval")
+                                f"{shown(max(abs(self.start_station), abs(self.end_station)))} m; at most "
+                                f"{limits.max_rows} rows are allowed (max_rows): use a larger interval")
         first = last = 0
         if estimate <= limits.max_rows + 1:
             first = math.floor(ends[0]) + 1
