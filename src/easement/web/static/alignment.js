@@ -1032,8 +1032,7 @@ class AlignmentView {
       const text = this.intervalInput.value.trim();
       if (text !== "") body.options = { interval: NUMBER.test(text) ? Number(text) : text };
     }
-    this.exportStatus.classList.remove("warn");
-    this.exportStatus.textContent = `Writing ${format.toUpperCase()}…`;
+    exportOutcome(this.exportStatus, format, `Writing ${format.toUpperCase()}…`);  // in view while the server writes
     try {
       const name = await download("/api/export/alignment", body);
       exportOutcome(this.exportStatus, format, `Saved ${name}.`);

@@ -526,8 +526,7 @@ async function openSpec() {
 
 async function exportAs(format) {
   const status = root.querySelector("#export-status");
-  status.classList.remove("warn");
-  status.textContent = `writing ${format.toUpperCase()}…`;
+  exportOutcome(status, format, `writing ${format.toUpperCase()}…`);  // in view while the server writes
   try {
     const name = await download("/api/export/design", { spec: readForm(), format, name: "transition" });
     exportOutcome(status, format, `saved ${name}`);
