@@ -1,5 +1,6 @@
 // easement web designer: helpers shared by the transition designer and the alignment view.
-// SVG charts (linear scales, ticks, axes), number formatting, the JSON API, downloads, the URL state.
+// SVG charts (linear scales, ticks, axes), number formatting, the JSON API, downloads, the URL state, and what
+// became of an export button's press (its status line; the formats this server cannot write, marked on their buttons).
 
 export const SVG_NS = "http://www.w3.org/2000/svg";
 
