@@ -31,10 +31,13 @@ scaling.  :func:`approximate` refines the knots of :math:`s` where
 on the spans or the rounds is reached.
 
 The least-squares spline projector is bounded in the maximum norm
-independently of the knots (Shadrin, *Acta Math.* 187, 2001), so the error
-of the fit follows the best approximation error, :math:`O(h^{q+1})` on spans
-of width :math:`h`; that is why a span of error :math:`E` is split into
-:math:`\lceil (2E/\text{tol})^{1/(q+1)} \rceil` equal parts (2 to 8).
+independently of the knots (Shadrin, *Acta Math.* 187, 2001; here a few end
+coefficients are fixed as well, which changes the fit near the ends only),
+so the error of the fit follows the best approximation error,
+:math:`O(h^{q+1})` on spans of width :math:`h`; that is why a span of error
+:math:`E` is split into :math:`\lceil (2E/\text{tol})^{1/(q+1)} \rceil`
+equal parts (2 to 8).  Nothing here relies on that rate for correctness:
+the deviation of every fit is measured, never predicted.
 """
 
 from __future__ import annotations
