@@ -2,7 +2,8 @@
 
 The deviation is checked against scipy's BSpline sampled densely and polished
 by ``minimize_scalar``; the end conditions against the design's own position,
-angle and curvature.
+angle and curvature; a property test over random designs of degree 4 to 7
+(random end conditions of :mod:`tests.strategies`) against dense sampling.
 """
 
 import math
@@ -11,6 +12,8 @@ import numpy as np
 import pytest
 import scipy.interpolate as si
 import scipy.optimize as so
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 from easement import design
 from easement.approximation import (
@@ -26,6 +29,8 @@ from easement.curves import TransitionCurve
 from easement.errors import EasementError
 from easement.limits import LIMITS
 from easement.reference import example_conditions
+
+from .strategies import conditions
 
 CASES = [("b", "bezier"), ("c", "bezier"), ("e", "bezier"), ("e", "bspline")]  # degrees 4, 5, 7, 4
 
@@ -149,3 +154,21 @@ def test_not_a_curve():
 def test_defaults():
     assert DEFAULT_TOLERANCE == 1e-4 and MAX_DEGREE == 7
     assert LIMITS.max_approximation_spans < LIMITS.max_control_points  # an approximation reads back
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(conditions(), st.integers(4, 7), st.sampled_from(["bezier", "bspline"]),
+       st.sampled_from([1e-3, 1e-4, 1e-5]))
+def test_property_random_designs_of_degree_4_to_7(conds, degree, form, tolerance):
+    try:
+        curve = design(conds, form, degree=degree)
+    except EasementError:
+        assume(False)  # a degree below the conditions' minimum, or an ill-conditioned design
+    assume(curve.degree >= 4)
+    a = approximate(curve, 3, tolerance)
+    assert a.curve.degree == 3 and a.deviation <= tolerance
+    x = np.linspace(0.0, curve.delta, 4001)
+    assert float(np.abs(curve.y(x) - a.curve.y(x)).max()) <= a.deviation + 1e-12 * max(1.0, curve.delta)
+    for end in (0.0, curve.delta):
+        assert float(a.curve.y(end)) == pytest.approx(float(curve.y(end)), abs=1e-9)
+        assert float(a.curve.angle(end)) == pytest.approx(float(curve.angle(end)), abs=1e-8)
