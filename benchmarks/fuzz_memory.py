@@ -18,7 +18,8 @@ all its descendants.
 Prints the peak and final RSS (MiB), the statuses seen (a 500 or a request
 with no answer within ``--timeout`` seconds is a finding, listed with its
 body's start), and whether the server still answers and stops on SIGTERM
-within 15 s.  Asserts nothing.  Traffic goes to 127.0.0.1 only.
+within 15 s, and the size of its log (its tracebacks counted).  Asserts
+nothing.  Traffic goes to 127.0.0.1 only.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import tomllib
@@ -205,14 +207,24 @@ def main(argv=None) -> int:
     env = dict(os.environ)
     src = args.src or str(ROOT / "src")
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [src, env.get("PYTHONPATH")]))
+    # The server's log goes to a file: a pipe nobody reads fills (64 KiB) and then blocks the server's next
+    # write for ever, at 0 % CPU and deaf to SIGTERM (the hang this driver first reproduced, with the
+    # tracebacks of the 500s of the server before issue 10).
+    log = tempfile.TemporaryFile()
     process = subprocess.Popen([sys.executable, "-m", "easement", "serve", "--port", str(port)],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
+                               stdout=subprocess.DEVNULL, stderr=log, env=env)
     peak = [0]
     stop = threading.Event()
 
     def watch():
+        last = time.monotonic()
         while not stop.is_set():
-            peak[0] = max(peak[0], _tree_rss(process.pid))
+            rss = _tree_rss(process.pid)
+            peak[0] = max(peak[0], rss)
+            if time.monotonic() - last > 10:  # progress, so that a run cut short still tells its figures
+                last = time.monotonic()
+                print(f"  {sum(statuses.values())} answers, RSS {rss / 2**20:.0f} MiB, peak {peak[0] / 2**20:.0f} MiB",
+                      flush=True)
             time.sleep(0.2)
 
     statuses: dict[int, int] = {}
@@ -258,6 +270,9 @@ def main(argv=None) -> int:
     print(f"findings (5xx other than 503, no answer within {args.timeout:g} s, dropped connections): {len(findings)}")
     for finding in findings[:20]:
         print("  ", finding)
+    log.seek(0)
+    text = log.read().decode("utf-8", "replace")
+    print(f"server log: {len(text.encode())} bytes, {text.count('Traceback')} tracebacks")
     return 0
 
 

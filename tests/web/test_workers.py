@@ -174,3 +174,23 @@ def test_workers_must_be_a_positive_whole_number():
     for bad in (0, -1, 1.5, True, "2"):
         with pytest.raises(EasementError, match="workers = .* must be a whole number >= 1"):
             WorkerPool(bad)
+
+
+def test_a_cancelled_request_lets_its_worker_finish_and_keeps_it():
+    async def go():
+        pool = WorkerPool(1, replace(LIMITS, max_request_seconds=5.0))
+        try:
+            await pool.run("sleep", seconds=0)
+            (worker,) = pool._all
+            job = asyncio.ensure_future(pool.run("sleep", seconds=0.5))
+            await asyncio.sleep(0.1)
+            job.cancel()
+            with pytest.raises(asyncio.CancelledError):
+                await job
+            answer = await pool.run("sleep", seconds=0)  # waits for the worker to finish the cancelled job
+            return answer, pool.replaced, pool._all == {worker}
+        finally:
+            pool.close()
+
+    answer, replaced, same = run(go())
+    assert answer.status == 200 and replaced == 0 and same

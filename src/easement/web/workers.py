@@ -340,14 +340,33 @@ class WorkerPool:
             log.error("a worker ended during job %s (exit code %s): it is replaced", job, worker.process.exitcode)
             await self._replace(worker)
             return _unavailable("the worker computing this request ended unexpectedly; try again")
-        except BaseException:  # cancelled (the client went away): the worker may still be busy, replace it
-            asyncio.ensure_future(self._replace(worker))
+        except BaseException:  # cancelled (at shutdown, or by the server): the job finishes in the background
+            asyncio.ensure_future(self._settle(worker, seconds))
             raise
         if retire:
             asyncio.ensure_future(self._replace(worker))
         else:
             self._idle.put_nowait(worker)
         return answer
+
+    async def _settle(self, worker: _Worker, seconds: float) -> None:
+        """Wait up to ``seconds`` for the answer nobody waits for any more; then the worker is free, or replaced."""
+        loop = asyncio.get_running_loop()
+        done = loop.create_future()
+        try:
+            loop.add_reader(worker.connection.fileno(), lambda: done.done() or done.set_result(None))
+            try:
+                await asyncio.wait_for(done, seconds)
+            finally:
+                loop.remove_reader(worker.connection.fileno())
+            _, retire = worker.connection.recv()
+        except (TimeoutError, EOFError, OSError, ValueError):
+            await self._replace(worker)
+            return
+        if retire:
+            await self._replace(worker)
+        elif self._idle is not None:
+            self._idle.put_nowait(worker)
 
     def close(self) -> None:
         """Stop every worker (they hold no state worth keeping)."""
