@@ -79,7 +79,7 @@ layer                      colour (ACI)  entities
 ``PROFILE_POLYNOMIAL``     3 green       exact ``SPLINE`` of the polynomial vertical curve
 ``PROFILE_VPI``            8 grey        ``LWPOLYLINE`` through the VPIs (the tangent polygon)
 ``PROFILE_LABELS``         6 magenta     ``TEXT`` labels of the profile's key points (optional)
-``PROFILE_NOTE``           7 white       a ``TEXT`` stating the axes, the exaggeration and any approximation
+``PROFILE_NOTE``           7 white       ``TEXT``: the axes and the exaggeration; a second one for any approximation
 =========================  ============  ========================================================
 
 A vertical curve is the graph of :math:`z = z_{BVC} + y(s - s_{BVC})` of a
