@@ -264,6 +264,18 @@ def test_symmetric_bezier_closed_forms(smooth, g1, g2):
         assert c.turning_point.station == pytest.approx(c.bvc + L * root[0], abs=1e-9)
 
 
+@pytest.mark.parametrize("g1, g2, L", [(-0.008702390946970236, 0.017268870931537332, 610.0), (0.031, -0.0125, 730.0)])
+def test_sharpest_point_of_a_symmetric_quintic_with_round_off_in_its_top_coefficient(g1, g2, L):
+    # Issue 10 (a 100-PI random route): the third derivative of this symmetric G2 quintic is linear,
+    # but round-off left a quadratic coefficient of 4e-14, the companion matrix put the real root at
+    # u = 1 instead of 1/2, and VerticalCurve.radius divided by y''(L) = 0.  Closed form:
+    # y'' = 6 A/L t (1 - t), largest at the VPI, 1.5 A / L.
+    c = one_curve(g1, g2, PolynomialSpec(L)).curves[0]
+    A = g2 - g1
+    assert c.radius == pytest.approx(L / (1.5 * A), rel=1e-12)
+    assert c.sharpest_station == pytest.approx(c.station, abs=1e-9)
+
+
 @pytest.mark.parametrize("form, smooth, ratio", [("bspline", False, 1.5), ("bspline", True, 2.0)])
 def test_symmetric_bspline_sharpness(form, smooth, ratio):
     c = one_curve(-0.03, 0.02, PolynomialSpec(200.0, smooth=smooth, form=form)).curves[0]

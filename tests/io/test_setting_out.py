@@ -2,10 +2,11 @@
 
 import csv
 import math
+import tracemalloc
 
 import numpy as np
 import pytest
-from scipy.integrate import fixed_quad
+from scipy.integrate import fixed_quad, quad
 
 from easement.conditions import Conditions, EndCondition
 from easement.construct import design
@@ -239,3 +240,97 @@ def test_failed_write_keeps_the_old_file(tmp_path):
     with pytest.raises(EasementError):
         write_csv(path, placed("b", "bezier"), interval=-1.0)
     assert path.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["old.csv"]
+
+
+# ------------------------------------------------- long curves (issue 10)
+def long_bspline():
+    """A quartic B-spline on Δ = 3 km that winds over 80 km: its arc length needs 128 pieces per span.
+
+    Before issue 10 its CSV of 540 rows (interval 150 m) took a minute: every station's
+    Newton step integrated from its span's start with the whole span's rule.
+    """
+    return design(Conditions(3000.0, EndCondition.make(y=0.0, angle=-59.15, radius=300.0, curvature_rate=0.0),
+                             EndCondition.make(y=0.0, angle=17.49, radius=300.0, curvature_rate=0.0)),
+                  "bspline", interior_knots=[0.25, 0.5, 0.75])
+
+
+def steep_bspline():
+    """A sextic B-spline ending at -85 degrees: one span needs 4096 pieces (2,438 km of curve).
+
+    Before issue 10 the pieces were the same for every span and every station
+    integrated with all of them: at interval 65 m (37,511 rows) the CSV writer
+    asked for 37,511 x 20 x 4096 doubles, 22.9 GiB.
+    """
+    return design(Conditions(500.0, EndCondition.make(y=0.0, angle=10.0, radius=math.inf, curvature_rate=0.0),
+                             EndCondition.make(y=0.0, angle=-85.0, radius=300.0, curvature_rate=0.0)),
+                  "bspline", interior_knots=[0.5])
+
+
+def scipy_stations(curve, x):
+    """Arc length from 0 to each (sorted) x by scipy's adaptive quadrature between consecutive points and knots."""
+    cuts = np.union1d(np.asarray(x, dtype=float), curve.breakpoints)
+    speed = lambda t: math.sqrt(1.0 + float(curve.derivative(t, 1)) ** 2)  # noqa: E731
+    pieces = [quad(speed, a, b, epsabs=0.0, epsrel=1e-13, limit=200)[0] for a, b in zip(cuts[:-1], cuts[1:])]
+    total = np.concatenate([[0.0], np.cumsum(pieces)])
+    return total[np.searchsorted(cuts, x)]
+
+
+def test_long_bspline_rows_are_the_independent_quadrature_stations():
+    curve = long_bspline()
+    assert curve.length() == pytest.approx(80142.4029, abs=1e-4) and curve.length() / curve.delta > 26
+    rows = setting_out_rows(PlacedCurve(curve, PLACE), interval=150.0, speed=SPEED)
+    x = np.array([r["x_m"] for r in rows])
+    stations = np.array([r["station_m"] for r in rows])
+    labels = [r["label"] for r in rows]
+    assert labels.count("") == math.ceil(curve.length() / 150.0) - 1 == 534 and np.all(np.diff(x) > 0)
+    assert labels[0] == "START" and labels[-1] == "END" and labels.count("KNOT") == 3
+    want = scipy_stations(curve, x)
+    # x_at_station finds x to 1e-11 m; the arc length is known to about 1e-14 relative (8e-10 m here).
+    np.testing.assert_allclose(stations, want, rtol=0, atol=2e-8)
+    regular = stations[[r["label"] == "" for r in rows]]
+    np.testing.assert_array_equal(regular, np.arange(1, regular.size + 1) * 150.0)
+
+
+def test_the_steep_bspline_csv_in_bounded_memory(tmp_path):
+    curve = steep_bspline()
+    assert curve.length() / 65.0 > 37_500
+    # What asked for 22.9 GiB: the abscissae of the 37,510 regular stations, now in chunks of
+    # CHUNK_NODES quadrature nodes (a few MB whatever the number of stations).
+    stations = np.arange(1, math.ceil(curve.length() / 65.0)) * 65.0
+    tracemalloc.start()
+    try:
+        x = curve.x_at_station(stations)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 16 * 2**20
+    assert np.all(np.diff(x) > 0)
+    path = tmp_path / "steep.csv"
+    write_csv(path, PlacedCurve(curve), interval=65.0)
+    rows = read_csv(path)
+    labels = [r["label"] for r in rows]
+    assert labels.count("") == math.ceil(curve.length() / 65.0) - 1 == 37_510
+    assert labels[0] == "START" and labels[-1] == "END" and "KNOT" in labels
+    pick = rows[1::3751]
+    x = np.array([float(r["x_m"]) for r in pick])
+    # Against scipy at the CSV's abscissae (6 decimals: x is rounded to 0.5 µm, |y'| up to tan 85°).
+    slope = np.abs(np.asarray(curve.derivative(x, 1)))
+    np.testing.assert_allclose([float(r["station_m"]) for r in pick], scipy_stations(curve, x), rtol=0,
+                               atol=1e-6 + 5e-7 * float(np.max(np.sqrt(1 + slope**2))))
+
+
+@pytest.mark.parametrize("interval", [1e-3, 1e-300, 1e-320])
+def test_too_many_rows_are_refused_before_allocating(tmp_path, interval):
+    placed_curve = PlacedCurve(steep_bspline())
+    placed_curve.curve.length()  # the length table, once, outside the bound
+    tracemalloc.start()
+    try:
+        with pytest.raises(EasementError) as info:
+            write_csv(tmp_path / "x.csv", placed_curve, interval=interval)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    message = str(info.value)
+    assert "\n" not in message and message.startswith(f"interval = {interval:g} m gives ")
+    assert f"at most {LIMITS.max_rows} rows" in message and "max_rows" in message and "larger interval" in message
+    assert peak < 2**20 and list(tmp_path.iterdir()) == []
