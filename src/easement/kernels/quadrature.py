@@ -3,6 +3,10 @@ r"""Gauss–Legendre quadrature and the inversion of monotone integrals.
 Used for arc length :math:`l(x) = \int_0^x \sqrt{1 + y'(s)^2}\, ds`: the integrand
 is smooth on each polynomial span, so Gauss–Legendre per span (split into equal
 pieces until two successive estimates agree) reaches round-off level quickly.
+:func:`length_table` keeps the length at every piece end, so that
+:func:`length_at` and :func:`invert_length` (stations and their inverse) cost
+one Gauss–Legendre rule per point, O(1) whatever the curve's length, and work
+in chunks of :data:`CHUNK_NODES` nodes (bounded memory for any number of points).
 """
 
 from __future__ import annotations
