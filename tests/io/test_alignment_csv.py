@@ -159,3 +159,29 @@ def test_no_partial_file(tmp_path, monkeypatch):
         write_alignment_csv(target, road())
     monkeypatch.undo()
     assert target.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["x.csv"]
+
+
+def test_stations_of_a_long_route_in_bounded_memory():
+    # Issue 10: the regular stations were matched to the key stations with an (m x k) array;
+    # for this 300-PI route at 2 m that is 170,000 x 2,100 doubles (2.9 GB).
+    import tracemalloc
+
+    from easement.alignment import HorizontalAlignment, Route
+    from easement.io.alignment_csv import _stations
+
+    from ..alignment.test_route_scale import random_walk
+
+    start, pis, _, _ = random_walk(300)
+    route = Route(HorizontalAlignment.from_pis(start, pis[:-1], (pis[-1].easting, pis[-1].northing)))
+    tracemalloc.start()
+    try:
+        stations, labels = _stations(route, 2.0)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 64 * 2**20
+    keys = [k.station for k in route.key_stations()]
+    regular = stations[[label == "" for label in labels]]
+    expected = np.arange(1, math.ceil(route.end_station / 2.0)) * 2.0
+    np.testing.assert_array_equal(regular, expected[~np.isin(expected, keys)])
+    assert np.all(np.diff(stations) >= 0) and len(stations) == regular.size + len(keys)

@@ -94,13 +94,20 @@ def _stations(route, interval: float) -> tuple[np.ndarray, list[str]]:
     horizontal = route.horizontal
     keys = route.key_stations()
     key_stations = np.array([k.station for k in keys])
-    regular = horizontal.regular_stations(interval)
-    if regular.size:
-        near = np.min(np.abs(regular[:, None] - key_stations[None, :]), axis=1) <= COINCIDENT
+    regular = horizontal.regular_stations(interval)  # at most LIMITS.max_rows, checked before allocating
+    if regular.size and key_stations.size:
+        # The key stations on either side of each regular one (sorted): O((m + k) log k), not an m x k array.
+        ordered = np.sort(key_stations)
+        at = np.searchsorted(ordered, regular)
+        near = np.zeros(regular.shape, dtype=bool)
+        for side in (at - 1, at):
+            inside = (side >= 0) & (side < ordered.size)
+            near[inside] |= np.abs(regular[inside] - ordered[side[inside]]) <= COINCIDENT
         regular = regular[~near]
-    rows = [(k.station, k.label) for k in keys] + [(float(s), "") for s in regular]
-    rows.sort(key=lambda r: r[0])
-    return np.array([r[0] for r in rows]), [r[1] for r in rows]
+    stations = np.concatenate([key_stations, regular])
+    labels = [k.label for k in keys] + [""] * regular.size
+    order = np.argsort(stations, kind="stable")
+    return stations[order], [labels[i] for i in order.tolist()]
 
 
 def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> list[dict]:
