@@ -20,6 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 from numpy.polynomial import Polynomial
+from numpy.polynomial import polynomial as _P
 
 from . import analysis
 from .errors import DomainError, EasementError
@@ -241,13 +242,15 @@ class TransitionCurve:
         return base, analysis.comb_tips(base, d1, k, scale)
 
     # ------------------------------------------------------- shape analysis
-    def _global_roots(self, f, hint_poly) -> np.ndarray:
+    def _global_roots(self, f, hint_coef) -> np.ndarray:
+        """Sign changes of ``f`` on [0, Δ], separated by the real roots of ``hint_coef(s)`` on each span s
+        (monomial coefficients in the span's u ∈ [0, 1], lowest first, or None)."""
         hints = [self._breaks[1:-1]]
         for s in range(self._widths.size):
-            poly = hint_poly(s)
-            if poly is None or not np.any(poly.coef):
+            coef = hint_coef(s)
+            if coef is None or not np.any(coef):
                 continue
-            r = poly.roots()
+            r = _P.polyroots(coef)
             r = r[np.abs(r.imag) < 1e-6].real
             hints.append(self._breaks[s] + self._widths[s] * r[(r > 0) & (r < 1)])
         samples = 16 * self._widths.size * max(self.degree, 1)
@@ -259,9 +262,15 @@ class TransitionCurve:
             return Polynomial([0.0])
         return Polynomial(bernstein.to_power(self._by_order[order][s]))
 
+    def _power_coef(self, s: int, order: int) -> np.ndarray:
+        """The coefficients of :meth:`_power_local` (lowest first), without the Polynomial object."""
+        if order > self.degree:
+            return np.zeros(1)
+        return bernstein.to_power(self._by_order[order][s])
+
     def inflections(self) -> np.ndarray:
         """Abscissae (m) of the inflection points: sign changes of κ, ends excluded."""
-        return self._global_roots(lambda x: self._eval(x, 2), lambda s: self._power_local(s, 2))[0]
+        return self._global_roots(lambda x: self._eval(x, 2), lambda s: self._power_coef(s, 2))[0]
 
     def _rate_numerator(self, x, side="right"):
         return analysis.curvature_rate_numerator(*self._d123(x, side))
@@ -281,9 +290,9 @@ class TransitionCurve:
     def _extrema(self) -> tuple[CurvatureExtremum, ...]:
         """The curvature extrema, found once (the curve is immutable)."""
 
-        def hint(s):
-            p1, p2, p3 = (self._power_local(s, j) for j in (1, 2, 3))
-            return p3 * (1 + p1 * p1) - 3 * p1 * p2 * p2
+        def hint(s):  # p3 (1 + p1²) − 3 p1 p2², in numpy.polynomial's arithmetic (_padd, _psub, _pmul)
+            p1, p2, p3 = (self._power_coef(s, j) for j in (1, 2, 3))
+            return _psub(_pmul(p3, _padd(1.0, _pmul(p1, p1))), _pmul(_pmul(_pmul(3.0, p1), p2), p2))
 
         roots, before = self._global_roots(self._rate_numerator, hint)
         return tuple(
@@ -326,13 +335,16 @@ class TransitionCurve:
             a, b = self._breaks[s], self._breaks[s + 1]
             # The same numerator as a polynomial in the span's u: its real roots are hints
             # that separate peaks closer together than the sampling grid.
-            p1, p2, p3, p4 = (self._power_local(s, j) for j in (1, 2, 3, 4))
-            w = 1 + p1 * p1
-            n = p3 * w - 3 * p1 * p2 * p2
-            poly = (p4 * w - 4 * p1 * p2 * p3 - 3 * p2 * p2 * p2) * w - 6 * p1 * p2 * n
+            # w = 1 + p1², n = p3 w − 3 p1 p2², poly = (p4 w − 4 p1 p2 p3 − 3 p2³) w − 6 p1 p2 n, computed
+            # as numpy.polynomial.Polynomial would (the same operations in the same order) on bare arrays.
+            p1, p2, p3, p4 = (self._power_coef(s, j) for j in (1, 2, 3, 4))
+            w = _padd(1.0, _pmul(p1, p1))
+            n = _psub(_pmul(p3, w), _pmul(_pmul(_pmul(3.0, p1), p2), p2))
+            inner = _psub(_psub(_pmul(p4, w), _pmul(_pmul(_pmul(4.0, p1), p2), p3)), _pmul(_pmul(_pmul(3.0, p2), p2), p2))
+            poly = _psub(_pmul(inner, w), _pmul(_pmul(_pmul(6.0, p1), p2), n))
             hints = ()
-            if np.any(poly.coef):
-                r = poly.roots()
+            if np.any(poly):
+                r = _P.polyroots(poly)
                 r = r[np.abs(r.imag) < 1e-6].real
                 hints = a + (b - a) * r[(r > 0) & (r < 1)]
             candidates.append(analysis.sign_change_roots(dz_numerator, a, b, hints, 16 * max(self.degree, 1))[0])
@@ -491,6 +503,41 @@ class TransitionCurve:
         """Degree, full knot vector on [0, 1], control points (m) and unit weights."""
         count = self.ordinates.size
         return NurbsData(self.degree, self.knots, self.control_points, readonly(np.ones(count)))
+
+
+def _ptrim(c) -> np.ndarray:
+    """numpy.polynomial's trimseq of a float copy: trailing exact zeros dropped, at least one coefficient kept."""
+    c = np.array(c, dtype=float, ndmin=1)
+    if c[-1] != 0:
+        return c
+    nonzero = np.flatnonzero(c)
+    return c[: nonzero[-1] + 1] if nonzero.size else c[:1]
+
+
+def _padd(a, b) -> np.ndarray:
+    """Sum of two coefficient series, as numpy.polynomial.polynomial.polyadd computes it."""
+    a, b = _ptrim(a), _ptrim(b)
+    if a.size > b.size:
+        a[: b.size] += b
+        return _ptrim(a)
+    b[: a.size] += a
+    return _ptrim(b)
+
+
+def _psub(a, b) -> np.ndarray:
+    """Difference of two coefficient series, as numpy.polynomial.polynomial.polysub computes it."""
+    a, b = _ptrim(a), _ptrim(b)
+    if a.size > b.size:
+        a[: b.size] -= b
+        return _ptrim(a)
+    b = -b
+    b[: a.size] += a
+    return _ptrim(b)
+
+
+def _pmul(a, b) -> np.ndarray:
+    """Product of two coefficient series, as numpy.polynomial.polynomial.polymul computes it."""
+    return _ptrim(np.convolve(_ptrim(a), _ptrim(b)))
 
 
 def _side(side) -> str:
