@@ -743,3 +743,18 @@ def test_benchmark_quick_mode_runs_and_writes_json(tmp_path):
             assert r["min_s"] <= r["median_s"] <= r["max_s"]
     assert "machine" in data and "numpy" in data["machine"]
     assert "easement" in run.stdout
+
+
+def test_rows_the_single_design_refuses_for_scale_are_refused_with_its_message():
+    # issue 10: magnitudes outside easement.limits and ill-conditioned designs, row by row as the single design.
+    from easement.batch import design as batch_design
+
+    columns = {"delta": np.array([559.0, 1e-12, 1e-300, 559.0, 559.0]), "start_y": 0.0,
+               "start_angle": np.array([18.43, 18.43, 18.43, 89.9999999999999, 18.43]), "start_radius": -995.0,
+               "end_y": np.array([0.0, 0.0, 0.0, 0.0, 1e20]), "end_angle": 0.0, "end_radius": 497.5}
+    result = batch_design(columns)
+    assert result.ok.tolist() == [True, False, False, False, False]
+    assert "misses start.curvature" in result.errors[1]
+    assert "delta = 1e-300 is outside easement's range" in result.errors[2]
+    assert "start.angle = 89.9999999999999 degrees, a slope of" in result.errors[3]
+    assert "end.y = 1e+20 is outside easement's range" in result.errors[4]

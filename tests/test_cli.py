@@ -1,5 +1,6 @@
 """The command line (easement.cli): output values, exit codes, one-line errors, no stray files."""
 
+import io
 import json
 import math
 import subprocess
@@ -150,8 +151,9 @@ def test_design_json_case_c(capsys, case_c):
     assert e["radius"] == pytest.approx(1 / e["curvature"], rel=1e-15)
     assert curvature_at(s, e["x"]) < min(curvature_at(s, e["x"] - 0.5), curvature_at(s, e["x"] + 0.5))
 
-    # The conditions echo what was imposed.
-    assert s["conditions"]["end"] == {"y": 0.0, "angle": 0.0, "curvature": 1 / 497.5, "radius": 1 / (1 / 497.5)}
+    # The conditions echo what was imposed; the radius exactly as given (issue 10: it was 497.49999999999994).
+    assert s["conditions"]["end"] == {"y": 0.0, "angle": 0.0, "curvature": 1 / 497.5, "radius": 497.5}
+    assert s["conditions"]["start"]["radius"] == -995.0
 
 
 def test_design_json_bspline_spans(capsys, tmp_path):
@@ -307,7 +309,8 @@ def fake_paper(monkeypatch):
     calls = []
     module = types.ModuleType("easement.paper")
 
-    def run(*, out_dir, speed_kmh, comfort_limit, stream, figures):
+    def run(*, out_dir, speed_kmh, comfort_limit, stream, figures, progress, name):
+        assert name == "--out" and progress is None  # pytest's stderr is not a terminal
         calls.append(dict(out_dir=out_dir, speed_kmh=speed_kmh, comfort_limit=comfort_limit,
                           stream=stream, figures=figures))
         if speed_kmh == 13.0:
@@ -342,10 +345,47 @@ def test_paper_error_is_one_line(capsys, fake_paper):
 
 
 def test_paper_real_tables_only(capsys, tmp_path):
-    pytest.importorskip("easement.paper")
     code, out, err = run(capsys, "paper", "--out", tmp_path / "paper", "--no-figures")
     assert code == 0 and err == ""
     assert "case c" in out and "case e" in out
+    # --out is used with --no-figures too: the tables as printed (issue 10: it created nothing).
+    tables = (tmp_path / "paper" / "tables.txt").read_text()
+    assert tables == out[: out.index("\nWrote ")] and sorted(p.name for p in (tmp_path / "paper").iterdir()) == [
+        "tables.txt"]
+
+
+def test_paper_out_that_is_a_file_names_the_option(capsys):
+    # issue 10: the message named the Python parameter out_dir.
+    code, _, err = run(capsys, "paper", "--out", "/etc/passwd", "--no-figures")
+    assert code == 2 and err == ("easement: error: --out '/etc/passwd' is a file, not a folder; give a folder to "
+                                 "write the tables into\n")
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_only_on_a_terminal():
+    from easement.cli import _progress
+
+    assert _progress(io.StringIO()) is None  # not a terminal: nothing
+    screen = _Terminal()
+    show = _progress(screen)
+    show(0, 4, "drawing Fig. 5 (case b)")
+    show(3, 4, "writing index.html")
+    show(1, 1, "done")
+    assert screen.getvalue() == ("\r\033[Keasement: drawing Fig. 5 (case b) (1/4) ...\r\033[Keasement: writing "
+                                 "index.html (4/4) ...\r\033[K")
+
+
+def test_paper_reports_progress_of_each_figure(tmp_path):
+    from easement import paper
+
+    steps = []
+    paper.run(tmp_path / "p", stream=io.StringIO(), progress=lambda *a: steps.append(a))
+    assert steps == [(0, 4, "drawing Fig. 5 (case b)"), (1, 4, "drawing Fig. 6 (case c)"),
+                     (2, 4, "drawing Fig. 7 (case e)"), (3, 4, "writing index.html"), (1, 1, "done")]
 
 
 # ---------------------------------------------------------------------- export
@@ -512,11 +552,10 @@ def test_numbers_beyond_double_precision_are_one_line(capsys, tmp_path):
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert f"{huge}: start.radius = an integer of 401 digits is too large" in err
-    # A speed whose cube overflows: the core raises OverflowError, the command line still prints one line.
+    # A speed whose cube would overflow: refused by easement.limits before any work, naming the key.
     fast = tmp_path / "fast.toml"
     fast.write_text('delta = 100\nspeed_kmh = 1e300\n[start]\ny = 0\nangle = 5\n[end]\ny = 1\n')
     assert main(["design", str(fast)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1
-    assert err.startswith("easement: error: the input's numbers are beyond what double precision can compute "
-                          "(OverflowError")
+    assert f"{fast}: speed_kmh = 1e+300 is outside easement's range of numbers" in err

@@ -8,7 +8,9 @@ from hypothesis import HealthCheck, assume, given, note, settings
 from hypothesis import strategies as st
 
 from easement.conditions import Conditions, EndCondition, preset
-from easement.construct import closed_form_bezier, closed_form_bspline, design, layout, solve_general
+from easement.construct import (
+    CONDITION_RTOL, closed_form_bezier, closed_form_bspline, design, end_errors, layout, solve_general,
+)
 from easement.errors import ConditionError, DegreeError, EasementError, KnotError
 from easement.reference import EXAMPLE_CASES, example_conditions
 
@@ -228,3 +230,53 @@ def test_explicit_knots_and_degree_layout():
     quintic = design(c, "bspline", degree=5)
     np.testing.assert_allclose(quintic.interior_knots, [1 / 3, 2 / 3], rtol=1e-15)
     assert_meets(quintic, c, rtol=1e-12)
+
+
+# ------------------------------------------------------------- verification (issue 10)
+def _case_c(delta):
+    return Conditions(delta, EndCondition(y=0.0, angle=math.degrees(math.atan(1 / 3)), curvature=-1 / 995.0),
+                      EndCondition(y=0.0, angle=0.0, curvature=1 / 497.5))
+
+
+@pytest.mark.parametrize("form", ["bezier", "bspline"])
+def test_an_ill_conditioned_design_is_refused_naming_the_condition(form):
+    # At delta = 1e-12 m double precision cannot hold a curvature of 1/995 1/m: the curve had -0.00114
+    # (Bezier) where -0.001005 was asked.  It is refused, naming the condition, the values and why.
+    with pytest.raises(ConditionError) as info:
+        design(_case_c(1e-12), form)
+    message = str(info.value)
+    assert "misses start.curvature" in message and "-0.00100503 1/m" in message and "ill-conditioned" in message
+
+
+def test_an_angle_too_near_90_degrees_is_refused_naming_it():
+    c = Conditions(559.0, EndCondition(y=0.0, angle=89.9999999999999, curvature=-1 / 995.0),
+                   EndCondition(y=0.0, angle=0.0, curvature=1 / 497.5))
+    with pytest.raises(ConditionError, match=r"start\.angle = 89\.9999999999999 degrees, a slope of 5\.\d+e\+14"):
+        design(c)
+
+
+@settings(max_examples=150)
+@given(condition_sets(), st.sampled_from(["bezier", "bspline"]))
+def test_end_errors_of_accepted_designs_are_within_the_tolerances(conditions, form):
+    # What verify() accepted meets each condition: re-measured here from the curve's own derivatives.
+    try:
+        curve = design(conditions, form)
+    except ConditionError:
+        return  # singular or refused: covered elsewhere
+    size = np.array([max(conditions.delta, float(np.max(np.abs(curve.ordinates))))])
+    for end, x, side in ((conditions.start, 0.0, "right"), (conditions.end, conditions.delta, "left")):
+        d = np.array([[curve.derivative(x, j, side)] for j in range(4)])
+        want = {n: np.array([v]) for n, v in (("y", end.y), ("angle", end.theta), ("curvature", end.curvature),
+                                               ("curvature_rate", end.curvature_rate)) if v is not None}
+        for name, (error, tolerance, _) in end_errors(d, want, size).items():
+            assert error[0] <= tolerance, (name, error[0])
+
+
+def test_end_errors_uses_the_value_or_the_curve_size_as_scale():
+    d = np.array([[1.0], [0.0], [1e-3 * (1 + 1e-6)], [0.0]])  # y = 1 m, level, curvature 1e-3 off by 1e-6
+    errors = end_errors(d, {"y": np.array([1.0 + 1e-9]), "curvature": np.array([1e-3]),
+                            "curvature_rate": np.array([0.0])}, np.array([100.0]))
+    assert errors["y"][0][0] == pytest.approx(1e-9 / 100.0, rel=1e-6)  # relative to the size, 100 m
+    assert errors["curvature"][0][0] == pytest.approx(1e-6, rel=1e-6)  # relative to the value
+    assert errors["curvature_rate"][0][0] == 0.0
+    assert errors["curvature"][1] == CONDITION_RTOL["curvature"] == 1e-7

@@ -1,6 +1,7 @@
 """Spec files (easement.io.spec): parsing, every kind of bad input, round trips, the paper's case c."""
 
 import json
+import re
 import math
 
 import numpy as np
@@ -455,3 +456,46 @@ def test_bad_place(mapping, words):
     assert message.startswith("my.toml: ") and "\n" not in message
     for word in words:
         assert word in message, (word, message)
+
+
+# ----------------------------------------------------------------- issue 10
+def test_an_alignment_spec_is_named_as_one():
+    road = {"name": "r", "speed_kmh": 100, "e_max": 0.07, "f_max": 0.12, "pi": []}
+    with pytest.raises(SpecError, match=r"this is an alignment spec .* read it with 'easement alignment'"):
+        parse_spec(road, "road.toml")
+
+
+def test_a_design_spec_is_named_as_one_by_the_alignment_reader():
+    from easement.alignment.spec import parse_alignment_spec
+
+    with pytest.raises(SpecError, match=r"this is a transition design spec, .*'delta'.*'easement design'"):
+        parse_alignment_spec({"delta": 559.0, "start": {"y": 0}}, "c.toml")
+
+
+@pytest.mark.parametrize("value, shown", [(1e-300, "1e-300"), (1e10, "1e+10"), (-1e12, "-1e+12")])
+def test_numbers_outside_the_limits_are_refused_naming_the_key(value, shown):
+    with pytest.raises(SpecError, match=rf"spec: start\.y = {re.escape(shown)} is outside easement's range"):
+        parse_spec({"delta": 100.0, "start": {"y": value, "angle": 0}, "end": {"y": 1}})
+
+
+@pytest.mark.parametrize("text, syntax", [("a = " + "[" * 3000 + "]" * 3000, "toml"),
+                                          ('{"a": ' + "[" * 3000 + "]" * 3000 + "}", "json"),
+                                          ("a = " + "[" * 40 + "]" * 40, "toml")])
+def test_deep_nesting_is_one_error(text, syntax):
+    from easement.io.mapping import parse_mapping
+
+    with pytest.raises(SpecError, match="nested"):
+        parse_mapping(text, syntax, "spec")
+
+
+def test_a_given_radius_is_reported_as_given():
+    from easement.report import format_summary, summarize
+
+    spec = parse_spec({"delta": 559.0, "start": {"y": 0, "angle": 18.43494882292201, "radius": -995.0},
+                       "end": {"y": 0.0, "angle": 0.0, "radius": 497.5}})
+    curve = spec.design()
+    summary = summarize(curve, spec.speed, spec.comfort_limit)
+    assert summary["conditions"]["end"]["radius"] == 497.5 and summary["conditions"]["start"]["radius"] == -995.0
+    # The power form's c0 is y(0) = 0 exactly (it was -8.3e-22 through the Bernstein form).
+    assert summary["power_coefficients"][0]["coefficients"][:2] == [0.0, math.tan(math.radians(18.43494882292201))]
+    assert "    c0   0.000000000000e+00" in format_summary(summary)

@@ -5,10 +5,11 @@
    easement design SPEC [--json] [--plot FILE] [--export FILE ...] [--interval 10] [--start-station 0]
                         [--chord-tolerance 0.001] [--dxf-comb] [--dxf-polyline-tolerance M]
                         [--dxf-max-degree N] [--dxf-spline-tolerance M]
-   easement analyze FILE [--handle H] [--layer L] [--speed-kmh 120 | --speed M/S]
+   easement analyze FILE [--handle H] [--layer L] [--name NAME] [--speed-kmh 120 | --speed M/S]
                          [--comfort-limit 0.6] [--tolerance 1e-9] [--json]
    easement paper [--out DIR] [--speed-kmh 120] [--comfort-limit 0.6] [--no-figures]
    easement alignment SPEC [--json] [--plot FILE] [--export PATH ...] [--interval M] [--strict]
+                           [--dxf-max-degree N] [--dxf-spline-tolerance M] [--dxf-polyline-tolerance M]
    easement serve [--host 127.0.0.1] [--port 8000] [--workers N]
    easement --version
 
@@ -61,6 +62,7 @@ import argparse
 import importlib
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -138,7 +140,8 @@ def _parser() -> argparse.ArgumentParser:
     )
     design.add_argument("spec", metavar="SPEC", help="spec file, .toml or .json")
     design.add_argument("--json", action="store_true", help="print the summary as JSON")
-    design.add_argument("--plot", metavar="FILE", help="also write the figure to FILE (.svg, .png or .pdf)")
+    design.add_argument("--plot", metavar="FILE", action="append", default=[],
+                        help="also write the figure to FILE (.svg, .png or .pdf); repeat for several files")
     design.add_argument("--export", metavar="FILE", action="append", default=[],
                         help="also write the placed curve to FILE, in the format of its suffix: .dxf, .step/.stp, "
                         ".iges/.igs, .ifc, .xml (LandXML), .csv (setting out), .json (design file), "
@@ -168,6 +171,9 @@ def _parser() -> argparse.ArgumentParser:
     analyze.add_argument("file", metavar="FILE", help="the file to read")
     analyze.add_argument("--handle", metavar="H", help="DXF: handle of the SPLINE entity to read")
     analyze.add_argument("--layer", metavar="L", help="DXF: layer to read the SPLINE from")
+    analyze.add_argument("--name", metavar="NAME",
+                         help="LandXML and IFC: the alignment or route element ('element 3') to read "
+                         "(default: the first curve in the file)")
     speed = analyze.add_mutually_exclusive_group()
     speed.add_argument("--speed-kmh", type=_positive, metavar="V", help="design speed in km/h (default: 120)")
     speed.add_argument("--speed", type=_positive, metavar="M/S", help="design speed in m/s")
@@ -197,7 +203,8 @@ def _parser() -> argparse.ArgumentParser:
     )
     alignment.add_argument("spec", metavar="SPEC", help="alignment spec file, .toml or .json")
     alignment.add_argument("--json", action="store_true", help="print the summary as JSON")
-    alignment.add_argument("--plot", metavar="FILE", help="also write the figure to FILE (.svg, .png or .pdf)")
+    alignment.add_argument("--plot", metavar="FILE", action="append", default=[],
+                           help="also write the figure to FILE (.svg, .png or .pdf); repeat for several files")
     alignment.add_argument("--export", metavar="PATH", action="append", default=[],
                            help="also write the route to PATH, in the format of its suffix: .dxf (plan, and the "
                            "profile beside it), .ifc, .xml (LandXML), .csv (setting out); repeat for several files")
@@ -231,6 +238,37 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _check_plots(paths: list, spec: str):
+    """The figure module if ``--plot`` is given (each target checked before any work), else None."""
+    if not paths:
+        return None
+    from . import plot  # lazily: matplotlib is optional, and plot imports it only to draw
+    from .io.export import check_target, claim_target, suffix_of
+
+    seen: dict = {}
+    for path in paths:
+        suffix_of(path, plot.FORMATS, "plot")
+        check_target(path)
+        claim_target(path, seen, {os.path.realpath(spec)})
+    return plot
+
+
+def _progress(stream):
+    """A progress display on ``stream`` for long work, or None where ``stream`` is not a terminal."""
+    isatty = getattr(stream, "isatty", None)
+    if isatty is None or not isatty():
+        return None
+
+    def show(done: int, total: int, what: str) -> None:
+        if done >= total:
+            stream.write("\r\033[K")  # done: clear the line
+        else:
+            stream.write(f"\r\033[Keasement: {what} ({done + 1}/{total}) ...")
+        stream.flush()
+
+    return show
+
+
 def _is_matplotlib(error: ModuleNotFoundError) -> bool:
     return (error.name or "").split(".")[0] == "matplotlib"
 
@@ -238,7 +276,7 @@ def _is_matplotlib(error: ModuleNotFoundError) -> bool:
 _EXPORT_OPTIONS = (
     # (argument, format names it is for, the format's option name)
     ("interval", ("csv",), "interval"),
-    ("start_station", ("csv", "landxml"), "start_station"),
+    ("start_station", ("csv", "landxml", "ifc"), "start_station"),
     ("chord_tolerance", ("landxml",), "chord_tolerance"),
     ("dxf_comb", ("dxf",), "comb"),
     ("dxf_polyline_tolerance", ("dxf",), "polyline_tolerance"),
@@ -272,23 +310,14 @@ def _design(args) -> int:
     from .io.spec import load_spec
     from .report import format_summary, summarize
 
-    plot = None
-    if args.plot is not None:
-        from . import plot  # lazily: matplotlib is optional, and plot imports it only to draw
-
-        target = Path(args.plot)
-        if target.suffix.lower() not in plot.FORMATS:
-            raise EasementError(
-                f"--plot {args.plot!r}: unknown figure format {target.suffix or '(no suffix)'!r}; "
-                f"valid suffixes: {', '.join(plot.FORMATS)}"
-            )
+    plot = _check_plots(args.plot, args.spec)
     exports = options = None
     if args.export or any(getattr(args, a) not in (None, False) for a, _, _ in _EXPORT_OPTIONS):
         from .io.export import check_exports
 
         options = _export_options(args)
-        # Before any work, so that bad input leaves no file; the --plot target too, as it is written after.
-        check_exports(args.export + ([args.plot] if args.plot else []), options, protect=[args.spec])
+        # Before any work, so that bad input leaves no file; the --plot targets too, as they are written after.
+        check_exports(args.export + args.plot, options, protect=[args.spec])
         exports = args.export
     spec = load_spec(args.spec)
     curve = spec.design()
@@ -303,7 +332,8 @@ def _design(args) -> int:
     if plot is not None:
         title = f"{Path(args.spec).name}: {curve.form}, degree {curve.degree}"
         figure = plot.transition_figure([curve], speed=spec.speed, comfort_limit=spec.comfort_limit, title=title)
-        plot.save(figure, target)
+        for target in args.plot:
+            plot.save(figure, target)
     sys.stdout.write(text + "\n")
     return EXIT_OK
 
@@ -326,7 +356,7 @@ def _analyze(args) -> int:
     from .report import format_summary, summarize
 
     speed = args.speed if args.speed is not None else (120.0 if args.speed_kmh is None else args.speed_kmh) / 3.6
-    spline = read_spline(args.file, handle=args.handle, layer=args.layer)
+    spline = read_spline(args.file, handle=args.handle, layer=args.layer, name=args.name)
     found = recognize(spline, tolerance=args.tolerance)
     source = spline.source or str(args.file)
     if found.nonparametric:
@@ -349,7 +379,7 @@ def _paper(args) -> int:
         from .paper import run
 
         run(out_dir=Path(args.out), speed_kmh=args.speed_kmh, comfort_limit=args.comfort_limit,
-            stream=sys.stdout, figures=not args.no_figures)
+            stream=sys.stdout, figures=not args.no_figures, progress=_progress(sys.stderr), name="--out")
     except ModuleNotFoundError as error:
         if not _is_matplotlib(error):
             raise
@@ -363,17 +393,7 @@ def _alignment(args) -> int:
     from .alignment.report import format_route_summary, route_summary
     from .alignment.spec import load_alignment_spec
 
-    plot = None
-    if args.plot is not None:
-        from . import plot  # lazily: matplotlib is optional
-
-        if Path(args.plot).suffix.lower() not in plot.FORMATS:
-            raise EasementError(
-                f"--plot {args.plot!r}: unknown figure format {Path(args.plot).suffix or '(no suffix)'!r}; "
-                f"valid suffixes: {', '.join(plot.FORMATS)}"
-            )
-        if Path(args.plot).resolve() == Path(args.spec).resolve():
-            raise EasementError(f"--plot {args.plot!r} is the spec file itself; choose another name")
+    plot = _check_plots(args.plot, args.spec)
     exporter = options = None
     if args.export:
         # The exchange formats (DXF, IFC, LandXML, CSV) live in easement.io.alignment_export.
@@ -408,7 +428,9 @@ def _alignment(args) -> int:
     if plot is not None:
         from .alignment.plot import alignment_figure
 
-        plot.save(alignment_figure(route, checks), args.plot)
+        figure = alignment_figure(route, checks)
+        for target in args.plot:
+            plot.save(figure, target)
     sys.stdout.write(text + "\n")
     return EXIT_VIOLATIONS if args.strict and not checks.passed else EXIT_OK
 

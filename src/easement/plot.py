@@ -414,7 +414,7 @@ def save(fig: "Figure", path) -> Path:
     suffix = target.suffix.lower()
     if suffix not in FORMATS:
         raise EasementError(
-            f"cannot save a figure as {target.suffix or '(no suffix)'!r} ({str(target)!r}); "
+            f"cannot save a figure as {target.suffix or '(none)'!r} ({str(target)!r}); "
             f"valid suffixes: {', '.join(FORMATS)}"
         )
     fmt = FORMATS[suffix]

@@ -133,9 +133,9 @@ def test_errors_exit_2_with_one_line(capsys, tmp_path, seeded):
             "overlap" in err) and "use a smaller radius than 80000 m at pis[3]" in err
     assert not (tmp_path / "big.png").exists()  # nothing written on bad input
     err = one_line_error(capsys, "alignment", seeded, "--plot", tmp_path / "figure.gif")
-    assert "--plot" in err and "unknown figure format '.gif'; valid suffixes: .svg, .png, .pdf" in err
+    assert "cannot plot" in err and "unknown suffix '.gif'; valid suffixes: .svg, .png, .pdf" in err
     err = one_line_error(capsys, "alignment", seeded, "--plot", seeded.with_suffix(".toml"))
-    assert "unknown figure format" in err  # the spec itself is never a figure target
+    assert "cannot plot" in err and "unknown suffix" in err  # the spec itself is never a figure target
     code, out, err = run(capsys, "alignment", seeded, "--interval", "-5")  # argparse's usage error
     assert code == 2 and out == "" and "argument --interval: '-5' must be a finite number > 0" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml", "big.toml", "seeded.toml"]
