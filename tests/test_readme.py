@@ -617,3 +617,21 @@ def test_the_case_table_agrees_with_table_2():
         degree, knots = conditions.bspline_layout()
         cell = rows[case].split("|")[2].strip()
         assert cell == f"{conditions.minimal_degree()}; {words[degree]}, {knots} knot{'s' if knots > 1 else ''}", case
+
+
+def test_the_architecture_table_names_every_module():
+    """Every module of src/easement appears in the README's architecture table (its path, or its name in its row)."""
+    import fnmatch
+
+    section = TEXT[TEXT.index("### Architecture"):]
+    section = section[:section.index("\n### ", 1)]
+    tokens = set(re.findall(r"`([^`]+\.py)`", section))
+    missing = []
+    for path in sorted((ROOT / "src" / "easement").rglob("*.py")):
+        module = path.relative_to(ROOT / "src").as_posix()
+        if path.name == "__init__.py" or "/static/" in module:
+            continue
+        short = module.removeprefix("easement/")
+        if not any(fnmatch.fnmatch(form, token) for token in tokens for form in (module, short, path.name)):
+            missing.append(module)
+    assert not missing, missing
