@@ -100,8 +100,10 @@ def test_values_are_the_curves(case, form):
     np.testing.assert_array_equal([r["y_m"] for r in rows], curve.y(x))
     mapped = PLACE.to_map(np.column_stack([x, curve.y(x)]))
     np.testing.assert_array_equal([[r["easting_m"], r["northing_m"]] for r in rows], mapped)
-    np.testing.assert_array_equal([r["curvature_per_m"] for r in rows], curve.curvature(x))
-    np.testing.assert_array_equal([r["radius_m"] for r in rows], curve.radius(x))
+    inflection = np.array(["I" in r["label"].split("/") for r in rows])  # κ = 0 there exactly, by definition
+    np.testing.assert_array_equal([r["curvature_per_m"] for r in rows], np.where(inflection, 0.0, curve.curvature(x)))
+    np.testing.assert_array_equal([r["radius_m"] for r in rows], np.where(inflection, np.inf, curve.radius(x)))
+    assert np.all(np.abs(curve.curvature(x[inflection])) < 1e-15)
     np.testing.assert_array_equal([r["z_m_per_s3"] for r in rows], curve.z(x, SPEED))
     # Bearing against the direction of a short chord in map coordinates (independent of bearing_of),
     # with the start at the map origin so that the chord keeps its digits.
@@ -334,3 +336,18 @@ def test_too_many_rows_are_refused_before_allocating(tmp_path, interval):
     assert "\n" not in message and message.startswith(f"interval = {interval:g} m gives ")
     assert f"at most {LIMITS.max_rows} rows" in message and "max_rows" in message and "larger interval" in message
     assert peak < 2**20 and list(tmp_path.iterdir()) == []
+
+
+def test_an_inflection_row_has_zero_curvature_and_an_infinite_radius():
+    # issue 10: the CSV's inflection row had curvature 5.2e-20 1/m and radius_m = 1.9149393e+19.
+    from easement.conditions import Conditions, EndCondition
+    from easement.construct import design
+    from easement.placement import PlacedCurve
+
+    curve = design(Conditions(559.0, EndCondition.make(y=0, angle=18.434948822922010, radius=-995.0),
+                              EndCondition.make(y=0, angle=0, radius=497.5)))
+    rows = setting_out_rows(PlacedCurve(curve), interval=50.0)
+    (row,) = [r for r in rows if r["label"] == "I"]
+    assert row["curvature_per_m"] == 0.0 and row["radius_m"] == math.inf
+    assert row["x_m"] == pytest.approx(curve.inflections()[0], abs=0)
+    assert abs(float(curve.curvature(row["x_m"]))) < 1e-15  # the curve's own κ there is rounding noise

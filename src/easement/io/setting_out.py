@@ -27,7 +27,8 @@ Columns (units in the names):
 ``bearing_deg``     tangent direction, degrees clockwise from grid north, [0, 360)
 ``curvature_per_m`` signed curvature κ, 1/m (positive: the curve turns left,
                     counter-clockwise, seen in the direction of travel)
-``radius_m``        signed radius 1/κ, m; ``inf`` where κ = 0
+``radius_m``        signed radius 1/κ, m; ``inf`` where κ = 0 (at an ``I`` row
+                    κ is 0 exactly, by definition)
 ``z_m_per_s3``      lateral change of acceleration z = v³ dκ/dl (Eq. 16) at the
                     speed v, m/s³; only with a speed.  At an interior knot,
                     where z of a cubic spline jumps, the value just after it.
@@ -187,6 +188,8 @@ def setting_out_rows(placed: PlacedCurve, *, interval: float = 10.0, speed: floa
     mapped = placed.placement.to_map(local)
     bearing = np.atleast_1d(placed.bearing(x))
     kappa = np.atleast_1d(curve.curvature(x))
+    # An inflection is where κ = 0 by definition: report it exactly (not 5e-20 1/m, a radius of 1.9e19 m).
+    kappa[[i for i, label in enumerate(labels) if "I" in label.split("/")]] = 0.0
     z = None if speed is None else np.atleast_1d(curve.z(x, speed))
     columns = {
         "station_m": (start + stations).tolist(), "x_m": local[:, 0].tolist(), "y_m": local[:, 1].tolist(),
