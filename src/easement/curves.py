@@ -14,7 +14,6 @@ array of abscissae in metres and runs the same vectorized code for both.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import NamedTuple
@@ -160,7 +159,7 @@ class TransitionCurve:
         coef = self._by_order[order]
         if coef.shape[0] == 1:  # one span (a Bézier curve): no search, no gather; the same arithmetic
             u = (flat - self._breaks[0]) / self._widths[0]
-            return bernstein.evaluate_rows(np.broadcast_to(coef[0], (flat.size, coef.shape[1])), u).reshape(x.shape)
+            return bernstein.evaluate_rows(np.repeat(coef, flat.size, axis=0), u).reshape(x.shape)
         last = self._widths.size - 1
         s = np.searchsorted(self._breaks, flat, side=side) - 1
         s = np.minimum(np.maximum(s, 0), last)  # np.clip's value, at a fraction of its call overhead
@@ -491,10 +490,6 @@ class TransitionCurve:
 
         Returns an ``(S, degree + 1)`` array; row s holds :math:`c_0 … c_n` (units
         m^(1-j)) valid on span s, in the global local-frame x (not shifted per span).
-        On the first span :math:`c_j = y^{(j)}(0) / j!`: where the start's
-        conditions fix a derivative (:meth:`~easement.conditions.EndCondition.derivatives`),
-        that coefficient is the condition's value exactly, not its rounding
-        through the Bernstein form (a given y0 = 0 is 0, not -8.3e-22).
         """
         rows = []
         for s in range(self._widths.size):
@@ -502,12 +497,6 @@ class TransitionCurve:
             shift = Polynomial([-self._breaks[s] / self._widths[s], 1.0 / self._widths[s]])
             coef = local(shift).coef
             rows.append(np.pad(coef, (0, self.degree + 1 - coef.size)))
-        rows = np.array(rows, dtype=float).reshape(self._widths.size, self.degree + 1)
-        start = getattr(self.conditions, "start", None)
-        if start is not None:
-            for j, value in start.derivatives().items():
-                if j <= self.degree:
-                    rows[0, j] = value / math.factorial(j)
         return readonly(rows)
 
     def nurbs(self) -> NurbsData:
