@@ -14,6 +14,7 @@ array of abscissae in metres and runs the same vectorized code for both.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import NamedTuple
@@ -490,6 +491,10 @@ class TransitionCurve:
 
         Returns an ``(S, degree + 1)`` array; row s holds :math:`c_0 … c_n` (units
         m^(1-j)) valid on span s, in the global local-frame x (not shifted per span).
+        On the first span :math:`c_j = y^{(j)}(0) / j!`: where the start's
+        conditions fix a derivative (:meth:`~easement.conditions.EndCondition.derivatives`),
+        that coefficient is the condition's value exactly, not its rounding
+        through the Bernstein form (a given y0 = 0 is 0, not -8.3e-22).
         """
         rows = []
         for s in range(self._widths.size):
@@ -497,6 +502,12 @@ class TransitionCurve:
             shift = Polynomial([-self._breaks[s] / self._widths[s], 1.0 / self._widths[s]])
             coef = local(shift).coef
             rows.append(np.pad(coef, (0, self.degree + 1 - coef.size)))
+        rows = np.array(rows, dtype=float).reshape(self._widths.size, self.degree + 1)
+        start = getattr(self.conditions, "start", None)
+        if start is not None:
+            for j, value in start.derivatives().items():
+                if j <= self.degree:
+                    rows[0, j] = value / math.factorial(j)
         return readonly(rows)
 
     def nurbs(self) -> NurbsData:
