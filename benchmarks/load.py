@@ -3,6 +3,7 @@
     python benchmarks/load.py                       # 20 clients for 30 s, workers = CPU count
     python benchmarks/load.py --clients 50 --seconds 10 --workers 2
     python benchmarks/load.py --url http://127.0.0.1:8000   # a server already running
+    python benchmarks/load.py --src /tmp/old/src            # another checkout's sources, for a comparison
 
 Starts ``easement serve`` (a subprocess, on a free port of 127.0.0.1) unless
 ``--url`` names one, waits until it answers, and runs ``--clients``
@@ -178,6 +179,7 @@ def main(argv=None) -> int:
     parser.add_argument("--samples", type=int, default=200, help="samples per design (default 200, the page's)")
     parser.add_argument("--bodies", type=int, default=5000, help="different request bodies (default 5000)")
     parser.add_argument("--url", help="a server already running on 127.0.0.1 (default: start one)")
+    parser.add_argument("--src", help="serve another checkout's sources (its src/ folder), for a comparison")
     parser.add_argument("--json", help="also write the figures to this JSON file")
     args = parser.parse_args(argv)
     if not (1 <= args.clients <= 1000 and 0 < args.seconds <= 600 and 1 <= args.bodies <= 100_000):
@@ -194,8 +196,9 @@ def main(argv=None) -> int:
         if args.workers:
             command += ["--workers", str(args.workers)]
         env = dict(os.environ)
-        if (ROOT / "src").is_dir():
-            env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT / "src"), env.get("PYTHONPATH")]))
+        src = args.src or (str(ROOT / "src") if (ROOT / "src").is_dir() else None)
+        if src:
+            env["PYTHONPATH"] = os.pathsep.join(filter(None, [src, env.get("PYTHONPATH")]))
         process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
     try:
         _wait(host, port, process)
