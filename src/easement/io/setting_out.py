@@ -228,7 +228,7 @@ _FORMATS = {
 
 
 def write_csv(path: str | os.PathLike, placed: PlacedCurve, *, interval: float = 10.0,
-              speed: float | None = None, start_station: float = 0.0) -> None:
+              speed: float | None = None, start_station: float = 0.0, limits: Limits = LIMITS) -> None:
     """Write the setting-out table of ``placed`` to a CSV file, atomically.
 
     The parameters are those of :func:`setting_out_rows`.  The file is UTF-8,
@@ -236,11 +236,11 @@ def write_csv(path: str | os.PathLike, placed: PlacedCurve, *, interval: float =
     column names (:data:`COLUMNS`, without ``z_m_per_s3`` when ``speed`` is
     ``None``) and one row per station.
     """
-    rows = setting_out_rows(placed, interval=interval, speed=speed, start_station=start_station)
+    rows = setting_out_rows(placed, interval=interval, speed=speed, start_station=start_station, limits=limits)
     columns = [c for c in COLUMNS if speed is not None or c != "z_m_per_s3"]
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\r\n")
     writer.writerow(columns)
-    for row in rows:
-        writer.writerow([_FORMATS[c](row[c]) for c in columns])
+    cells = [[_FORMATS[c](row[c]) for row in rows] for c in columns]  # column by column: one formatter per list
+    writer.writerows(zip(*cells))
     write_bytes(path, buffer.getvalue().encode("utf-8"))
