@@ -240,3 +240,17 @@ def test_every_reader_refuses_a_file_beyond_max_file_bytes(tmp_path, index):
     caught, peak = peak_bytes(reader, path)
     assert caught is not None and "more than the limit max_file_bytes = 67108864 bytes" in str(caught), caught
     assert peak < 2_000_000
+
+
+@posix_only
+@pytest.mark.parametrize("command, name", [("design", "spec.toml"), ("design", "spec.json"),
+                                           ("alignment", "route.toml")])
+def test_the_command_line_refuses_a_fifo_spec_at_once(tmp_path, command, name):
+    import subprocess
+
+    path = tmp_path / name
+    os.mkfifo(path)
+    done = subprocess.run([sys.executable, "-m", "easement", command, str(path)], capture_output=True, text=True,
+                          timeout=20)  # a blocking open would hang until the timeout fails the test
+    assert done.returncode == 2 and done.stdout == "" and done.stderr.count("\n") == 1, done.stderr
+    assert "is a named pipe (FIFO), not a regular file" in done.stderr and "Traceback" not in done.stderr
