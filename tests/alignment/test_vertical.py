@@ -587,3 +587,20 @@ def test_route_points_errors():
 def test_key_point_type():
     k = three_curves().key_points()[0]
     assert isinstance(k, ProfileKeyPoint) and k._fields == ("name", "station", "elevation", "vpi")
+
+
+def test_many_vpis_at_many_unsorted_stations_are_the_grade_lines():
+    # Issue 10: stations are grouped by element in one sort (the old loop made one mask over all
+    # m stations per element hit: O(n m) for a long route's setting-out).  Without curves the
+    # profile is the piecewise-linear interpolation of the VPIs (numpy.interp, independent).
+    rng = np.random.default_rng(10)
+    stations = np.cumsum(rng.uniform(200.0, 900.0, 2000))
+    vpis = np.column_stack([stations, 100.0 + np.cumsum(rng.uniform(-20.0, 20.0, stations.size))])
+    profile = VerticalProfile([tuple(v) for v in vpis.tolist()])
+    s = rng.uniform(stations[0], stations[-1], 50_000)
+    np.testing.assert_allclose(profile.elevation(s), np.interp(s, vpis[:, 0], vpis[:, 1]), rtol=0, atol=1e-9)
+    s2 = s.reshape(250, 200)
+    np.testing.assert_array_equal(profile.elevation(s2), profile.elevation(s).reshape(250, 200))
+    grades = np.diff(vpis[:, 1]) / np.diff(vpis[:, 0])
+    inner = s[~np.isin(s, stations)]
+    np.testing.assert_allclose(profile.grade(inner), grades[np.searchsorted(stations, inner) - 1], rtol=1e-12)

@@ -757,9 +757,11 @@ class VerticalProfile:
         """d^order z / ds^order at checked stations ``(m,)``; at a joint, the element starting there."""
         index = np.clip(np.searchsorted(self._starts, flat, side="right") - 1, 0, len(self.elements) - 1)
         out = np.empty(flat.shape)
-        for n in np.unique(index):
-            mask = index == n
-            element = self.elements[n]
+        # Stations grouped by element (sorted runs): O(m log m + elements hit), not m per element.
+        order_by = np.argsort(index, kind="stable")
+        runs = np.split(order_by, np.flatnonzero(np.diff(index[order_by])) + 1) if flat.size else ()
+        for mask in runs:
+            element = self.elements[int(index[mask[0]])]
             if element.curve is not None:
                 out[mask] = element.curve._eval(flat[mask], order)
             elif order == 0:
