@@ -294,7 +294,7 @@ def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAP
 
     @contextlib.asynccontextmanager
     async def lifespan(app):
-        await pool.start()  # the server listens once it can compute
+        pool.begin()  # the workers start now, in the background; the first requests wait for them
         try:
             yield
         finally:

@@ -270,29 +270,43 @@ class WorkerPool:
         self.limits = limits
         self.max_worker_bytes = max_worker_bytes
         self._idle: asyncio.Queue | None = None
+        self._starting: asyncio.Future | None = None
+        self._closed = False
         self._all: set[_Worker] = set()
         self._context = None
         self.replaced = 0  # workers replaced after a timeout, a crash or the memory bound (for tests and logs)
 
     def _spawn(self) -> _Worker:
         worker = _Worker(self._context, self.max_worker_bytes)
-        self._all.add(worker)
+        if self._closed:  # closed while this one started (in a thread): it never serves
+            worker.kill()
+        else:
+            self._all.add(worker)
         return worker
 
+    def begin(self) -> None:
+        """Start the workers in the background (from a running event loop); :meth:`start` waits for them."""
+        if self._starting is None:
+            self._closed = False
+            self._starting = asyncio.ensure_future(self._start())
+
     async def start(self) -> None:
-        """Start the worker processes (and the forkserver, once per process), unless they are running.
+        """Start the worker processes (and the forkserver, once per process) unless they are running; wait for them.
 
         The first start imports :data:`PRELOAD` in the forkserver: seconds,
-        paid here rather than by a request (which would count them against
-        its time limit).  :meth:`run` starts the pool itself if needed.
+        which a request waits for but which do not count against its time
+        limit.  :meth:`run` starts the pool itself if needed.
         """
-        if self._idle is not None:
-            return
+        self.begin()
+        await asyncio.shield(self._starting)
+
+    async def _start(self) -> None:
         self._context = _context()
-        self._idle = asyncio.Queue()
+        idle = asyncio.Queue()
         loop = asyncio.get_running_loop()
         for _ in range(self.processes):
-            self._idle.put_nowait(await loop.run_in_executor(None, self._spawn))
+            idle.put_nowait(await loop.run_in_executor(None, self._spawn))
+        self._idle = idle
 
     async def _replace(self, worker: _Worker) -> None:
         self._all.discard(worker)
@@ -370,10 +384,17 @@ class WorkerPool:
 
     def close(self) -> None:
         """Stop every worker (they hold no state worth keeping)."""
+        self._closed = True
+        if self._starting is not None and not self._starting.done():
+            try:
+                self._starting.cancel()
+            except RuntimeError:  # its event loop is closed already (the application was dropped)
+                pass
         for worker in list(self._all):
             worker.kill()
         self._all.clear()
         self._idle = None
+        self._starting = None
 
 
 def _unavailable(message: str) -> Answer:
