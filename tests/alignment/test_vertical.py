@@ -314,6 +314,8 @@ def test_before_range_is_exactly_where_the_curvature_keeps_its_sign(form, smooth
 @given(st.floats(-0.08, 0.08), st.floats(-0.08, 0.08), st.floats(20.0, 600.0), st.floats(0.0, 1.0),
        st.sampled_from(FORMS))
 def test_polynomial_joints_property(g1, g2, L, where, form_smooth):
+    # A grade is 0 or at least 1e-9 (easement's limits refuse tangent angles below 1e-12 degrees).
+    g1, g2 = (0.0 if abs(g) < 1e-9 else g for g in (g1, g2))
     if abs(g2 - g1) < 1e-4:
         g2 = g1 + 0.01
     form, smooth = form_smooth
