@@ -277,7 +277,7 @@ def _normalize(columns: dict, rows: slice, size: int) -> _Block:
                         rate = _fill(rate, here if smooth is None else here & ~smooth, want)
         for value in (y, angle, radius, curvature, rate):
             if value is not None:
-                bad |= _out_of_range(value)  # easement.limits: 0 or a magnitude in [1e-12, 1e9]
+                bad |= _out_of_range(value, lower=False)  # easement.limits: at most 1e9, as the single design
         # EndCondition.make: radius and curvature are alternatives; radius 0 is refused; inf is κ = 0.
         if radius is not None:
             has_r = ~np.isnan(radius)
@@ -287,7 +287,7 @@ def _normalize(columns: dict, rows: slice, size: int) -> _Block:
             with np.errstate(divide="ignore", over="ignore"):
                 from_r = np.where(np.isinf(radius), 0.0, 1.0 / radius)
             curvature = from_r if curvature is None else np.where(has_r, from_r, curvature)
-            bad |= _out_of_range(curvature)  # the single design checks the curvature a radius gives too
+            bad |= _out_of_range(curvature, lower=False)  # the single design checks a radius's curvature too
         if smooth is not None:
             if rate is not None:
                 bad |= smooth & ~np.isnan(rate) & (rate != 0)
@@ -336,11 +336,12 @@ def _normalize(columns: dict, rows: slice, size: int) -> _Block:
     return _Block(delta, values, given, case, bad)
 
 
-def _out_of_range(value) -> np.ndarray:
+def _out_of_range(value, lower: bool = True) -> np.ndarray:
     """Finite values that are neither 0 nor of a magnitude in LIMITS (``easement.limits.check_magnitude``)."""
     size = np.abs(np.asarray(value, dtype=float))
     with np.errstate(invalid="ignore"):
-        return np.isfinite(size) & (size != 0) & ((size < LIMITS.min_magnitude) | (size > LIMITS.max_magnitude))
+        small = (size < LIMITS.min_magnitude) if lower else np.zeros(size.shape, dtype=bool)
+        return np.isfinite(size) & (size != 0) & (small | (size > LIMITS.max_magnitude))
 
 
 def _verified(block: _Block, idx, pattern: _Pattern, ordinates: np.ndarray, ends: dict) -> np.ndarray:

@@ -139,14 +139,16 @@ class EndCondition:
     def check(self, label: str = "end") -> None:
         """Raise :class:`ConditionError` if the values are out of range or incomplete.
 
-        Every value is a finite number, 0 or of a magnitude within
-        :data:`easement.limits.LIMITS` (1e-12 to 1e9).
+        Every value is a finite number of a magnitude at most
+        :data:`easement.limits.LIMITS`' ``max_magnitude`` (1e9); Δ is also at
+        least ``min_magnitude`` (1e-12 m).  Tiny values here are harmless (a
+        computed grade of 1e-15), so the lower bound is the spec files'.
         """
         for name in QUANTITIES:
             value = getattr(self, name)
             if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value)):
                 raise ConditionError(f"{label}.{name} = {value!r} must be a finite number")
-            check_magnitude(f"{label}.{name}", value, LIMITS, ConditionError)
+            check_magnitude(f"{label}.{name}", value, LIMITS, ConditionError, lower=False)
         if self.angle is not None and not -90.0 < self.angle < 90.0:
             raise ConditionError(
                 f"{label}.angle = {self.angle:g} degrees is not a tangent angle of a graph y(x); "

@@ -1,7 +1,10 @@
 r"""The documented bounds on what easement accepts: one definition for the Python API, the command line and the web.
 
-Every number a user gives is either 0 or of a magnitude between
-:attr:`Limits.min_magnitude` and :attr:`Limits.max_magnitude` (1e-12 to 1e9):
+Every number of a spec file or a web request is either 0 or of a magnitude
+between :attr:`Limits.min_magnitude` and :attr:`Limits.max_magnitude` (1e-12
+to 1e9); :class:`~easement.conditions.Conditions` applies the upper bound to
+every value and the lower one to Δ, which it divides by (a computed angle of
+1e-15 degrees is harmless there):
 metres, degrees, km/h, 1/m and 1/m² of real roads and railways lie well
 inside, and double precision computes the designs there with room to spare
 (beyond it, Δ² or v³ overflow and tan θ loses its digits).  Counts and sizes
@@ -154,8 +157,13 @@ def _digits(value: int) -> int:
 
 
 def check_magnitude(field: str, value, limits: Limits = LIMITS, error: type[EasementError] = EasementError,
-                    *, prefix: str = "") -> None:
+                    *, prefix: str = "", lower: bool = True) -> None:
     """Refuse a real number that is neither 0 nor of a magnitude in [min_magnitude, max_magnitude].
+
+    With ``lower=False`` only the upper bound applies: the core takes a
+    computed angle or offset of 1e-15 (harmless: nothing divides by it), and
+    applies the lower bound to the lengths it divides by (Δ).  Spec files and
+    the web apply both bounds to every number.
 
     Non-numbers, NaN and the infinities (a radius may be ``inf``) are left to
     the caller's type and finiteness checks; an integer beyond the float range
@@ -171,7 +179,7 @@ def check_magnitude(field: str, value, limits: Limits = LIMITS, error: type[Ease
     else:
         if not math.isfinite(size):
             return
-    if size != 0 and not (limits.min_magnitude <= size <= limits.max_magnitude):
+    if size != 0 and not ((limits.min_magnitude <= size or not lower) and size <= limits.max_magnitude):
         raise error(f"{prefix}{field} = {shown(value)} is outside easement's range of numbers: give 0 or a "
                     f"magnitude from {limits.min_magnitude:g} to {limits.max_magnitude:g}")
 

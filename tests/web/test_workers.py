@@ -9,6 +9,7 @@ process has on POSIX (−9), and the statuses of RFC 9110.
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import json
 import signal
 import time
@@ -26,7 +27,10 @@ CASE_C = service.case_specs()["c"]["spec"]
 
 
 def run(coroutine):
-    return asyncio.run(coroutine)
+    """Run ``coroutine`` on an event loop of its own, in a thread: the browser tests' Playwright keeps a loop
+    running in the main thread, where asyncio.run() is refused."""
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        return pool.submit(asyncio.run, coroutine).result()
 
 
 def test_a_design_in_a_worker_is_the_cores():
