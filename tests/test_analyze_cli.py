@@ -503,8 +503,8 @@ def test_analyze_a_step_knot_multiplicity_of_a_billion(tmp_path, capsys):
     path.write_text(MINIMAL.replace("(3,3)", "(3,1000000000)"))
     code, out, err = run_cli_subprocess(["analyze", path], memory_bytes=1 << 30)  # 8 GB of knots cannot fit
     assert code == 2 and err.count("\n") == 1 and "Traceback" not in err, err
-    assert "#4 B_SPLINE_CURVE_WITH_KNOTS" in err and "1000000003 knots, more than the limit max_knots = 100200" in err
-    assert_one_line_error(*run(capsys, "analyze", path), "mult.step", "max_knots = 100200")
+    assert "#4 B_SPLINE_CURVE_WITH_KNOTS" in err and f"1000000003 knots, more than the limit max_knots = {LIMITS.max_knots}" in err
+    assert_one_line_error(*run(capsys, "analyze", path), "mult.step", f"max_knots = {LIMITS.max_knots}")
 
 
 def million_point_design_json(path, n=10**6):
@@ -527,8 +527,8 @@ def test_analyze_a_json_file_with_too_many_control_points(tmp_path, capsys, monk
     converted = []
     monkeypatch.setattr(design_json, "_numbers", lambda *args: converted.append(args) or np.zeros(0))
     assert_one_line_error(*run(capsys, "analyze", path), "many.json",
-                          "nurbs.control_points_local has 100001 items, more than the limit max_control_points = "
-                          "100000")
+                          f"nurbs.control_points_local has {LIMITS.max_control_points + 1} items, more than the "
+                          f"limit max_control_points = {LIMITS.max_control_points}")
     assert converted == []  # refused by the count, before a number was converted
 
 
@@ -543,7 +543,7 @@ def test_analyze_a_step_file_with_a_million_control_points(tmp_path, capsys, mon
     parsed = count_parsed(monkeypatch)
     assert_one_line_error(*run(capsys, "analyze", path), "million.step",
                           "#4 B_SPLINE_CURVE_WITH_KNOTS has 1000000 control points, more than the limit "
-                          "max_control_points = 100000")
+                          f"max_control_points = {LIMITS.max_control_points}")
     assert parsed == [] and step  # nothing was parsed
 
 

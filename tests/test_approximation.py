@@ -142,7 +142,7 @@ def test_too_tight_a_tolerance_is_refused_with_the_deviation_reached():
 
 def test_no_spans_left():
     curve = design(example_conditions("c"), "bezier")
-    with pytest.raises(EasementError, match="use up the 50000 spans one drawing may hold"):
+    with pytest.raises(EasementError, match=f"use up the {LIMITS.max_approximation_spans} spans one drawing may hold"):
         approximate(curve, 3, 1e-4, max_spans=2, what="transition 9")
 
 

@@ -69,7 +69,9 @@ class Limits:
     max_file_bytes : int
         Largest file a reader takes, bytes (64 MiB).
     max_control_points : int
-        Most control points of a curve read from a file.
+        Most control points of a curve read from a file (10,000: ``easement
+        analyze`` of a parametric curve costs about a millisecond of CPU per
+        control point; a transition has tens).
     max_knots : int
         Most knots (with their multiplicities) of a curve read from a file.
     max_entities : int
@@ -101,10 +103,10 @@ class Limits:
     max_vpis: int = 20_000
     max_rows: int = 200_000
     max_file_bytes: int = 64 * 1024 * 1024
-    max_control_points: int = 100_000
-    max_knots: int = 100_200
+    max_control_points: int = 10_000
+    max_knots: int = 10_200
     max_entities: int = 1_000_000
-    max_approximation_spans: int = 50_000
+    max_approximation_spans: int = 9_000
     max_body_bytes: int = 1024 * 1024
     max_request_seconds: float = 10.0
     max_drawing_points: int = 200_000

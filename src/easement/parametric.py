@@ -57,7 +57,7 @@ import numpy as np
 from . import analysis
 from .errors import DomainError, EasementError
 from .io.nurbs import SplineData
-from .kernels import bspline, quadrature
+from .kernels import bernstein, bspline, quadrature
 from .recognize import normalized_knots
 from .values import readonly
 
@@ -111,18 +111,18 @@ class ParametricCurve:
         weights = np.ones(points.shape[0]) if self.spline.weights is None else self.spline.weights
         homogeneous = np.column_stack([points * weights[:, None], weights])
         breaks, pieces = bspline.to_bezier(knots, p, homogeneous)
-        chains = []
-        for s in range(breaks.size - 1):
-            chain = [(np.concatenate([np.full(p + 1, breaks[s]), np.full(p + 1, breaks[s + 1])]), p, pieces[s])]
-            for _ in range(p):
-                chain.append(bspline.derivative(*chain[-1]))
-            chains.append(tuple(chain))
+        widths = np.diff(breaks)
+        # Bézier coefficients of d^j (w x, w y, w) / dt^j on each span (the hodograph), j = 0..p: (S, p+1-j, 3).
+        by_order = [np.asarray(pieces, dtype=float)]
+        for j in range(1, p + 1):
+            by_order.append(np.diff(by_order[-1], axis=1) * ((p - j + 1) / widths)[:, None, None])
         object.__setattr__(self, "degree", int(p))
         object.__setattr__(self, "knots", readonly(knots))
         object.__setattr__(self, "control_points", readonly(points))
         object.__setattr__(self, "weights", readonly(weights))
         object.__setattr__(self, "_breaks", readonly(breaks))
-        object.__setattr__(self, "_chains", tuple(chains))
+        object.__setattr__(self, "_widths", readonly(widths))
+        object.__setattr__(self, "_by_order", tuple(readonly(c) for c in by_order))
         object.__setattr__(self, "_size", float(np.max(np.ptp(points, axis=0))))  # L, m
         self._check_regular()
 
@@ -167,10 +167,9 @@ class ParametricCurve:
         """Derivatives 0..order of (w x, w y, w) at flat parameters: ``(order + 1, m, 3)``."""
         out = np.zeros((order + 1, flat.size, 3))
         span = np.clip(np.searchsorted(self._breaks, flat, side=side) - 1, 0, self._breaks.size - 2)
-        for s in np.unique(span):
-            mask = span == s
-            for j, (knots, degree, coef) in enumerate(self._chains[s][: order + 1]):
-                out[j, mask] = bspline.evaluate(knots, degree, coef, flat[mask])
+        u = (flat - self._breaks[span]) / self._widths[span]
+        for j in range(min(order, self.degree) + 1):  # one de Casteljau pass over all points per order
+            out[j] = bernstein.evaluate_rows(self._by_order[j][span], u)
         return out
 
     def _derivatives(self, t, order: int, side: str = "right") -> np.ndarray:
