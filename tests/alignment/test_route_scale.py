@@ -67,6 +67,9 @@ def random_walk(count: int, seed: int = 2000):
     return start, pis, end, arcs
 
 
+pytestmark = pytest.mark.slow  # a 2,000-PI route: about 17 s of CPU
+
+
 @pytest.fixture(scope="module")
 def walk():
     return random_walk(COUNT)
