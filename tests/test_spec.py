@@ -12,7 +12,7 @@ from easement.construct import design
 from easement.errors import ConditionError, DegreeError, EasementError, KnotError, SpecError
 from easement.io.spec import DesignSpec, load_spec, parse_spec, spec_to_dict
 
-# Case c (Table 3 as corrected in EQUATIONS.md): tan(theta0) = 1/3 exactly as a double.
+# Case c (Table 3 as corrected in docs/equations.md): tan(theta0) = 1/3 exactly as a double.
 THETA0 = math.degrees(math.atan(1 / 3))
 
 CASE_C_TOML = f"""\

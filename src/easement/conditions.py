@@ -1,6 +1,6 @@
 r"""Endpoint conditions of a transition curve, the paper's cases a–e, and degree counts.
 
-Conventions (``../shared/paper/EQUATIONS.md``, Sánchez-Reyes & Chacón 2018):
+Conventions (``docs/equations.md``, Sánchez-Reyes & Chacón 2018):
 
 * local frame: start at :math:`x = 0`, end at :math:`x = \Delta > 0`, curve :math:`y(x)`;
 * tangent angle :math:`\theta = \arctan y'`, counter-clockwise from +x, strictly
@@ -14,7 +14,7 @@ Conventions (``../shared/paper/EQUATIONS.md``, Sánchez-Reyes & Chacón 2018):
 At each end any subset of {y, angle, curvature, curvature rate} may be given.
 Each condition is one linear equation on a derivative :math:`y^{(j)}` at that
 end, which is why the minimal Bézier degree is ``m - 1`` for ``m`` conditions
-(Table 2).  The conversion (EQUATIONS.md, from Eq. 16) is
+(Table 2).  The conversion (docs/equations.md, from Eq. 16) is
 
 .. math::
    y' = \tan\theta, \quad y'' = \kappa (1 + y'^2)^{3/2}, \quad

@@ -5,7 +5,7 @@ Two routes lead to the same curve:
 * the paper's **closed forms** — Eqs. 5–10 for Bézier ordinates, Eqs. 12–15 for
   de Boor ordinates — applied at each end and, at the end point, to the mirror
   image x → Δ − x (replace {y0, θ0, κ0} by {yn, −θn, κn}; the paper's printed
-  "180° − θn" flips the sign of the curvature term, see EQUATIONS.md);
+  "180° − θn" flips the sign of the curvature term, see docs/equations.md);
 * a **general solver** for any consistent condition set: every condition is a
   linear equation on a derivative of y at an end, and the derivative of a
   B-spline at an end is a linear combination of its ordinates, so the

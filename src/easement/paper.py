@@ -18,7 +18,7 @@ return the same numbers as data.
 
 Source: Sánchez-Reyes, J. and Chacón, J. M. (2018), "Nonparametric Bézier
 representation of polynomial transition curves", J. Surv. Eng. 144(2),
-Tables 2–4 and Figs. 5–7.  Errata as in ``shared/paper/EQUATIONS.md``: Table 3
+Tables 2–4 and Figs. 5–7.  Errata as in ``docs/equations.md``: Table 3
 prints the end angle θn as 180° (case c) and 150° (case e), which are tangent
 *lines*; as angles of a graph y(x) in (−90°, 90°) they are 0° and −30°, and
 Table 4 agrees with those.
@@ -64,7 +64,7 @@ ERRATA = (
     "takes them as θn = 0° and θn = −30°, and Table 4 (the control points) agrees with these "
     "values. The paper's end-point rule \"replace {y0, θ0, κ0} by {yn, 180° − θn, κn}\" flips "
     "the sign of the curvature term; easement applies the mirror image x → Δ − x, i.e. "
-    "{yn, −θn, κn} (EQUATIONS.md)."
+    "{yn, −θn, κn} (docs/equations.md)."
 )
 
 #: The speed the paper states for its z plots, m/s ("v = 33.3 m/s (120 km/h)").

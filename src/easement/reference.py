@@ -1,7 +1,7 @@
 """The paper's worked examples (Tables 2–4) as data, with their source.
 
 The numbers live in ``data/paper.json``.  :func:`example_conditions` builds the
-:class:`~easement.conditions.Conditions` of Table 3 (corrected as EQUATIONS.md
+:class:`~easement.conditions.Conditions` of Table 3 (corrected as docs/equations.md
 says); :func:`parse_entry` reads a printed Table 4 entry.
 """
 

@@ -271,7 +271,7 @@ def test_derivative_order_zero_is_identity_and_negative_order_fails():
 @settings_fast
 @given(coefficients(small_ints))
 def test_endpoint_derivatives_are_forward_differences(coef):
-    # EQUATIONS.md: j-th derivative at t = 0 is n!/(n-j)! * Δ^j b_0 (exact for ints).
+    # docs/equations.md: j-th derivative at t = 0 is n!/(n-j)! * Δ^j b_0 (exact for ints).
     n = len(coef) - 1
     for j in range(n + 1):
         d = bz.derivative(coef, j)
