@@ -425,13 +425,17 @@ def test_python_dash_m(tmp_path, spec_file, capsys):
 
 # ------------------------------------------ bounded time and memory (issue 10)
 def run_cli_subprocess(argv, memory_bytes=None, timeout=20):
-    """``python -m easement`` in a child (optionally with its address space capped); its peak RSS in kB too."""
-    script = ("import resource, sys\n"
+    """``python -m easement`` in a child (optionally with its address space capped); its peak RSS in kB too.
+
+    The peak is the child's own VmHWM (/proc/self/status): ``ru_maxrss`` survives ``exec`` on Linux and
+    would report the pytest process the child was forked from.
+    """
+    script = ("import re, resource, sys\n"
               f"limit = {memory_bytes!r}\n"
               "if limit: resource.setrlimit(resource.RLIMIT_AS, (limit, limit))\n"
               "from easement.cli import main\n"
               "code = main(sys.argv[1:])\n"
-              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+              "print(re.search(r'VmHWM:\\s+(\\d+) kB', open('/proc/self/status').read())[1])\n"
               "sys.exit(code)\n")
     done = subprocess.run([sys.executable, "-c", script, *map(str, argv)], capture_output=True, text=True,
                           timeout=timeout)

@@ -551,7 +551,7 @@ def test_a_million_control_points_are_refused_by_k_before_parsing(tmp_path, monk
         read_iges(path)
     assert str(caught.value) == (
         f"IGES file {str(path)!r}: entity 126 (Directory Entry 1): K = 999999 is 1000000 control points, more than "
-        "the limit max_control_points = 100000 (a reader reads more with "
+        f"the limit max_control_points = {LIMITS.max_control_points} (a reader reads more with "
         "limits=dataclasses.replace(easement.limits.LIMITS, max_control_points=...))")
     assert max(returned) < 30  # the Global section and the first 3 fields of the curve: not its 5 million
 

@@ -581,7 +581,7 @@ def test_a_knot_multiplicity_of_a_billion_is_refused_without_allocating(tmp_path
         tracemalloc.stop()
     assert str(caught.value) == (
         f"STEP file {str(path)!r}: #4 B_SPLINE_CURVE_WITH_KNOTS: the knot multiplicities (largest 1000000000) add up "
-        "to 1000000003 knots, more than the limit max_knots = 100200 (a reader reads more with "
+        f"to 1000000003 knots, more than the limit max_knots = {LIMITS.max_knots} (a reader reads more with "
         "limits=dataclasses.replace(easement.limits.LIMITS, max_knots=...))")
     assert peak < 2_000_000  # np.repeat would have asked for 8 GB
 
@@ -592,7 +592,7 @@ def test_a_million_control_points_are_refused_by_their_count_before_parsing(tmp_
     path.write_text(bspline_step(["#2"] * n, [3] + [1] * (n - 3) + [3], [float(k) for k in range(n - 1)]))
     parsed = count_parsed(monkeypatch)
     with pytest.raises(EasementError, match=r"million.step': #4 B_SPLINE_CURVE_WITH_KNOTS has 1000000 control "
-                                            r"points, more than the limit max_control_points = 100000 "):
+                                            rf"points, more than the limit max_control_points = {LIMITS.max_control_points} "):
         read_step(path)
     assert parsed == []  # refused from the text: not even the curve was parsed
 
@@ -604,8 +604,8 @@ def test_too_many_list_items_are_refused_before_parsing(tmp_path, monkeypatch):
     path.write_text(bspline_step(["#1", "#2", "#3"], [1] * n, [0.0] * n))
     parsed = count_parsed(monkeypatch)
     with pytest.raises(EasementError, match=r"#4 B_SPLINE_CURVE_WITH_KNOTS has 2000009 parameters and list items, "
-                                            r"more than the 400416 of a curve of max_control_points = 100000 and "
-                                            r"max_knots = 100200"):
+                                            rf"more than the {2 * LIMITS.max_control_points + 2 * LIMITS.max_knots + 16} of a curve of max_control_points = {LIMITS.max_control_points} and "
+                                            rf"max_knots = {LIMITS.max_knots}"):
         read_step(path)
     assert parsed == []
 

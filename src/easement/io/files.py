@@ -59,7 +59,7 @@ def over_limit(field: str, limits: Limits, unit: str = "") -> str:
     """The end of a message that refuses a count: which limit, its value, how to raise it.
 
     >>> over_limit("max_control_points", LIMITS)
-    'more than the limit max_control_points = 100000 (a reader reads more with limits=dataclasses.replace(easement.limits.LIMITS, max_control_points=...))'
+    'more than the limit max_control_points = 10000 (a reader reads more with limits=dataclasses.replace(easement.limits.LIMITS, max_control_points=...))'
     """
     value = getattr(limits, field)
     return (f"more than the limit {field} = {value}{unit} (a reader reads more with "
