@@ -10,8 +10,6 @@ import math
 
 import numpy as np
 import pytest
-import scipy.interpolate as si
-import scipy.optimize as so
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -30,26 +28,15 @@ from easement.errors import EasementError
 from easement.limits import LIMITS
 from easement.reference import example_conditions
 
+from .spline_gap import curve_spline, max_gap
 from .strategies import conditions
 
 CASES = [("b", "bezier"), ("c", "bezier"), ("e", "bezier"), ("e", "bspline")]  # degrees 4, 5, 7, 4
 
 
 def measured_deviation(curve: TransitionCurve, other: TransitionCurve) -> float:
-    """max |y - s| over x by scipy: 2000 samples per span of the union of knots, each local peak polished."""
-    a = si.BSpline(curve.delta * curve.knots, curve.ordinates, curve.degree)
-    b = si.BSpline(other.delta * other.knots, other.ordinates, other.degree)
-    breaks = np.unique(np.concatenate([a.t, b.t]))
-    best = 0.0
-    for lo, hi in zip(breaks[:-1], breaks[1:]):
-        x = np.linspace(lo, hi, 2001)
-        g = np.abs(a(x) - b(x))
-        best = max(best, float(g.max()))
-        for i in np.flatnonzero((g[1:-1] >= g[:-2]) & (g[1:-1] >= g[2:])) + 1:
-            res = so.minimize_scalar(lambda t: -abs(float(a(t) - b(t))), bounds=(x[i - 1], x[i + 1]),
-                                     method="bounded", options={"xatol": 1e-12})
-            best = max(best, -float(res.fun))
-    return best
+    """max |y - s| over x by scipy (tests/spline_gap.py), 2001 samples per span."""
+    return max_gap(curve_spline(curve), curve_spline(other), 2001)
 
 
 @pytest.mark.parametrize("case, form", CASES)

@@ -15,6 +15,7 @@ import sys
 import ezdxf
 import numpy as np
 import pytest
+import scipy.interpolate as si
 
 from easement.alignment.stationing import format_station
 from easement.errors import EasementError
@@ -28,6 +29,7 @@ from easement.io.alignment_dxf import (
     write_alignment_dxf,
 )
 
+from ..spline_gap import curve_spline, max_gap
 from .alignment_cases import clipped, plain, road
 
 ULPS = 8 * float(np.spacing(4.6e6))  # a few ULPs of a northing of 4.6e6 m
@@ -325,23 +327,8 @@ def cubic(tmp_path_factory):
 
 
 def gap_by_scipy(design_curve, knots, ordinates, degree):
-    """max |y(x) - s(x)| by scipy: dense samples on every span, each peak polished."""
-    import scipy.interpolate as si
-    import scipy.optimize as so
-
-    a = si.BSpline(design_curve.delta * design_curve.knots, design_curve.ordinates, design_curve.degree)
-    b = si.BSpline(knots, ordinates, degree)
-    best = 0.0
-    breaks = np.unique(np.concatenate([a.t, b.t]))
-    for lo, hi in zip(breaks[:-1], breaks[1:]):
-        x = np.linspace(lo, hi, 401)
-        g = np.abs(a(x) - b(x))
-        best = max(best, float(g.max()))
-        for i in np.flatnonzero((g[1:-1] >= g[:-2]) & (g[1:-1] >= g[2:])) + 1:
-            res = so.minimize_scalar(lambda t: -abs(float(a(t) - b(t))), bounds=(x[i - 1], x[i + 1]),
-                                     method="bounded", options={"xatol": 1e-12})
-            best = max(best, -float(res.fun))
-    return best
+    """max |y(x) - s(x)| by scipy (tests/spline_gap.py)."""
+    return max_gap(curve_spline(design_curve), si.BSpline(knots, ordinates, degree), 401)
 
 
 def test_cubic_route_has_no_spline_above_degree_3(cubic):

@@ -7,6 +7,7 @@ import sys
 import ezdxf
 import numpy as np
 import pytest
+import scipy.interpolate as si
 from ezdxf.math import BSpline, round_knots
 
 from easement.construct import design
@@ -18,6 +19,8 @@ from easement.polyline import MAX_VERTICES, polyline_abscissae
 from easement.kernels import bspline
 from easement.placement import PlacedCurve, Placement
 from easement.reference import example_conditions
+
+from ..spline_gap import curve_spline, max_gap
 
 PLACE = Placement(431250.5, 4581000.25, 63.5)
 ORIGIN = np.array([PLACE.easting, PLACE.northing])
@@ -633,23 +636,8 @@ def file_spline_local(path, placement):
 
 
 def measured_gap(design_curve, knots, ordinates, degree):
-    """max |y(x) - s(x)| by scipy: dense samples on every span of both knot vectors, each peak polished."""
-    import scipy.interpolate as si
-    import scipy.optimize as so
-
-    a = si.BSpline(design_curve.delta * design_curve.knots, design_curve.ordinates, design_curve.degree)
-    b = si.BSpline(knots, ordinates, degree)
-    breaks = np.unique(np.concatenate([a.t, b.t]))
-    best = 0.0
-    for lo, hi in zip(breaks[:-1], breaks[1:]):
-        x = np.linspace(lo, hi, 1001)
-        g = np.abs(a(x) - b(x))
-        best = max(best, float(g.max()))
-        for i in np.flatnonzero((g[1:-1] >= g[:-2]) & (g[1:-1] >= g[2:])) + 1:
-            res = so.minimize_scalar(lambda t: -abs(float(a(t) - b(t))), bounds=(x[i - 1], x[i + 1]),
-                                     method="bounded", options={"xatol": 1e-12})
-            best = max(best, -float(res.fun))
-    return best
+    """max |y(x) - s(x)| by scipy (tests/spline_gap.py)."""
+    return max_gap(curve_spline(design_curve), si.BSpline(knots, ordinates, degree), 1001)
 
 
 @pytest.mark.parametrize("case, form", [("b", "bezier"), ("c", "bezier"), ("e", "bezier"), ("e", "bspline")])
