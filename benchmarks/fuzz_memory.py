@@ -40,39 +40,12 @@ import time
 import tomllib
 from pathlib import Path
 
+from _processes import free_port, tree_rss
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 EXAMPLES = ROOT / "examples"
 BODY_LIMIT = 1024 * 1024  # easement.limits.LIMITS.max_body_bytes; bodies are made to fit under it
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _tree_rss(pid: int) -> int:
-    """Resident bytes of ``pid`` and all its descendants (Linux /proc)."""
-    page = os.sysconf("SC_PAGE_SIZE")
-    parents, rss = {}, {}
-    for entry in os.listdir("/proc"):
-        if not entry.isdigit():
-            continue
-        try:
-            with open(f"/proc/{entry}/stat") as f:
-                fields = f.read().rsplit(")", 1)[1].split()
-            with open(f"/proc/{entry}/statm") as f:
-                rss[int(entry)] = int(f.read().split()[1]) * page
-        except (OSError, ValueError, IndexError):
-            continue
-        parents[int(entry)] = int(fields[1])
-    total, todo = 0, [pid]
-    while todo:
-        p = todo.pop()
-        total += rss.get(p, 0)
-        todo.extend(c for c, parent in parents.items() if parent == p)
-    return total
 
 
 class Mutator:
@@ -203,7 +176,7 @@ def main(argv=None) -> int:
     parser.add_argument("--timeout", type=float, default=120.0, help="seconds to wait for one answer")
     parser.add_argument("--src", help="a source tree to serve instead of this checkout's (its src/ folder)")
     args = parser.parse_args(argv)
-    port = _free_port()
+    port = free_port()
     env = dict(os.environ)
     src = args.src or str(ROOT / "src")
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [src, env.get("PYTHONPATH")]))
@@ -219,7 +192,7 @@ def main(argv=None) -> int:
     def watch():
         last = time.monotonic()
         while not stop.is_set():
-            rss = _tree_rss(process.pid)
+            rss = tree_rss(process.pid)
             peak[0] = max(peak[0], rss)
             if time.monotonic() - last > 10:  # progress, so that a run cut short still tells its figures
                 last = time.monotonic()
@@ -239,14 +212,14 @@ def main(argv=None) -> int:
                 if time.monotonic() > deadline or process.poll() is not None:
                     raise SystemExit("easement serve did not start")
                 time.sleep(0.1)
-        start_rss = _tree_rss(process.pid)
+        start_rss = tree_rss(process.pid)
         watcher = threading.Thread(target=watch, daemon=True)
         watcher.start()
         t0 = time.monotonic()
         asyncio.run(_fuzz("127.0.0.1", port, Mutator(args.seed), args.requests, args.clients, args.timeout,
                           statuses, findings))
         elapsed = time.monotonic() - t0
-        final_rss = _tree_rss(process.pid)
+        final_rss = tree_rss(process.pid)
         try:
             alive = asyncio.run(_post("127.0.0.1", port, "/api/spec/parse", b'{"text": "delta = 1"}', 30)) == 200
         except Exception:

@@ -41,14 +41,10 @@ import time
 import urllib.parse
 from pathlib import Path
 
+from _processes import free_port, tree_cpu
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def bodies(count: int, samples: int, seed: int = 2018) -> list[bytes]:
@@ -118,33 +114,6 @@ def _percentile(sorted_values: list[float], q: float) -> float:
     return sorted_values[rank - 1]
 
 
-def _tree_cpu(pid: int, own: bool = False) -> float:
-    """CPU seconds (user + system) of process ``pid`` and every live descendant, from /proc (Linux).
-
-    With ``own``, of ``pid`` alone (the HTTP process, without its workers).
-    """
-    ticks = os.sysconf("SC_CLK_TCK")
-    parents, cpu = {}, {}
-    for entry in os.listdir("/proc"):
-        if not entry.isdigit():
-            continue
-        try:
-            with open(f"/proc/{entry}/stat") as f:
-                fields = f.read().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        parents[int(entry)] = int(fields[1])
-        cpu[int(entry)] = (int(fields[11]) + int(fields[12])) / ticks
-    if own:
-        return cpu.get(pid, 0.0)
-    total, todo = 0.0, [pid]
-    while todo:
-        p = todo.pop()
-        total += cpu.get(p, 0.0)
-        todo.extend(child for child, parent in parents.items() if parent == p)
-    return total
-
-
 async def _run(host, port, requests, clients, seconds):
     latencies: list[float] = []
     statuses: dict[int, int] = {}
@@ -191,7 +160,7 @@ def main(argv=None) -> int:
         if host not in ("127.0.0.1", "localhost", "::1"):
             parser.error("--url must be a server on this machine (127.0.0.1)")
     else:
-        host, port = "127.0.0.1", _free_port()
+        host, port = "127.0.0.1", free_port()
         command = [sys.executable, "-m", "easement", "serve", "--port", str(port)]
         if args.workers:
             command += ["--workers", str(args.workers)]
@@ -206,14 +175,14 @@ def main(argv=None) -> int:
         # Warm up: every worker designs once (first imports, first allocations), not counted.
         asyncio.run(_run(host, port, requests[-50:], min(args.clients, 8), 2.0))
         load = os.getloadavg()
-        server_cpu0 = _tree_cpu(process.pid) if process else math.nan
-        http_cpu0 = _tree_cpu(process.pid, own=True) if process else math.nan
+        server_cpu0 = tree_cpu(process.pid) if process else math.nan
+        http_cpu0 = tree_cpu(process.pid, own=True) if process else math.nan
         own_cpu0 = time.process_time()
         elapsed, latencies, statuses, failures = asyncio.run(
             _run(host, port, requests, args.clients, args.seconds))
         own_cpu = time.process_time() - own_cpu0
-        server_cpu = (_tree_cpu(process.pid) - server_cpu0) if process else math.nan
-        http_cpu = (_tree_cpu(process.pid, own=True) - http_cpu0) if process else math.nan
+        server_cpu = (tree_cpu(process.pid) - server_cpu0) if process else math.nan
+        http_cpu = (tree_cpu(process.pid, own=True) - http_cpu0) if process else math.nan
     finally:
         if process is not None:
             process.terminate()

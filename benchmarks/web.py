@@ -27,6 +27,8 @@ import time
 import tomllib
 from pathlib import Path
 
+from _processes import free_port
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 if (ROOT / "src").is_dir():
@@ -35,18 +37,12 @@ if (ROOT / "src").is_dir():
 from easement.web import service  # noqa: E402
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def _serve():
     import uvicorn
 
     from easement.web.app import create_app
 
-    port = _free_port()
+    port = free_port()
     server = uvicorn.Server(uvicorn.Config(create_app(), host="127.0.0.1", port=port, log_level="warning"))
     threading.Thread(target=server.run, daemon=True).start()
     while not server.started:
