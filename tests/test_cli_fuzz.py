@@ -101,8 +101,8 @@ def mutated(draw, bases):
             value = draw(st.sampled_from(SCALES)) * (old if old else 1.0) if draw(st.booleans()) else \
                 draw(st.sampled_from(SCALES))
             _set(spec, path, value)
-        elif how == "odd":
-            _set(spec, path, draw(st.sampled_from(ODD)))
+        elif how == "odd":  # a copy: a later mutation must not change ODD's own [] or {}
+            _set(spec, path, copy.deepcopy(draw(st.sampled_from(ODD))))
         elif how == "drop" and isinstance(path[-1], str):
             _set(spec, path, _DROP)
         elif how == "typo" and isinstance(path[-1], str):

@@ -374,6 +374,24 @@ def end_errors(derivatives, want: dict, size, rtol=CONDITION_RTOL) -> dict:
     return out
 
 
+def _check_ordinates(y: np.ndarray, conditions: Conditions) -> float:
+    """The largest |ordinate| (m), if every ordinate is finite and within easement's range; else the reason."""
+    largest = float(np.max(np.abs(y))) if y.size else 0.0
+    if not np.all(np.isfinite(y)) or largest > LIMITS.max_magnitude:
+        steep = [(abs(math.tan(end.theta)), label, end.angle) for label, end in
+                 (("start", conditions.start), ("end", conditions.end)) if end.angle is not None]
+        why = "a curvature too large for this delta, or positions far larger than delta"
+        if steep and max(steep)[0] * conditions.delta > LIMITS.max_magnitude:
+            slope, label, angle = max(steep)
+            why = f"{label}.angle = {angle!r} degrees, a slope of {slope:.3g}, is too steep for this delta"
+        raise ConditionError(
+            f"the design's control ordinates reach {largest:.3g} m, beyond easement's range of numbers "
+            f"({LIMITS.max_magnitude:g} m): the conditions are ill-conditioned at delta = {conditions.delta:g} m "
+            f"({why}); give values of a real road or railway"
+        )
+    return largest
+
+
 def verify(curve: TransitionCurve, conditions: Conditions, rtol=CONDITION_RTOL) -> None:
     r"""Refuse a designed curve that does not meet each of its end conditions to its relative tolerance.
 
@@ -403,20 +421,7 @@ def verify(curve: TransitionCurve, conditions: Conditions, rtol=CONDITION_RTOL) 
     >>> verify(design(c), c) is None
     True
     """
-    y = curve.ordinates
-    largest = float(np.max(np.abs(y))) if y.size else 0.0
-    if not np.all(np.isfinite(y)) or largest > LIMITS.max_magnitude:
-        steep = [(abs(math.tan(end.theta)), label, end.angle) for label, end in
-                 (("start", conditions.start), ("end", conditions.end)) if end.angle is not None]
-        why = "a curvature too large for this delta, or positions far larger than delta"
-        if steep and max(steep)[0] * conditions.delta > LIMITS.max_magnitude:
-            slope, label, angle = max(steep)
-            why = f"{label}.angle = {angle!r} degrees, a slope of {slope:.3g}, is too steep for this delta"
-        raise ConditionError(
-            f"the design's control ordinates reach {largest:.3g} m, beyond easement's range of numbers "
-            f"({LIMITS.max_magnitude:g} m): the conditions are ill-conditioned at delta = {conditions.delta:g} m "
-            f"({why}); give values of a real road or railway"
-        )
+    largest = _check_ordinates(curve.ordinates, conditions)
     size = np.array([max(conditions.delta, largest)])
     for label, end, x, side in (("start", conditions.start, 0.0, "right"), ("end", conditions.end, curve.delta, "left")):
         if not end.given:
@@ -482,12 +487,7 @@ def design(
     if ordinates is None:
         fixed = closed_form_end(conditions, form, p, knots) if method == "auto" else None
         ordinates = solve_general(conditions, p, knots, fixed)
-    if not np.all(np.isfinite(ordinates)):
-        raise ConditionError(
-            f"the design's control ordinates are not finite at delta = {conditions.delta:g} m: the conditions are "
-            "beyond double precision (an angle too close to 90 degrees, or a curvature too large for this length); "
-            "give values of a real road or railway"
-        )
+    _check_ordinates(np.asarray(ordinates, dtype=float), conditions)  # before the curve's own arithmetic
     curve = TransitionCurve(form=form, degree=p, delta=conditions.delta, knots=knots,
                             ordinates=ordinates, conditions=conditions)
     verify(curve, conditions)

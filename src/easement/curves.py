@@ -25,6 +25,7 @@ from numpy.polynomial import polynomial as _P
 
 from . import analysis
 from .errors import DomainError, EasementError
+from .limits import LIMITS, check_magnitude
 from .kernels import bernstein, bspline, fast, quadrature
 from .values import readonly
 
@@ -98,9 +99,15 @@ class TransitionCurve:
                 f"got shape {ordinates.shape}"
             )
         if not np.all(np.isfinite(ordinates)):
-            raise EasementError(f"ordinates must be finite, got {ordinates.tolist()}")
+            raise EasementError(f"ordinates must be finite, got {ordinates.tolist()[:8]}")
         if not (np.isfinite(self.delta) and self.delta > 0):
             raise EasementError(f"delta = {self.delta!r} m must be a finite number > 0")
+        # Within easement's range of numbers (easement.limits): beyond it the hodograph overflows.
+        check_magnitude("delta", float(self.delta), LIMITS)
+        largest = float(np.max(np.abs(ordinates))) if ordinates.size else 0.0
+        if largest > LIMITS.max_magnitude:
+            raise EasementError(f"ordinates reach {largest:.3g} m, beyond easement's range of numbers "
+                                f"({LIMITS.max_magnitude:g} m)")
         object.__setattr__(self, "delta", float(self.delta))
         object.__setattr__(self, "degree", int(self.degree))
         object.__setattr__(self, "knots", readonly(knots))

@@ -162,7 +162,10 @@ INSUNITS = {
 # What ezdxf's parser raises on a malformed file: DXFStructureError and the other
 # DXFError subclasses, OSError ("not a DXF file"), and plain Python errors from
 # deep inside the tag loader (StopIteration on a file cut short, ValueError, ...).
-_PARSE_ERRORS = (OSError, StopIteration, ValueError, TypeError, LookupError, AttributeError)
+#: What ezdxf raises on a damaged or hostile file besides its own DXFError (found by tests/test_analyze_fuzz.py:
+#: an "inf" group value is an OverflowError, a mutated $DWGCODEPAGE a LookupError, ...).
+_PARSE_ERRORS = (OSError, StopIteration, ValueError, TypeError, LookupError, AttributeError, ArithmeticError,
+                 IndexError, RecursionError, UnicodeError)
 
 
 def require_ezdxf():

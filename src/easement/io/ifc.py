@@ -821,6 +821,7 @@ def _number(values: dict, key: str, where: str) -> float:
     value = values.get(key)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
         raise FormatError(f"{where}: property {key} = {shown(value)} must be a finite number")
+    check_magnitude(f"property {key}", value, LIMITS, FormatError, prefix=f"{where}: ", lower=False)
     return float(value)
 
 
@@ -831,6 +832,8 @@ def _numbers(values: dict, key: str, where: str, most: int) -> np.ndarray:
         raise FormatError(f"{where}: property {key} must be a list of at most {most} numbers, not {size}")
     if not all(isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in value):
         raise FormatError(f"{where}: property {key} must hold finite numbers")
+    for i, v in enumerate(value):  # within easement's range of numbers: 1e308 would overflow the curve's arithmetic
+        check_magnitude(f"property {key}[{i}]", v, LIMITS, FormatError, prefix=f"{where}: ", lower=False)
     return np.array(value, dtype=float)
 
 
@@ -972,6 +975,17 @@ def _load(path, name, limits):
     if name is not None and (not isinstance(name, str) or not name.strip()):
         raise FormatError(f"name = {shown(name)} must be the non-empty name of a transition in the file, or None")
     model, source = _open(path, limits)
+    try:
+        return _load_model(model, source, name, limits)
+    except (AttributeError, TypeError, ValueError, IndexError, KeyError, RuntimeError) as error:
+        if isinstance(error, EasementError):
+            raise
+        # A damaged file whose references point at entities of other types (tests/test_analyze_fuzz.py).
+        raise FormatError(f"{source!r}: the IFC model is not as easement writes it ({type(error).__name__}: "
+                          f"{shown(str(error), 80)})") from None
+
+
+def _load_model(model, source, name, limits):
     found = _transitions(model)
     if not found:
         raise FormatError(f"{source!r} holds no easement transition (no {CURVE_PSET} property set): not written "

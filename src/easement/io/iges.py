@@ -429,7 +429,7 @@ class _Reader:
                 }
             except ValueError:
                 raise self.error(f"Directory Entry {number}: malformed fields {first[:72].rstrip()!r}") from None
-            if int(f2[0]) != entity:
+            if _int(f2[0]) != entity:  # also a second line whose type field is not a number
                 raise self.error(f"Directory Entry {number}: entity type {entity} on its first line, "
                                  f"{f2[0].strip()} on its second")
             entries.append(entry)

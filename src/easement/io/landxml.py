@@ -236,6 +236,8 @@ def _parse_file(path, limits=None) -> tuple[ET.Element, str]:
         root = ET.fromstring(data)
     except ET.ParseError as error:
         raise FormatError(f"{name}: malformed XML: {' '.join(str(error).split())}") from None
+    except LookupError as error:  # an XML declaration naming an unknown encoding (tests/test_analyze_fuzz.py)
+        raise FormatError(f"{name}: malformed XML: {error}; save the file as UTF-8") from None
     tag = root.tag
     if not tag.endswith("LandXML"):
         raise FormatError(f"{name}: the root element is <{tag}>, not <LandXML>: not a LandXML file")

@@ -83,7 +83,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import EasementError, FormatError
-from ..limits import LIMITS, Limits
+from ..limits import LIMITS, Limits, shown
 from ..placement import PlacedCurve
 from .atomic import file_path, write_bytes
 from .files import over_limit, read_bytes
@@ -593,7 +593,7 @@ _OTHER_SPLINES = re.compile(r"\b(B_SPLINE_CURVE|BEZIER_CURVE|UNIFORM_CURVE|QUASI
 
 def _integer(step: _StepFile, where: str, what: str, value) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
-        raise step.error(f"{where}: {what} must be an integer, got {value!r}")
+        raise step.error(f"{where}: {what} must be an integer, got {shown(value)}")
     return value
 
 
@@ -601,8 +601,14 @@ def _number(step: _StepFile, where: str, what: str, value) -> float:
     if isinstance(value, Typed):
         value = value.value
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise step.error(f"{where}: {what} must be a number, got {value!r}")
-    return float(value)
+        raise step.error(f"{where}: {what} must be a number, got {shown(value)}")
+    try:
+        number = float(value)
+    except OverflowError:  # an integer of hundreds of digits (tests/test_analyze_fuzz.py)
+        raise step.error(f"{where}: {what} = {shown(value)} is beyond double precision") from None
+    if not math.isfinite(number):
+        raise step.error(f"{where}: {what} = {shown(value)} must be a finite number")
+    return number
 
 
 def _numbers(step: _StepFile, where: str, what: str, value) -> list[float]:
