@@ -464,6 +464,13 @@ def design(
         :func:`closed_form_end`); ``closed`` raises if they do not apply; ``general`` always
         uses the solver.
 
+    Raises
+    ------
+    ConditionError
+        Also for a design that does not meet its own conditions to
+        :data:`CONDITION_RTOL` (:func:`verify`): an ill-conditioned one is
+        refused, never returned.
+
     >>> from easement.conditions import EndCondition, Conditions
     >>> c = Conditions(500.0, EndCondition.make(y=0, angle=45, radius=-1000), EndCondition.make(y=250, angle=26.56505117707799))
     >>> (design(c).ordinates / 500).round(4).tolist()
