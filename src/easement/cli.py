@@ -104,25 +104,24 @@ def _finite(text: str) -> float:
     return value
 
 
-def _degree(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 1 <= value <= 7:
-        raise argparse.ArgumentTypeError(f"{text!r} must be a whole number from 1 to 7 (3 for CAD programs "
-                                         "limited to cubic splines)")
-    return value
+def _whole(low: int, high: int, meaning: str):
+    """An argparse type: a whole number from ``low`` to ``high``; ``meaning`` says what it is in the message."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{text!r} must be {meaning}")
+        return value
+
+    return parse
 
 
-def _port(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 1 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"{text!r} must be a TCP port from 1 to 65535")
-    return value
+_degree = _whole(1, 7, "a whole number from 1 to 7 (3 for CAD programs limited to cubic splines)")
+_port = _whole(1, 65535, "a TCP port from 1 to 65535")
+_serve_workers = _whole(1, 256, "a number of processes from 1 to 256")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -433,16 +432,6 @@ def _alignment(args) -> int:
             plot.save(figure, target)
     sys.stdout.write(text + "\n")
     return EXIT_VIOLATIONS if args.strict and not checks.passed else EXIT_OK
-
-
-def _serve_workers(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 1 <= value <= 256:
-        raise argparse.ArgumentTypeError(f"{text!r} must be a number of processes from 1 to 256")
-    return value
 
 
 def _is_loopback(host: str) -> bool:

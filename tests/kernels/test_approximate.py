@@ -16,32 +16,21 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import scipy.interpolate as si
-import scipy.optimize as so
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from easement.kernels import approximate as ap
 from easement.kernels import bspline as bs
 
+from ..spline_gap import max_gap
 from . import naive
 
 SETTINGS = settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 def scipy_gap_max(u, p, c, v, q, d, per_span: int = 400):
-    """max |a - b| by scipy: dense samples on every span of the union, each local maximum polished."""
-    a, b = si.BSpline(u, c, p), si.BSpline(v, d, q)
-    breaks = np.unique(np.concatenate([u, v]))
-    best = 0.0
-    for lo, hi in zip(breaks[:-1], breaks[1:]):
-        t = np.linspace(lo, hi, per_span + 1)
-        g = np.abs(a(t) - b(t))
-        best = max(best, float(g.max()))
-        for i in np.flatnonzero((g[1:-1] >= g[:-2]) & (g[1:-1] >= g[2:])) + 1:
-            res = so.minimize_scalar(lambda x: -abs(float(a(x) - b(x))), bounds=(t[i - 1], t[i + 1]),
-                                     method="bounded", options={"xatol": 1e-14})
-            best = max(best, -float(res.fun))
-    return best
+    """max |a - b| by scipy (tests/spline_gap.py): dense samples on every span of the union, peaks polished."""
+    return max_gap(si.BSpline(u, c, p), si.BSpline(v, d, q), per_span + 1, xatol=1e-14)
 
 
 # ------------------------------------------------------------ end derivatives
