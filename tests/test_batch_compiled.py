@@ -12,7 +12,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from easement import batch
+from easement import batch, engine
 from easement.conditions import Conditions
 from easement.construct import design
 from easement.errors import EasementError
@@ -101,7 +101,7 @@ def test_out_arrays_and_many_curves_in_blocks(monkeypatch):
     assert got["z"] is out["z"] and got["curvature"] is out["curvature"]
     assert_close(out["z"], batch.evaluate(curve, x, quantities=("z",), speed=20.0)["z"])
     # More curves than one block of the compiled engine: blocks are stitched in order.
-    monkeypatch.setattr(batch, "_COMPILED_BLOCK", 3)
+    monkeypatch.setattr(engine, "_COMPILED_BLOCK", 3)
     c = example_conditions("e")
     curves = [design(Conditions(c.delta * (1 + 0.01 * i), c.start, c.end)) for i in range(8)]
     _assert_same(*_both(batch.CurveBatch.from_curves(curves), t=np.linspace(0, 1, 101), quantities=ALL, speed=20.0))

@@ -1,0 +1,1183 @@
+r"""The evaluation and analysis engine over many curves of one form, degree and knot vector.
+
+:class:`CurveBatch` holds ``C`` curves that share degree and knots; the functions
+below evaluate y, y', y'', y''', θ, κ, R, dκ/dl and z at many points
+(:func:`evaluate`), integrate arc length and invert it (:func:`lengths`,
+:func:`station`, :func:`x_at_station`, :func:`point_at_station`) and find where
+|z| and |κ| are largest (:func:`max_abs_z`, :func:`max_abs_curvature`,
+:func:`min_abs_radius`, :func:`analyze`).  :mod:`easement.batch` re-exports
+them next to the batch design.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import NamedTuple
+
+import numpy as np
+
+from .curves import TransitionCurve, _speed
+from .errors import DomainError, EasementError
+from .kernels import bspline, compiled, fast
+
+__all__ = [
+    "QUANTITIES",
+    "DEFAULT_CHUNK",
+    "ENGINES",
+    "CurveBatch",
+    "Analysis",
+    "evaluate",
+    "lengths",
+    "station",
+    "x_at_station",
+    "point_at_station",
+    "max_abs_z",
+    "max_abs_curvature",
+    "min_abs_radius",
+    "analyze",
+]
+
+#: Points (times curves) evaluated per chunk: the scratch arrays of one chunk
+#: (about ``(degree + 8) * DEFAULT_CHUNK`` doubles) stay in the L2 cache.
+DEFAULT_CHUNK = 8192
+#: What :func:`evaluate` computes (``dy``, ``d2y``, ``d3y`` are d^j y/dx^j).
+QUANTITIES = ("y", "dy", "d2y", "d3y", "theta", "angle", "curvature", "radius", "curvature_rate", "z")
+#: Evaluation engines of :func:`evaluate`: numpy (the default and the reference) and the optional compiled kernel.
+ENGINES = ("numpy", "numba")
+
+
+def _freeze(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+# =====================================================================
+# Curves that share degree and knots
+# =====================================================================
+@dataclass(frozen=True, eq=False)
+class CurveBatch:
+    """``C`` transition curves of one form, degree and knot vector (their Δ and ordinates vary).
+
+    Parameters
+    ----------
+    form : {'bezier', 'bspline'}
+    degree : int
+    knots : array, shape ``(K,)``
+        Full clamped knot vector on [0, 1], shared by all curves.
+    delta : array, shape ``(C,)``
+        Δ of each curve in metres.
+    ordinates : array, shape ``(C, N + 1)``
+        Bézier or de Boor ordinates in metres, one row per curve.
+
+    The same checks as :class:`~easement.curves.TransitionCurve` apply (the
+    first curve is built as one to check form, degree, knots and shape).
+    """
+
+    form: str
+    degree: int
+    knots: np.ndarray
+    delta: np.ndarray
+    ordinates: np.ndarray
+
+    def __post_init__(self):
+        delta = np.array(self.delta, dtype=float).reshape(-1)
+        ordinates = np.array(self.ordinates, dtype=float)
+        if ordinates.ndim != 2 or ordinates.shape[0] != delta.size or delta.size == 0:
+            raise EasementError(
+                f"ordinates must have shape (C, N + 1) with one row per delta ({delta.size} given), "
+                f"got shape {ordinates.shape}"
+            )
+        first = TransitionCurve(self.form, self.degree, float(delta[0]), self.knots, ordinates[0])
+        bad = ~(np.isfinite(delta) & (delta > 0))
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise EasementError(f"delta[{i}] = {float(delta[i])!r} m must be a finite number > 0")
+        bad = ~np.isfinite(ordinates).all(axis=1)
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise EasementError(f"ordinates[{i}] must be finite, got {ordinates[i].tolist()}")
+        object.__setattr__(self, "degree", first.degree)
+        object.__setattr__(self, "knots", first.knots)
+        object.__setattr__(self, "delta", _freeze(delta))
+        object.__setattr__(self, "ordinates", _freeze(ordinates))
+        self._prepare(None)
+
+    @classmethod
+    def _trusted(cls, form, degree, knots, delta, ordinates, segments=None, centred=None) -> "CurveBatch":
+        """Build from values already checked (a designed batch or TransitionCurves)."""
+        self = object.__new__(cls)
+        for name, value in (("form", form), ("degree", int(degree)), ("knots", knots),
+                            ("delta", np.asarray(delta, dtype=float)), ("ordinates", np.asarray(ordinates, dtype=float))):
+            object.__setattr__(self, name, value)
+        self._prepare(segments)
+        if centred is not None:
+            self._cache[centred.shape[1] - 1] = centred
+        return self
+
+    def _prepare(self, segments) -> None:
+        p = self.degree
+        if self.knots.size == 2 * (p + 1):
+            breaks, transfer = np.array([0.0, 1.0]), None
+        else:
+            eye = np.eye(self.knots.size - p - 1)
+            breaks, transfer = bspline.to_bezier(self.knots, p, eye)  # (S, p + 1, N + 1)
+        object.__setattr__(self, "_breaks", _freeze(breaks))
+        object.__setattr__(self, "_transfer", transfer)
+        object.__setattr__(self, "_segments", segments)
+        object.__setattr__(self, "_cache", {})
+
+    @classmethod
+    def from_curves(cls, curves: Sequence[TransitionCurve]) -> "CurveBatch":
+        """Curves of one form, degree and knot vector as a batch (their Δ may differ)."""
+        curves = list(curves)
+        if not curves or not all(isinstance(c, TransitionCurve) for c in curves):
+            raise EasementError("from_curves needs a non-empty sequence of TransitionCurve objects")
+        c0 = curves[0]
+        for i, c in enumerate(curves):
+            if c.form != c0.form or c.degree != c0.degree or not np.array_equal(c.knots, c0.knots):
+                raise EasementError(
+                    f"curve {i} has form {c.form!r}, degree {c.degree}, knots {c.knots.tolist()}, but curve 0 has "
+                    f"{c0.form!r}, {c0.degree}, {c0.knots.tolist()}; a CurveBatch shares them "
+                    "(pass the sequence to the batch functions directly to have it grouped)"
+                )
+        segments = np.stack([c._by_order[0] for c in curves])
+        return cls._trusted(c0.form, c0.degree, c0.knots, [c.delta for c in curves],
+                            np.stack([c.ordinates for c in curves]), segments)
+
+    def __len__(self) -> int:
+        return int(self.delta.size)
+
+    @property
+    def spans(self) -> int:
+        """Number of polynomial spans (distinct knot intervals)."""
+        return int(self._breaks.size - 1)
+
+    def curve(self, i: int) -> TransitionCurve:
+        """Curve ``i`` as a :class:`~easement.curves.TransitionCurve`."""
+        return TransitionCurve(self.form, self.degree, float(self.delta[i]), self.knots, self.ordinates[i])
+
+    # ------------------------------------------------------------ internals
+    def _span_geometry(self, c0: int, c1: int):
+        """Metres: breaks ``(cb, S + 1)``, widths, midpoints and 2/width of each span of curves c0:c1."""
+        whole = c0 == 0 and c1 == len(self) and len(self) <= 4096
+        if whole and "geometry" in self._cache:
+            return self._cache["geometry"]
+        xb = self.delta[c0:c1, None] * self._breaks[None, :]
+        widths = xb[:, 1:] - xb[:, :-1]
+        mids = 0.5 * (xb[:, :-1] + xb[:, 1:])
+        out = xb, widths, mids, 2.0 / widths
+        if whole:
+            self._cache["geometry"] = tuple(_freeze(a) for a in out)
+        return out
+
+    def _centred(self, c0: int, c1: int, max_order: int) -> np.ndarray:
+        """Centred coefficients ``(cb, R, S, p + 1)`` of d^r y/dx^r, r = 0..max_order, curves c0:c1.
+
+        Kept (read-only) for small batches taken whole, which are evaluated again and again.
+        """
+        whole = c0 == 0 and c1 == len(self) and len(self) <= 4096
+        if whole:
+            for order, coef in self._cache.items():
+                if isinstance(order, int) and order >= max_order:
+                    return coef[:, : max_order + 1]
+        if self._segments is not None:
+            segments = self._segments[c0:c1]
+        elif self._transfer is None:
+            segments = self.ordinates[c0:c1, None, :]
+        else:
+            segments = np.einsum("skn,cn->csk", self._transfer, self.ordinates[c0:c1])
+        _, widths, _, _ = self._span_geometry(c0, c1)
+        coef = fast.centred_derivatives(segments, widths, max(max_order, 3) if whole else max_order)
+        if whole:
+            self._cache[coef.shape[1] - 1] = _freeze(coef)
+            return coef[:, : max_order + 1]
+        return coef
+
+
+class _Grouped(NamedTuple):
+    """Curves already grouped by :func:`_as_groups` (passed on between the functions of one call)."""
+
+    size: int
+    single: bool
+    groups: list
+
+
+def _as_groups(curves):
+    """``(size, single, [(rows, CurveBatch), ...])`` for any of the accepted kinds of ``curves``."""
+    if isinstance(curves, _Grouped):
+        return curves
+    if isinstance(curves, TransitionCurve):
+        batch = CurveBatch._trusted(curves.form, curves.degree, curves.knots, [curves.delta],
+                                    curves.ordinates[None, :], curves._by_order[0][None], curves._centred[None])
+        return _Grouped(1, True, [(slice(0, 1), batch)])
+    if isinstance(curves, CurveBatch):
+        return _Grouped(len(curves), False, [(slice(0, len(curves)), curves)])
+    if callable(getattr(curves, "batches", None)):  # a BatchDesign: its rows grouped by degree and knots
+        return _Grouped(len(curves), False, curves.batches())
+    if isinstance(curves, Sequence) and curves and all(isinstance(c, TransitionCurve) for c in curves):
+        groups: dict[tuple, list[int]] = {}
+        for i, c in enumerate(curves):
+            groups.setdefault((c.form, c.degree, c.knots.tobytes()), []).append(i)
+        out = []
+        for rows in groups.values():
+            idx = np.array(rows)
+            batch = CurveBatch.from_curves([curves[i] for i in rows])
+            out.append((slice(idx[0], idx[-1] + 1) if idx.size == idx[-1] - idx[0] + 1 else idx, batch))
+        return _Grouped(len(curves), False, out)
+    raise EasementError(
+        f"curves = {type(curves).__name__} is not a TransitionCurve, a sequence of them, a CurveBatch or a BatchDesign"
+    )
+
+
+# =====================================================================
+# Evaluation
+# =====================================================================
+def _check_quantities(quantities, speed):
+    if isinstance(quantities, str):
+        quantities = (quantities,)
+    quantities = tuple(quantities)
+    if not quantities:
+        raise EasementError(f"quantities is empty; give some of {', '.join(QUANTITIES)}")
+    for q in quantities:
+        if q not in QUANTITIES:
+            close = difflib.get_close_matches(str(q), QUANTITIES, n=1)
+            hint = f"did you mean {close[0]!r}?" if close else f"valid: {', '.join(QUANTITIES)}"
+            raise EasementError(f"quantity {q!r} is not known; {hint}")
+    if len(set(quantities)) != len(quantities):
+        raise EasementError(f"quantities = {quantities} names a quantity twice")
+    if "z" in quantities:
+        if speed is None:
+            raise EasementError("quantity 'z' needs speed (m/s): z = v³ dκ/dl")
+        speed = _speed(speed)
+    elif speed is not None:
+        speed = _speed(speed)
+    return quantities, speed
+
+
+def _points(curves_size: int, single: bool, x, t):
+    """``(points, is_t, result_shape)``: points ``(P,)`` shared or ``(C, P)`` per curve."""
+    if (x is None) == (t is None):
+        raise EasementError("give either x (abscissae in m) or t (parameters in [0, 1]), not both or neither")
+    name = "x" if t is None else "t"
+    try:
+        pts = np.asarray(x if t is None else t, dtype=float)
+    except (TypeError, ValueError):
+        raise EasementError(f"{name} must be numbers ({'metres' if t is None else 'in [0, 1]'})") from None
+    if single:
+        return pts.reshape(-1), t is not None, pts.shape
+    if pts.ndim == 1:
+        return pts, t is not None, (curves_size, pts.size)
+    if pts.ndim == 2 and pts.shape[0] == curves_size:
+        return pts, t is not None, pts.shape
+    raise EasementError(
+        f"{name} has shape {pts.shape}; give {name} of shape (P,) for every curve or ({curves_size}, P), one row per curve"
+    )
+
+
+def _deltas(size: int, groups) -> np.ndarray:
+    """Δ of every row (NaN for rows outside the groups: failed designs)."""
+    delta = np.full(size, np.nan)
+    for rows, batch in groups:
+        delta[rows] = batch.delta
+    return delta
+
+
+def _check_domain(pts, is_t, groups, single, size):
+    """DomainError (naming the curve) if a point is not finite or lies outside its curve's domain."""
+    name = "t" if is_t else "x"
+    if pts.size == 0:
+        return
+    if single or is_t:  # the usual case in two reductions (NaN fails both comparisons)
+        lo, hi = pts.min(), pts.max()
+        if lo >= 0 and hi <= (1.0 if is_t else groups[0][1].delta[0]) and math.isfinite(hi):
+            return
+    if not np.isfinite(pts).all():
+        raise DomainError(f"{name} must be finite numbers" + ("" if is_t else " in metres"))
+    lo = float(pts.min())
+    if lo < 0:
+        raise DomainError(f"{name} = {lo!r}{'' if is_t else ' m'} is below the start of the domain (0)")
+    if is_t:
+        hi = float(pts.max())
+        if hi > 1.0:
+            raise DomainError(f"t = {hi!r} is outside [0, 1]")
+        return
+    delta = _deltas(size, groups)
+    hi = pts.max(axis=-1)
+    over = hi > delta
+    if np.any(over):
+        i = int(np.argmax(over))
+        value = float(np.broadcast_to(hi, delta.shape)[i])
+        where = "" if single else f" of curve {i}"
+        raise DomainError(f"x = {value!r} m is outside the domain [0, {float(delta[i])!r}] m{where}")
+
+
+def _runs(xs: np.ndarray, interior: np.ndarray):
+    """Runs of points per span: ``[(span, selection), ...]`` (slices if ``xs`` is sorted)."""
+    if interior.size == 0:
+        return [(0, slice(0, xs.size))]
+    if xs.size < 2 or bool((xs[1:] >= xs[:-1]).all()):
+        cuts = np.concatenate([[0], np.searchsorted(xs, interior, side="left"), [xs.size]])
+        return [(s, slice(int(cuts[s]), int(cuts[s + 1]))) for s in range(interior.size + 1) if cuts[s + 1] > cuts[s]]
+    span = np.searchsorted(interior, xs, side="right")
+    return [(s, np.flatnonzero(span == s)) for s in range(interior.size + 1) if np.any(span == s)]
+
+
+class _Scratch:
+    """Chunk-sized work arrays, allocated once per call."""
+
+    def __init__(self, rows: int, width: int, powers: int, chunk: int):
+        self.derivs = np.empty(rows * chunk)
+        self.powers = np.empty((powers, width))
+        self.powers[0] = 1.0  # v**0; the other rows are filled per run
+        self.w, self.s, self.a, self.b = (np.empty(chunk) for _ in range(4))
+
+    def take(self, name: str, shape) -> np.ndarray:
+        return getattr(self, name)[: math.prod(shape)].reshape(shape)
+
+
+def _derivatives_shared(coef_s, orders_count, xs, runs, mids, inv, scratch, nb):
+    """Derivative block ``(R, nb, m)`` for points shared by the ``nb`` curves (one matrix product per run)."""
+    m = xs.size
+    d = scratch.take("derivs", (orders_count * nb, m))
+    for s, sel in runs:
+        powers = _powers(xs[sel], mids[s], inv[s], scratch, coef_s.shape[-1])
+        if isinstance(sel, slice):
+            fast.evaluate_shared(coef_s[s], powers, d[:, sel])
+        else:
+            d[:, sel] = coef_s[s] @ powers
+    return d.reshape(orders_count, nb, m)
+
+
+def _powers(part, mid, inv, scratch, count):
+    """Powers ``(count, k)`` of v = (x − x_m)·(2/w) in the scratch rows (row 0 holds the ones)."""
+    k = part.size
+    powers = scratch.powers[:count, :k]
+    if count > 1:
+        np.subtract(part, mid, out=powers[1])
+        powers[1] *= inv
+        for j in range(2, count):
+            np.multiply(powers[j - 1], powers[1], out=powers[j])
+    return powers
+
+
+def _derivatives_each(coef, count, pts, is_t, batch, c0, c1, scratch):
+    """Derivative block ``(count, nb, m)`` for points that differ per curve (Horner, coefficients per point).
+
+    ``coef`` ``(nb, count, S, d + 1)`` holds one polynomial per row of the block.
+    """
+    nb, m = pts.shape
+    s_count = batch.spans
+    if is_t:
+        tb = batch._breaks
+        span = np.zeros(pts.shape, dtype=np.intp)
+        for k in range(1, s_count):
+            span += pts >= tb[k]
+        mids = np.broadcast_to(0.5 * (tb[:-1] + tb[1:]), (nb, s_count))
+        inv = np.broadcast_to(2.0 / np.diff(tb), (nb, s_count))
+    else:
+        xb, _, mids, inv = batch._span_geometry(c0, c1)
+        span = np.zeros(pts.shape, dtype=np.intp)
+        for k in range(1, s_count):
+            span += pts >= xb[:, k : k + 1]
+    if s_count == 1:
+        v = (pts - mids[:, :1]) * inv[:, :1]
+    else:
+        v = (pts - np.take_along_axis(mids, span, 1)) * np.take_along_axis(inv, span, 1)
+    d = scratch.take("derivs", (count, nb, m))
+    for i in range(count):
+        c = coef[:, i]  # (nb, S, p + 1)
+        if s_count == 1:
+            rows = np.moveaxis(c[:, 0, :, None], 1, 0)  # (p + 1, nb, 1)
+        else:
+            rows = np.stack([np.take_along_axis(c[:, :, j], span, 1) for j in range(c.shape[-1])])
+        fast.horner_rows(rows, v, d[i])
+    return d
+
+
+def _geometry(d, orders, quantities, v3, dests, scratch):
+    """Fill ``dests[q]`` (each ``(nb, m)``) from the derivative block ``d`` (one row per entry of ``orders``).
+
+    ``orders`` may end in ``"z"``: then row 3 holds v³·y‴ and that row 3·v³·y″, so that
+    z = v³ (y‴ w − 3 y′ y″²) / w³ costs two products fewer.
+    """
+    shape = d.shape[1:]
+    at = {r: d[i] for i, r in enumerate(orders)}
+    if "z" in at:
+        w, s = scratch.take("w", shape), scratch.take("s", shape)
+        fast.slope_factor_into(at[1], w, s)
+        if "curvature" in quantities:
+            fast.curvature_into(at[2], s, dests["curvature"])
+        if "radius" in quantities:
+            dest = dests["radius"]
+            fast.curvature_into(at[2], s, dest)
+            flat = dest == 0
+            with np.errstate(divide="ignore", over="ignore"):
+                np.divide(1.0, dest, out=dest)
+            dest[flat] = np.inf
+        for q in quantities:
+            if q in ("y", "dy", "d2y"):
+                np.copyto(dests[q], at[("y", "dy", "d2y").index(q)])
+            elif q in ("theta", "angle"):
+                np.arctan(at[1], out=dests[q])
+                if q == "angle":
+                    np.degrees(dests[q], out=dests[q])
+        z, tmp = dests["z"], scratch.take("b", shape)
+        np.multiply(at[3], w, out=z)
+        np.multiply(at[1], at[2], out=tmp)
+        tmp *= at["z"]
+        z -= tmp
+        np.multiply(s, s, out=tmp)
+        z /= tmp
+        return
+    w = s = rate = None
+    if any(q in ("curvature", "radius", "curvature_rate", "z") for q in quantities):
+        w, s = scratch.take("w", shape), scratch.take("s", shape)
+        fast.slope_factor_into(at[1], w, s)
+    for q in quantities:
+        dest = dests[q]
+        if q in ("y", "dy", "d2y", "d3y"):
+            order = ("y", "dy", "d2y", "d3y").index(q)
+            if dest is not at[order]:
+                np.copyto(dest, at[order])
+        elif q in ("theta", "angle"):
+            np.arctan(at[1], out=dest)
+            if q == "angle":
+                np.degrees(dest, out=dest)
+        elif q in ("curvature", "radius"):
+            fast.curvature_into(at[2], s, dest)
+            if q == "radius":
+                flat = dest == 0
+                with np.errstate(divide="ignore", over="ignore"):
+                    np.divide(1.0, dest, out=dest)
+                dest[flat] = np.inf
+        else:
+            if rate is None:
+                rate, tmp = scratch.take("a", shape), scratch.take("b", shape)
+                fast.rate_numerator_into(at[1], at[2], at[3], w, tmp, rate)
+                np.multiply(s, s, out=tmp)  # (1 + y'²)³
+                rate /= tmp
+            if q == "curvature_rate":
+                np.copyto(dest, rate)
+            else:
+                np.multiply(rate, v3, out=dest)
+
+
+def _evaluate_group(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, chunk):
+    """Evaluate one group into ``outs[q][rows]`` (``rows`` a slice or indices into the output's first axis)."""
+    cg = len(batch)
+    n_pts = pts.shape[-1]
+    orders = sorted({r for q in quantities for r in compiled.QUANTITY_ORDERS[q]})
+    p = batch.degree
+    top = p - orders[0]  # highest power with a non-zero coefficient
+    shared = pts.ndim == 1 and (is_t or cg == 1)
+    if n_pts >= chunk:
+        nb, m = 1, chunk
+    else:
+        nb, m = max(1, chunk // max(n_pts, 1)), n_pts
+    nb = min(nb, cg)
+    direct = isinstance(rows, slice)
+    temps = {} if direct else {q: np.empty(nb * m) for q in quantities}
+    if shared:
+        if is_t:
+            brk = batch._breaks
+            mids_t, inv_t = 0.5 * (brk[:-1] + brk[1:]), 2.0 / np.diff(brk)
+        else:
+            xb, _, mids_x, inv_x = batch._span_geometry(0, 1)
+            brk, mids_t, inv_t = xb[0], mids_x[0], inv_x[0]
+        interior = brk[1:-1]
+    single_q = len(quantities) == 1 and quantities[0] in ("y", "dy", "d2y", "d3y") and direct
+    fold = v3 is not None and "z" in quantities and not {"curvature_rate", "d3y"} & set(quantities)
+    keys = orders + ["z"] if fold else orders
+    scratch = _Scratch(len(keys), m, top + 1, max(nb * m, 1))
+    for c0 in range(0, cg, nb):
+        c1 = min(c0 + nb, cg)
+        coef = batch._centred(c0, c1, orders[-1])[..., : top + 1]  # (cb, R, S, top + 1)
+        cb = c1 - c0
+        coef = coef[:, orders]
+        if fold:  # rows v³·y‴ and 3·v³·y″ (see _geometry)
+            i2, i3 = orders.index(2), orders.index(3)
+            coef = np.concatenate([coef[:, :i3], v3 * coef[:, i3 : i3 + 1], coef[:, i3 + 1 :],
+                                   (3.0 * v3) * coef[:, i2 : i2 + 1]], axis=1)
+        if shared:
+            coef_s = np.ascontiguousarray(coef.transpose(2, 1, 0, 3)).reshape(batch.spans, len(keys) * cb, top + 1)
+        for p0 in range(0, n_pts, m):
+            p1 = min(p0 + m, n_pts)
+            mm = p1 - p0
+            if direct:
+                dests = {q: outs[q][rows.start + c0 : rows.start + c1, p0:p1] for q in quantities}
+            else:
+                dests = {q: temps[q][: cb * mm].reshape(cb, mm) for q in quantities}
+            if shared:
+                xs = pts[p0:p1]
+                runs = _runs(xs, interior)
+                if single_q and cb * mm <= scratch.derivs.size:
+                    d = dests[quantities[0]]
+                    for s, sel in runs:
+                        powers = _powers(xs[sel], mids_t[s], inv_t[s], scratch, top + 1)
+                        if isinstance(sel, slice):
+                            fast.evaluate_shared(coef_s[s], powers, d[:, sel])
+                        else:
+                            d[:, sel] = coef_s[s] @ powers
+                    continue
+                d = _derivatives_shared(coef_s, len(keys), xs, runs, mids_t, inv_t, scratch, cb)
+            else:
+                block = pts[c0:c1, p0:p1] if pts.ndim == 2 else np.broadcast_to(pts[p0:p1], (cb, mm))
+                d = _derivatives_each(coef, len(keys), block, is_t, batch, c0, c1, scratch)
+            _geometry(d, keys, quantities, v3, dests, scratch)
+            if not direct:
+                target = rows[c0:c1]
+                for q in quantities:
+                    outs[q][target, p0:p1] = dests[q]
+
+
+#: Curves per block of the compiled engine (their coefficients are a few kB each).
+_COMPILED_BLOCK = 4096
+
+
+def _evaluate_compiled(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, whole):
+    """Evaluate one group with the compiled kernel into ``outs[q][rows]`` (through ``whole``, the
+    ``(Q, C, P)`` block of the outputs, where it is one)."""
+    cg = len(batch)
+    names = list(quantities)
+    for c0 in range(0, cg, _COMPILED_BLOCK):
+        c1 = min(c0 + _COMPILED_BLOCK, cg)
+        cb = c1 - c0
+        coef = batch._centred(c0, c1, min(3, batch.degree))
+        if is_t:
+            brk = batch._breaks
+            breaks = np.broadcast_to(brk, (cb, brk.size))
+            mids = np.broadcast_to(0.5 * (brk[:-1] + brk[1:]), (cb, brk.size - 1))
+            inv = np.broadcast_to(2.0 / np.diff(brk), (cb, brk.size - 1))
+        else:
+            breaks, _, mids, inv = batch._span_geometry(c0, c1)
+        block_pts = pts[None, :] if pts.ndim == 1 else pts[c0:c1]
+        target = None
+        if whole is not None and isinstance(rows, slice):
+            target = whole[:, rows.start + c0 : rows.start + c1, :]
+        if target is None:
+            tmp = np.empty((len(names), cb, block_pts.shape[-1]))
+            compiled.evaluate_into(coef, breaks, mids, inv, block_pts, names, 0.0 if v3 is None else v3, tmp)
+            where = rows[c0:c1] if not isinstance(rows, slice) else slice(rows.start + c0, rows.start + c1)
+            for i, q in enumerate(names):
+                outs[q][where] = tmp[i]
+        else:
+            compiled.evaluate_into(coef, breaks, mids, inv, block_pts, names, 0.0 if v3 is None else v3, target)
+
+
+def _outputs(quantities, shape, out, single, block: bool = False):
+    """``(outs, results, whole)``: output arrays ``(C, P)`` for each quantity (the caller's ``out`` arrays
+    where given, else new ones), the same in the result's shape, and — with ``block`` and no ``out`` —
+    the ``(Q, C, P)`` block whose rows the new arrays are (which the compiled engine writes in one call),
+    else None."""
+    flat_shape = (1, int(np.prod(shape))) if single else shape
+    outs, results = {}, {}
+    if block and not out:
+        whole = np.empty((len(quantities),) + tuple(flat_shape))
+        for i, q in enumerate(quantities):
+            outs[q] = whole[i]
+            results[q] = whole[i].reshape(shape)
+        return outs, results, whole
+    out = {} if out is None else out
+    if not isinstance(out, Mapping):
+        raise EasementError("out must be a mapping of quantity name -> array")
+    for name in out:
+        if name not in quantities:
+            raise EasementError(f"out has an array for {name!r}, which is not among the quantities {quantities}")
+    for q in quantities:
+        if q in out:
+            a = out[q]
+            if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == tuple(shape)
+                    and a.flags.writeable and a.flags.c_contiguous):
+                raise EasementError(
+                    f"out[{q!r}] must be a writeable C-contiguous float64 array of shape {tuple(shape)}, got "
+                    + (f"{a.dtype} {a.shape}" if isinstance(a, np.ndarray) else type(a).__name__)
+                )
+            results[q] = a
+        else:
+            results[q] = np.empty(shape)
+        outs[q] = results[q].reshape(flat_shape)
+    return outs, results, None
+
+
+def evaluate(curves, x=None, *, t=None, quantities=("y",), speed: float | None = None, out=None,
+             chunk: int = DEFAULT_CHUNK, engine: str = "numpy") -> dict[str, np.ndarray]:
+    r"""Evaluate quantities of many curves at many points in one call.
+
+    Parameters
+    ----------
+    curves : TransitionCurve, sequence of TransitionCurve, CurveBatch or BatchDesign
+    x : array, optional
+        Abscissae in metres: shape ``(P,)`` (the same for every curve; each
+        must lie in [0, Δ] of every curve) or ``(C, P)`` (one row per curve).
+        For a single curve, any shape.
+    t : array, optional
+        Parameters t = x/Δ in [0, 1] instead of ``x``, shape ``(P,)`` or ``(C, P)``.
+    quantities : sequence of str
+        Any of :data:`QUANTITIES`: ``y`` (m), ``dy``, ``d2y``, ``d3y``
+        (:math:`d^jy/dx^j`, m^(1-j)), ``theta`` (rad), ``angle`` (degrees),
+        ``curvature`` (1/m), ``radius`` (m, ``inf`` where κ = 0),
+        ``curvature_rate`` (dκ/dl, 1/m², Eq. 16) and ``z`` (m/s³, needs ``speed``).
+    speed : float, optional
+        v in m/s, for ``z`` = v³ dκ/dl.
+    out : mapping of quantity → array, optional
+        Arrays to write into (float64, C-contiguous, of the result's shape); no
+        new output array is allocated for them.
+    chunk : int
+        Points × curves per chunk; the work arrays hold about
+        ``(degree + 8) * chunk`` doubles whatever the input size.
+    engine : {'numpy', 'numba'}
+        ``'numpy'`` (default, the reference) evaluates in passes over chunks;
+        ``'numba'`` runs the compiled one-pass kernel of
+        :mod:`easement.kernels.compiled` (optional extra ``fast``), which agrees
+        with it to 1e-12 relative and needs no work arrays at all.
+
+    Returns
+    -------
+    dict of quantity → array
+        Shape ``(C, P)`` (``x.shape`` for a single curve).  Rows of a
+        :class:`BatchDesign` that failed are NaN.
+
+    Notes
+    -----
+    At an interior knot the span to the right is used (the left one at x = Δ),
+    as in :class:`~easement.curves.TransitionCurve`.  Each span is evaluated in
+    its centred monomial form (:mod:`easement.kernels.fast`): powers of
+    :math:`v = (x - x_m)/h` once per chunk, then one matrix product gives every
+    derivative of every curve that shares the points.
+    """
+    if int(chunk) != chunk or chunk < 1:
+        raise EasementError(f"chunk = {chunk!r} must be a whole number >= 1")
+    if engine not in ENGINES:
+        raise EasementError(f"engine = {engine!r} is not known; valid engines: {', '.join(map(repr, ENGINES))}")
+    if engine == "numba" and not compiled.available():
+        raise EasementError("engine = 'numba' needs numba, which is not installed: pip install 'easement[fast]'")
+    quantities, v = _check_quantities(quantities, speed)
+    size, single, groups = _as_groups(curves)
+    pts, is_t, shape = _points(size, single, x, t)
+    _check_domain(pts, is_t, groups, single, size)
+    outs, results, whole = _outputs(quantities, shape, out, single, block=engine == "numba")
+    v3 = None if v is None else v**3
+    covered = np.zeros(size, dtype=bool)
+    for rows, batch in groups:
+        group_pts = pts if pts.ndim == 1 else pts[rows]
+        if pts.shape[-1] and engine == "numba":
+            _evaluate_compiled(batch, group_pts, is_t, quantities, v3, outs, rows, whole)
+        elif pts.shape[-1]:
+            _evaluate_group(batch, group_pts, is_t, quantities, v3, outs, rows, int(chunk))
+        covered[rows] = True
+    if not covered.all():
+        for q in quantities:
+            outs[q][~covered] = np.nan
+    return results
+
+
+def _per_row(values: np.ndarray, single: bool):
+    """A ``(C,)`` result, or a float for a single curve."""
+    return float(values[0]) if single else values
+
+
+# =====================================================================
+# Arc length and stationing
+# =====================================================================
+#: Gauss–Legendre nodes per panel for arc length (see docs/performance.md for the error).
+LENGTH_NODES = 16
+
+
+@lru_cache(maxsize=256)
+def _panel_rule(panels: int, nodes: int, degree: int):
+    """Powers ``(degree + 1, panels * nodes)`` of the nodes (span-local v) and the weights of the
+    ``nodes``-point Gauss–Legendre rule on ``panels`` equal panels of [−1, 1] (cached, read-only)."""
+    g, w = fast.gauss_legendre_centred(nodes)
+    v = (-1.0 + (2.0 * np.arange(panels)[:, None] + 1.0 + g[None, :]) / panels).reshape(-1)
+    powers = fast.powers_into(v, np.empty((degree + 1, v.size)))
+    weights = np.tile(w, panels) / panels
+    return _freeze(powers), _freeze(weights)
+
+
+def _panel_integrals(slope: np.ndarray, half: np.ndarray, panels: int, nodes: int) -> np.ndarray:
+    r""":math:`\int \sqrt{1 + y'^2}\,dx` over each of ``panels`` equal panels of each span.
+
+    ``slope`` ``(n, S, p)`` holds the centred coefficients of y' per span,
+    ``half`` ``(n, S)`` the half-widths (m).  Returns ``(n, S, panels)`` metres.
+    """
+    n, s_count, p = slope.shape
+    powers, w = _panel_rule(panels, nodes, p - 1)
+    d1 = slope.reshape(n * s_count, p) @ powers
+    np.multiply(d1, d1, out=d1)
+    d1 += 1.0
+    np.sqrt(d1, out=d1)
+    d1 *= w
+    per_panel = d1.reshape(n, s_count, panels, nodes).sum(axis=-1)
+    return per_panel * half[:, :, None]
+
+
+def _converged_panels(slope, half, rtol: float, nodes: int, max_panels: int = 4096):
+    """Per-panel integrals ``(n, S, K)`` with K doubled until the rule on K and 2K panels agree to ``rtol``.
+
+    Every curve's total changes by at most ``rtol`` relative from K to 2K panels;
+    the finer integrals (2K panels) are returned.
+    """
+    panels = 1
+    coarse = _panel_integrals(slope, half, panels, nodes)
+    while True:
+        fine = _panel_integrals(slope, half, 2 * panels, nodes)
+        total = fine.sum(axis=(1, 2))
+        change = np.abs(total - coarse.sum(axis=(1, 2)))
+        if np.all(change <= rtol * total) or 2 * panels >= max_panels:
+            return fine
+        panels *= 2
+        coarse = fine
+
+
+def lengths(curves, rtol: float = 1e-14, nodes: int = LENGTH_NODES, chunk: int = DEFAULT_CHUNK):
+    r"""Arc lengths :math:`\int_0^\Delta \sqrt{1 + y'^2}\,dx` in metres, shape ``(C,)`` (a float for one curve).
+
+    Gauss–Legendre with ``nodes`` nodes (cached) on equal panels of each span,
+    the panels doubled until two successive totals agree to ``rtol`` relative;
+    NaN for failed rows of a :class:`BatchDesign`.
+    """
+    size, single, groups = _as_groups(curves)
+    out = np.full(size, np.nan)
+    for rows, batch in groups:
+        p = batch.degree
+        step = max(1, chunk // max(1, batch.spans * nodes * 4))
+        values = np.empty(len(batch))
+        for c0 in range(0, len(batch), step):
+            c1 = min(c0 + step, len(batch))
+            slope = batch._centred(c0, c1, 1)[:, 1, :, :p]
+            _, widths, _, _ = batch._span_geometry(c0, c1)
+            values[c0:c1] = _converged_panels(slope, 0.5 * widths, rtol, nodes).sum(axis=(1, 2))
+        out[rows] = values
+    return _per_row(out, single)
+
+
+class _Table(NamedTuple):
+    """Arc-length table of a block of curves: panel edges in x (m) and in s (m), per curve."""
+
+    x: np.ndarray  # (cb, E) panel edges, E = S * K + 1
+    s: np.ndarray  # (cb, E) arc length at the edges
+    f: np.ndarray  # (cb, E) ds/dx = sqrt(1 + y'^2) at the edges
+    panels: int  # K, panels per span
+    slope: np.ndarray  # (cb, S, p) centred coefficients of y'
+    mids: np.ndarray  # (cb, S)
+    inv: np.ndarray  # (cb, S) 2 / width
+    bound: np.ndarray  # (cb, S) upper bound of |y''| on each span
+
+
+def _table(batch: CurveBatch, c0: int, c1: int, nodes: int) -> _Table:
+    """Panels on which the ``nodes``-point rule meets 1e-14 relative, with cumulative lengths."""
+    p = batch.degree
+    coef = batch._centred(c0, c1, 2)
+    slope, second = coef[:, 1, :, :p], coef[:, 2, :, : max(p - 1, 1)]
+    xb, widths, mids, inv = batch._span_geometry(c0, c1)
+    half = 0.5 * widths
+    panels = 4
+    while True:
+        low = _panel_integrals(slope, half, panels, nodes)
+        high = _panel_integrals(slope, half, panels, 2 * nodes)
+        if np.all(np.abs(low - high) <= 1e-14 * high) or panels >= 1024:
+            break
+        panels *= 2
+    cb, s_count = half.shape
+    edges_v = -1.0 + 2.0 * np.arange(panels + 1) / panels
+    x = mids[:, :, None] + half[:, :, None] * edges_v[None, None, :]  # (cb, S, K + 1)
+    x[:, :, 0], x[:, :, -1] = xb[:, :-1], xb[:, 1:]
+    x_edges = np.concatenate([x[:, :, :-1].reshape(cb, -1), xb[:, -1:]], axis=1)
+    s_edges = np.concatenate([np.zeros((cb, 1)), np.cumsum(high.reshape(cb, -1), axis=1)], axis=1)
+    powers = fast.powers_into(edges_v, np.empty((p, edges_v.size)))
+    d1 = (slope.reshape(cb * s_count, p) @ powers).reshape(cb, s_count, panels + 1)
+    f = np.sqrt(1.0 + d1 * d1)
+    f_edges = np.concatenate([f[:, :, :-1].reshape(cb, -1), f[:, -1:, -1]], axis=1)
+    bound = np.abs(second).sum(axis=-1)
+    return _Table(x_edges, s_edges, f_edges, panels, slope, mids, inv, bound)
+
+
+def _slope_at(table: _Table, row, span, xs) -> np.ndarray:
+    """y' at abscissae ``xs`` ``(M, …)`` of curve rows ``row`` and spans ``span`` ``(M,)`` (Horner)."""
+    extra = (1,) * (xs.ndim - 1)
+    if table.slope.shape[0] == 1 and table.slope.shape[1] == 1:
+        coef = table.slope[0, 0].reshape((-1, 1) + extra)
+        v = (xs - table.mids[0, 0]) * table.inv[0, 0]
+    else:
+        coef = np.moveaxis(table.slope[row, span], -1, 0).reshape((table.slope.shape[-1], -1) + extra)
+        v = (xs - table.mids[row, span].reshape((-1,) + extra)) * table.inv[row, span].reshape((-1,) + extra)
+    return fast.horner_rows(coef, v, np.empty(v.shape))
+
+
+def _arc_from_edge(table: _Table, row, span, a, x, nodes: int) -> np.ndarray:
+    r""":math:`\int_a^x \sqrt{1 + y'^2}` for each point (``nodes``-point Gauss–Legendre on [a, x])."""
+    g, w = fast.gauss_legendre_centred(nodes)
+    half = 0.5 * (x - a)
+    xs = (a + half)[:, None] + half[:, None] * g[None, :]
+    d1 = _slope_at(table, row, span, xs)
+    np.multiply(d1, d1, out=d1)
+    d1 += 1.0
+    np.sqrt(d1, out=d1)
+    return half * (d1 @ w)
+
+
+def _locate(table: _Table, row, values, edges) -> np.ndarray:
+    """Panel index k (``edges[row, k] <= value < edges[row, k + 1]``) of each value, per row."""
+    count = edges.shape[1] - 1
+    if edges.shape[0] == 1:
+        k = np.searchsorted(edges[0], values, side="right") - 1
+        return np.clip(k, 0, count - 1)
+    scale = 2.0 * float(np.max(np.abs(edges[:, -1]))) + 1.0
+    flat = (edges + scale * np.arange(edges.shape[0])[:, None]).reshape(-1)
+    k = np.searchsorted(flat, values + scale * row, side="right") - 1 - row * (count + 1)
+    k = np.clip(k, 0, count - 1)
+    k -= (values < edges[row, k]) & (k > 0)  # the offsets round; fix with exact comparisons
+    k += (values >= edges[row, np.minimum(k + 1, count)]) & (k < count - 1)
+    return k
+
+
+def _stations_of(table: _Table, row, x, nodes: int) -> np.ndarray:
+    k = _locate(table, row, x, table.x)
+    a = table.x[row, k]
+    return table.s[row, k] + _arc_from_edge(table, row, k // table.panels, a, x, nodes)
+
+
+def _invert(table: _Table, row, targets, xtol: float, nodes: int, max_iter: int = 100) -> np.ndarray:
+    """Abscissae with arc length ``targets`` (per point row ``row``): bracketed Newton, to ``xtol`` m."""
+    k = _locate(table, row, targets, table.s)
+    span = k // table.panels
+    edge = table.x[row, k]
+    lo, hi = edge.copy(), table.x[row, k + 1]
+    s_lo, s_hi = table.s[row, k], table.s[row, k + 1]
+    f_lo, f_hi = table.f[row, k], table.f[row, k + 1]
+    # Cubic Hermite interpolation of the inverse x(s) on the panel: dx/ds = 1/f at both edges.
+    h = s_hi - s_lo
+    tau = np.divide(targets - s_lo, h, out=np.zeros_like(h), where=h > 0)
+    t2, t3 = tau * tau, tau * tau * tau
+    x = ((2 * t3 - 3 * t2 + 1) * lo + (t3 - 2 * t2 + tau) * h / f_lo
+         + (-2 * t3 + 3 * t2) * hi + (t3 - t2) * h / f_hi)
+    x = np.clip(x, lo, hi)
+    bound = table.bound[row, span]
+    active = np.arange(targets.size)
+    for _ in range(max_iter):
+        if active.size == 0:
+            break
+        xa, ra, sa = x[active], row[active] if np.ndim(row) else row, span[active]
+        g = s_lo[active] + _arc_from_edge(table, ra, sa, edge[active], xa, nodes) - targets[active]
+        d1 = _slope_at(table, ra, sa, xa)
+        step = g / np.sqrt(1.0 + d1 * d1)
+        below = g < 0
+        lo[active] = np.where(below, xa, lo[active])
+        hi[active] = np.where(below, hi[active], xa)
+        new = xa - step
+        outside = (new < lo[active]) | (new > hi[active])
+        new = np.where(outside, 0.5 * (lo[active] + hi[active]), new)
+        x[active] = new
+        # Newton's error after a step of size d is at most (max|f'| / 2 min f)(d + e)² <= 2 max|y''| d².
+        done = ((np.abs(step) <= xtol) & (2.0 * bound[active] * step * step <= xtol) & ~outside) | \
+               (hi[active] - lo[active] <= xtol)
+        active = active[~done]
+    return x
+
+
+def _station_groups(curves, values, name):
+    size, single, groups = _as_groups(curves)
+    try:
+        pts = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise EasementError(f"{name} must be numbers in metres") from None
+    shape = pts.shape if single else None
+    if single:
+        pts = pts.reshape(1, -1)
+    elif pts.ndim == 1:
+        pts = np.broadcast_to(pts, (size, pts.size))
+        shape = pts.shape
+    elif pts.ndim == 2 and pts.shape[0] == size:
+        shape = pts.shape
+    else:
+        raise EasementError(f"{name} has shape {pts.shape}; give shape (P,) for every curve or ({size}, P)")
+    if not np.isfinite(pts).all():
+        raise DomainError(f"{name} must be finite numbers in metres")
+    return size, single, groups, pts, shape
+
+
+def station(curves, x, nodes: int = 8, chunk: int = DEFAULT_CHUNK):
+    """Arc length (m) from the start to abscissae ``x`` (m); shapes as in :func:`evaluate` with ``x``."""
+    size, single, groups, pts, shape = _station_groups(curves, x, "x")
+    _check_domain(pts[0] if single else pts, False, groups, single, size)
+    out = np.full(pts.shape, np.nan)
+    for rows, batch in groups:
+        _by_blocks(batch, rows, pts, out, chunk, nodes, lambda table, r, v: _stations_of(table, r, v, nodes))
+    return out.reshape(shape)[()] if single else out
+
+
+def _by_blocks(batch, rows, pts, out, chunk, nodes, work):
+    """Apply ``work(table, row, values)`` over blocks of curves and chunks of their points."""
+    group = pts[rows]
+    n_pts = group.shape[1]
+    step = max(1, chunk // max(n_pts, 1))
+    target_rows = np.arange(out.shape[0])[rows]
+    for c0 in range(0, len(batch), step):
+        c1 = min(c0 + step, len(batch))
+        table = _table(batch, c0, c1, nodes)
+        block = group[c0:c1]
+        row = np.repeat(np.arange(c1 - c0), n_pts)
+        flat = block.reshape(-1)
+        result = np.empty(flat.size)
+        for p0 in range(0, flat.size, chunk):
+            p1 = min(p0 + chunk, flat.size)
+            result[p0:p1] = work(table, row[p0:p1], flat[p0:p1])
+        out[target_rows[c0:c1]] = result.reshape(block.shape)
+
+
+def x_at_station(curves, stations, xtol: float = 1e-9, nodes: int = 8, chunk: int = DEFAULT_CHUNK):
+    r"""Abscissae (m) at arc lengths ``stations`` (m) from the start: the inverse of :func:`station`.
+
+    Parameters
+    ----------
+    curves : TransitionCurve, sequence, CurveBatch or BatchDesign
+    stations : array
+        Shape ``(P,)`` (every curve) or ``(C, P)``; for a single curve any shape.
+        Each must lie in [0, length] of its curve.
+    xtol : float
+        Accuracy in metres of the abscissae (the arc length itself is known to
+        about 1e-14 relative).
+    nodes : int
+        Gauss–Legendre nodes for the arc length from a panel edge.
+
+    Notes
+    -----
+    A table of panel edges (arc length by Gauss–Legendre on panels on which
+    ``nodes`` and ``2 * nodes`` nodes agree to 1e-14) brackets each station;
+    cubic Hermite interpolation of x(s) in the bracket starts a Newton iteration
+    :math:`x \leftarrow x - (s(x) - s^*)/\sqrt{1 + y'^2}` that falls back to
+    bisection whenever a step would leave the bracket.  It stops when the step
+    is below ``xtol`` and Newton's error bound :math:`2 \max|y''|\, d^2` for a
+    step of size d is too.
+    """
+    if not (np.isfinite(xtol) and xtol > 0):
+        raise EasementError(f"xtol = {xtol!r} m must be a finite number > 0")
+    size, single, groups, pts, shape = _station_groups(curves, stations, "station")
+    total = np.atleast_1d(lengths(curves))
+    over = pts > total[:, None] * (1.0 + 4 * np.finfo(float).eps)
+    under = pts < 0
+    if np.any(over | under):
+        i, j = np.argwhere(over | under)[0]
+        where = "" if single else f" of curve {i}"
+        raise DomainError(f"station = {float(pts[i, j])!r} m is outside the curve's length [0, {float(total[i])!r}] m{where}")
+    out = np.full(pts.shape, np.nan)
+    for rows, batch in groups:
+        def work(table, row, values):
+            return _invert(table, row, np.minimum(values, table.s[row, -1]), xtol, nodes)
+        _by_blocks(batch, rows, pts, out, chunk, nodes, work)
+    return out.reshape(shape)[()] if single else out
+
+
+def point_at_station(curves, stations, xtol: float = 1e-9, nodes: int = 8, chunk: int = DEFAULT_CHUNK):
+    """Points ``(…, 2)`` (x, y in metres) at arc lengths ``stations`` (m) from the start."""
+    x = np.asarray(x_at_station(curves, stations, xtol, nodes, chunk))
+    size, single, groups = _as_groups(curves)
+    if single:
+        y = evaluate(curves, x, quantities=("y",), chunk=chunk)["y"]
+    else:
+        y = np.full(x.shape, np.nan)
+        ok = ~np.isnan(x).any(axis=1)
+        y_ok = evaluate(curves, np.where(np.isnan(x), 0.0, x), quantities=("y",), chunk=chunk)["y"]
+        y[ok] = y_ok[ok]
+    return np.stack([x, y], axis=-1)
+
+
+# =====================================================================
+# Where |z| and |κ| are largest
+# =====================================================================
+def _shape_values(name: str, d1, d2, d3, v3):
+    """κ or z (Eq. 16) from derivative arrays."""
+    w = 1.0 + d1 * d1
+    if name == "curvature":
+        return d2 / (w * np.sqrt(w))
+    return v3 * ((d3 * w - 3.0 * d1 * d2 * d2) / (w * w * w))
+
+
+@lru_cache(maxsize=32)
+def _sample_grid(degree: int):
+    """``16 · degree + 1`` evenly spaced points of [−1, 1] and their powers (cached, read-only)."""
+    grid = np.linspace(-1.0, 1.0, 16 * max(degree, 1) + 1)
+    return _freeze(grid), _freeze(fast.powers_into(grid, np.empty((max(degree, 1), grid.size))))
+
+
+def _extremes(curves, names, speed=None, candidates: int = 3, refine: int | None = None, vtol: float = 2e-5,
+              chunk: int = DEFAULT_CHUNK):
+    """``single, {name: (x, value)}`` at the largest |κ| or |z| of each curve, arrays ``(C,)``.
+
+    Each span is sampled at ``16 · degree + 1`` points (ends included, so both
+    one-sided values at every knot are candidates); around the ``candidates``
+    largest peaks of each curve (local maxima of the value where it is positive,
+    minima where negative) a grid of ``refine`` points (129 for up
+    to 64 curves, 17 beyond) is laid over the two neighbouring
+    samples and shrunk around its best point until it is narrower than ``vtol``
+    (in units of the span's half-width); a last parabolic step through the
+    best three points (Brent's) lands within about ``(vtol / refine)²`` of the peak.  The
+    value is then exact to rounding (an interior maximum is flat); its
+    abscissa, like any arg-max of a flat peak, to about √ε of the span.
+    """
+    size, single, groups = _as_groups(curves)
+    v3 = None if speed is None else _speed(speed) ** 3
+    result = {n: (np.full(size, np.nan), np.full(size, np.nan)) for n in names}
+    for rows, batch in groups:
+        p, s_count = batch.degree, batch.spans
+        grid, powers = _sample_grid(p)
+        grid_n = grid.size
+        step = max(1, 4 * chunk // (s_count * grid_n))
+        size_r = refine if refine else (129 if len(batch) <= 64 else 17)
+        targets = np.arange(size)[rows]
+        for c0 in range(0, len(batch), step):
+            c1 = min(c0 + step, len(batch))
+            cb = c1 - c0
+            coef = batch._centred(c0, c1, 3)[:, 1:4, :, : max(p, 1)]  # (cb, 3, S, p): first, second, third derivatives
+            _, widths, mids, _ = batch._span_geometry(c0, c1)
+            d = np.einsum("crsj,jg->csrg", coef, powers)  # (cb, S, 3, G)
+            curve, span, index, which, start_val = [], [], [], [], []
+            for w, name in enumerate(names):
+                vals = _shape_values(name, d[:, :, 0], d[:, :, 1], d[:, :, 2], v3)  # (cb, S, G)
+                # Peaks of the signed value: maxima where it is positive, minima where negative
+                # (|value| would hide a peak whose neighbour sample lies on a taller one of the other sign).
+                up = np.ones(vals.shape, dtype=bool)
+                up[..., 1:] &= vals[..., 1:] >= vals[..., :-1]
+                up[..., :-1] &= vals[..., :-1] >= vals[..., 1:]
+                down = np.ones(vals.shape, dtype=bool)
+                down[..., 1:] &= vals[..., 1:] <= vals[..., :-1]
+                down[..., :-1] &= vals[..., :-1] <= vals[..., 1:]
+                peak = (up & (vals >= 0)) | (down & (vals <= 0))
+                score = np.where(peak, np.abs(vals), -1.0).reshape(cb, -1)
+                k = min(candidates, score.shape[1])
+                pick = np.argpartition(-score, k - 1, axis=1)[:, :k]
+                c_idx = np.repeat(np.arange(cb), k)
+                flat = pick.reshape(-1)
+                curve.append(c_idx)
+                span.append(flat // grid_n)
+                index.append(flat % grid_n)
+                which.append(np.full(flat.size, w))
+                start_val.append(vals.reshape(cb, -1)[c_idx, flat])
+            curve, span, index, which, best_val = (np.concatenate(a) for a in (curve, span, index, which, start_val))
+            lo = grid[np.maximum(index - 1, 0)]
+            hi = grid[np.minimum(index + 1, grid_n - 1)]
+            best_v = grid[index]
+            cand = coef[curve, :, span]  # (n, 3, p)
+            n_cand = curve.size
+            frac = np.linspace(0.0, 1.0, size_r)
+            pw = np.empty((n_cand, max(p, 1), size_r))
+            pw[:, 0] = 1.0
+            rows_c = np.arange(n_cand)
+            masks = [which == w for w in range(len(names))]
+            sign = np.where(best_val < 0, -1.0, 1.0)  # each candidate climbs its own peak
+
+            def values_at(pts):
+                for j in range(1, pw.shape[1]):
+                    np.multiply(pw[:, j - 1, : pts.shape[1]], pts, out=pw[:, j, : pts.shape[1]])
+                dd = cand @ pw[:, :, : pts.shape[1]]  # (n, 3, points)
+                vv = _shape_values(names[0], dd[:, 0], dd[:, 1], dd[:, 2], v3)
+                for w in range(1, len(names)):
+                    vv = np.where(masks[w][:, None], _shape_values(names[w], dd[:, 0], dd[:, 1], dd[:, 2], v3), vv)
+                return vv
+
+            while True:
+                pts = lo[:, None] + (hi - lo)[:, None] * frac[None, :]
+                vv = values_at(pts)
+                j = np.clip(np.argmax(sign[:, None] * vv, axis=1), 1, size_r - 2)
+                here = vv[rows_c, j]
+                better = sign * here > sign * best_val
+                best_v = np.where(better, pts[rows_c, j], best_v)
+                best_val = np.where(better, here, best_val)
+                for edge in (0, size_r - 1):  # a maximum at a bracket end (a span end) stays a candidate
+                    better = sign * vv[:, edge] > sign * best_val
+                    best_v = np.where(better, pts[:, edge], best_v)
+                    best_val = np.where(better, vv[:, edge], best_val)
+                lo, hi = pts[rows_c, j - 1], pts[rows_c, j + 1]
+                if float(np.max(hi - lo)) <= vtol:
+                    break
+            # Parabola through the last three samples around the best one: its vertex (Brent's step).
+            f_lo, f_mid, f_hi = vv[rows_c, j - 1], vv[rows_c, j], vv[rows_c, j + 1]
+            h = 0.5 * (hi - lo)
+            denom = f_lo - 2.0 * f_mid + f_hi
+            with np.errstate(divide="ignore", invalid="ignore"):
+                shift = np.where(denom != 0, 0.5 * h * (f_lo - f_hi) / denom, 0.0)
+            vertex = np.clip(pts[rows_c, j] + np.where(np.abs(shift) <= h, shift, 0.0), lo, hi)
+            here = values_at(vertex[:, None])[:, 0]
+            better = sign * here > sign * best_val
+            best_v = np.where(better, vertex, best_v)
+            best_val = np.where(better, here, best_val)
+            xb = batch._span_geometry(c0, c1)[0]
+            x = np.clip(mids[curve, span] + 0.5 * widths[curve, span] * best_v, 0.0, batch.delta[c0 + curve])
+            # At a span end (v = ±1) report the breakpoint itself, not mid ± half-width rounded:
+            # a value that jumps at a knot then belongs to the abscissa of that knot.
+            x = np.where(best_v <= -1.0, xb[curve, span], np.where(best_v >= 1.0, xb[curve, span + 1], x))
+            for w, name in enumerate(names):
+                sel = np.flatnonzero(masks[w])
+                per = np.abs(best_val[sel]).reshape(cb, -1)
+                pick_flat = sel.reshape(cb, -1)[np.arange(cb), np.argmax(per, axis=1)]
+                result[name][0][targets[c0:c1]] = x[pick_flat]
+                result[name][1][targets[c0:c1]] = best_val[pick_flat]
+    return single, result
+
+
+def max_abs_z(curves, speed: float, chunk: int = DEFAULT_CHUNK):
+    """``(x, z)``: where |z| (m/s³) is largest at speed v (m/s), and the signed z there.
+
+    Arrays ``(C,)`` (floats for a single curve), NaN for failed rows; compare
+    :meth:`TransitionCurve.max_abs_z <easement.curves.TransitionCurve.max_abs_z>`.
+    """
+    single, r = _extremes(curves, ("z",), speed, chunk=chunk)
+    return _per_row(r["z"][0], single), _per_row(r["z"][1], single)
+
+
+def max_abs_curvature(curves, chunk: int = DEFAULT_CHUNK):
+    """``(x, κ)``: where |κ| (1/m) is largest, and the signed κ there (arrays ``(C,)`` or floats)."""
+    single, r = _extremes(curves, ("curvature",), chunk=chunk)
+    return _per_row(r["curvature"][0], single), _per_row(r["curvature"][1], single)
+
+
+def min_abs_radius(curves, chunk: int = DEFAULT_CHUNK):
+    """``(x, R)``: where |R| (m) is smallest, and the signed radius R = 1/κ there (``inf`` for a straight curve)."""
+    x, k = max_abs_curvature(curves, chunk)
+    with np.errstate(divide="ignore"):
+        r = np.where(np.asarray(k) == 0, np.inf, 1.0 / np.where(np.asarray(k) == 0, 1.0, k))
+    return x, (float(r) if np.ndim(r) == 0 else r)
+
+
+class Analysis(NamedTuple):
+    """What :func:`analyze` returns: values at the points, and per-curve figures.
+
+    ``values`` maps each quantity to an array ``(C, P)`` (``x.shape`` for a
+    single curve); ``length`` is in metres, ``max_abs_z`` is ``(x, z)`` (m,
+    m/s³), ``max_abs_curvature`` is ``(x, κ)`` (m, 1/m) and ``min_abs_radius``
+    is ``(x, R)`` (m, m).
+    """
+
+    values: dict
+    length: object
+    max_abs_z: tuple
+    max_abs_curvature: tuple
+    min_abs_radius: tuple
+
+
+def analyze(curves, x=None, *, t=None, speed: float, quantities=QUANTITIES, chunk: int = DEFAULT_CHUNK) -> Analysis:
+    """Everything a design check needs in one call: :func:`evaluate`, :func:`lengths` and the extremes.
+
+    >>> from easement.reference import example_conditions
+    >>> from easement import design as design_one
+    >>> curve = design_one(example_conditions("c"))
+    >>> a = analyze(curve, t=np.linspace(0, 1, 200), speed=120 / 3.6)
+    >>> a.values["curvature"].shape, round(a.length, 3)
+    ((200,), 565.395)
+    """
+    if t is not None and isinstance(curves, TransitionCurve):
+        x, t = np.asarray(t, dtype=float) * curves.delta, None
+    curves = _as_groups(curves)
+    values = evaluate(curves, x, t=t, quantities=quantities, speed=speed, chunk=chunk)
+    single, ext = _extremes(curves, ("z", "curvature"), speed, chunk=chunk)
+    zx, zv = (_per_row(a, single) for a in ext["z"])
+    kx, kv = (_per_row(a, single) for a in ext["curvature"])
+    with np.errstate(divide="ignore"):
+        kk = np.asarray(kv)
+        radius = np.where(kk == 0, np.inf, 1.0 / np.where(kk == 0, 1.0, kk))
+    radius = float(radius) if single else radius
+    return Analysis(values, lengths(curves, chunk=chunk), (zx, zv), (kx, kv), (kx, radius))
