@@ -20,7 +20,51 @@ __all__ = [
 
 
 class EasementError(ValueError):
-    """Base class of every error easement raises on bad input."""
+    """Base class of every error easement raises on bad input.
+
+    ``field`` is the path of the input at fault where it is known, in the
+    spelling of the spec file (``"start.angle"``, ``"pi[2].entry.length"``,
+    ``"profile.vpi[1].length"``), and ``value`` the value found there; both are
+    ``None`` otherwise.  The web API returns ``field`` in its error body, so that
+    the page can put the message next to its input.
+
+    >>> error = EasementError("angle = 120 deg must lie in (-90, 90) deg", field="angle", value=120.0)
+    >>> error.at("start").field, error.value, str(error)
+    ('start.angle', 120.0, 'angle = 120 deg must lie in (-90, 90) deg')
+    >>> EasementError("radius = 0 m ...", field="[2].radius").at("pi").field
+    'pi[2].radius'
+    """
+
+    def __init__(self, message: str, *, field: str | None = None, value=None):
+        super().__init__(message)
+        self.field = field
+        self.value = value
+
+    def at(self, prefix: str) -> "EasementError":
+        """The same error, of the same class and message, with ``prefix`` put in front of its ``field``.
+
+        A parser that knows where it is (``pi[2]``) calls this on an error
+        raised by a lower layer that knew only the key (``entry.length``).
+        """
+        if not self.field:
+            field = prefix
+        elif self.field.startswith("["):
+            field = prefix + self.field
+        else:
+            field = f"{prefix}.{self.field}"
+        error = type(self).__new__(type(self))
+        EasementError.__init__(error, str(self), field=field, value=self.value)
+        error.__cause__, error.__context__ = self.__cause__, self.__context__
+        return error
+
+    def __reduce__(self):  # keep field and value across processes (the web's workers)
+        return _rebuild, (type(self), str(self), self.field, self.value)
+
+
+def _rebuild(cls, message, field, value):
+    error = cls.__new__(cls)
+    EasementError.__init__(error, message, field=field, value=value)
+    return error
 
 
 class ConditionError(EasementError):
