@@ -3,7 +3,6 @@ parametric analysis; files written here by ezdxf directly, by the project's own 
 they exist, or replaced by recording fakes to test the dispatch alone."""
 
 import dataclasses
-import importlib.util
 import json
 import math
 import subprocess
@@ -47,13 +46,6 @@ def assert_one_line_error(code, out, err, *words):
     assert lines[0].startswith("easement: error: ") and "Traceback" not in err
     for word in words:
         assert word in lines[0], (word, lines[0])
-
-
-def has_module(name):
-    return importlib.util.find_spec(name) is not None
-
-
-needs_dxf_reader = pytest.mark.skipif(not has_module("easement.io.dxf"), reason="easement.io.dxf not written yet")
 
 
 @pytest.fixture
@@ -177,7 +169,6 @@ def test_a_reader_that_breaks_its_contract(tmp_path, monkeypatch):
 
 
 # ------------------------------------------------- nonparametric: DXF by ezdxf
-@needs_dxf_reader
 def test_dxf_round_trip_reproduces_the_design(capsys, tmp_path, spec_file):
     design = design_summary(capsys, spec_file)
     dxf, placed = placed_dxf(tmp_path, spec_file)  # knots on [0, delta], as CAD programs like them
@@ -203,7 +194,6 @@ def test_dxf_round_trip_reproduces_the_design(capsys, tmp_path, spec_file):
     assert got["case"] is None and got["conditions"] is None  # a drawing does not say how it was designed
 
 
-@needs_dxf_reader
 def test_dxf_text_output(capsys, tmp_path, spec_file):
     design = design_summary(capsys, spec_file)
     dxf, _ = placed_dxf(tmp_path, spec_file)
@@ -230,7 +220,6 @@ def test_dxf_text_output(capsys, tmp_path, spec_file):
     out.encode("ascii")
 
 
-@needs_dxf_reader
 def test_bspline_reversed_and_on_its_own_domain(capsys, tmp_path):
     spec = tmp_path / "e.toml"
     spec.write_text('form = "bspline"\ndelta = 1030.67\ncase = "e"\n[start]\nangle = 25.0\n'
@@ -253,7 +242,6 @@ def test_bspline_reversed_and_on_its_own_domain(capsys, tmp_path):
     assert got["max_abs_z"]["z"] == pytest.approx(design["max_abs_z"]["z"], rel=1e-9)  # z keeps its sign
 
 
-@needs_dxf_reader
 def test_speed_options(capsys, tmp_path, spec_file):
     dxf, _ = placed_dxf(tmp_path, spec_file)
     default = analyze_json(capsys, dxf)
@@ -268,7 +256,6 @@ def test_speed_options(capsys, tmp_path, spec_file):
     assert code == 2 and out == "" and "not allowed with" in err and "usage: easement" in err
 
 
-@needs_dxf_reader
 def test_handle_and_layer_pick_the_spline(capsys, tmp_path, spec_file):
     placed = load_spec(spec_file).placed()
     n = placed.nurbs()
@@ -284,7 +271,6 @@ def test_handle_and_layer_pick_the_spline(capsys, tmp_path, spec_file):
 
 
 # --------------------------------------------------------------- parametric
-@needs_dxf_reader
 def test_rational_arc_is_analysed_as_parametric(capsys, tmp_path):
     path = tmp_path / "arc.dxf"
     r = 750.0
@@ -305,7 +291,6 @@ def test_rational_arc_is_analysed_as_parametric(capsys, tmp_path):
     assert abs(got["max_abs_z"]["z"]) < 1e-9 and got["curvature_extrema"] == [] and got["inflections"] == []
 
 
-@needs_dxf_reader
 def test_off_the_abscissae_then_tolerance(capsys, tmp_path, spec_file):
     placed = load_spec(spec_file).placed()
     n = placed.nurbs()
@@ -326,7 +311,6 @@ def test_off_the_abscissae_then_tolerance(capsys, tmp_path, spec_file):
     assert_one_line_error(*run(capsys, "analyze", path, "--tolerance", "2"), "tolerance = 2.0", "(0, 1)")
 
 
-@needs_dxf_reader
 def test_3d_splines(capsys, tmp_path, spec_file):
     n = load_spec(spec_file).placed().nurbs()
     flat = tmp_path / "flat.dxf"
@@ -344,7 +328,6 @@ def test_3d_splines(capsys, tmp_path, spec_file):
 
 
 # ------------------------------------------------------------- other files
-@pytest.mark.skipif(not has_module("easement.io.design_json"), reason="easement.io.design_json not written yet")
 def test_design_json_file_is_exact(capsys, tmp_path, spec_file):
     from easement.io.design_json import write_design_json
 
@@ -364,9 +347,6 @@ def test_design_json_file_is_exact(capsys, tmp_path, spec_file):
 @pytest.mark.parametrize("suffix, module", [(".xml", "landxml"), (".step", "step"), (".iges", "iges")])
 def test_exported_files_reproduce_the_design(capsys, tmp_path, spec_file, suffix, module):
     """Whatever `easement design --export` writes, `easement analyze` reads back as the design."""
-    for name in (f"easement.io.{module}", "easement.io.export"):
-        if not has_module(name):
-            pytest.skip(f"{name} not written yet")
     from easement.io.export import export
 
     spec = load_spec(spec_file)
@@ -381,7 +361,6 @@ def test_exported_files_reproduce_the_design(capsys, tmp_path, spec_file, suffix
 
 
 # ------------------------------------------------------------------ errors
-@needs_dxf_reader
 def test_bad_files_are_one_line_errors(capsys, tmp_path):
     assert_one_line_error(*run(capsys, "analyze", tmp_path / "road.dwg"), "road.dwg", ".dxf, .step")
     assert_one_line_error(*run(capsys, "analyze", tmp_path / "none.dxf"), "none.dxf", "does not exist")
@@ -411,7 +390,6 @@ def test_usage_and_help(capsys):
     assert code == 2 and "must be a finite number > 0" in err
 
 
-@needs_dxf_reader
 def test_python_dash_m(tmp_path, spec_file, capsys):
     dxf, _ = placed_dxf(tmp_path, spec_file)
     ok = subprocess.run([sys.executable, "-m", "easement", "analyze", str(dxf), "--json"],
