@@ -7,6 +7,7 @@ import subprocess
 import sys
 import types
 import xml.etree.ElementTree as ET
+import importlib.util
 from importlib import metadata
 from pathlib import Path
 
@@ -222,14 +223,12 @@ def test_missing_spec_file(capsys, tmp_path):
 
 
 def test_bad_plot_suffix_leaves_no_file(capsys, case_c):
-    pytest.importorskip("easement.plot")
     target = case_c.parent / "figure.gif"
     assert_one_line_error(*run(capsys, "design", case_c, "--plot", target), "figure.gif", ".gif", ".svg")
     assert sorted(p.name for p in case_c.parent.iterdir()) == ["case_c.toml"]
 
 
 def test_plot_into_missing_folder(capsys, case_c):
-    pytest.importorskip("easement.plot")
     target = case_c.parent / "no" / "such" / "figure.svg"
     assert_one_line_error(*run(capsys, "design", case_c, "--plot", target), "does not exist")
     assert sorted(p.name for p in case_c.parent.iterdir()) == ["case_c.toml"]
@@ -278,7 +277,6 @@ def test_python_dash_m_exit_codes(case_c):
 
 # ------------------------------------------------------------------------ plot
 def test_plot_svg(capsys, case_c):
-    pytest.importorskip("easement.plot")
     pytest.importorskip("matplotlib")
     target = case_c.parent / "case_c.svg"
     code, out, err = run(capsys, "design", case_c, "--plot", target)
@@ -291,7 +289,6 @@ def test_plot_svg(capsys, case_c):
 
 
 def test_plot_png(capsys, case_c):
-    pytest.importorskip("easement.plot")
     image = pytest.importorskip("matplotlib.image")
     target = case_c.parent / "case_c.PNG"
     code, _, err = run(capsys, "design", case_c, "--json", "--plot", target)
@@ -406,13 +403,12 @@ def placed_spec(tmp_path):
 
 
 def export_available(suffix):
+    """True if the third-party library that the writer of ``suffix`` needs is installed (easement's own writers
+    always are: a writer that does not import fails the test)."""
     from easement.io.export import FORMATS
 
-    try:
-        FORMATS[suffix].writer()
-    except EasementError:
-        return False
-    return True
+    requires = FORMATS[suffix].requires
+    return requires is None or importlib.util.find_spec(requires) is not None
 
 
 def test_export_every_available_format(capsys, placed_spec):
@@ -469,9 +465,7 @@ def test_export_options(capsys, placed_spec):
 
 
 def test_export_dxf_options(capsys, placed_spec):
-    if not export_available(".dxf"):
-        pytest.skip("DXF export not available")
-    import ezdxf
+    ezdxf = pytest.importorskip("ezdxf")
 
     target = placed_spec.parent / "a.dxf"
     code, _, err = run(capsys, "design", placed_spec, "--export", target, "--dxf-comb",
