@@ -244,7 +244,6 @@ def test_export_hook_checks_first_and_passes_the_route(capsys, monkeypatch, seed
 
 
 def test_csv_export_through_the_exchange_module(capsys, tmp_path):
-    pytest.importorskip("easement.io.alignment_export")
     target = tmp_path / "road.csv"
     code, _, err = run(capsys, "alignment", ROAD, "--export", target, "--interval", "500")
     assert code == 0 and err == ""
