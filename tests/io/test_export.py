@@ -30,13 +30,11 @@ PLACED = SPEC.placed("case_c")
 SUFFIXES = [".dxf", ".step", ".stp", ".iges", ".igs", ".ifc", ".xml", ".csv", ".json", ".svg", ".png", ".pdf"]
 
 
-def available(suffix):
-    """True if the writer of ``suffix`` and its library are installed (others' modules may be pending)."""
-    try:
-        FORMATS[suffix].writer()
-    except EasementError:
-        return False
-    return True
+def require_library(suffix):
+    """Skip unless the third-party library that the writer of ``suffix`` needs is installed (a failure under
+    ``EASEMENT_REQUIRE_ALL=1``); easement's own writer must always import."""
+    if FORMATS[suffix].requires is not None:
+        pytest.importorskip(FORMATS[suffix].requires)
 
 
 def listing(folder):
@@ -188,8 +186,7 @@ def read_back(path):
 
 @pytest.mark.parametrize("suffix", SUFFIXES)
 def test_export_each_format(tmp_path, suffix):
-    if not available(suffix):
-        pytest.skip(f"{FORMATS[suffix].module} is not delivered or its library is not installed")
+    require_library(suffix)
     path = tmp_path / f"case_c{suffix.upper() if suffix == '.csv' else suffix}"
     assert export(path, PLACED, spec=SPEC) == path
     assert listing(tmp_path) == [path.name]
@@ -230,8 +227,7 @@ def test_options_reach_the_writers(tmp_path):
 
 
 def test_figure_uses_the_spec_speed(tmp_path, monkeypatch):
-    if not available(".svg"):
-        pytest.skip("matplotlib is not installed")
+    require_library(".svg")
     from easement import plot
 
     calls = []
