@@ -58,11 +58,9 @@ def distance_to_line(p, a, u):
 
 
 # ------------------------------------------------------------ IfcOpenShell
-ifcopenshell = pytest.importorskip("ifcopenshell")
-
-
 def ifc_pi_layout(hpoints, radii):
     """Segments (type, start point, length, start direction, start radius) of IfcOpenShell's own PI-method layout."""
+    pytest.importorskip("ifcopenshell")  # only these comparisons need it, not the layout tests below
     import ifcopenshell.api.alignment as alignment_api
     import ifcopenshell.api.context
     import ifcopenshell.api.root
