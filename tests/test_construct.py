@@ -166,8 +166,8 @@ def test_bspline_internal_continuity(degree):
     assert curve.interior_knots.size == count
     for knot in curve.breakpoints[1:-1]:
         for j in range(degree):
-            left = curve._eval(np.array([knot]), j, "left")[0]
-            right = curve._eval(np.array([knot]), j, "right")[0]
+            left = curve.derivative(knot, j, side="left")
+            right = curve.derivative(knot, j, side="right")
             assert left == pytest.approx(right, rel=1e-9, abs=1e-12 * 559.0 ** (1 - j))
 
 
@@ -175,13 +175,13 @@ def test_cubic_bspline_z_jumps_at_knots_quartic_does_not():
     """The paper: z is discontinuous at the knots of cubic splines, continuous for quartics."""
     cubic = design(example_conditions("c"), "bspline")
     knot = cubic.breakpoints[1]
-    left = cubic._eval(np.array([knot]), 3, "left")[0]
-    right = cubic._eval(np.array([knot]), 3, "right")[0]
+    left = cubic.derivative(knot, 3, side="left")
+    right = cubic.derivative(knot, 3, side="right")
     assert abs(left - right) > 1e-9
     quartic = design(example_conditions("e"), "bspline")
     knot = quartic.breakpoints[2]
-    assert quartic._eval(np.array([knot]), 3, "left")[0] == pytest.approx(
-        quartic._eval(np.array([knot]), 3, "right")[0], rel=1e-9
+    assert quartic.derivative(knot, 3, side="left") == pytest.approx(
+        quartic.derivative(knot, 3, side="right"), rel=1e-9
     )
 
 
