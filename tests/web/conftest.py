@@ -4,8 +4,8 @@ The browser tests drive Debian's ``chromium`` (``/usr/bin/chromium``, or
 ``EASEMENT_CHROMIUM``) through Playwright's ``executable_path``: Playwright's
 own browser download does not work on these machines, and ``.ci/run``
 installs the Debian package.  Where neither Playwright nor Chromium is
-present the browser tests are skipped, except under ``EASEMENT_REQUIRE_BROWSER=1``
-(set by ``.ci/run``), where that is a failure.
+present the browser tests are skipped, except under ``EASEMENT_REQUIRE_ALL=1``
+(set by ``.ci/run``; see ``tests/conftest.py``) or ``EASEMENT_REQUIRE_BROWSER=1``, where that is a failure.
 """
 
 from __future__ import annotations
@@ -74,7 +74,7 @@ def live_server():
 @pytest.fixture(scope="session")
 def browser():
     """A headless Chromium driven by Playwright, for the session."""
-    required = os.environ.get("EASEMENT_REQUIRE_BROWSER") == "1"
+    required = "1" in (os.environ.get("EASEMENT_REQUIRE_ALL"), os.environ.get("EASEMENT_REQUIRE_BROWSER"))
     try:
         from playwright.sync_api import sync_playwright
     except ModuleNotFoundError:
@@ -84,7 +84,8 @@ def browser():
     executable = _chromium()
     if executable is None:
         if required:
-            pytest.fail("EASEMENT_REQUIRE_BROWSER=1 but no chromium is installed (apt-get install chromium)")
+            pytest.fail("EASEMENT_REQUIRE_ALL=1 (or EASEMENT_REQUIRE_BROWSER=1) but no chromium is installed "
+                        "(apt-get install chromium)")
         pytest.skip("no chromium browser (apt-get install chromium)")
     with sync_playwright() as playwright:
         with tempfile.TemporaryDirectory(prefix="easement-chromium-"):
