@@ -55,8 +55,9 @@ def test_delta_and_position():
         Conditions(float("nan"), start, EndCondition(y=1.0))
     with pytest.raises(ConditionError, match="no position is given"):
         Conditions(100.0, EndCondition(angle=1.0), EndCondition(angle=2.0))
-    with pytest.raises(ConditionError, match=r"end\.angle = 90 degrees"):
+    with pytest.raises(ConditionError, match=r"^angle = 90 degrees") as info:  # refused by EndCondition itself
         Conditions(100.0, start, EndCondition(angle=90.0))
+    assert info.value.field == "angle" and info.value.value == 90.0
 
 
 def test_derivatives_closed_form():
@@ -107,3 +108,94 @@ def test_presets_fill_fixed_values():
 def test_preset_errors(case, start, end, pattern):
     with pytest.raises(ConditionError, match=pattern):
         preset(case, 100.0, start, end)
+
+
+@pytest.mark.parametrize(
+    "kwargs, field, value",
+    [
+        ({"angle": 120.0, "curvature": 0.5}, "angle", 120.0),
+        ({"angle": -90.0}, "angle", -90.0),
+        ({"y": float("inf")}, "y", math.inf),
+        ({"y": float("nan")}, "y", None),
+        ({"curvature": 2e9}, "curvature", 2e9),
+        ({"curvature_rate": "fast"}, "curvature_rate", "fast"),
+    ],
+)
+def test_end_condition_validates_at_construction(kwargs, field, value):
+    """An invalid value cannot exist: EndCondition refuses it, with the field at fault and its value."""
+    with pytest.raises(ConditionError) as info:
+        EndCondition(**kwargs)
+    assert info.value.field == field
+    if value is not None:
+        assert info.value.value == value
+    else:
+        assert math.isnan(info.value.value)
+
+
+def test_what_an_end_needs_is_checked_by_conditions_with_its_label():
+    """A partial end is allowed (preset fills what a case fixes); Conditions refuses it incomplete."""
+    lonely = EndCondition(curvature=0.005)
+    with pytest.raises(ConditionError, match=r"start\.curvature = 0\.005 1/m needs start\.angle") as info:
+        Conditions(100.0, lonely, EndCondition(y=1.0))
+    assert info.value.field == "start.curvature" and info.value.value == 0.005
+    with pytest.raises(ConditionError, match=r"end: smooth = true needs end\.angle") as info:
+        Conditions(100.0, EndCondition(y=0.0), EndCondition(curvature=0.0, curvature_rate=0.0))
+    assert info.value.field == "end.smooth"
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"angle": 90}, "start.angle"),
+        ({"radius": 0}, "start.radius"),
+        ({"radius": 1e-13}, "start.radius"),
+        ({"radius": -1e-320}, "start.radius"),
+        ({"radius": 100, "curvature": 0.01}, "start.radius"),
+        ({"y": float("nan")}, "start.y"),
+        ({"curvature": 0.002}, "start.curvature"),
+        ({"angle": 1, "radius": 50, "smooth": True, "curvature_rate": 1e-4}, "start.curvature_rate"),
+        ({"smooth": "yes"}, "start.smooth"),
+        ({"y": 2e9}, "start.y"),
+    ],
+)
+def test_make_errors_carry_the_field_with_the_end(kwargs, field):
+    with pytest.raises(ConditionError) as info:
+        EndCondition.make(label="start", **kwargs)
+    assert info.value.field == field
+
+
+def test_a_radius_is_a_length_divided_by_so_both_bounds_apply():
+    with pytest.raises(ConditionError, match=r"start\.radius = 1e-13 is outside easement's range"):
+        EndCondition.make(angle=0, radius=1e-13, label="start")
+    with pytest.raises(ConditionError, match=r"^end\.curvature = 1e\+12 is outside easement's range"):
+        EndCondition.make(angle=0, radius=1e-12)  # in range, but its curvature is not
+    assert EndCondition.make(angle=0, radius=1e9).curvature == 1e-9
+
+
+def test_delta_and_whole_errors_carry_their_field():
+    with pytest.raises(ConditionError) as info:
+        Conditions(-5.0, EndCondition(y=0.0), EndCondition(y=1.0))
+    assert info.value.field == "delta" and info.value.value == -5.0
+    with pytest.raises(ConditionError) as info:
+        Conditions(100.0, EndCondition(angle=1.0), EndCondition(angle=2.0))
+    assert info.value.field == "start.y"
+    with pytest.raises(ConditionError) as info:
+        preset("b", 100.0, EndCondition(angle=45.0), EndCondition(y=1.0, angle=0.0))
+    assert info.value.field == "start.curvature"
+    with pytest.raises(ConditionError) as info:
+        preset("q", 100.0)
+    assert info.value.field == "case" and info.value.value == "q"
+
+
+def test_cases_are_immutable():
+    with pytest.raises(TypeError):
+        CASES["a"] = CASES["b"]
+    with pytest.raises(TypeError):
+        CASES["a"][0]["angle"] = 3.0
+    with pytest.raises(TypeError):
+        del CASES["e"]
+    assert isinstance(CASES["a"], tuple) and preset("a", 100.0, EndCondition(angle=10.0),
+                                                     EndCondition(curvature=0.005)).count() == 5
+    import easement
+
+    assert easement.CASES is CASES
