@@ -59,7 +59,6 @@ The command line uses only the public API.
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
 import math
 import os
@@ -393,15 +392,11 @@ def _alignment(args) -> int:
     from .alignment.spec import load_alignment_spec
 
     plot = _check_plots(args.plot, args.spec)
-    exporter = options = None
+    check_exports = export = options = None
     if args.export:
-        # The exchange formats (DXF, IFC, LandXML, CSV) live in easement.io.alignment_export.
-        try:
-            exporter = importlib.import_module(f"{__package__}.io.alignment_export")
-        except ModuleNotFoundError as error:
-            if error.name != f"{__package__}.io.alignment_export":
-                raise
-            raise EasementError("alignment export is not available in this build") from None
+        from .io.alignment_export import check_alignment_exports as check_exports  # DXF, IFC, LandXML, CSV
+        from .io.alignment_export import export_alignment as export
+
         if args.interval is not None and any(Path(p).suffix.lower() == ".csv" for p in args.export):
             options = {"csv": {"interval": args.interval}}
     dxf = {option: getattr(args, "dxf_" + option) for option in ("max_degree", "spline_tolerance", "polyline_tolerance")
@@ -412,17 +407,16 @@ def _alignment(args) -> int:
             raise EasementError(f"{flag} applies to .dxf exports only, and no such --export PATH is given")
         options = {**(options or {}), "dxf": dxf}
     spec = load_alignment_spec(args.spec)  # reads and validates; writes nothing
-    if exporter is not None:
+    if check_exports is not None:
         # Before the layout, so that bad input leaves no file; the spec's profile decides whether a
         # .dxf export also writes its profile drawing.
-        exporter.check_alignment_exports(args.export, options, protect=[args.spec],
-                                         profile=spec.profile is not None)
+        check_exports(args.export, options, protect=[args.spec], profile=spec.profile is not None)
     route = spec.route()
     checks = check_alignment(route, spec.criteria)
     summary = route_summary(route, checks, interval=args.interval)
     text = json.dumps(summary, indent=2, allow_nan=False) if args.json else format_route_summary(summary)
-    if exporter is not None:
-        written = exporter.export_alignment(args.export, route, options=options)
+    if export is not None:
+        written = export(args.export, route, options=options)
         _report_dxf(written, args.dxf_max_degree)
     if plot is not None:
         from .alignment.plot import alignment_figure

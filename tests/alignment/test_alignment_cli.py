@@ -213,13 +213,6 @@ def test_figure_argument_errors(road, seeded):
 
 
 # ------------------------------------------------------------------ exports
-def test_export_is_unavailable_without_the_module(capsys, monkeypatch, seeded, tmp_path):
-    monkeypatch.setitem(sys.modules, "easement.io.alignment_export", None)
-    err = one_line_error(capsys, "alignment", seeded, "--export", tmp_path / "a.dxf")
-    assert err == "easement: error: alignment export is not available in this build\n"
-    assert not (tmp_path / "a.dxf").exists()
-
-
 def test_export_hook_checks_first_and_passes_the_route(capsys, monkeypatch, seeded, tmp_path):
     calls = []
     fake = types.ModuleType("easement.io.alignment_export")

@@ -117,10 +117,13 @@ def test_missing_optional_library(tmp_path, monkeypatch):
 
 
 def test_not_a_route(tmp_path):
-    with pytest.raises(EasementError, match="is not a route: it has no .horizontal"):
+    with pytest.raises(EasementError, match="route = 'road' is a str, not a route; give an easement.alignment"):
         export_alignment([tmp_path / "a.csv"], "road")
-    with pytest.raises(EasementError, match="route.name = '' must be a non-empty string"):
-        route_parts(type("R", (), {"horizontal": road().horizontal, "profile": None, "name": ""})())
+    # Something with a route's attributes is not a route (a Route checks its parts when it is made).
+    with pytest.raises(EasementError, match="is a R, not a route"):
+        route_parts(type("R", (), {"horizontal": road().horizontal, "profile": None, "name": "x"})())
+    route = road()
+    assert route_parts(route) == (route.horizontal, route.profile, route.name)
     assert listing(tmp_path) == []
 
 

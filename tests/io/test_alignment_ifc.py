@@ -414,7 +414,7 @@ def test_bad_arguments(tmp_path):
     for name, kwargs, field in cases:
         with pytest.raises(EasementError, match=f"^{field} = "):
             write_alignment_ifc(tmp_path / name, route, **kwargs)
-    with pytest.raises(EasementError, match="is not a route: it has no .horizontal"):
+    with pytest.raises(EasementError, match="route = .road. is a str, not a route"):
         write_alignment_ifc(tmp_path / "x.ifc", "road")
     assert list(tmp_path.iterdir()) == []
 

@@ -13,6 +13,7 @@ import pytest
 from easement.construct import design
 from easement.errors import EasementError
 from easement.io.design_json import load_design_json
+from easement.io import formats as registry
 from easement.io.export import (FORMAT_NAMES, FORMATS, ExportFormat, check_export_path, check_exports, export,
                                 export_all)
 from easement.io.landxml import load_landxml
@@ -44,7 +45,10 @@ def listing(folder):
 # ------------------------------------------------------------------ registry
 def test_registry():
     assert list(FORMATS) == SUFFIXES
-    assert FORMAT_NAMES == ("dxf", "step", "iges", "ifc", "landxml", "csv", "json", "figure")
+    assert FORMAT_NAMES == ("dxf", "step", "iges", "ifc", "landxml", "csv", "json", "svg", "png", "pdf")
+    assert tuple(FORMATS.values()) == tuple(f for f in registry.formats("curve") for _ in f.suffixes)
+    with pytest.raises(TypeError):  # read-only: the registry is easement.io.formats.FORMATS
+        FORMATS[".dwg"] = FORMATS[".dxf"]
     assert FORMATS[".stp"] is FORMATS[".step"] and FORMATS[".igs"] is FORMATS[".iges"]
     assert {FORMATS[s].function for s in SUFFIXES} == {
         "write_dxf", "write_step", "write_iges", "write_ifc", "write_landxml", "write_csv", "write_design_json",
@@ -116,11 +120,13 @@ def test_missing_optional_library(tmp_path, monkeypatch):
         check_export_path(tmp_path / "f.dxf")
 
 
-def test_missing_writer_module(tmp_path, monkeypatch):
-    pending = ExportFormat("step", (".step",), "STEP", "easement.io.no_such_module", "write_step")
-    monkeypatch.setitem(FORMATS, ".step", pending)
-    with pytest.raises(EasementError, match=r"STEP export is not available .*easement\.io\.no_such_module"):
-        check_export_path(tmp_path / "c.step")
+def test_missing_writer_module_is_a_defect():
+    # easement's own writer modules are always installed: one missing is not a missing extra.
+    pending = ExportFormat("step", "curve", (".step",), "model/step", "STEP", "easement.io.no_such_module",
+                           "write_step")
+    assert pending.available()
+    with pytest.raises(ModuleNotFoundError, match="easement.io.no_such_module"):
+        pending.writer()
 
 
 def test_check_exports_duplicates_and_protected(tmp_path):

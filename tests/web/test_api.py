@@ -746,7 +746,7 @@ def test_export_without_its_library_is_501(client, case_c, monkeypatch, fmt, mod
     def find_spec(name, *args, **kwargs):
         return None if name == module else real(name, *args, **kwargs)
 
-    monkeypatch.setattr(service.importlib.util, "find_spec", find_spec)
+    monkeypatch.setattr(importlib.util, "find_spec", find_spec)
     for url, spec in (("/api/export/design", case_c), ("/api/export/alignment", ROAD)):
         answer = error(client, url, {"spec": spec, "format": fmt}, status=501)
         assert answer["field"] == "format" and answer["detail"][0]["loc"] == ["body", "format"]

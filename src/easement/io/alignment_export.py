@@ -9,9 +9,15 @@ r"""Exports of a whole route: the writer follows the file's suffix, all files or
 * ``.xml`` (``landxml``): :func:`easement.io.alignment_landxml.write_alignment_landxml` —
   LandXML 1.2 ``Alignment`` with ``CoordGeom`` and ``Profile``;
 * ``.csv`` (``csv``): :func:`easement.io.alignment_csv.write_alignment_csv` —
-  the setting-out table.
+  the setting-out table;
+* with the route's design checks (``export_alignment(..., checks=...)``, as the
+  web gives them), also its reports: ``.json`` (``json``):
+  :func:`easement.io.design_json.write_route_json`, the ``easement alignment
+  --json`` summary, and ``.svg``, ``.png``, ``.pdf`` (``svg``, ``png``, ``pdf``):
+  :func:`easement.io.figure.write_route_figure`, needs ``easement[plot]``.
 
-Suffixes are case-insensitive.  ``options`` maps a format name to the keyword
+The formats are the ``kind="route"`` entries of the registry
+:data:`easement.io.formats.FORMATS`.  Suffixes are case-insensitive.  ``options`` maps a format name to the keyword
 arguments of its writer, for example ``{"csv": {"interval": 20.0, "offsets":
 (-3.5, 3.5)}, "dxf": {"vertical_exaggeration": 10.0}}``.
 
@@ -28,63 +34,40 @@ of those files: it is checked, staged and renamed with its plan.
 
 from __future__ import annotations
 
+import inspect
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from types import MappingProxyType
 
 from ..errors import EasementError
-from .export import ExportFormat, check_options, check_target, claim_target, write_staged
+from .export import check_options, check_target, claim_target, write_staged
+from .formats import ExportFormat, format_of, formats, suffixes
 
 __all__ = ["ALIGNMENT_FORMATS", "ALIGNMENT_FORMAT_NAMES", "check_alignment_exports", "export_alignment",
            "route_parts", "targets_of"]
 
-_REGISTRY = (
-    ExportFormat("dxf", (".dxf",), "DXF", "easement.io.alignment_dxf", "write_alignment_dxf", "ezdxf",
-                 "easement[dxf]"),
-    ExportFormat("ifc", (".ifc",), "IFC", "easement.io.alignment_ifc", "write_alignment_ifc", "ifcopenshell",
-                 "easement[ifc]"),
-    ExportFormat("landxml", (".xml",), "LandXML", "easement.io.alignment_landxml", "write_alignment_landxml"),
-    ExportFormat("csv", (".csv",), "setting-out CSV", "easement.io.alignment_csv", "write_alignment_csv"),
-)
-
-#: File suffix (lower case, with the dot) → its :class:`~easement.io.export.ExportFormat`.
-ALIGNMENT_FORMATS: dict[str, ExportFormat] = {suffix: f for f in _REGISTRY for suffix in f.suffixes}
-#: Format names, the keys of ``options``.
-ALIGNMENT_FORMAT_NAMES = tuple(f.name for f in _REGISTRY)
+#: File suffix (lower case, with the dot) → its route :class:`~easement.io.formats.ExportFormat`, the
+#: exchange formats (read-only; :data:`easement.io.formats.FORMATS` is the registry, with the reports).
+ALIGNMENT_FORMATS = MappingProxyType(suffixes("route", reports=False))
+#: Exchange format names, the keys of ``options``.
+ALIGNMENT_FORMAT_NAMES = tuple(f.name for f in formats("route", reports=False))
 
 
 def route_parts(route):
-    """``(horizontal, profile, name)`` of a route, checked by duck typing.
+    """``(horizontal, profile, name)`` of a :class:`~easement.alignment.route.Route`.
 
-    A route is anything with ``.horizontal`` (a
-    :class:`~easement.alignment.horizontal.HorizontalAlignment`: it needs
-    ``elements``, ``joints`` and ``key_points``), ``.profile`` (a
-    :class:`~easement.alignment.vertical.VerticalProfile` or ``None``) and
-    ``.name`` (a non-empty string), such as
-    :class:`~easement.alignment.route.Route`.
+    A :class:`~easement.alignment.route.Route` checks its parts when it is
+    made (a :class:`~easement.alignment.horizontal.HorizontalAlignment`, a
+    :class:`~easement.alignment.vertical.VerticalProfile` or ``None``, a
+    non-empty name); anything else is an :class:`EasementError`.
     """
-    for attribute in ("horizontal", "profile", "name"):
-        if not hasattr(route, attribute):
-            raise EasementError(
-                f"route = {route!r} is not a route: it has no .{attribute}; give an easement.alignment.route.Route"
-            )
-    horizontal = route.horizontal
-    for attribute in ("elements", "joints", "key_points"):
-        if not hasattr(horizontal, attribute):
-            raise EasementError(f"route.horizontal is a {type(horizontal).__name__}, not a HorizontalAlignment")
-    if route.profile is not None and not hasattr(route.profile, "elements"):
-        raise EasementError(f"route.profile is a {type(route.profile).__name__}, not a VerticalProfile or None")
-    if not isinstance(route.name, str) or not route.name.strip():
-        raise EasementError(f"route.name = {route.name!r} must be a non-empty string")
-    return horizontal, route.profile, route.name
+    from ..alignment.route import Route
 
-
-def _format_of(path: Path) -> ExportFormat:
-    suffix = path.suffix.lower()
-    if suffix not in ALIGNMENT_FORMATS:
-        raise EasementError(f"cannot export {str(path)!r}: unknown suffix {path.suffix or '(none)'!r} for an "
-                            f"alignment; valid suffixes: {', '.join(ALIGNMENT_FORMATS)}")
-    return ALIGNMENT_FORMATS[suffix]
+    if not isinstance(route, Route):
+        raise EasementError(f"route = {route!r} is a {type(route).__name__}, not a route; give an "
+                            "easement.alignment.route.Route")
+    return route.horizontal, route.profile, route.name
 
 
 def targets_of(path, fmt: ExportFormat, profile: bool, options: Mapping | None = None) -> tuple[Path, ...]:
@@ -97,14 +80,20 @@ def targets_of(path, fmt: ExportFormat, profile: bool, options: Mapping | None =
     return (target,)
 
 
+def _names(reports: bool) -> tuple[str, ...]:
+    names = tuple(f.name for f in formats("route", reports=reports))
+    return names + ("figure",) if reports else names
+
+
 def check_alignment_exports(paths: Sequence, options: Mapping | None = None, *, protect: Sequence = (),
-                            profile: bool = True) -> list[ExportFormat]:
+                            profile: bool = True, reports: bool = False) -> list[ExportFormat]:
     """Check alignment export targets and their options before any work; return their formats.
 
     Parameters
     ----------
     paths : sequence of path-like
-        Targets ending in ``.dxf``, ``.ifc``, ``.xml`` or ``.csv`` (any case).
+        Targets ending in ``.dxf``, ``.ifc``, ``.xml`` or ``.csv`` (any case);
+        with ``reports`` also ``.json``, ``.svg``, ``.png`` or ``.pdf``.
     options : mapping, optional
         Format name (``dxf``, ``ifc``, ``landxml``, ``csv``) → keyword
         arguments of its writer; an unknown name or keyword is an error.
@@ -115,6 +104,10 @@ def check_alignment_exports(paths: Sequence, options: Mapping | None = None, *, 
         ``<stem>_profile.dxf``, which is checked too.  The default, ``True``,
         checks it whenever the route is not known yet (a check before the
         spec is laid out); :func:`export_alignment` passes the route's.
+    reports : bool
+        Whether the route's reports (summary JSON, figures: the
+        ``report`` formats of :mod:`easement.io.formats`) are valid targets,
+        as they are when :func:`export_alignment` is given the design checks.
 
     Raises
     ------
@@ -125,23 +118,23 @@ def check_alignment_exports(paths: Sequence, options: Mapping | None = None, *, 
         of a ``.dxf`` coinciding with another target), an input file, a
         missing optional library (with the pip extra), a bad option.
     """
-    options = check_options(options, ALIGNMENT_FORMAT_NAMES, "alignment format")
-    formats, seen = [], {}
+    options = check_options(options, _names(reports), "alignment format")
+    found, seen = [], {}
     protected = {os.path.realpath(p) for p in protect}
     for path in paths:
         target = Path(path)
-        fmt = _format_of(target)
-        for file in targets_of(target, fmt, profile, options.get(fmt.name)):
+        fmt = format_of(target, "route", reports=reports)
+        for file in targets_of(target, fmt, profile, fmt.given(options)):
             check_target(file)
             claim_target(file, seen, protected)
         fmt.writer()
-        formats.append(fmt)
-    for fmt in {f.name: f for f in formats}.values():
-        fmt.check_options(options.get(fmt.name))
-    return formats
+        found.append(fmt)
+    for fmt in {f.name: f for f in found}.values():
+        fmt.check_options(fmt.given(options))
+    return found
 
 
-def export_alignment(paths: Sequence, route, *, options: Mapping | None = None) -> list[Path]:
+def export_alignment(paths: Sequence, route, *, options: Mapping | None = None, checks=None) -> list[Path]:
     """Write a route to every path in the format of its suffix, all-or-nothing; return the files written.
 
     All targets and options are checked first (:func:`check_alignment_exports`),
@@ -154,9 +147,13 @@ def export_alignment(paths: Sequence, route, *, options: Mapping | None = None) 
     ----------
     paths : sequence of path-like
     route : Route
-        ``.horizontal``, ``.profile`` and ``.name`` (:func:`route_parts`).
     options : mapping, optional
         Format name → keyword arguments of its writer.
+    checks : DesignCheckReport, optional
+        The route's design checks (:func:`~easement.alignment.checks.check_alignment`):
+        with them, the reports are valid targets too — ``.json`` (the
+        ``easement alignment --json`` summary) and the ``.svg``, ``.png``,
+        ``.pdf`` figure — and are written from them.
 
     Returns
     -------
@@ -165,15 +162,19 @@ def export_alignment(paths: Sequence, route, *, options: Mapping | None = None) 
         followed by its profile drawing).
     """
     _, profile, _ = route_parts(route)
-    options = check_options(options, ALIGNMENT_FORMAT_NAMES, "alignment format")
+    reports = checks is not None
+    options = check_options(options, _names(reports), "alignment format")
     targets = [Path(p) for p in paths]
-    formats = check_alignment_exports(targets, options, profile=profile is not None)
+    found = check_alignment_exports(targets, options, profile=profile is not None, reports=reports)
     jobs = []
-    for target, fmt in zip(targets, formats):
-        given = dict(options.get(fmt.name) or {})
+    for target, fmt in zip(targets, found):
+        given = fmt.given(options)
+        writer = fmt.writer()
+        if "checks" in inspect.signature(writer).parameters:
+            given["checks"] = checks
 
-        def job(staged, fmt=fmt, given=given):
-            fmt.writer()(staged[0], route, **given)
+        def job(staged, writer=writer, given=given):
+            writer(staged[0], route, **given)
 
-        jobs.append((targets_of(target, fmt, profile is not None, given), job, fmt.description))
+        jobs.append((targets_of(target, fmt, profile is not None, given), job, fmt.label))
     return write_staged(jobs)

@@ -49,6 +49,9 @@ control points, degree).  Any problem is an
 :class:`~easement.errors.FormatError` whose one-line message starts with
 the file name.
 
+The ``json`` format of a route is its summary (:func:`write_route_json`,
+the ``easement alignment --json`` document), a report that is not read back.
+
 >>> import tempfile, pathlib
 >>> from easement.io.spec import parse_spec
 >>> spec = parse_spec({"delta": 100.0, "start": {"y": 0, "angle": 3}, "end": {"y": 1, "angle": 0},
@@ -79,7 +82,7 @@ from .atomic import write_text
 from .files import over_limit
 from .nurbs import SplineData
 
-__all__ = ["write_design_json", "read_design_json", "load_design_json", "FORMAT", "VERSION",
+__all__ = ["write_design_json", "write_route_json", "read_design_json", "load_design_json", "FORMAT", "VERSION",
            "ABSCISSA_TOLERANCE", "MAP_TOLERANCE"]
 
 #: The value of the ``format`` key.
@@ -161,6 +164,19 @@ def write_design_json(path: str | os.PathLike, placed: PlacedCurve, spec=None) -
     except ValueError as error:  # a non-finite number: the writer would not produce strict JSON
         raise EasementError(f"cannot write design file {str(path)!r}: {error}") from None
     write_text(path, text + "\n")
+
+
+def write_route_json(path: str | os.PathLike, route, *, checks=None, interval: float | None = None) -> None:
+    """Write the ``easement alignment --json`` summary of ``route`` (and its ``checks``), atomically.
+
+    The summary is :func:`easement.alignment.report.route_summary` (``checks``
+    a :class:`~easement.alignment.checks.DesignCheckReport` or ``None``;
+    ``interval`` m, > 0, adds the setting-out rows), as strict JSON indented by
+    two spaces.  Unlike the design file it is a report: nothing reads it back.
+    """
+    from ..alignment.report import route_summary
+
+    write_text(path, json.dumps(route_summary(route, checks, interval=interval), indent=2, allow_nan=False) + "\n")
 
 
 # ------------------------------------------------------------------- reading

@@ -1,4 +1,8 @@
-r"""One entry point for every file format: the writer follows the file's suffix.
+r"""One entry point for every file format of one transition: the writer follows the file's suffix.
+
+The formats are the ``kind="curve"`` entries of the registry
+:data:`easement.io.formats.FORMATS` (:data:`FORMATS` here maps their
+suffixes):
 
 * ``.dxf`` (``dxf``): :func:`easement.io.dxf.write_dxf`, needs ``easement[dxf]`` (ezdxf);
 * ``.step``, ``.stp`` (``step``): :func:`easement.io.step.write_step`;
@@ -7,13 +11,14 @@ r"""One entry point for every file format: the writer follows the file's suffix.
 * ``.xml`` (``landxml``): :func:`easement.io.landxml.write_landxml`;
 * ``.csv`` (``csv``): :func:`easement.io.setting_out.write_csv`;
 * ``.json`` (``json``): :func:`easement.io.design_json.write_design_json`;
-* ``.svg``, ``.png``, ``.pdf`` (``figure``): :func:`write_figure`
-  (:func:`easement.plot.transition_figure` and :func:`easement.plot.save`), needs
-  ``easement[plot]`` (matplotlib).
+* ``.svg``, ``.png``, ``.pdf`` (``svg``, ``png``, ``pdf``):
+  :func:`easement.io.figure.write_figure` (:func:`easement.plot.transition_figure`
+  and :func:`easement.plot.save`), needs ``easement[plot]`` (matplotlib).
 
 Suffixes are case-insensitive.  ``options`` maps a format name to the keyword
 arguments of its writer, for example ``{"csv": {"interval": 20.0},
-"landxml": {"chord_tolerance": 0.0005}, "dxf": {...}}``.  With a ``spec``, the
+"landxml": {"chord_tolerance": 0.0005}, "dxf": {...}}``; ``"figure"`` gives
+the options of all three figure formats (``"svg"`` those of one).  With a ``spec``, the
 CSV's ``z`` column and the figure use the spec's speed and comfort limit,
 and the design file stores the spec.
 
@@ -41,166 +46,27 @@ the check, not an import error at start-up.
 from __future__ import annotations
 
 import contextlib
-import importlib
-import importlib.util
-import inspect
 import os
 import secrets
-import sys
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 
 from ..errors import EasementError
 from ..placement import PlacedCurve
 from .atomic import staging_folder
+from .figure import write_figure
+from .formats import ExportFormat, format_of, formats, suffix_of, suffixes
 
 __all__ = ["ExportFormat", "FORMATS", "FORMAT_NAMES", "check_export_path", "check_target", "claim_target",
-           "check_exports", "export", "export_all", "write_staged", "write_figure"]
+           "check_exports", "export", "export_all", "write_staged", "write_figure", "suffix_of"]
 
-
-def _installed(module: str) -> bool:
-    """True if ``module`` can be imported (without importing it, except its parent packages)."""
-    if module in sys.modules:
-        return sys.modules[module] is not None
-    try:
-        return importlib.util.find_spec(module) is not None
-    except (ImportError, ValueError):
-        return False
-
-
-def _spec_speed(spec) -> tuple[float, float]:
-    from .spec import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH
-
-    if spec is None:
-        return DEFAULT_SPEED_KMH / 3.6, DEFAULT_COMFORT_LIMIT
-    return spec.speed, spec.comfort_limit
-
-
-def write_figure(path, placed: PlacedCurve, *, speed: float, comfort_limit: float, title: str | None = None,
-                 comb_scale: float | None = None) -> None:
-    """The figure of :func:`easement.plot.transition_figure` for ``placed.curve``, saved by suffix.
-
-    ``speed`` in m/s and ``comfort_limit`` in m/s³ for the z panel; ``title``
-    defaults to ``"<name>: <form>, degree <n>"``.
-    """
-    from .. import plot
-
-    curve = placed.curve
-    if title is None:
-        title = f"{placed.name}: {curve.form}, degree {curve.degree}"
-    figure = plot.transition_figure([curve], speed=speed, comfort_limit=comfort_limit, title=title,
-                                    comb_scale=comb_scale)
-    plot.save(figure, path)
-
-
-@dataclass(frozen=True)
-class ExportFormat:
-    """One export format of the registry.
-
-    Parameters
-    ----------
-    name : str
-        The format's name, the key of its options.
-    suffixes : tuple of str
-        Lower-case file suffixes, with the dot.
-    description : str
-    module, function : str
-        Where the writer ``function(path, placed, **options)`` lives (imported lazily).
-    requires : str or None
-        Top-level module of the optional library the writer needs.
-    extra : str or None
-        The pip extra that installs it.
-    """
-
-    name: str
-    suffixes: tuple[str, ...]
-    description: str
-    module: str
-    function: str
-    requires: str | None = None
-    extra: str | None = None
-
-    def writer(self):
-        """The writer function; :class:`EasementError` if it or its library is not installed."""
-        if self.requires is not None and not _installed(self.requires):
-            raise EasementError(f"{self.description} export needs {self.requires}, which is not installed: "
-                                f"pip install '{self.extra}'")
-        if not _installed(self.module):
-            raise EasementError(f"{self.description} export is not available in this installation "
-                                f"(module {self.module} is missing)")
-        try:
-            module = importlib.import_module(self.module)
-        except ModuleNotFoundError as error:
-            hint = f": pip install '{self.extra}'" if self.extra else ""
-            raise EasementError(f"{self.description} export needs {error.name}, which is not installed{hint}") from None
-        return getattr(module, self.function)
-
-    def options(self, spec, given: Mapping | None) -> dict:
-        """The keyword arguments for the writer: defaults from ``spec`` (or ``None``), then ``given``."""
-        out: dict = {}
-        if self.name == "csv" and spec is not None:
-            out["speed"] = spec.speed
-        elif self.name == "json":
-            out["spec"] = spec
-        elif self.name == "figure":
-            out["speed"], out["comfort_limit"] = _spec_speed(spec)
-        out.update(given or {})
-        return out
-
-    def check_options(self, given: Mapping | None) -> None:
-        """Raise :class:`EasementError` if ``given`` has a keyword the writer does not take."""
-        writer = self.writer()
-        try:
-            signature = inspect.signature(writer)
-        except (TypeError, ValueError):  # pragma: no cover - builtins only
-            return
-        try:
-            signature.bind("path", "placed", **self.options(None, given))
-        except TypeError as error:
-            valid = [p.name for p in list(signature.parameters.values())[2:]
-                     if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
-            raise EasementError(f"{self.name} export options {sorted(given or {})}: {error}; "
-                                f"valid options: {', '.join(valid) or 'none'}") from None
-
-
-_REGISTRY = (
-    ExportFormat("dxf", (".dxf",), "DXF", "easement.io.dxf", "write_dxf", "ezdxf", "easement[dxf]"),
-    ExportFormat("step", (".step", ".stp"), "STEP", "easement.io.step", "write_step"),
-    ExportFormat("iges", (".iges", ".igs"), "IGES", "easement.io.iges", "write_iges"),
-    ExportFormat("ifc", (".ifc",), "IFC", "easement.io.ifc", "write_ifc", "ifcopenshell", "easement[ifc]"),
-    ExportFormat("landxml", (".xml",), "LandXML", "easement.io.landxml", "write_landxml"),
-    ExportFormat("csv", (".csv",), "setting-out CSV", "easement.io.setting_out", "write_csv"),
-    ExportFormat("json", (".json",), "design JSON", "easement.io.design_json", "write_design_json"),
-    ExportFormat("figure", (".svg", ".png", ".pdf"), "figure", "easement.io.export", "write_figure",
-                 "matplotlib", "easement[plot]"),
-)
-
-#: File suffix (lower case, with the dot) → its :class:`ExportFormat`.
-FORMATS: dict[str, ExportFormat] = {suffix: f for f in _REGISTRY for suffix in f.suffixes}
-#: Format names, the keys of ``options``.
-FORMAT_NAMES = tuple(f.name for f in _REGISTRY)
-
-
-def suffix_of(path, valid, what: str = "export") -> str:
-    """The lower-case suffix of ``path`` if it is one of ``valid``, else one line saying what would be valid.
-
-    A folder is named as a folder (not as a file without a suffix), so that
-    ``--export somefolder`` and ``--plot somefolder`` read alike.
-    """
-    path = Path(path)
-    if path.is_dir():
-        raise EasementError(f"cannot {what} {str(path)!r}: it is a folder; give a file name in it, "
-                            f"with one of the suffixes {', '.join(valid)}")
-    suffix = path.suffix.lower()
-    if suffix not in valid:
-        raise EasementError(f"cannot {what} {str(path)!r}: unknown suffix {path.suffix or '(none)'!r}; "
-                            f"valid suffixes: {', '.join(valid)}")
-    return suffix
-
-
-def _format_of(path: Path) -> ExportFormat:
-    return FORMATS[suffix_of(path, FORMATS)]
+#: File suffix (lower case, with the dot) → its curve :class:`~easement.io.formats.ExportFormat`
+#: (read-only; :data:`easement.io.formats.FORMATS` is the registry).
+FORMATS = MappingProxyType(suffixes("curve"))
+#: Curve format names, the keys of ``options`` (``"figure"`` is also one: it applies to svg, png and pdf).
+FORMAT_NAMES = tuple(f.name for f in formats("curve"))
+_OPTION_NAMES = FORMAT_NAMES + ("figure",)
 
 
 def _folder(path: Path) -> Path:
@@ -221,7 +87,7 @@ def check_export_path(path: str | os.PathLike) -> ExportFormat:
         With a one-line message naming the path and what is wrong.
     """
     target = Path(path)
-    fmt = _format_of(target)
+    fmt = format_of(target, "curve")
     check_target(target)
     fmt.writer()
     return fmt
@@ -279,7 +145,7 @@ def check_options(options: Mapping | None, names=None, kind: str = "format") -> 
 
     ``kind`` names the formats in messages (e.g. "alignment format").
     """
-    names = FORMAT_NAMES if names is None else names
+    names = _OPTION_NAMES if names is None else names
     if options is None:
         return {}
     if not isinstance(options, Mapping):
@@ -301,15 +167,15 @@ def check_exports(paths: Sequence, options: Mapping | None = None, *, protect: S
     (an unknown keyword is an error).
     """
     options = check_options(options)
-    formats, seen = [], {}
+    found, seen = [], {}
     protected = {os.path.realpath(p) for p in protect}
     for path in paths:
         fmt = check_export_path(path)
         claim_target(path, seen, protected)
-        formats.append(fmt)
-    for fmt in {f.name: f for f in formats}.values():
-        fmt.check_options(options.get(fmt.name))
-    return formats
+        found.append(fmt)
+    for fmt in {f.name: f for f in found}.values():
+        fmt.check_options(fmt.given(options))
+    return found
 
 
 def export(path: str | os.PathLike, placed: PlacedCurve, *, spec=None, options: Mapping | None = None) -> Path:
@@ -340,12 +206,12 @@ def export_all(paths: Sequence, placed: PlacedCurve, *, spec=None, options: Mapp
         raise EasementError(f"placed is a {type(placed).__name__}, not a PlacedCurve")
     options = check_options(options)
     targets = [Path(p) for p in paths]
-    formats = check_exports(targets, options)
+    found = check_exports(targets, options)
     jobs = []
-    for target, fmt in zip(targets, formats):
+    for target, fmt in zip(targets, found):
         def job(tmp, fmt=fmt):
-            fmt.writer()(tmp[0], placed, **fmt.options(spec, options.get(fmt.name)))
-        jobs.append(((target,), job, fmt.description))
+            fmt.writer()(tmp[0], placed, **fmt.options(spec, fmt.given(options)))
+        jobs.append(((target,), job, fmt.label))
     write_staged(jobs)
     return targets
 

@@ -12,6 +12,7 @@ takes the command line's spec formats (:mod:`easement.io.spec`,
 ``GET /api/limits``       the request limits (:data:`easement.limits.LIMITS`)
 ``GET /api/cases``        a spec for each of the paper's cases a–e
 ``GET /api/examples/alignment``  the example road (``examples/road_100kmh.toml``)
+``GET /api/formats``      the export formats (:data:`easement.io.formats.FORMATS`)
 ``POST /api/design``      design one transition, with samples for drawing
 ``POST /api/analysis``    evaluate it at abscissae or stations
 ``POST /api/alignment``   lay out, check and sample a route
@@ -108,7 +109,7 @@ class DesignExportRequest(_Request):
     """A file of one transition."""
 
     spec: dict[str, Any] = Field(description=_SPEC_DOC, examples=[_CASE_C])
-    format: Literal["dxf", "step", "iges", "ifc", "landxml", "csv", "json", "svg", "png"]
+    format: Literal[tuple(service.DESIGN_EXPORTS)] = Field(description="a curve format of GET /api/formats")
     name: str = Field("transition", description="the file name's stem and the curve's name")
     options: dict[str, Any] | None = Field(None, description="the writer's options, as `easement design` takes them, "
                                                              "e.g. {\"interval\": 5} for csv")
@@ -118,7 +119,7 @@ class AlignmentExportRequest(_Request):
     """A file of a route."""
 
     spec: dict[str, Any] = Field(description=_ALIGNMENT_DOC)
-    format: Literal["dxf", "ifc", "landxml", "csv", "json", "svg", "png"]
+    format: Literal[tuple(service.ALIGNMENT_EXPORTS)] = Field(description="a route format of GET /api/formats")
     options: dict[str, Any] | None = Field(None, description="the writer's options, e.g. {\"interval\": 20} for csv")
 
 
@@ -373,6 +374,25 @@ def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAP
     @app.get("/api/examples/alignment", summary="The example road at 100 km/h")
     def get_example_alignment() -> dict:
         return example
+
+    export_formats = service.export_formats()  # constant: which libraries are installed is known at start-up
+
+    @app.get("/api/formats", summary="The export formats of a transition and of a route")
+    def get_formats() -> list[dict]:
+        """Every export format, from the registry :data:`easement.io.formats.FORMATS`, curve formats first.
+
+        Each entry is ``{"name": "dxf", "kind": "curve", "suffixes": [".dxf"],
+        "media_type": "image/vnd.dxf", "label": "DXF", "extra": "easement[dxf]",
+        "available": true}``: ``name`` is the ``format`` of ``POST
+        /api/export/design`` (``kind`` ``"curve"``) or ``POST
+        /api/export/alignment`` (``kind`` ``"route"``); ``suffixes`` the file
+        suffixes (the first is the download's); ``media_type`` the download's
+        (a zip when a route's DXF has a profile drawing); ``label`` the
+        format named for a person; ``extra`` the pip extra that installs its
+        optional library, or null; ``available`` whether that library is
+        installed on this server (if not, an export is answered 501).
+        """
+        return export_formats
 
     @app.post("/api/design", summary="Design one transition and sample it for drawing",
               response_class=JSONResponse, responses=_ERRORS)

@@ -22,7 +22,6 @@ imports FastAPI: :mod:`easement.web.app` wraps these functions in HTTP.
 
 from __future__ import annotations
 
-import importlib.util
 import io
 import json
 import math
@@ -42,7 +41,7 @@ from ..limits import LIMITS, Limits, check_magnitudes
 __all__ = [
     "DESIGN_EXPORTS", "ALIGNMENT_EXPORTS", "field_of", "design_view", "analysis_view",
     "alignment_view", "export_design", "export_route", "parse_spec_text", "spec_text", "spec_kind", "case_specs",
-    "media_type", "file_stem", "strict_json", "check_format", "FormatUnavailable",
+    "media_type", "file_stem", "strict_json", "check_format", "export_format", "export_formats", "FormatUnavailable",
 ]
 
 
@@ -50,20 +49,20 @@ class FormatUnavailable(EasementError):
     """An export format whose optional library is not installed on this server."""
 
 
-#: Download formats of one transition: name → (file suffix, media type).
-DESIGN_EXPORTS = {
-    "dxf": (".dxf", "image/vnd.dxf"),
-    "step": (".step", "model/step"),
-    "iges": (".iges", "model/iges"),
-    "ifc": (".ifc", "application/x-step"),
-    "landxml": (".xml", "application/xml"),
-    "csv": (".csv", "text/csv"),
-    "json": (".json", "application/json"),
-    "svg": (".svg", "image/svg+xml"),
-    "png": (".png", "image/png"),
-}
+#: The web's two kinds of export and the registry's (:mod:`easement.io.formats`): design → curve, alignment → route.
+_KINDS = {"design": "curve", "alignment": "route"}
+
+
+def _exports(kind: str) -> dict:
+    from ..io.formats import formats
+
+    return {f.name: (f.suffix, f.media_type) for f in formats(_KINDS[kind])}
+
+
+#: Download formats of one transition: name → (file suffix, media type), from :data:`easement.io.formats.FORMATS`.
+DESIGN_EXPORTS = _exports("design")
 #: Download formats of a whole route: name → (file suffix, media type); STEP and IGES are for single curves.
-ALIGNMENT_EXPORTS = {name: DESIGN_EXPORTS[name] for name in ("dxf", "ifc", "landxml", "csv", "json", "svg", "png")}
+ALIGNMENT_EXPORTS = _exports("alignment")
 
 _TOP_FIELDS = (
     "form", "delta", "case", "degree", "interior_knots", "speed_kmh", "speed", "comfort_limit", "samples", "points",
@@ -441,13 +440,21 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
     return {**summary, "drawing": drawing}
 
 
-_NEEDS = {"dxf": ("ezdxf", "easement[dxf]"), "ifc": ("ifcopenshell", "easement[ifc]"),
-          "svg": ("matplotlib", "easement[plot]"), "png": ("matplotlib", "easement[plot]")}
-
-
 def media_type(name: str, default: str) -> str:
     """The media type of a download called ``name``: a zip of several files, or the format's own."""
     return "application/zip" if name.endswith(".zip") else default
+
+
+def export_format(kind: str, fmt: str):
+    """The :class:`~easement.io.formats.ExportFormat` of download format ``fmt`` of a ``kind`` (``"design"`` or
+    ``"alignment"``); an unknown format is :class:`~easement.errors.SpecError`."""
+    from ..io.formats import formats
+
+    for entry in formats(_KINDS[kind]):
+        if entry.name == fmt:
+            return entry
+    raise SpecError(f"format = {fmt!r} is not known for a {kind}; valid formats: "
+                    f"{', '.join(f.name for f in formats(_KINDS[kind]))}")
 
 
 def check_format(kind: str, fmt: str) -> str:
@@ -457,14 +464,18 @@ def check_format(kind: str, fmt: str) -> str:
     optional library is not installed here is :class:`FormatUnavailable`
     (checked without importing the library).
     """
-    table = DESIGN_EXPORTS if kind == "design" else ALIGNMENT_EXPORTS
-    if fmt not in table:
-        raise SpecError(f"format = {fmt!r} is not known for a {kind}; valid formats: {', '.join(table)}")
-    needs = _NEEDS.get(fmt)
-    if needs is not None and importlib.util.find_spec(needs[0]) is None:
-        raise FormatUnavailable(f"{fmt} export needs {needs[0]}, which is not installed on this server: "
-                                f"pip install '{needs[1]}'")
-    return table[fmt][0]
+    entry = export_format(kind, fmt)
+    if not entry.available():
+        raise FormatUnavailable(f"{fmt} export needs {entry.requires}, which is not installed on this server: "
+                                f"pip install '{entry.extra}'")
+    return entry.suffix
+
+
+def export_formats() -> list[dict]:
+    """Every export format, as ``GET /api/formats`` gives it (:meth:`easement.io.formats.ExportFormat.as_dict`)."""
+    from ..io.formats import FORMATS
+
+    return [f.as_dict() for f in FORMATS]
 
 
 def _write_one(kind: str, fmt: str, write, stem: str) -> tuple[str, bytes]:
@@ -497,7 +508,7 @@ def export_design(spec: Mapping, fmt: str, *, name: str = "transition", options:
     takes them (for example ``{"interval": 5.0}`` for CSV).  Returns
     ``(file name, bytes)``.
     """
-    from ..io.export import FORMATS, export
+    from ..io.export import export
 
     parsed, curve = _design_spec(spec, limits)
     options = dict(options or {})
@@ -514,9 +525,9 @@ def export_design(spec: Mapping, fmt: str, *, name: str = "transition", options:
     def write(target: Path) -> None:
         from ..placement import PlacedCurve
 
-        fmt_name = FORMATS[target.suffix].name
-        FORMATS[target.suffix].check_options(options)
-        export(target, PlacedCurve(curve, parsed.placement, stem), spec=parsed, options={fmt_name: options})
+        entry = export_format("design", fmt)
+        entry.check_options(options)
+        export(target, PlacedCurve(curve, parsed.placement, stem), spec=parsed, options={entry.name: options})
 
     return _write_one("design", fmt, write, stem)
 
@@ -526,8 +537,9 @@ def export_route(spec: Mapping, fmt: str, *, options: Mapping | None = None,
     """A whole route written by the command line's writer for ``fmt`` (a key of :data:`ALIGNMENT_EXPORTS`).
 
     DXF with a profile gives a zip of the plan and the profile drawing;
-    ``json`` is the ``easement alignment --json`` summary; ``svg``/``png`` the
-    ``--plot`` figure.  Returns ``(file name, bytes)``.
+    ``json`` is the ``easement alignment --json`` summary; ``svg``/``png``/``pdf``
+    the ``--plot`` figure (the reports of :mod:`easement.io.formats`, written
+    with the route's design checks).  Returns ``(file name, bytes)``.
     """
     parsed, route, checks = _route(spec, limits)
     options = dict(options or {})
@@ -536,21 +548,9 @@ def export_route(spec: Mapping, fmt: str, *, options: Mapping | None = None,
     stem = file_stem(parsed.name, "route")
 
     def write(target: Path) -> None:
-        if fmt == "json":
-            from ..alignment.report import route_summary
+        from ..io.alignment_export import export_alignment
 
-            target.write_text(json.dumps(route_summary(route, checks), indent=2, allow_nan=False) + "\n")
-        elif fmt in ("svg", "png"):
-            from .. import plot
-            from ..alignment.plot import alignment_figure
-
-            plot.save(alignment_figure(route, checks), target)
-        else:
-            from ..io.alignment_export import check_alignment_exports, export_alignment
-
-            given = {fmt: options} if options else None
-            check_alignment_exports([target], given, profile=route.profile is not None)
-            export_alignment([target], route, options=given)
+        export_alignment([target], route, options={fmt: options} if options else None, checks=checks)
 
     return _write_one("alignment", fmt, write, stem)
 
