@@ -56,7 +56,7 @@ import numpy as np
 
 from . import analysis
 from .errors import DomainError, EasementError
-from .io.nurbs import SplineData
+from .nurbs import SplineData
 from .kernels import bernstein, bspline, quadrature
 from .recognize import normalized_knots
 from .values import readonly

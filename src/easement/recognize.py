@@ -60,7 +60,7 @@ import numpy as np
 
 from .curves import TransitionCurve
 from .errors import EasementError
-from .io.nurbs import SplineData
+from .nurbs import SplineData
 from .kernels import bspline
 from .placement import PlacedCurve, Placement
 

@@ -80,7 +80,7 @@ from ..limits import LIMITS, Limits
 from ..placement import PlacedCurve, Placement
 from .atomic import write_text
 from .files import over_limit
-from .nurbs import SplineData
+from ..nurbs import SplineData
 
 __all__ = ["write_design_json", "write_route_json", "read_design_json", "load_design_json", "FORMAT", "VERSION",
            "ABSCISSA_TOLERANCE", "MAP_TOLERANCE"]

@@ -3,7 +3,7 @@ r"""DXF drawings of placed transition curves, and SPLINEs read back from DXF fil
 :func:`write_dxf` draws a :class:`~easement.placement.PlacedCurve` as an
 **exact** DXF ``SPLINE`` in map coordinates (easting, northing, metres), with
 optional companion layers; :func:`read_dxf` reads a SPLINE from any DXF file
-into a :class:`~easement.io.nurbs.SplineData`, in metres.  Both use ezdxf, an
+into a :class:`~easement.nurbs.SplineData`, in metres.  Both use ezdxf, an
 optional dependency (``pip install 'easement[dxf]'``), imported only when a
 DXF file is written or read.
 
@@ -90,7 +90,7 @@ from ..errors import EasementError, FormatError
 from ..polyline import polyline_abscissae
 from ..placement import PlacedCurve, as_placed
 from .atomic import atomic_path, file_path
-from .nurbs import SplineData
+from ..nurbs import SplineData
 
 __all__ = [
     "write_dxf",

@@ -108,7 +108,7 @@ from ..errors import EasementError, FormatError
 from ..limits import LIMITS, check_magnitude, shown
 from ..placement import PlacedCurve, Placement, as_placed
 from .atomic import atomic_path
-from .nurbs import SplineData
+from ..nurbs import SplineData
 
 __all__ = [
     "write_ifc",

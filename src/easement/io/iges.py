@@ -3,7 +3,7 @@ r"""IGES 5.3 files: a placed transition curve as an exact rational B-spline enti
 :func:`write_iges` writes a :class:`~easement.placement.PlacedCurve` as one
 entity 126 (rational B-spline curve) in metres; :func:`read_iges` reads the
 first entity 126 of any IGES file into a
-:class:`~easement.io.nurbs.SplineData`, in metres.  Both are written here, on
+:class:`~easement.nurbs.SplineData`, in metres.  Both are written here, on
 the standard alone: no dependency.
 
 What :func:`write_iges` writes
@@ -83,7 +83,7 @@ from ..placement import PlacedCurve
 from .atomic import file_path, write_bytes
 from .files import over_limit, read_bytes
 from .header import header_arguments
-from .nurbs import SplineData
+from ..nurbs import SplineData
 
 __all__ = ["write_iges", "read_iges", "iges_text", "UNITS", "UNIT_NAMES", "RESOLUTION", "IGES_VERSION"]
 

@@ -85,7 +85,7 @@ from ..checks import positive
 from ..limits import shown
 from ..polyline import polyline_abscissae
 from .atomic import write_bytes
-from .nurbs import SplineData
+from ..nurbs import SplineData
 
 __all__ = ["write_landxml", "read_landxml", "load_landxml", "landxml_root",
            "NAMESPACE", "FEATURE_CODE", "FEATURE_VERSION", "MATCH_TOLERANCE", "METRIC_UNITS"]

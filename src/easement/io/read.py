@@ -16,7 +16,7 @@ suffix                        reader
 
 Suffixes are matched without regard to case.  The readers are imported only
 when needed (the DXF one needs the optional ezdxf: ``pip install
-'easement[dxf]'``).  Every reader returns a :class:`~easement.io.nurbs.SplineData`
+'easement[dxf]'``).  Every reader returns a :class:`~easement.nurbs.SplineData`
 in metres.
 
 Every reader takes ``limits`` (:class:`~easement.limits.Limits`, default
@@ -39,7 +39,7 @@ from pathlib import Path
 
 from ..errors import FormatError
 from ..limits import LIMITS, Limits
-from .nurbs import SplineData
+from ..nurbs import SplineData
 
 __all__ = ["READERS", "read_spline"]
 

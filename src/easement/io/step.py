@@ -3,7 +3,7 @@ r"""STEP (ISO 10303-21) files: a placed transition curve as an exact B-spline, a
 :func:`write_step` writes a :class:`~easement.placement.PlacedCurve` as one
 ``B_SPLINE_CURVE_WITH_KNOTS`` in a complete AP242 product structure, in
 metres; :func:`read_step` reads the first B-spline curve of any STEP file
-(AP203, AP214, AP242, ...) into a :class:`~easement.io.nurbs.SplineData`, in
+(AP203, AP214, AP242, ...) into a :class:`~easement.nurbs.SplineData`, in
 metres.  Both are written here, on the standard alone: no dependency.
 
 What :func:`write_step` writes
@@ -88,7 +88,7 @@ from ..placement import PlacedCurve
 from .atomic import file_path, write_bytes
 from .files import over_limit, read_bytes
 from .header import header_arguments
-from .nurbs import SplineData
+from ..nurbs import SplineData
 
 __all__ = ["write_step", "read_step", "step_text", "SCHEMA", "UNCERTAINTY", "SI_PREFIXES"]
 
