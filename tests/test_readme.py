@@ -326,6 +326,7 @@ def test_the_readme_shows_the_commands_it_should():
     assert any(w.endswith(".dxf") for w in tutorial[0].words) and any(w.endswith(".csv") for w in tutorial[0].words)
 
 
+@pytest.mark.slow  # runs every README command (the module's ran fixture, easement paper's figures included): about 8 s of CPU
 @pytest.mark.parametrize("index", [i for i, c in enumerate(COMMANDS) if c.words[:1] == ["easement"]],
                          ids=lambda i: COMMANDS[i].text[:70])
 def test_every_command_exits_as_documented(ran, index):
@@ -338,6 +339,7 @@ def test_every_command_exits_as_documented(ran, index):
         assert result.served is not None and result.served["host"] == "127.0.0.1"
 
 
+@pytest.mark.slow  # the ran fixture: every README command
 def test_the_tutorial_writes_the_drawing_and_table_it_describes(ran):
     """tut.dxf read with ezdxf: two LINEs, the ARC of R = 500 m through I − 2τ, two quartic SPLINEs; tut.csv rows."""
     import csv
@@ -417,6 +419,7 @@ def test_the_synopsis_lists_every_option_of_every_command():
 
 
 # ------------------------------------------------------------------ (3) shown output is printed output
+@pytest.mark.slow  # the ran fixture: every README command
 @pytest.mark.parametrize("index", [i for i, c in enumerate(COMMANDS) if c.shown],
                          ids=lambda i: COMMANDS[i].text[:70])
 def test_shown_output_is_what_the_command_prints(ran, index):
