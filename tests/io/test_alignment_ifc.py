@@ -88,6 +88,7 @@ def angle_gap(a: float, b: float) -> float:
 
 
 # ------------------------------------------------------------------ the file
+@pytest.mark.slow  # IfcOpenShell's EXPRESS-rule validation: 4-5 s of CPU each
 def test_validates_with_express_rules(written):
     assert validation_errors(written.path) == []
 
@@ -357,6 +358,7 @@ def test_each_horizontal_segment_alone(files):
         at += seg.length
 
 
+@pytest.mark.slow  # about 5 s
 def test_tessellated_gradient_curve_lies_on_the_route(files):
     written = files["road"]
     settings = ifcopenshell.geom.settings()
