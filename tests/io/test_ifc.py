@@ -89,10 +89,12 @@ def test_schema_and_header(written):
     assert header.file_name.originating_system.startswith("easement ")
 
 
+@pytest.mark.slow  # IfcOpenShell's EXPRESS-rule validation: about 4 s of CPU each
 def test_validates_with_express_rules(written):
     assert validation_errors(written.path) == []
 
 
+@pytest.mark.slow  # EXPRESS-rule validation: about 4 s of CPU
 def test_validator_reports_a_broken_express_rule(tmp_path):
     # The same check fails when an express rule is broken: an open composite
     # curve (its last segment DISCONTINUOUS) needs exactly one DISCONTINUOUS
@@ -404,6 +406,7 @@ def test_transition_code_from_knot_multiplicity(tmp_path, degree, interior, expe
     assert [g.Transition for g in ifcopenshell.open(str(path)).by_type("IfcCompositeCurve")[0].Segments][0] == expected
 
 
+@pytest.mark.slow  # EXPRESS-rule validation: about 5 s of CPU
 def test_repeated_knots_file_validates(tmp_path):
     # A C0 joint (CONTINUOUS, a corner) is still a valid open composite curve.
     knots = [0.0] * 4 + [0.5] * 3 + [1.0] * 4
@@ -434,6 +437,7 @@ def test_bare_curve_default_placement(tmp_path):
     assert first.StartDirection == pytest.approx(math.atan(1.0 / 3.0), abs=1e-15)  # θ0, local = map
 
 
+@pytest.mark.slow  # EXPRESS-rule validation: about 4 s of CPU
 def test_crs_and_identity_map_conversion(tmp_path):
     path = tmp_path / "crs.ifc"
     write_ifc(path, PlacedCurve(design(reference.example_conditions("b"), "bspline"), PLACEMENT), crs_name="EPSG:25830")
