@@ -183,6 +183,7 @@ def _assert_conditions_met(summary):
             assert abs(got[name] - want) <= 10 * CONDITION_RTOL[name] * scale, (label, name, got[name], want)
 
 
+@pytest.mark.slow  # about 2.3 s of CPU
 @FUZZ
 @given(spec=mutated(DESIGNS))
 def test_design_specs_exit_0_with_their_conditions_met_or_2_with_one_line(tmp_path_factory, spec):
@@ -195,6 +196,7 @@ def test_design_specs_exit_0_with_their_conditions_met_or_2_with_one_line(tmp_pa
         _assert_refused(code, out, err)
 
 
+@pytest.mark.slow  # about 5 s of CPU
 @FUZZ
 @given(spec=mutated([ROAD]))
 def test_alignment_specs_exit_0_with_a_continuous_route_or_2_with_one_line(tmp_path_factory, spec):
