@@ -728,6 +728,7 @@ def test_analyze_is_evaluate_plus_lengths_plus_extremes():
 # ---------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # benchmarks/run.py in a subprocess: about 9 s of CPU
 def test_benchmark_quick_mode_runs_and_writes_json(tmp_path):
     out = tmp_path / "bench.json"
     run = subprocess.run(
