@@ -717,6 +717,7 @@ def test_export_alignment_json_is_the_summary(client, tmp_path, road):
     assert json.loads(path.read_text("utf-8")) == json.loads(json.dumps(route_summary(route, checks)))
 
 
+@pytest.mark.slow  # matplotlib in the server's workers: about 8 s each
 @pytest.mark.parametrize("fmt", ["svg", "png"])
 def test_export_alignment_figures(tmp_path, fmt):
     pytest.importorskip("matplotlib")
@@ -1101,12 +1102,14 @@ def _status(client, url, body) -> int:
     return response.status_code
 
 
+@pytest.mark.slow  # hypothesis through the server's workers: about 10 s
 @PROPERTY
 @given(spec=DESIGN_SPECS, samples=st.sampled_from([2, 3, 17]), compare=st.booleans())
 def test_random_design_specs_never_500(client, spec, samples, compare):
     assert _status(client, "/api/design", {"spec": spec, "samples": samples, "compare": compare}) in (200, 413, 422)
 
 
+@pytest.mark.slow  # hypothesis through the server's workers: about 8 s
 @PROPERTY
 @given(spec=ALIGNMENT_SPECS)
 def test_random_alignment_specs_never_500(client, spec):
