@@ -85,6 +85,7 @@ def _in_range(low, high):  # numbers easement takes (easement.limits): 0, or of 
     return st.floats(low, high).map(lambda v: 0.0 if abs(v) < 1e-12 else v)
 
 
+@pytest.mark.slow  # hypothesis: about 2 s of CPU
 @given(easting=_in_range(-1e7, 1e7), northing=_in_range(-1e7, 1e7), bearing=_in_range(-720, 720),
        delta=st.floats(1.0, 5000.0), angle=st.floats(-60, 60).filter(lambda a: a == 0 or abs(a) > 1e-6),
        y_end=st.floats(-100, 100).filter(lambda y: y == 0 or abs(y) > 1e-6))
