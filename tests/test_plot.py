@@ -195,6 +195,7 @@ def test_save_to_missing_folder(figure, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow  # three matplotlib backends: about 3.6 s of CPU
 def test_save_svg_png_pdf(figure, tmp_path):
     for name in ("f.svg", "f.png", "f.pdf", "upper.PNG"):
         assert plot.save(figure, tmp_path / name) == tmp_path / name
