@@ -376,6 +376,7 @@ def test_progress_only_on_a_terminal():
                                  "index.html (4/4) ...\r\033[K")
 
 
+@pytest.mark.slow  # the paper's figures: about 4.5 s of CPU
 def test_paper_reports_progress_of_each_figure(tmp_path):
     from easement import paper
 
@@ -411,6 +412,7 @@ def export_available(suffix):
     return requires is None or importlib.util.find_spec(requires) is not None
 
 
+@pytest.mark.slow  # every writer at once: about 2 s of CPU
 def test_export_every_available_format(capsys, placed_spec):
     from easement.io.design_json import load_design_json
     from easement.io.landxml import load_landxml
