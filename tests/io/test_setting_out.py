@@ -293,6 +293,7 @@ def test_long_bspline_rows_are_the_independent_quadrature_stations():
     np.testing.assert_array_equal(regular, np.arange(1, regular.size + 1) * 150.0)
 
 
+@pytest.mark.slow  # about 3 s of CPU
 def test_the_steep_bspline_csv_in_bounded_memory(tmp_path):
     curve = steep_bspline()
     assert curve.length() / 65.0 > 37_500
