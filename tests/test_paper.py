@@ -79,6 +79,7 @@ def test_a_wrong_value_would_be_marked(rows):
     assert "✗" in paper.format_table4([bad])
 
 
+@pytest.mark.slow  # about 4 s of CPU
 def test_printed_table4_shows_every_value_with_an_agreement_mark(output, rows):
     _, text = output
     assert "✗" not in text and "DIFFERS" not in text
