@@ -130,6 +130,7 @@ def test_workers_option(monkeypatch, capsys):
         assert "--workers" in capsys.readouterr().err
 
 
+@pytest.mark.slow  # a server in a subprocess: about 4 s
 def test_sigterm_ends_the_server_even_with_a_body_that_never_arrives():
     # A client that announces 1000 bytes and sends 10 used to hold uvicorn's graceful shutdown for ever
     # (0 % CPU, SIGTERM ignored): now the body times out and the shutdown is bounded (2 s).
