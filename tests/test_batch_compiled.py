@@ -54,6 +54,7 @@ def test_paper_curves_every_quantity(case, form):
         assert got["y"].shape == x.shape
 
 
+@pytest.mark.slow  # hypothesis: about 2.2 s of CPU
 @SETTINGS
 @given(condition_sets(), st.sampled_from(["bezier", "bspline"]))
 def test_random_designs_of_every_pattern(conditions, form):
@@ -74,6 +75,7 @@ def test_knots_use_the_span_to_the_right_as_the_numpy_path_does():
     np.testing.assert_allclose(got["d3y"][:2], [curve.derivative(k, 3, side="right") for k in x[:2]], rtol=1e-12)
 
 
+@pytest.mark.slow  # about 3.4 s of CPU
 def test_batches_shared_t_per_curve_x_groups_and_failed_rows():
     rng = np.random.default_rng(3)
     c = example_conditions("c")
