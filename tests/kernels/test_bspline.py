@@ -568,6 +568,7 @@ def insertions(draw, dim=None, new_only=False):
     return u, p, coef, t, value, times
 
 
+@pytest.mark.slow  # hypothesis: about 2.5 s of CPU
 @settings_fast
 @given(insertions())
 def test_insert_knot_leaves_the_spline_unchanged(case):
