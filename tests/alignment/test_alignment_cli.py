@@ -142,6 +142,7 @@ def test_errors_exit_2_with_one_line(capsys, tmp_path, seeded):
 
 
 # ------------------------------------------------------------------ figure
+@pytest.mark.slow  # matplotlib: about 2.2 s of CPU
 def test_plot_writes_a_real_png(capsys, tmp_path, seeded):
     import matplotlib.image
 
