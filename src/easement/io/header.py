@@ -1,13 +1,16 @@
-"""The product name and time stamp that the STEP and IGES writers put in their headers, checked once."""
+"""What the STEP and IGES writers share: the product name and time stamp of their headers, checked once, and
+the atomic write of the file's text (:func:`write_cad_file`)."""
 
 from __future__ import annotations
 
 import datetime as _dt
+from pathlib import Path
 
 from ..errors import EasementError
 from ..placement import PlacedCurve, as_placed
+from .atomic import file_path, write_bytes
 
-__all__ = ["header_arguments"]
+__all__ = ["header_arguments", "write_cad_file"]
 
 
 def header_arguments(placed, name, timestamp, *, default_time) -> tuple[PlacedCurve, str, _dt.datetime]:
@@ -32,3 +35,16 @@ def header_arguments(placed, name, timestamp, *, default_time) -> tuple[PlacedCu
     elif not isinstance(timestamp, _dt.datetime):
         raise EasementError(f"timestamp = {timestamp!r} must be a datetime.datetime")
     return placed, name, timestamp
+
+
+def write_cad_file(path, placed, text, what: str, *, name: str | None = None,
+                   timestamp: _dt.datetime | None = None) -> None:
+    """Write ``text(placed, name=, filename=, timestamp=)`` (an ASCII file's text) to ``path``, atomically.
+
+    ``filename`` is the target's name, for the header; ``what`` (``"STEP"``,
+    ``"IGES"``) names the format in messages.  A bad path or argument is an
+    :class:`EasementError`, and the target is then untouched.
+    """
+    target = file_path(path)
+    content = text(placed, name=name, filename=Path(target).name, timestamp=timestamp)
+    write_bytes(target, content.encode("ascii"), what=what)

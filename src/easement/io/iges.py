@@ -73,16 +73,15 @@ import math
 import re
 import unicodedata
 from fractions import Fraction
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import EasementError, FormatError
 from ..limits import LIMITS, Limits
 from ..placement import PlacedCurve
-from .atomic import file_path, write_bytes
+from .atomic import file_path
 from .files import over_limit, read_bytes
-from .header import header_arguments
+from .header import header_arguments, write_cad_file
 from ..nurbs import SplineData
 
 __all__ = ["write_iges", "read_iges", "iges_text", "UNITS", "UNIT_NAMES", "RESOLUTION", "IGES_VERSION"]
@@ -280,9 +279,7 @@ def write_iges(path, placed: PlacedCurve, *, name: str | None = None,
     EasementError
         Bad arguments, or the file cannot be written; the target is then untouched.
     """
-    target = file_path(path)
-    text = iges_text(placed, name=name, filename=Path(target).name, timestamp=timestamp)
-    write_bytes(target, text.encode("ascii"), what="IGES")
+    write_cad_file(path, placed, iges_text, "IGES", name=name, timestamp=timestamp)
 
 
 # ===================================================================== read

@@ -78,16 +78,15 @@ import math
 import re
 from collections import deque
 from fractions import Fraction
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import EasementError, FormatError
 from ..limits import LIMITS, Limits, shown
 from ..placement import PlacedCurve
-from .atomic import file_path, write_bytes
+from .atomic import file_path
 from .files import over_limit, read_bytes
-from .header import header_arguments
+from .header import header_arguments, write_cad_file
 from ..nurbs import SplineData
 
 __all__ = ["write_step", "read_step", "step_text", "SCHEMA", "UNCERTAINTY", "SI_PREFIXES"]
@@ -339,9 +338,7 @@ def write_step(path, placed: PlacedCurve, *, name: str | None = None,
     EasementError
         Bad arguments, or the file cannot be written; the target is then untouched.
     """
-    target = file_path(path)
-    text = step_text(placed, name=name, filename=Path(target).name, timestamp=timestamp)
-    write_bytes(target, text.encode("ascii"), what="STEP")
+    write_cad_file(path, placed, step_text, "STEP", name=name, timestamp=timestamp)
 
 
 # ===================================================================== read
