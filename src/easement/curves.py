@@ -21,12 +21,11 @@ from typing import NamedTuple
 
 import numpy as np
 from numpy.polynomial import Polynomial
-from numpy.polynomial import polynomial as _P
 
-from . import analysis
+from . import analysis, piecewise
 from .errors import DomainError, EasementError
 from .limits import LIMITS, check_magnitude
-from .kernels import bernstein, bspline, fast, quadrature
+from .kernels import bernstein, bspline, fast, geometry, quadrature
 from .values import readonly
 
 __all__ = ["TransitionCurve", "Segment", "NurbsData", "CurvatureExtremum"]
@@ -122,6 +121,9 @@ class TransitionCurve:
         object.__setattr__(self, "_breaks", readonly(x_breaks))
         object.__setattr__(self, "_widths", readonly(widths))
         object.__setattr__(self, "_by_order", tuple(readonly(c) for c in per_order))
+        # The curve as the one-row case of the store every analysis runs on (easement.piecewise).
+        object.__setattr__(self, "_pieces", piecewise.Pieces(self.degree, self._breaks[None], widths[None],
+                                                              tuple(c[None] for c in self._by_order)))
 
     # ------------------------------------------------------------------ data
     @property
@@ -162,17 +164,7 @@ class TransitionCurve:
     def _eval(self, x: np.ndarray, order: int, side: str = "right") -> np.ndarray:
         """d^order y/dx^order at x (already checked); at a knot, the span to the ``side``."""
         flat = x.reshape(-1)
-        if order > self.degree:
-            return np.zeros(x.shape)
-        coef = self._by_order[order]
-        if coef.shape[0] == 1:  # one span (a Bézier curve): no search, no gather; the same arithmetic
-            u = (flat - self._breaks[0]) / self._widths[0]
-            return bernstein.evaluate_rows(np.repeat(coef, flat.size, axis=0), u).reshape(x.shape)
-        last = self._widths.size - 1
-        s = np.searchsorted(self._breaks, flat, side=side) - 1
-        s = np.minimum(np.maximum(s, 0), last)  # np.clip's value, at a fraction of its call overhead
-        u = (flat - self._breaks[s]) / self._widths[s]
-        return bernstein.evaluate_rows(coef[s], u).reshape(x.shape)
+        return piecewise.evaluate(self._pieces, np.zeros(flat.size, dtype=np.intp), flat, order, side).reshape(x.shape)
 
     def derivative(self, x, order: int = 0, side: str = "right"):
         """:math:`d^j y / dx^j` at abscissae ``x`` (m); units m^(1-j).
@@ -212,10 +204,7 @@ class TransitionCurve:
 
     def radius(self, x):
         """Signed radius of curvature R = 1/κ in metres (``inf`` where κ = 0)."""
-        k = np.asarray(self.curvature(x))
-        with np.errstate(divide="ignore"):
-            r = np.where(k == 0, np.inf, 1.0 / np.where(k == 0, 1.0, k))
-        return r[()]
+        return geometry.radius(self.curvature(x))
 
     def curvature_rate(self, x, side: str = "right"):
         """dκ/dl in 1/m² (Eq. 16); at an interior knot where it jumps, the one-sided limit ``side``."""
@@ -250,75 +239,50 @@ class TransitionCurve:
         return base, analysis.comb_tips(base, d1, k, scale)
 
     # ------------------------------------------------------- shape analysis
-    def _global_roots(self, f, hint_coef) -> np.ndarray:
-        """Sign changes of ``f`` on [0, Δ], separated by the real roots of ``hint_coef(s)`` on each span s
-        (monomial coefficients in the span's u ∈ [0, 1], lowest first, or None)."""
-        hints = [self._breaks[1:-1]]
-        for s in range(self._widths.size):
-            coef = hint_coef(s)
-            if coef is None or not np.any(coef):
-                continue
-            r = _P.polyroots(coef)
-            r = r[np.abs(r.imag) < 1e-6].real
-            hints.append(self._breaks[s] + self._widths[s] * r[(r > 0) & (r < 1)])
-        samples = 16 * self._widths.size * max(self.degree, 1)
-        return analysis.sign_change_roots(f, 0.0, self.delta, np.concatenate(hints), samples)
-
+    # One algorithm for the single curve and the batch: easement.piecewise on the one-row store.
     def _power_local(self, s: int, order: int) -> Polynomial:
         """d^order y/dx^order on span s as a polynomial in the span's local u ∈ [0, 1]."""
         if order > self.degree:
             return Polynomial([0.0])
         return Polynomial(bernstein.to_power(self._by_order[order][s]))
 
-    def _power_coef(self, s: int, order: int) -> np.ndarray:
-        """The coefficients of :meth:`_power_local` (lowest first), without the Polynomial object."""
-        if order > self.degree:
-            return np.zeros(1)
-        return bernstein.to_power(self._by_order[order][s])
-
     def inflections(self) -> np.ndarray:
-        """Abscissae (m) of the inflection points: sign changes of κ, ends excluded."""
-        return self._global_roots(lambda x: self._eval(x, 2), lambda s: self._power_coef(s, 2))[0]
-
-    def _rate_numerator(self, x, side="right"):
-        return analysis.curvature_rate_numerator(*self._d123(x, side))
+        """Abscissae (m) of the inflection points: sign changes of κ, ends excluded
+        (:func:`easement.piecewise.inflections`)."""
+        return self._shape.inflections[0]
 
     def curvature_extrema(self) -> list[CurvatureExtremum]:
         """Local extrema of the signed curvature κ inside (0, Δ).
 
         They are the sign changes of dκ/dl, found through its numerator
-        :math:`y'''(1+y'^2) - 3y'y''^2` (a polynomial on each span).  For a
-        cubic spline, dκ/dl jumps at the knots and an extremum may sit exactly
-        on a knot.
+        :math:`y'''(1+y'^2) - 3y'y''^2` (a polynomial on each span;
+        :func:`easement.piecewise.curvature_extrema`).  For a cubic spline,
+        dκ/dl jumps at the knots and an extremum may sit exactly on a knot.
         """
 
         return list(self._extrema)
 
     @cached_property
+    def _shape(self) -> piecewise.Shape:
+        """Inflections and curvature extrema, found once, in one search (the curve is immutable)."""
+        return piecewise.shape(self._pieces)
+
+    @cached_property
     def _extrema(self) -> tuple[CurvatureExtremum, ...]:
         """The curvature extrema, found once (the curve is immutable)."""
-
-        def hint(s):  # p3 (1 + p1²) − 3 p1 p2², in numpy.polynomial's arithmetic (_padd, _psub, _pmul)
-            p1, p2, p3 = (self._power_coef(s, j) for j in (1, 2, 3))
-            return _psub(_pmul(p3, _padd(1.0, _pmul(p1, p1))), _pmul(_pmul(_pmul(3.0, p1), p2), p2))
-
-        roots, before = self._global_roots(self._rate_numerator, hint)
-        return tuple(
-            CurvatureExtremum(float(r), float(self.curvature(r)), "max" if sign > 0 else "min")
-            for r, sign in zip(roots, before)
-        )
+        x, kappa, before, _ = self._shape.extrema
+        return tuple(CurvatureExtremum(float(r), float(k), "max" if sign > 0 else "min")
+                     for r, k, sign in zip(x, kappa, before))
 
     def max_abs_curvature(self) -> tuple[float, float]:
         """``(x, κ)`` where |κ| is largest.
 
         Candidates: the ends, the interior extrema, and both one-sided limits at
-        every interior knot (κ jumps there on a degree-2 B-spline, which is only C¹).
+        every interior knot (κ jumps there on a degree-2 B-spline, which is only C¹;
+        :func:`easement.piecewise.max_abs_curvature`).
         """
-        candidates = np.concatenate([[0.0, self.delta], [e.x for e in self.curvature_extrema()],
-                                     self.breakpoints[1:-1]])
-        k = np.concatenate([np.atleast_1d(self.curvature(candidates, side)) for side in ("right", "left")])
-        i = int(np.argmax(np.abs(k)))
-        return float(np.concatenate([candidates, candidates])[i]), float(k[i])
+        x, k = piecewise.max_abs_curvature(self._pieces, extrema=self._shape.extrema)
+        return float(x[0]), float(k[0])
 
     def max_abs_z(self, speed: float) -> tuple[float, float]:
         """``(x, z)`` where |z| (m/s³) is largest at speed v (m/s).
@@ -326,42 +290,10 @@ class TransitionCurve:
         Candidates: both one-sided limits at every span end and the interior
         zeros of dz/dx, whose numerator
         :math:`N'(1+y'^2) - 6y'y''N` with :math:`N = y'''(1+y'^2) - 3y'y''^2`
-        is again a polynomial on each span.
+        is again a polynomial on each span (:func:`easement.piecewise.max_abs_z`).
         """
-        v = _speed(speed)
-
-        def dz_numerator(x):
-            d1, d2, d3 = self._d123(x)
-            d4 = self._eval(x, 4)
-            w = 1.0 + d1 * d1
-            n = d3 * w - 3.0 * d1 * d2 * d2
-            dn = d4 * w - 4.0 * d1 * d2 * d3 - 3.0 * d2**3
-            return dn * w - 6.0 * d1 * d2 * n
-
-        candidates = [self._breaks]
-        for s in range(self._widths.size):
-            a, b = self._breaks[s], self._breaks[s + 1]
-            # The same numerator as a polynomial in the span's u: its real roots are hints
-            # that separate peaks closer together than the sampling grid.
-            # w = 1 + p1², n = p3 w − 3 p1 p2², poly = (p4 w − 4 p1 p2 p3 − 3 p2³) w − 6 p1 p2 n, computed
-            # as numpy.polynomial.Polynomial would (the same operations in the same order) on bare arrays.
-            p1, p2, p3, p4 = (self._power_coef(s, j) for j in (1, 2, 3, 4))
-            w = _padd(1.0, _pmul(p1, p1))
-            n = _psub(_pmul(p3, w), _pmul(_pmul(_pmul(3.0, p1), p2), p2))
-            inner = _psub(_psub(_pmul(p4, w), _pmul(_pmul(_pmul(4.0, p1), p2), p3)), _pmul(_pmul(_pmul(3.0, p2), p2), p2))
-            poly = _psub(_pmul(inner, w), _pmul(_pmul(_pmul(6.0, p1), p2), n))
-            hints = ()
-            if np.any(poly):
-                r = _P.polyroots(poly)
-                r = r[np.abs(r.imag) < 1e-6].real
-                hints = a + (b - a) * r[(r > 0) & (r < 1)]
-            candidates.append(analysis.sign_change_roots(dz_numerator, a, b, hints, 16 * max(self.degree, 1))[0])
-        x = np.concatenate(candidates)
-        zr = analysis.z(*self._d123(x, "right"), v)
-        zl = analysis.z(*self._d123(x, "left"), v)
-        both = np.concatenate([zr, zl])
-        i = int(np.argmax(np.abs(both)))
-        return float(np.concatenate([x, x])[i]), float(both[i])
+        x, z = piecewise.max_abs_z(self._pieces, _speed(speed))
+        return float(x[0]), float(z[0])
 
     @cached_property
     def _centred(self) -> np.ndarray:
@@ -521,41 +453,6 @@ class TransitionCurve:
         """Degree, full knot vector on [0, 1], control points (m) and unit weights."""
         count = self.ordinates.size
         return NurbsData(self.degree, self.knots, self.control_points, readonly(np.ones(count)))
-
-
-def _ptrim(c) -> np.ndarray:
-    """numpy.polynomial's trimseq of a float copy: trailing exact zeros dropped, at least one coefficient kept."""
-    c = np.array(c, dtype=float, ndmin=1)
-    if c[-1] != 0:
-        return c
-    nonzero = np.flatnonzero(c)
-    return c[: nonzero[-1] + 1] if nonzero.size else c[:1]
-
-
-def _padd(a, b) -> np.ndarray:
-    """Sum of two coefficient series, as numpy.polynomial.polynomial.polyadd computes it."""
-    a, b = _ptrim(a), _ptrim(b)
-    if a.size > b.size:
-        a[: b.size] += b
-        return _ptrim(a)
-    b[: a.size] += a
-    return _ptrim(b)
-
-
-def _psub(a, b) -> np.ndarray:
-    """Difference of two coefficient series, as numpy.polynomial.polynomial.polysub computes it."""
-    a, b = _ptrim(a), _ptrim(b)
-    if a.size > b.size:
-        a[: b.size] -= b
-        return _ptrim(a)
-    b = -b
-    b[: a.size] += a
-    return _ptrim(b)
-
-
-def _pmul(a, b) -> np.ndarray:
-    """Product of two coefficient series, as numpy.polynomial.polynomial.polymul computes it."""
-    return _ptrim(np.convolve(_ptrim(a), _ptrim(b)))
 
 
 def _side(side) -> str:

@@ -20,9 +20,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import piecewise
 from .curves import TransitionCurve, _speed
 from .errors import DomainError, EasementError
-from .kernels import bspline, compiled, fast
+from .kernels import bspline, compiled, fast, geometry
 
 __all__ = [
     "QUANTITIES",
@@ -173,6 +174,20 @@ class CurveBatch:
         if whole:
             self._cache["geometry"] = tuple(_freeze(a) for a in out)
         return out
+
+    def _pieces(self, c0: int, c1: int) -> piecewise.Pieces:
+        """Curves c0:c1 as the piecewise store of :mod:`easement.piecewise` (Bézier coefficients per order)."""
+        if self._segments is not None:
+            segments = self._segments[c0:c1]
+        elif self._transfer is None:
+            segments = self.ordinates[c0:c1, None, :]
+        else:
+            segments = np.einsum("skn,cn->csk", self._transfer, self.ordinates[c0:c1])
+        xb, widths, _, _ = self._span_geometry(c0, c1)
+        per_order = [segments]
+        for j in range(1, self.degree + 1):
+            per_order.append(np.diff(per_order[-1], axis=2) * (self.degree - j + 1) / widths[:, :, None])
+        return piecewise.Pieces(self.degree, xb, widths, tuple(per_order))
 
     def _centred(self, c0: int, c1: int, max_order: int) -> np.ndarray:
         """Centred coefficients ``(cb, R, S, p + 1)`` of d^r y/dx^r, r = 0..max_order, curves c0:c1.
@@ -398,72 +413,31 @@ def _derivatives_each(coef, count, pts, is_t, batch, c0, c1, scratch):
     return d
 
 
-def _geometry(d, orders, quantities, v3, dests, scratch):
-    """Fill ``dests[q]`` (each ``(nb, m)``) from the derivative block ``d`` (one row per entry of ``orders``).
+_DERIVATIVE_NAMES = ("y", "dy", "d2y", "d3y")
 
-    ``orders`` may end in ``"z"``: then row 3 holds v³·y‴ and that row 3·v³·y″, so that
-    z = v³ (y‴ w − 3 y′ y″²) / w³ costs two products fewer.
-    """
-    shape = d.shape[1:]
+
+def _geometry(d, orders, quantities, v3, dests):
+    """Fill ``dests[q]`` (each ``(nb, m)``) from the derivative block ``d`` (one row per entry of ``orders``),
+    by :mod:`easement.kernels.geometry`'s formulas (Eq. 16)."""
     at = {r: d[i] for i, r in enumerate(orders)}
-    if "z" in at:
-        w, s = scratch.take("w", shape), scratch.take("s", shape)
-        fast.slope_factor_into(at[1], w, s)
-        if "curvature" in quantities:
-            fast.curvature_into(at[2], s, dests["curvature"])
-        if "radius" in quantities:
-            dest = dests["radius"]
-            fast.curvature_into(at[2], s, dest)
-            flat = dest == 0
-            with np.errstate(divide="ignore", over="ignore"):
-                np.divide(1.0, dest, out=dest)
-            dest[flat] = np.inf
-        for q in quantities:
-            if q in ("y", "dy", "d2y"):
-                np.copyto(dests[q], at[("y", "dy", "d2y").index(q)])
-            elif q in ("theta", "angle"):
-                np.arctan(at[1], out=dests[q])
-                if q == "angle":
-                    np.degrees(dests[q], out=dests[q])
-        z, tmp = dests["z"], scratch.take("b", shape)
-        np.multiply(at[3], w, out=z)
-        np.multiply(at[1], at[2], out=tmp)
-        tmp *= at["z"]
-        z -= tmp
-        np.multiply(s, s, out=tmp)
-        z /= tmp
-        return
-    w = s = rate = None
-    if any(q in ("curvature", "radius", "curvature_rate", "z") for q in quantities):
-        w, s = scratch.take("w", shape), scratch.take("s", shape)
-        fast.slope_factor_into(at[1], w, s)
     for q in quantities:
         dest = dests[q]
-        if q in ("y", "dy", "d2y", "d3y"):
-            order = ("y", "dy", "d2y", "d3y").index(q)
-            if dest is not at[order]:
-                np.copyto(dest, at[order])
+        if q in _DERIVATIVE_NAMES:
+            if dest is not at[_DERIVATIVE_NAMES.index(q)]:
+                np.copyto(dest, at[_DERIVATIVE_NAMES.index(q)])
         elif q in ("theta", "angle"):
             np.arctan(at[1], out=dest)
             if q == "angle":
                 np.degrees(dest, out=dest)
-        elif q in ("curvature", "radius"):
-            fast.curvature_into(at[2], s, dest)
-            if q == "radius":
-                flat = dest == 0
-                with np.errstate(divide="ignore", over="ignore"):
-                    np.divide(1.0, dest, out=dest)
-                dest[flat] = np.inf
+        elif q == "curvature":
+            dest[...] = geometry.curvature(at[1], at[2])
+        elif q == "radius":
+            with np.errstate(divide="ignore"):
+                dest[...] = geometry.radius_formula(geometry.curvature(at[1], at[2]))
+        elif q == "curvature_rate":
+            dest[...] = geometry.curvature_rate(at[1], at[2], at[3])
         else:
-            if rate is None:
-                rate, tmp = scratch.take("a", shape), scratch.take("b", shape)
-                fast.rate_numerator_into(at[1], at[2], at[3], w, tmp, rate)
-                np.multiply(s, s, out=tmp)  # (1 + y'²)³
-                rate /= tmp
-            if q == "curvature_rate":
-                np.copyto(dest, rate)
-            else:
-                np.multiply(rate, v3, out=dest)
+            dest[...] = geometry.z(at[1], at[2], at[3], v3)
 
 
 def _evaluate_group(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, chunk):
@@ -490,18 +464,13 @@ def _evaluate_group(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, ch
             brk, mids_t, inv_t = xb[0], mids_x[0], inv_x[0]
         interior = brk[1:-1]
     single_q = len(quantities) == 1 and quantities[0] in ("y", "dy", "d2y", "d3y") and direct
-    fold = v3 is not None and "z" in quantities and not {"curvature_rate", "d3y"} & set(quantities)
-    keys = orders + ["z"] if fold else orders
+    keys = orders
     scratch = _Scratch(len(keys), m, top + 1, max(nb * m, 1))
     for c0 in range(0, cg, nb):
         c1 = min(c0 + nb, cg)
         coef = batch._centred(c0, c1, orders[-1])[..., : top + 1]  # (cb, R, S, top + 1)
         cb = c1 - c0
         coef = coef[:, orders]
-        if fold:  # rows v³·y‴ and 3·v³·y″ (see _geometry)
-            i2, i3 = orders.index(2), orders.index(3)
-            coef = np.concatenate([coef[:, :i3], v3 * coef[:, i3 : i3 + 1], coef[:, i3 + 1 :],
-                                   (3.0 * v3) * coef[:, i2 : i2 + 1]], axis=1)
         if shared:
             coef_s = np.ascontiguousarray(coef.transpose(2, 1, 0, 3)).reshape(batch.spans, len(keys) * cb, top + 1)
         for p0 in range(0, n_pts, m):
@@ -527,7 +496,7 @@ def _evaluate_group(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, ch
             else:
                 block = pts[c0:c1, p0:p1] if pts.ndim == 2 else np.broadcast_to(pts[p0:p1], (cb, mm))
                 d = _derivatives_each(coef, len(keys), block, is_t, batch, c0, c1, scratch)
-            _geometry(d, keys, quantities, v3, dests, scratch)
+            _geometry(d, keys, quantities, v3, dests)
             if not direct:
                 target = rows[c0:c1]
                 for q in quantities:
@@ -989,158 +958,51 @@ def point_at_station(curves, stations, xtol: float = 1e-9, nodes: int = 8, chunk
 # =====================================================================
 # Where |z| and |κ| are largest
 # =====================================================================
-def _shape_values(name: str, d1, d2, d3, v3):
-    """κ or z (Eq. 16) from derivative arrays."""
-    w = 1.0 + d1 * d1
-    if name == "curvature":
-        return d2 / (w * np.sqrt(w))
-    return v3 * ((d3 * w - 3.0 * d1 * d2 * d2) / (w * w * w))
+# The shape analysis runs on the piecewise store, block by block: the one algorithm of easement.piecewise,
+# which the single curve runs too (a TransitionCurve is its one-row case).
+#: Curves whose store is built at once by the extrema functions (a few kB each).
+EXTREMA_BLOCK = 1024
 
 
-@lru_cache(maxsize=32)
-def _sample_grid(degree: int):
-    """``16 · degree + 1`` evenly spaced points of [−1, 1] and their powers (cached, read-only)."""
-    grid = np.linspace(-1.0, 1.0, 16 * max(degree, 1) + 1)
-    return _freeze(grid), _freeze(fast.powers_into(grid, np.empty((max(degree, 1), grid.size))))
-
-
-def _extremes(curves, names, speed=None, candidates: int = 3, refine: int | None = None, vtol: float = 2e-5,
-              chunk: int = DEFAULT_CHUNK):
-    """``single, {name: (x, value)}`` at the largest |κ| or |z| of each curve, arrays ``(C,)``.
-
-    Each span is sampled at ``16 · degree + 1`` points (ends included, so both
-    one-sided values at every knot are candidates); around the ``candidates``
-    largest peaks of each curve (local maxima of the value where it is positive,
-    minima where negative) a grid of ``refine`` points (129 for up
-    to 64 curves, 17 beyond) is laid over the two neighbouring
-    samples and shrunk around its best point until it is narrower than ``vtol``
-    (in units of the span's half-width); a last parabolic step through the
-    best three points (Brent's) lands within about ``(vtol / refine)²`` of the peak.  The
-    value is then exact to rounding (an interior maximum is flat); its
-    abscissa, like any arg-max of a flat peak, to about √ε of the span.
-    """
+def _extremes(curves, name: str, speed=None):
+    """``single, (x, value)`` at the largest |κ| (``name`` "curvature") or |z| ("z") of each curve, ``(C,)``."""
     size, single, groups = _as_groups(curves)
-    v3 = None if speed is None else _speed(speed) ** 3
-    result = {n: (np.full(size, np.nan), np.full(size, np.nan)) for n in names}
+    x_out, v_out = np.full(size, np.nan), np.full(size, np.nan)
     for rows, batch in groups:
-        p, s_count = batch.degree, batch.spans
-        grid, powers = _sample_grid(p)
-        grid_n = grid.size
-        step = max(1, 4 * chunk // (s_count * grid_n))
-        size_r = refine if refine else (129 if len(batch) <= 64 else 17)
         targets = np.arange(size)[rows]
-        for c0 in range(0, len(batch), step):
-            c1 = min(c0 + step, len(batch))
-            cb = c1 - c0
-            coef = batch._centred(c0, c1, 3)[:, 1:4, :, : max(p, 1)]  # (cb, 3, S, p): first, second, third derivatives
-            _, widths, mids, _ = batch._span_geometry(c0, c1)
-            d = np.einsum("crsj,jg->csrg", coef, powers)  # (cb, S, 3, G)
-            curve, span, index, which, start_val = [], [], [], [], []
-            for w, name in enumerate(names):
-                vals = _shape_values(name, d[:, :, 0], d[:, :, 1], d[:, :, 2], v3)  # (cb, S, G)
-                # Peaks of the signed value: maxima where it is positive, minima where negative
-                # (|value| would hide a peak whose neighbour sample lies on a taller one of the other sign).
-                up = np.ones(vals.shape, dtype=bool)
-                up[..., 1:] &= vals[..., 1:] >= vals[..., :-1]
-                up[..., :-1] &= vals[..., :-1] >= vals[..., 1:]
-                down = np.ones(vals.shape, dtype=bool)
-                down[..., 1:] &= vals[..., 1:] <= vals[..., :-1]
-                down[..., :-1] &= vals[..., :-1] <= vals[..., 1:]
-                peak = (up & (vals >= 0)) | (down & (vals <= 0))
-                score = np.where(peak, np.abs(vals), -1.0).reshape(cb, -1)
-                k = min(candidates, score.shape[1])
-                pick = np.argpartition(-score, k - 1, axis=1)[:, :k]
-                c_idx = np.repeat(np.arange(cb), k)
-                flat = pick.reshape(-1)
-                curve.append(c_idx)
-                span.append(flat // grid_n)
-                index.append(flat % grid_n)
-                which.append(np.full(flat.size, w))
-                start_val.append(vals.reshape(cb, -1)[c_idx, flat])
-            curve, span, index, which, best_val = (np.concatenate(a) for a in (curve, span, index, which, start_val))
-            lo = grid[np.maximum(index - 1, 0)]
-            hi = grid[np.minimum(index + 1, grid_n - 1)]
-            best_v = grid[index]
-            cand = coef[curve, :, span]  # (n, 3, p)
-            n_cand = curve.size
-            frac = np.linspace(0.0, 1.0, size_r)
-            pw = np.empty((n_cand, max(p, 1), size_r))
-            pw[:, 0] = 1.0
-            rows_c = np.arange(n_cand)
-            masks = [which == w for w in range(len(names))]
-            sign = np.where(best_val < 0, -1.0, 1.0)  # each candidate climbs its own peak
-
-            def values_at(pts):
-                for j in range(1, pw.shape[1]):
-                    np.multiply(pw[:, j - 1, : pts.shape[1]], pts, out=pw[:, j, : pts.shape[1]])
-                dd = cand @ pw[:, :, : pts.shape[1]]  # (n, 3, points)
-                vv = _shape_values(names[0], dd[:, 0], dd[:, 1], dd[:, 2], v3)
-                for w in range(1, len(names)):
-                    vv = np.where(masks[w][:, None], _shape_values(names[w], dd[:, 0], dd[:, 1], dd[:, 2], v3), vv)
-                return vv
-
-            while True:
-                pts = lo[:, None] + (hi - lo)[:, None] * frac[None, :]
-                vv = values_at(pts)
-                j = np.clip(np.argmax(sign[:, None] * vv, axis=1), 1, size_r - 2)
-                here = vv[rows_c, j]
-                better = sign * here > sign * best_val
-                best_v = np.where(better, pts[rows_c, j], best_v)
-                best_val = np.where(better, here, best_val)
-                for edge in (0, size_r - 1):  # a maximum at a bracket end (a span end) stays a candidate
-                    better = sign * vv[:, edge] > sign * best_val
-                    best_v = np.where(better, pts[:, edge], best_v)
-                    best_val = np.where(better, vv[:, edge], best_val)
-                lo, hi = pts[rows_c, j - 1], pts[rows_c, j + 1]
-                if float(np.max(hi - lo)) <= vtol:
-                    break
-            # Parabola through the last three samples around the best one: its vertex (Brent's step).
-            f_lo, f_mid, f_hi = vv[rows_c, j - 1], vv[rows_c, j], vv[rows_c, j + 1]
-            h = 0.5 * (hi - lo)
-            denom = f_lo - 2.0 * f_mid + f_hi
-            with np.errstate(divide="ignore", invalid="ignore"):
-                shift = np.where(denom != 0, 0.5 * h * (f_lo - f_hi) / denom, 0.0)
-            vertex = np.clip(pts[rows_c, j] + np.where(np.abs(shift) <= h, shift, 0.0), lo, hi)
-            here = values_at(vertex[:, None])[:, 0]
-            better = sign * here > sign * best_val
-            best_v = np.where(better, vertex, best_v)
-            best_val = np.where(better, here, best_val)
-            xb = batch._span_geometry(c0, c1)[0]
-            x = np.clip(mids[curve, span] + 0.5 * widths[curve, span] * best_v, 0.0, batch.delta[c0 + curve])
-            # At a span end (v = ±1) report the breakpoint itself, not mid ± half-width rounded:
-            # a value that jumps at a knot then belongs to the abscissa of that knot.
-            x = np.where(best_v <= -1.0, xb[curve, span], np.where(best_v >= 1.0, xb[curve, span + 1], x))
-            for w, name in enumerate(names):
-                sel = np.flatnonzero(masks[w])
-                per = np.abs(best_val[sel]).reshape(cb, -1)
-                pick_flat = sel.reshape(cb, -1)[np.arange(cb), np.argmax(per, axis=1)]
-                result[name][0][targets[c0:c1]] = x[pick_flat]
-                result[name][1][targets[c0:c1]] = best_val[pick_flat]
-    return single, result
+        for c0 in range(0, len(batch), EXTREMA_BLOCK):
+            c1 = min(c0 + EXTREMA_BLOCK, len(batch))
+            pieces = batch._pieces(c0, c1)
+            if name == "z":
+                x, v = piecewise.max_abs_z(pieces, speed)
+            else:
+                x, v = piecewise.max_abs_curvature(pieces)
+            x_out[targets[c0:c1]], v_out[targets[c0:c1]] = x, v
+    return single, (x_out, v_out)
 
 
 def max_abs_z(curves, speed: float, chunk: int = DEFAULT_CHUNK):
     """``(x, z)``: where |z| (m/s³) is largest at speed v (m/s), and the signed z there.
 
-    Arrays ``(C,)`` (floats for a single curve), NaN for failed rows; compare
-    :meth:`TransitionCurve.max_abs_z <easement.curves.TransitionCurve.max_abs_z>`.
+    Arrays ``(C,)`` (floats for a single curve), NaN for failed rows; the same
+    algorithm as :meth:`TransitionCurve.max_abs_z <easement.curves.TransitionCurve.max_abs_z>`
+    (:func:`easement.piecewise.max_abs_z`).  ``chunk`` is accepted for compatibility.
     """
-    single, r = _extremes(curves, ("z",), speed, chunk=chunk)
-    return _per_row(r["z"][0], single), _per_row(r["z"][1], single)
+    single, (x, z) = _extremes(curves, "z", _speed(speed))
+    return _per_row(x, single), _per_row(z, single)
 
 
 def max_abs_curvature(curves, chunk: int = DEFAULT_CHUNK):
-    """``(x, κ)``: where |κ| (1/m) is largest, and the signed κ there (arrays ``(C,)`` or floats)."""
-    single, r = _extremes(curves, ("curvature",), chunk=chunk)
-    return _per_row(r["curvature"][0], single), _per_row(r["curvature"][1], single)
+    """``(x, κ)``: where |κ| (1/m) is largest, and the signed κ there (arrays ``(C,)`` or floats;
+    :func:`easement.piecewise.max_abs_curvature`)."""
+    single, (x, k) = _extremes(curves, "curvature")
+    return _per_row(x, single), _per_row(k, single)
 
 
 def min_abs_radius(curves, chunk: int = DEFAULT_CHUNK):
     """``(x, R)``: where |R| (m) is smallest, and the signed radius R = 1/κ there (``inf`` for a straight curve)."""
     x, k = max_abs_curvature(curves, chunk)
-    with np.errstate(divide="ignore"):
-        r = np.where(np.asarray(k) == 0, np.inf, 1.0 / np.where(np.asarray(k) == 0, 1.0, k))
-    return x, (float(r) if np.ndim(r) == 0 else r)
+    return x, geometry.radius(k)
 
 
 class Analysis(NamedTuple):
@@ -1173,11 +1035,6 @@ def analyze(curves, x=None, *, t=None, speed: float, quantities=QUANTITIES, chun
         x, t = np.asarray(t, dtype=float) * curves.delta, None
     curves = _as_groups(curves)
     values = evaluate(curves, x, t=t, quantities=quantities, speed=speed, chunk=chunk)
-    single, ext = _extremes(curves, ("z", "curvature"), speed, chunk=chunk)
-    zx, zv = (_per_row(a, single) for a in ext["z"])
-    kx, kv = (_per_row(a, single) for a in ext["curvature"])
-    with np.errstate(divide="ignore"):
-        kk = np.asarray(kv)
-        radius = np.where(kk == 0, np.inf, 1.0 / np.where(kk == 0, 1.0, kk))
-    radius = float(radius) if single else radius
-    return Analysis(values, lengths(curves, chunk=chunk), (zx, zv), (kx, kv), (kx, radius))
+    zx, zv = max_abs_z(curves, speed)
+    kx, kv = max_abs_curvature(curves)
+    return Analysis(values, lengths(curves, chunk=chunk), (zx, zv), (kx, kv), (kx, geometry.radius(kv)))

@@ -57,7 +57,7 @@ import numpy as np
 from . import analysis
 from .errors import DomainError, EasementError
 from .nurbs import SplineData
-from .kernels import bernstein, bspline, quadrature
+from .kernels import bernstein, bspline, geometry, quadrature
 from .recognize import normalized_knots
 from .values import readonly
 
@@ -231,11 +231,11 @@ class ParametricCurve:
 
     def _curvature(self, t, side="right"):
         c, s2, _ = self._terms(self._derivatives(t, 2, side))
-        return c / s2**1.5
+        return geometry.parametric_curvature(c, s2)
 
     def _rate(self, t, side="right"):
         c, s2, dot, c1 = self._terms(self._derivatives(t, 3, side))
-        return (c1 * s2 - 3.0 * c * dot) / s2**3
+        return geometry.parametric_rate(c, c1, s2, dot)
 
     def curvature(self, t):
         """Signed curvature κ in 1/m: :math:`(x'y'' - y'x'')/|\\mathbf r'|^3`, positive turning left."""
@@ -243,8 +243,7 @@ class ParametricCurve:
 
     def radius(self, t):
         """Signed radius R = 1/κ in metres (``inf`` where κ = 0)."""
-        k = np.asarray(self.curvature(t))
-        return np.where(k == 0, np.inf, 1.0 / np.where(k == 0, 1.0, k))[()]
+        return geometry.radius(self.curvature(t))
 
     def curvature_rate(self, t):
         """dκ/dl in 1/m², :math:`(d\\kappa/dt)/|\\mathbf r'|` in closed form (see the module docstring)."""

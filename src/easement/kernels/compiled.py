@@ -4,7 +4,7 @@ numpy evaluates a batch in passes over chunk-sized arrays, about twenty per
 chunk for curvature and z; this kernel makes one pass, point by point, with
 everything in registers, as a C loop would.  It evaluates the same centred
 monomial form per span (:mod:`easement.kernels.fast`) with the same formulas
-(Eq. 16), so it agrees with the numpy path to a few ULPs of each quantity's
+(Eq. 16, :mod:`easement.kernels.geometry`, compiled from those functions), so it agrees with the numpy path to a few ULPs of each quantity's
 scale; the numpy path stays the default and the reference, and the tests hold
 the two together to 1e-12 relative.
 
@@ -19,25 +19,29 @@ extra: ``pip install 'easement[fast]'``.
 from __future__ import annotations
 
 import importlib.util
+import types
 
 import numpy as np
 
 from ..errors import EasementError
+from . import geometry
 
-__all__ = ["QUANTITY_ORDERS", "available", "kernel_source", "evaluate_into"]
+__all__ = ["QUANTITY_ORDERS", "EXPRESSIONS", "available", "formulas", "kernel_source", "evaluate_into"]
 
 #: Quantity → the derivative orders it needs (both engines of :func:`easement.batch.evaluate` use this table).
 QUANTITY_ORDERS = {"y": (0,), "dy": (1,), "d2y": (2,), "d3y": (3,), "theta": (1,), "angle": (1,),
                    "curvature": (1, 2), "radius": (1, 2), "curvature_rate": (1, 2, 3), "z": (1, 2, 3)}
 
-_EXPRESSIONS = {
+#: Quantity → its expression in the generated loop: calls of :mod:`easement.kernels.geometry`'s formulas
+#: (compiled by numba from those very functions) on the derivatives d0 … d3 at the point.
+EXPRESSIONS = {
     "y": "d0", "dy": "d1", "d2y": "d2", "d3y": "d3",
     "theta": "math.atan(d1)",
     "angle": "math.atan(d1) * DEGREES",
-    "curvature": "d2 / root",
-    "radius": "math.inf if d2 == 0.0 else root / d2",
-    "curvature_rate": "(d3 * w - 3.0 * d1 * d2 * d2) / (root * root)",
-    "z": "v3 * (d3 * w - 3.0 * d1 * d2 * d2) / (root * root)",
+    "curvature": "curvature(d1, d2)",
+    "radius": "radius_formula(curvature(d1, d2))",
+    "curvature_rate": "curvature_rate(d1, d2, d3)",
+    "z": "z(d1, d2, d3, v3)",
 }
 
 _KERNELS: dict = {}
@@ -55,7 +59,6 @@ def kernel_source(quantities, degree: int, one_span: bool) -> str:
     of :func:`evaluate_into` (``shared``: one row of points for every curve).
     """
     orders = sorted({r for q in quantities for r in QUANTITY_ORDERS[q]})
-    geometric = any(q in ("curvature", "radius", "curvature_rate", "z") for q in quantities)
 
     def horner(r: int, span: str) -> str:
         top = degree - r  # d^r y / dx^r has degree - r in v
@@ -84,10 +87,23 @@ def kernel_source(quantities, degree: int, one_span: bool) -> str:
                   "            v = (x - mids[c, s]) * inv[c, s]"]
         span = "s"
     lines += [f"            d{r} = {horner(r, span)}" for r in orders]
-    if geometric:
-        lines += ["            w = 1.0 + d1 * d1", "            root = math.sqrt(w) * w"]
-    lines += [f"            out[{i}, c, j] = {_EXPRESSIONS[q]}" for i, q in enumerate(quantities)]
+    lines += [f"            out[{i}, c, j] = {EXPRESSIONS[q]}" for i, q in enumerate(quantities)]
     return "\n".join(lines) + "\n"
+
+
+def formulas(numba) -> dict:
+    """:mod:`~easement.kernels.geometry`'s formulas compiled by ``numba`` (inlined into the loop), by name.
+
+    Each function is rebuilt from its own code object with the compiled
+    formulas as its globals, so that a formula calling another (κ's rate calls
+    the slope factor) calls the compiled one.
+    """
+    namespace: dict = {"np": np}
+    for name in geometry.FORMULAS:
+        python = getattr(geometry, name)
+        function = types.FunctionType(python.__code__, namespace, name, python.__defaults__)
+        namespace[name] = numba.njit(inline="always", error_model="numpy")(function)
+    return namespace
 
 
 def _kernel(quantities: tuple, degree: int, one_span: bool):
@@ -97,7 +113,7 @@ def _kernel(quantities: tuple, degree: int, one_span: bool):
 
         import numba
 
-        namespace = {"math": math, "DEGREES": 180.0 / math.pi}
+        namespace = {"math": math, "DEGREES": 180.0 / math.pi, **formulas(numba)}
         exec(compile(kernel_source(quantities, degree, one_span), f"<easement kernel {key}>", "exec"), namespace)
         _KERNELS[key] = numba.njit(cache=False, nogil=True, error_model="numpy")(namespace["kernel"])
     return _KERNELS[key]

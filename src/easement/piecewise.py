@@ -1,0 +1,349 @@
+r"""The piecewise-polynomial store of transition curves, and one algorithm for each question about their shape.
+
+A :class:`Pieces` holds ``C`` curves of one degree and span count: for each
+curve c and span s, the Bézier coefficients of :math:`d^j y/dx^j`, j = 0 … p,
+in the span's local parameter u ∈ [0, 1], with the span ends in metres.  A
+:class:`~easement.curves.TransitionCurve` is the case C = 1 and an
+:class:`~easement.engine.CurveBatch` any C; both answer every question below
+through the same functions, so a single curve and a batch cannot disagree:
+
+* :func:`evaluate` — d^j y/dx^j of curve ``rows[k]`` at ``x[k]`` (de Casteljau);
+* :func:`easement.kernels.roots.sign_change_roots` — where functions change
+  sign on many intervals at once (sampling, polynomial hints, the Illinois
+  method, then bisection to adjacent doubles);
+* :func:`inflections`, :func:`curvature_extrema`, :func:`max_abs_curvature`,
+  :func:`max_abs_z` — the shape analysis, from the numerators of Eq. 16
+  (:mod:`easement.kernels.geometry`) as polynomials on each span.
+
+Every function is vectorised over curves and points; the only Python loop is
+over the spans' polynomial roots (``numpy.polynomial.polynomial.polyroots``),
+one call per span.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from .kernels import bernstein, geometry
+from .kernels.roots import sign_change_roots
+
+__all__ = [
+    "Pieces",
+    "evaluate",
+    "Shape",
+    "shape",
+    "inflections",
+    "curvature_extrema",
+    "max_abs_curvature",
+    "max_abs_z",
+    "ROOT_IMAG_TOLERANCE",
+    "SAMPLES_PER_DEGREE",
+]
+
+#: A root of a span's hint polynomial counts as real when its imaginary part is below this (u is in [0, 1]).
+ROOT_IMAG_TOLERANCE = 1e-6
+#: Samples per span and unit of degree of the sign-change search (between the polynomial hints).
+SAMPLES_PER_DEGREE = 16
+
+
+class Pieces(NamedTuple):
+    """``C`` polynomial splines of one degree and span count, as Bézier coefficients per span.
+
+    Attributes
+    ----------
+    degree : int
+    breaks : ndarray, shape (C, S + 1)
+        Span ends in metres, increasing; ``breaks[c, 0] = 0`` and ``breaks[c, -1] = Δ_c``.
+    widths : ndarray, shape (C, S)
+        Span widths in metres.
+    by_order : tuple of ndarray, shapes (C, S, p + 1 - j)
+        Bézier coefficients of :math:`d^j y / dx^j` (m^(1-j)) on each span, j = 0 … p.
+    """
+
+    degree: int
+    breaks: np.ndarray
+    widths: np.ndarray
+    by_order: tuple
+
+    @property
+    def size(self) -> int:
+        """C, the number of curves."""
+        return self.breaks.shape[0]
+
+    @property
+    def spans(self) -> int:
+        """S, the number of spans of each curve."""
+        return self.widths.shape[1]
+
+
+def evaluate(pieces: Pieces, rows: np.ndarray, x: np.ndarray, order: int, side: str = "right") -> np.ndarray:
+    """d^order y/dx^order of curve ``rows[k]`` at ``x[k]`` (m), 1-d arrays of one length.
+
+    At an interior knot the span to the ``side`` is used (``"right"``: the span
+    after it; ``"left"``: the one before); abscissae are not checked.
+    """
+    if order > pieces.degree:
+        return np.zeros(x.shape)
+    coef = pieces.by_order[order]
+    if pieces.spans == 1:  # a Bézier curve: no search
+        u = (x - pieces.breaks[rows, 0]) / pieces.widths[rows, 0]
+        return bernstein.evaluate_rows(coef[rows, 0], u)
+    interior = pieces.breaks[rows, 1:-1]
+    s = np.count_nonzero(x[:, None] >= interior if side == "right" else x[:, None] > interior, axis=1)
+    u = (x - pieces.breaks[rows, s]) / pieces.widths[rows, s]
+    return bernstein.evaluate_rows(coef[rows, s], u)
+
+
+# ---------------------------------------------------------------- hints
+
+
+class _Series:
+    """Monomial coefficients (lowest first) of many polynomials at once, rows of a ``(K, m)`` array.
+
+    :mod:`easement.kernels.geometry`'s formulas run on these unchanged, so that
+    the numerators of Eq. 16 as polynomials on each span are the formulas
+    themselves, not a second copy of them.  Rows are zero-padded, not
+    trimmed: a product or sum with padding zeros is exact.
+    """
+
+    __slots__ = ("coef",)
+    __array_ufunc__ = None  # a float times a _Series is the _Series' business, not numpy's
+
+    def __init__(self, coef):
+        self.coef = coef
+
+    def _lift(self, other) -> np.ndarray:
+        if isinstance(other, _Series):
+            return other.coef
+        out = np.zeros((self.coef.shape[0], 1))
+        out[:, 0] = other
+        return out
+
+    def __add__(self, other):
+        a, b = self.coef, self._lift(other)
+        if a.shape[1] < b.shape[1]:
+            a, b = b, a
+        out = a.copy()
+        out[:, : b.shape[1]] += b
+        return _Series(out)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return _Series(-self.coef)
+
+    def __sub__(self, other):
+        return self + (-_Series(self._lift(other)))
+
+    def __rsub__(self, other):
+        return _Series(self._lift(other)) + (-self)
+
+    def __mul__(self, other):
+        a, b = self.coef, self._lift(other)
+        out = np.zeros((a.shape[0], a.shape[1] + b.shape[1] - 1))
+        for i in range(a.shape[1]):
+            out[:, i : i + b.shape[1]] += a[:, i : i + 1] * b
+        return _Series(out)
+
+    __rmul__ = __mul__
+
+
+def _power(pieces: Pieces, curves: np.ndarray, order: int) -> _Series:
+    """d^order y/dx^order on every span of ``curves`` as polynomials in the span's u ∈ [0, 1], rows (curve, span)."""
+    if order > pieces.degree:
+        return _Series(np.zeros((curves.size * pieces.spans, 1)))
+    bez = pieces.by_order[order][curves].reshape(curves.size * pieces.spans, -1)
+    return _Series(bernstein.to_power(bez.T).T)
+
+
+def _real_unit_roots(coef: np.ndarray):
+    """The real roots inside (0, 1) of each row's polynomial: ``(roots, row)`` (none for a zero row).
+
+    numpy.polynomial.polynomial.polyroots' method (the eigenvalues of the
+    companion matrix), for all rows of one degree at once.
+    """
+    nonzero = coef != 0
+    top = np.where(nonzero.any(axis=1), coef.shape[1] - 1 - np.argmax(nonzero[:, ::-1], axis=1), 0)
+    roots, rows = [np.zeros(0)], [np.zeros(0, dtype=int)]
+    for n in np.unique(top[top >= 1]):
+        which = np.flatnonzero(top == n)
+        c = coef[which, : n + 1]
+        if n == 1:
+            r = (-c[:, 0] / c[:, 1])[:, None]
+        else:
+            mat = np.zeros((which.size, n, n))
+            mat[:, np.arange(1, n), np.arange(n - 1)] = 1.0
+            mat[:, :, -1] -= c[:, :-1] / c[:, -1:]
+            r = np.linalg.eigvals(mat)
+        real = np.abs(r.imag) < ROOT_IMAG_TOLERANCE
+        r = r.real
+        keep = real & (r > 0) & (r < 1)
+        roots.append(r[keep])
+        rows.append(np.broadcast_to(which[:, None], r.shape)[keep])
+    return np.concatenate(roots), np.concatenate(rows).astype(int)
+
+
+def _numerator(name: str, p):
+    """A numerator of Eq. 16 from the derivatives ``p[1] … p[4]`` (arrays, floats or :class:`_Series`)."""
+    if name == "d2y":
+        return p[2]
+    if name == "rate":
+        return geometry.rate_numerator(p[1], p[2], p[3])
+    return geometry.dz_numerator(p[1], p[2], p[3], p[4])
+
+
+_ORDERS = {"d2y": (2,), "rate": (1, 2, 3), "dz": (1, 2, 3, 4)}
+
+
+def _span_hints(pieces: Pieces, name: str, curves: np.ndarray):
+    """Real roots (m) of numerator ``name`` on every span of ``curves``: ``(x, curve, span)``."""
+    p = {j: _power(pieces, curves, j) for j in _ORDERS[name]}
+    r, row = _real_unit_roots(_numerator(name, p).coef)
+    c, s = curves[row // pieces.spans], row % pieces.spans
+    return pieces.breaks[c, s] + pieces.widths[c, s] * r, c, s
+
+
+def _values(pieces: Pieces, name: str, rows: np.ndarray, x: np.ndarray, side: str = "right") -> np.ndarray:
+    p = {j: evaluate(pieces, rows, x, j, side) for j in _ORDERS[name]}
+    return _numerator(name, p)
+
+
+# ------------------------------------------------------------ the analysis
+
+
+def _whole_curve_roots(pieces: Pieces, names: tuple, curves: np.ndarray):
+    """Sign changes of numerators ``names`` over each whole curve (0, Δ), in one search.
+
+    Returns ``(roots, before, curve, name index)``; interval k is curve
+    ``curves[k % C]`` and numerator ``names[k // C]``.
+    """
+    count = curves.size
+    position = np.full(pieces.size, -1)
+    position[curves] = np.arange(count)
+    interior = pieces.breaks[curves, 1:-1]
+    hints, hint_ids = [], []
+    for n, name in enumerate(names):
+        hx, hc, _ = _span_hints(pieces, name, curves)
+        hints += [interior.reshape(-1), hx]
+        hint_ids += [n * count + np.repeat(np.arange(count), interior.shape[1]), n * count + position[hc]]
+    orders = sorted({j for name in names for j in _ORDERS[name]})
+
+    def f(ids, x):
+        rows = curves[ids % count]
+        p = {j: evaluate(pieces, rows, x, j) for j in orders}
+        values = _numerator(names[0], p)
+        for n in range(1, len(names)):
+            values = np.where(ids >= n * count, _numerator(names[n], p), values)
+        return values
+
+    samples = SAMPLES_PER_DEGREE * pieces.spans * max(pieces.degree, 1)
+    roots, before, ids = sign_change_roots(f, np.zeros(count * len(names)), np.tile(pieces.breaks[curves, -1], len(names)),
+                                           np.concatenate(hints), np.concatenate(hint_ids), samples)
+    return roots, before, curves[ids % count], ids // count
+
+
+def _curves(pieces: Pieces, curves) -> np.ndarray:
+    return np.arange(pieces.size) if curves is None else np.asarray(curves, dtype=int).reshape(-1)
+
+
+class Shape(NamedTuple):
+    """What :func:`shape` finds, as flat arrays with the curve index of each entry.
+
+    ``inflections`` is ``(x, curve)``: sign changes of κ (of y''), ends
+    excluded.  ``extrema`` is ``(x, κ, before, curve)``: local extrema of the
+    signed κ inside (0, Δ), the sign changes of dκ/dl found through its
+    numerator :math:`N = y'''(1+y'^2) - 3y'y''^2`; ``before`` is the sign of
+    dκ/dl before the root (+1: a maximum of κ, −1: a minimum).
+    """
+
+    inflections: tuple
+    extrema: tuple
+
+
+def shape(pieces: Pieces, curves=None) -> Shape:
+    """The inflections and the curvature extrema of ``curves`` (default: all), in one root search (m, 1/m)."""
+    roots, before, where, which = _whole_curve_roots(pieces, ("d2y", "rate"), _curves(pieces, curves))
+    flex, ext = which == 0, which == 1
+    x, c = roots[ext], where[ext]
+    kappa = geometry.curvature(evaluate(pieces, c, x, 1), evaluate(pieces, c, x, 2))
+    return Shape((roots[flex], where[flex]), (x, kappa, before[ext], c))
+
+
+def inflections(pieces: Pieces, curves=None):
+    """Inflection points: ``(x, curve)`` flat arrays (m, index); see :class:`Shape`."""
+    return shape(pieces, curves).inflections
+
+
+def curvature_extrema(pieces: Pieces, curves=None):
+    """Local extrema of the signed κ inside (0, Δ): ``(x, κ, before, curve)`` flat arrays; see :class:`Shape`."""
+    return shape(pieces, curves).extrema
+
+
+def _best(candidates_x: np.ndarray, candidates_c: np.ndarray, values: np.ndarray, size: int):
+    """Per curve, the candidate with the largest |value| (the first of equals, in candidate order)."""
+    x_out = np.full(size, np.nan)
+    v_out = np.full(size, np.nan)
+    if candidates_x.size == 0:
+        return x_out, v_out
+    order = np.lexsort((np.arange(values.size), -np.abs(values), candidates_c))
+    first = order[np.r_[True, candidates_c[order][1:] != candidates_c[order][:-1]]]
+    x_out[candidates_c[first]] = candidates_x[first]
+    v_out[candidates_c[first]] = values[first]
+    return x_out, v_out
+
+
+def max_abs_curvature(pieces: Pieces, curves=None, extrema=None):
+    """``(x, κ)`` per curve (arrays ``(C,)``, NaN for curves not asked): where |κ| (1/m) is largest.
+
+    Candidates: the ends, the interior extrema of κ, and both one-sided limits
+    at every interior knot (κ jumps there on a degree-2 B-spline, which is only C¹).
+    ``extrema``: :attr:`Shape.extrema` of these curves if already found.
+    """
+    curves = _curves(pieces, curves)
+    ex, _, _, ec = curvature_extrema(pieces, curves) if extrema is None else extrema
+    x, c = _candidates(pieces, curves, ex, ec, knots="interior")
+    k = {side: geometry.curvature(evaluate(pieces, c, x, 1, side), evaluate(pieces, c, x, 2, side))
+         for side in ("right", "left")}
+    return _best(np.concatenate([x, x]), np.concatenate([c, c]), np.concatenate([k["right"], k["left"]]), pieces.size)
+
+
+def _candidates(pieces: Pieces, curves: np.ndarray, xs: np.ndarray, cs: np.ndarray, knots: str):
+    """Candidate abscissae per curve, in the single curve's order: ends, ``xs``, knots (or every span end)."""
+    per_curve = []
+    for c in curves:
+        if knots == "interior":
+            parts = [[0.0, pieces.breaks[c, -1]], xs[cs == c], pieces.breaks[c, 1:-1]]
+        else:
+            parts = [pieces.breaks[c], xs[cs == c]]
+        per_curve.append(np.concatenate(parts))
+    x = np.concatenate(per_curve) if per_curve else np.zeros(0)
+    c = np.concatenate([np.full(p.size, k) for p, k in zip(per_curve, curves)]).astype(int) if per_curve else \
+        np.zeros(0, dtype=int)
+    return x, c
+
+
+def max_abs_z(pieces: Pieces, speed: float, curves=None):
+    """``(x, z)`` per curve (arrays ``(C,)``, NaN for curves not asked): where |z| (m/s³) is largest at v (m/s).
+
+    Candidates: both one-sided limits at every span end and the interior zeros
+    of dz/dx, whose numerator :math:`N'(1+y'^2) - 6y'y''N`
+    (:func:`easement.kernels.geometry.dz_numerator`) is a polynomial on each span.
+    """
+    curves = _curves(pieces, curves)
+    spans = pieces.spans
+    hx, hc, hs = _span_hints(pieces, "dz", curves)
+    position = np.full(pieces.size, -1)
+    position[curves] = np.arange(curves.size)
+    cc = np.repeat(curves, spans)
+    ss = np.tile(np.arange(spans), curves.size)
+    roots, _, ids = sign_change_roots(
+        lambda ids, x: _values(pieces, "dz", cc[ids], x),
+        pieces.breaks[cc, ss], pieces.breaks[cc, ss + 1],
+        hx, position[hc] * spans + hs, SAMPLES_PER_DEGREE * max(pieces.degree, 1),
+    )
+    x, c = _candidates(pieces, curves, roots, cc[ids], knots="all")
+    v3 = float(speed) ** 3
+    z = {side: geometry.z(*(evaluate(pieces, c, x, j, side) for j in (1, 2, 3)), v3) for side in ("right", "left")}
+    return _best(np.concatenate([x, x]), np.concatenate([c, c]), np.concatenate([z["right"], z["left"]]), pieces.size)

@@ -1,0 +1,79 @@
+"""One algorithm for the shape of one curve and of many (easement.piecewise).
+
+The single curve is the one-row case of the store the batch uses, so the two
+give the same answer to the last bit: the review found them 1.7e-7 m apart on
+where max |z| is, with two algorithms.  The root finder is checked on
+polynomials with known roots, the hints' real roots against numpy.roots, and
+the extrema against dense sampling.
+"""
+
+import numpy as np
+import pytest
+
+from easement import batch, design, piecewise
+from easement.kernels.roots import sign_change_roots
+from easement.conditions import Conditions, EndCondition
+from easement.reference import EXAMPLE_CASES, example_conditions
+
+
+def test_roots_of_many_intervals_at_once_are_the_known_ones():
+    # (x − 0.3)(x − 0.31)(x − 2.5) on (0, 1) and on (2, 3); x² − 0.25 (a root at 0.5) on (0, 1); x² + 1 none.
+    funcs = [lambda x: (x - 0.3) * (x - 0.31) * (x - 2.5), lambda x: (x - 0.3) * (x - 0.31) * (x - 2.5),
+             lambda x: x * x - 0.25, lambda x: x * x + 1.0]
+
+    def f(ids, x):
+        return np.choose(ids, [g(x) for g in funcs])
+
+    # A hint at each close root (as the polynomial roots give them) separates the pair 0.01 apart.
+    roots, before, ids = sign_change_roots(f, [0, 2, 0, 0], [1, 3, 1, 1], [0.3, 0.31], [0, 0], samples=8)
+    assert ids.tolist() == [0, 0, 1, 2]
+    assert roots == pytest.approx([0.3, 0.31, 2.5, 0.5], abs=1e-15)
+    assert before.tolist() == [-1.0, 1.0, -1.0, -1.0]
+
+
+def test_real_unit_roots_are_numpy_roots():
+    rng = np.random.default_rng(2)
+    coef = rng.normal(size=(40, 7))
+    coef[5, 4:] = 0.0  # a lower degree row
+    coef[6] = 0.0      # a zero row has no roots
+    got, rows = piecewise._real_unit_roots(coef)
+    for k in range(40):
+        c = coef[k][: np.flatnonzero(coef[k])[-1] + 1] if coef[k].any() else coef[k][:1]
+        want = np.roots(c[::-1]) if c.size > 1 else np.zeros(0)
+        want = np.sort(want[(np.abs(want.imag) < 1e-6) & (want.real > 0) & (want.real < 1)].real)
+        assert np.sort(got[rows == k]) == pytest.approx(want, abs=1e-12)
+
+
+def _paper_curves():
+    return [design(example_conditions(case), form) for case in EXAMPLE_CASES for form in ("bezier", "bspline")]
+
+
+def test_a_batch_and_its_curves_agree_to_the_last_bit():
+    curves = _paper_curves()
+    zx, zv = batch.max_abs_z(curves, 120 / 3.6)
+    kx, kv = batch.max_abs_curvature(curves)
+    for i, curve in enumerate(curves):
+        assert (zx[i], zv[i]) == curve.max_abs_z(120 / 3.6)
+        assert (kx[i], kv[i]) == curve.max_abs_curvature()
+
+
+def test_shape_of_a_batch_is_each_curves_shape():
+    curves = [c for c in _paper_curves() if c.form == "bezier" and c.degree == 5]
+    pieces = piecewise.Pieces(5, np.stack([c.breakpoints for c in curves]), np.stack([np.diff(c.breakpoints) for c in curves]),
+                              tuple(np.stack([c._by_order[j] for c in curves]) for j in range(6)))
+    found = piecewise.shape(pieces)
+    for i, curve in enumerate(curves):
+        assert found.inflections[0][found.inflections[1] == i].tolist() == curve.inflections().tolist()
+        assert found.extrema[0][found.extrema[3] == i].tolist() == [e.x for e in curve.curvature_extrema()]
+
+
+def test_max_abs_z_against_dense_sampling():
+    c = Conditions(1229.0, EndCondition(y=50.0),
+                   EndCondition(y=0.0, angle=-9.0, curvature=0.01, curvature_rate=1.985890354718233e-05))
+    curve = design(c, "bezier")
+    x, z = curve.max_abs_z(30.0)
+    dense = np.linspace(0, curve.delta, 2_000_001)
+    values = curve.z(dense, 30.0)
+    i = int(np.argmax(np.abs(values)))
+    assert abs(z) >= np.abs(values).max() and z == pytest.approx(values[i], rel=1e-9)
+    assert x == pytest.approx(dense[i], abs=2 * curve.delta / 2_000_000)
