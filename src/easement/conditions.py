@@ -68,14 +68,17 @@ _RAD = math.pi / 180.0  # math.radians' factor, so that arrays and floats conver
 
 
 # ----------------------------------------------------------------- the rules, once, on floats or columns
-def _raise(mask, error) -> None:
-    """One row (floats): raise the rule's error if it holds."""
+# Every rule is a call ``fail(mask, error)``: ``mask`` holds where the rule is broken, ``error()`` makes
+# the error of one row.  raise_if (one row) raises it; a Refusals (columns) marks the rows instead, whose
+# messages then come from running each refused row alone.  easement.construct's rules follow the same protocol.
+def raise_if(mask, error) -> None:
+    """One row: raise the rule's error if it holds (``mask`` a bool or an array of one element)."""
     if mask:
         raise error()
 
 
-class _Refused:
-    """Many rows (columns): collect the rows some rule refuses; their messages come from running the row alone."""
+class Refusals:
+    """Many rows: collect in :attr:`bad` the rows some rule refuses (the messages: each row run alone)."""
 
     def __init__(self, size: int):
         self.bad = np.zeros(size, dtype=bool)
@@ -316,7 +319,7 @@ class EndCondition:
                 raise ConditionError(f"{name} = {value!r} must be a finite number in {UNITS[name]}",
                                      field=name, value=value)
             values.append(_nan(value))
-        _value_rules(*values, None, _raise)
+        _value_rules(*values, None, raise_if)
 
     @classmethod
     def _trusted(cls, y, angle, curvature, rate, given_radius=None) -> "EndCondition":
@@ -352,7 +355,7 @@ class EndCondition:
         """
         shown = {"radius": radius, "curvature": curvature, "curvature_rate": curvature_rate}
         if radius is not None and curvature is not None:  # first, with both values as given
-            _make_rules(math.nan, math.nan, 1.0, 1.0, False, math.nan, label, _raise, shown)
+            _make_rules(math.nan, math.nan, 1.0, 1.0, False, math.nan, label, raise_if, shown)
         r = math.nan
         if radius is not None:
             if isinstance(radius, str) and radius.strip().lower() in ("inf", "+inf", "-inf", "infinity"):
@@ -373,7 +376,7 @@ class EndCondition:
         numbers = [_number(f"{label}.{name}", value, UNITS[name])
                    for name, value in zip(QUANTITIES, (y, angle, curvature, curvature_rate))]
         y, angle, curvature, rate, given_radius = _make_rules(
-            numbers[0], numbers[1], r, numbers[2], smooth, numbers[3], label, _raise, shown)
+            numbers[0], numbers[1], r, numbers[2], smooth, numbers[3], label, raise_if, shown)
         return cls._trusted(_none(y), _none(angle), _none(curvature), _none(rate), _none(given_radius))
 
     def check(self, label: str = "end") -> None:
@@ -385,8 +388,8 @@ class EndCondition:
         needs the angle, a curvature rate the angle and the curvature.
         """
         values = [_nan(getattr(self, name)) for name in QUANTITIES]
-        _value_rules(*values, label, _raise)
-        _combination_rules(*values[1:], label, _raise)
+        _value_rules(*values, label, raise_if)
+        _combination_rules(*values[1:], label, raise_if)
 
     @property
     def theta(self) -> float | None:
@@ -472,12 +475,12 @@ class Conditions:
 
     def __post_init__(self):
         delta = _finite("delta", self.delta, "m")
-        _delta_rules(delta, _raise, self.delta)
+        _delta_rules(delta, raise_if, self.delta)
         object.__setattr__(self, "delta", delta)
         start, end = self.start.values(), self.end.values()
         for label, values in (("start", start), ("end", end)):
-            _combination_rules(*values[1:], label, _raise)
-        _whole_rules(start, end, _raise)
+            _combination_rules(*values[1:], label, raise_if)
+        _whole_rules(start, end, raise_if)
 
     @classmethod
     def _trusted(cls, delta, start, end, case=None) -> "Conditions":
@@ -580,12 +583,12 @@ def preset(case: str, delta: float, start: EndCondition | None = None, end: EndC
     """
     key = str(case).strip().lower()
     if key not in CASES:
-        _case_rule(case, _raise)
+        _case_rule(case, raise_if)
     ends = []
     for label, pattern, given in (("start", CASES[key][0], start), ("end", CASES[key][1], end)):
         given = given or EndCondition()
         current = dict(zip(QUANTITIES, given.values()))
-        _pattern_rules(key, label, current, True, _raise)
+        _pattern_rules(key, label, current, True, raise_if)
         values = {}
         for name in QUANTITIES:
             want = pattern.get(name)
@@ -731,7 +734,7 @@ def _table_rules(get, case, fail, raw_case=None):
 
 def _case_error(case) -> ConditionError:
     try:
-        _case_rule(case, _raise)
+        _case_rule(case, raise_if)
     except ConditionError as error:
         return error
     raise AssertionError("unreachable")
@@ -753,9 +756,8 @@ def conditions_of_row(columns: dict, row: int) -> Conditions:
     """
     raw_case = _cell(columns, "case", row) if "case" in columns else None
     case = _case_code(raw_case)
-    get = lambda name: _number(name, _cell(columns, name, row), "") if not name.endswith("_smooth") \
-        else bool(_cell(columns, name, row))
-    delta, ends = _table_rules(get, case, _raise, raw_case)
+    get = lambda name: bool(_cell(columns, name, row)) if name.endswith("_smooth") else float(_cell(columns, name, row))
+    delta, ends = _table_rules(get, case, raise_if, raw_case)
     return Conditions._trusted(float(delta), *(EndCondition._trusted(*map(_none, end)) for end in ends),
                                CASE_LETTERS[case] if case >= 0 else None)
 
@@ -821,7 +823,7 @@ class ConditionsTable:
                 return False if name.endswith("_smooth") else math.nan
             return value if value.ndim == 0 else value[rows]
 
-        refused = _Refused(size)
+        refused = Refusals(size)
         case = _case_codes(columns.get("case"), rows)
         with np.errstate(all="ignore"):
             delta, ends = _table_rules(get, case, refused)

@@ -27,14 +27,13 @@ matrix and whether it is singular) is settled once per pattern (:func:`plan`).
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 from types import MappingProxyType
 from typing import NamedTuple
 
 import numpy as np
 
 from . import analysis
-from .conditions import QUANTITIES, Conditions, ConditionsTable, EndCondition, end_derivatives
+from .conditions import QUANTITIES, Conditions, ConditionsTable, EndCondition, end_derivatives, raise_if
 from .curves import TransitionCurve
 from .errors import ConditionError, DegreeError, EasementError, KnotError
 from .kernels import bspline
@@ -145,22 +144,6 @@ def layout(conditions: Conditions, form: str = "bezier", degree: int | None = No
 
 
 # ----------------------------------------------------------------- what a pattern of conditions settles
-def _raise(mask, error) -> None:
-    """One row: raise the error where the rule holds (as :mod:`easement.conditions` does)."""
-    if np.any(mask):
-        raise error()
-
-
-class _Refused:
-    """Many rows: collect the rows a rule refuses (their messages: the row's own :func:`design`)."""
-
-    def __init__(self, size: int):
-        self.bad = np.zeros(size, dtype=bool)
-
-    def __call__(self, mask, error) -> None:
-        self.bad |= mask
-
-
 def _orders(end: EndCondition) -> tuple[int, ...]:
     """The derivative orders an end imposes (y: 0, angle: 1, curvature: 2, rate: 3)."""
     return tuple(j for j, name in enumerate(QUANTITIES) if getattr(end, name) is not None)
@@ -347,7 +330,7 @@ def _general_rhs(plan: Plan, ends: tuple, delta, size: int) -> np.ndarray:
     return np.array(rows).reshape(len(rows), size)
 
 
-def design_rows(plan: Plan, delta, ends: tuple, fail=_raise, rtol=CONDITION_RTOL) -> np.ndarray:
+def design_rows(plan: Plan, delta, ends: tuple, fail=raise_if, rtol=CONDITION_RTOL) -> np.ndarray:
     r"""The ordinates of ``R`` rows of one pattern, shape ``(count, R)``: the closed forms or the general solver.
 
     ``delta`` has shape ``(R,)``; ``ends`` is ``(start, end)``, each ``(y, angle,
@@ -656,7 +639,7 @@ def solve_general(conditions: Conditions, degree: int, knots, fixed: tuple[str, 
             y[count - values.size:, 0] = values[::-1]
     delta, ends = _one_row(conditions)
     with np.errstate(all="ignore"):
-        _solve(plan, y, delta, ends, _raise)
+        _solve(plan, y, delta, ends, raise_if)
     return y[:, 0]
 
 
@@ -697,8 +680,8 @@ def verify(curve: TransitionCurve, conditions: Conditions, rtol=CONDITION_RTOL) 
     checked = Plan(curve.form, curve.degree, knots, "closed", (0, 0), orders, None, None, None, None, ends_rows)
     delta, ends = _one_row(conditions)
     y = np.asarray(curve.ordinates, dtype=float)[:, None]
-    largest = _ordinate_rules(y, delta, ends, _raise)
-    _verify_rules(checked, y, delta, ends, largest, _raise, rtol)
+    largest = _ordinate_rules(y, delta, ends, raise_if)
+    _verify_rules(checked, y, delta, ends, largest, raise_if, rtol)
 
 
 def design(
