@@ -1,0 +1,251 @@
+"""easement.validate: one rule for what a number is, the scalar and the column forms agreeing on it."""
+
+import math
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from easement import checks, validate
+from easement.errors import ConditionError, EasementError
+
+# (value, is it a number by the rule, the float it is)
+TABLE = [
+    (0, True, 0.0),
+    (7, True, 7.0),
+    (-3, True, -3.0),
+    (12.5, True, 12.5),
+    (-0.0, True, -0.0),
+    (1e308, True, 1e308),
+    (-1e308, True, -1e308),
+    (5e-324, True, 5e-324),
+    (math.nan, True, math.nan),
+    (math.inf, True, math.inf),
+    (-math.inf, True, -math.inf),
+    (Fraction(1, 3), True, 1 / 3),
+    (np.float64(2.5), True, 2.5),
+    (np.float32(0.25), True, 0.25),
+    (np.float16(-1.5), True, -1.5),
+    (np.int64(-4), True, -4.0),
+    (np.uint8(200), True, 200.0),
+    (np.array(1.5), True, 1.5),
+    (np.array(3, dtype=np.int32), True, 3.0),
+    (np.array(1.5, dtype=object), True, 1.5),
+    (10**400, True, None),  # a number, but too large for a float
+    (True, False, None),
+    (False, False, None),
+    (np.bool_(True), False, None),
+    (np.array(True), False, None),
+    ("12.5", False, None),
+    ("nan", False, None),
+    ("", False, None),
+    (np.str_("1"), False, None),
+    (b"1", False, None),
+    (None, False, None),
+    (1 + 0j, False, None),
+    (np.complex128(1), False, None),
+    ([1.0], False, None),
+    ((), False, None),
+    ({}, False, None),
+    (np.array([1.0]), False, None),
+    (object(), False, None),
+]
+IDS = [f"{type(v).__name__}:{v!r}"[:40] for v, _, _ in TABLE]
+
+
+def outcome(check, *args):
+    """('ok', float) or ('error', class, field, value, message) of one call."""
+    try:
+        return ("ok", check(*args))
+    except EasementError as error:
+        return ("error", type(error), error.field, error.value, str(error))
+
+
+def same(a, b):
+    return a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b))
+
+
+@pytest.mark.parametrize(("value", "number", "as_float"), TABLE, ids=IDS)
+def test_is_number_follows_the_table(value, number, as_float):
+    assert validate.is_number(value) is number
+
+
+@pytest.mark.parametrize(("value", "number", "as_float"), TABLE, ids=IDS)
+@pytest.mark.parametrize(("scalar", "column", "valid"), [
+    (validate.finite, validate.finite_column, lambda x: math.isfinite(x)),
+    (validate.positive, validate.positive_column, lambda x: math.isfinite(x) and x > 0),
+    (validate.nonnegative, validate.nonnegative_column, lambda x: math.isfinite(x) and x >= 0),
+])
+def test_scalar_and_column_forms_agree(value, number, as_float, scalar, column, valid):
+    accepted = number and as_float is not None and valid(as_float)
+    one = outcome(scalar, "x", value, "m")
+    if accepted:
+        assert one[0] == "ok" and type(one[1]) is float and one[1] == as_float
+        assert math.copysign(1.0, one[1]) == math.copysign(1.0, as_float)  # -0.0 stays -0.0
+    else:
+        assert one[:2] == ("error", EasementError) and one[2] == "x"
+        assert one[4].startswith("x = ")
+    # the same value as the one element of a list, a tuple, an object array: the same answer, at x[0]
+    # (a sequence inside a list is a second dimension, not an element: left out)
+    nested = isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim > 0)
+    containers = [] if nested else [[value], (value,), np.array([value], dtype=object)]
+    for container in containers:
+        many = outcome(column, "x", container, "m")
+        if accepted:
+            assert many[0] == "ok" and many[1].dtype == float and many[1].shape == (1,)
+            assert same(float(many[1][0]), as_float)
+        else:
+            assert many[:3] == ("error", EasementError, "x[0]"), (container, many)
+            assert many[4] == one[4].replace("x = ", "x[0] = ", 1)
+            assert same(many[3], one[3])
+    # an ndarray of the value's own dtype: the fast path, the same answer
+    if isinstance(value, (np.generic, float, int)) and not isinstance(value, bool) and value is not 10**400:
+        typed = np.array([value, value])
+        if typed.dtype.kind in "iufb":
+            many = outcome(column, "x", typed, "m")
+            assert (many[0] == "ok") is accepted
+            if not accepted:
+                assert many[2] == "x[0]" and many[4] == one[4].replace("x = ", "x[0] = ", 1)
+
+
+@pytest.mark.parametrize(("value", "number", "as_float"), [t for t in TABLE if isinstance(t[0], np.ndarray) and t[0].ndim == 0])
+def test_a_0d_array_is_checked_as_its_element(value, number, as_float):
+    one, zero_d = outcome(validate.finite, "x", value, "m"), outcome(validate.finite_column, "x", value, "m")
+    assert (one[0] == "ok") is (zero_d[0] == "ok")
+    if zero_d[0] == "ok":
+        assert zero_d[1].shape == () and float(zero_d[1]) == one[1]
+    else:
+        assert zero_d[1:] == one[1:]
+
+
+def test_messages_field_and_value():
+    with pytest.raises(EasementError) as info:
+        validate.positive("pi[0].radius", -600.0, "m")
+    assert str(info.value) == "pi[0].radius = -600.0 must be a finite number > 0 in m"
+    assert (info.value.field, info.value.value) == ("pi[0].radius", -600.0)
+
+    with pytest.raises(EasementError) as info:
+        validate.finite("start.angle", "12.5", "degrees", field="angle")
+    assert str(info.value) == "start.angle = '12.5' is not a number; give a finite number in degrees"
+    assert (info.value.field, info.value.value) == ("angle", "12.5")
+
+    with pytest.raises(ConditionError) as info:
+        validate.finite("start.radius", 10**400, "m", ConditionError)
+    assert str(info.value) == "start.radius = an integer of 401 digits is too large; give a finite number in m"
+    assert info.value.field == "start.radius" and info.value.value == 10**400
+
+    with pytest.raises(EasementError) as info:
+        validate.nonnegative("rtol", True, "(relative)")
+    assert str(info.value) == "rtol = True is not a number; give a finite number >= 0 in (relative)"
+    assert info.value.field == "rtol" and info.value.value is True
+
+    # numpy scalars are shown, and carried, as the Python number they hold
+    with pytest.raises(EasementError) as info:
+        validate.positive("xtol", np.float64(0.0), "m", unit_with_value=True)
+    assert str(info.value) == "xtol = 0.0 m must be a finite number > 0"
+    assert type(info.value.value) is float and info.value.value == 0.0
+
+    with pytest.raises(EasementError) as info:
+        validate.speed(-3)
+    assert str(info.value) == "speed = -3 m/s must be a finite number >= 0"
+    assert (info.value.field, info.value.value) == ("speed", -3)
+    with pytest.raises(EasementError, match=r"^speed = '30' is not a number; give a finite number >= 0 in m/s$"):
+        validate.speed("30")
+    assert validate.speed(0) == 0.0
+
+
+def test_column_names_the_first_element_at_fault():
+    with pytest.raises(EasementError) as info:
+        validate.positive_column("delta", np.array([100.0, -2.0, -3.0]), "m", unit_with_value=True)
+    assert str(info.value) == "delta[1] = -2.0 m must be a finite number > 0"
+    assert (info.value.field, info.value.value) == ("delta[1]", -2.0)
+
+    with pytest.raises(EasementError) as info:
+        validate.finite_column("points", [[0.0, 1.0], [2.0, math.nan]], "m", field="pi")
+    assert str(info.value) == "points[1][1] = nan must be a finite number in m"
+    assert info.value.field == "pi[1][1]" and math.isnan(info.value.value)
+
+    with pytest.raises(EasementError) as info:
+        validate.finite_column("offsets", [1.0, True], "m")  # numpy alone would make True 1.0
+    assert (info.value.field, info.value.value) == ("offsets[1]", True)
+
+    with pytest.raises(EasementError) as info:
+        validate.finite_column("x", np.array([0.0, 1.0]) > 0.5, "m")  # a bool array
+    assert info.value.field == "x[0]" and info.value.value is False
+
+    with pytest.raises(EasementError, match=r"^x\[1\] = \[2\.0\] is not a number"):
+        validate.finite_column("x", [1.0, [2.0]], "m")
+
+
+def test_column_returns_a_new_float_array_of_the_same_shape():
+    given_values = np.arange(6, dtype=np.int16).reshape(2, 3)
+    out = validate.nonnegative_column("x", given_values, "m")
+    assert out.dtype == float and out.shape == (2, 3) and out.tolist() == [[0, 1, 2], [3, 4, 5]]
+    assert not np.shares_memory(out, given_values)
+    floats = np.array([1.0, 2.0])
+    assert not np.shares_memory(validate.finite_column("x", floats, "m"), floats)
+    assert validate.finite_column("x", [], "m").shape == (0,)
+    assert validate.finite_column("x", [Fraction(1, 4), np.float32(0.5), 2], "m").tolist() == [0.25, 0.5, 2.0]
+
+
+def test_fraction():
+    assert validate.fraction("e_max", -0.5, -1.0, 1.0, "0.07 for 7 %") == -0.5
+    for value, message in [
+        (7, "e_max = 7 must be a fraction in (-1, 1), e.g. 0.07 for 7 %"),
+        (1.0, "e_max = 1.0 must be a fraction in (-1, 1), e.g. 0.07 for 7 %"),
+        (math.nan, "e_max = nan must be a fraction in (-1, 1), e.g. 0.07 for 7 %"),
+        (True, "e_max = True is not a number; give a fraction, e.g. 0.07 for 7 %"),
+        ("0.07", "e_max = '0.07' is not a number; give a fraction, e.g. 0.07 for 7 %"),
+    ]:
+        with pytest.raises(EasementError) as info:
+            validate.fraction("e_max", value, -1.0, 1.0, "0.07 for 7 %")
+        assert str(info.value) == message and info.value.field == "e_max"
+        assert same(info.value.value, value)
+    with pytest.raises(EasementError, match=r"^tolerance = 0 must be a fraction in \(0, 1\)$"):
+        validate.fraction("tolerance", 0, 0.0, 1.0)
+
+
+def test_whole():
+    assert validate.whole("samples", np.int64(5), 2) == 5 and type(validate.whole("samples", np.int64(5), 2)) is int
+    for value, low, high, message in [
+        (1, 2, None, "samples = 1 must be a whole number >= 2"),
+        (3.0, 1, 7, "max_degree = 3.0 must be a whole number from 1 to 7"),
+        (True, 1, 7, "max_degree = True must be a whole number from 1 to 7"),
+        ("3", None, None, "n = '3' must be a whole number"),
+        (12, None, 9, "n = 12 must be a whole number <= 9"),
+    ]:
+        name = message.split(" = ")[0]
+        with pytest.raises(EasementError) as info:
+            validate.whole(name, value, low, high)
+        assert str(info.value) == message
+        assert (info.value.field, info.value.value) == (name, value)
+
+
+def test_checks_is_the_old_name():
+    assert checks.finite is validate.finite and checks.positive is validate.positive
+    # one rule: a string and a bool are not numbers for either (checks.finite used to take both)
+    for check in (checks.finite, checks.positive):
+        for value in ("12.5", True):
+            with pytest.raises(EasementError, match="is not a number"):
+                check("x", value, "m")
+
+
+@given(st.lists(st.one_of(st.floats(), st.integers(-10**20, 10**20), st.booleans(), st.text(max_size=3),
+                          st.none()), max_size=6))
+def test_column_is_the_scalar_form_of_each_element(values):
+    """Accepted exactly when each element is, with the same floats; else the first bad element's message."""
+    first = None
+    for i, v in enumerate(values):
+        one = outcome(validate.positive, "x", v, "m")
+        if one[0] == "error":
+            first = (i, one)
+            break
+    many = outcome(validate.positive_column, "x", values, "m")
+    if first is None:
+        assert many[0] == "ok" and many[1].tolist() == [validate.positive("x", v, "m") for v in values]
+    else:
+        i, one = first
+        assert many[0] == "error" and many[2] == f"x[{i}]" and same(many[3], one[3])
+        assert many[4] == one[4].replace("x = ", f"x[{i}] = ", 1)
