@@ -139,6 +139,7 @@ def test_table2_agrees_with_paper():
         assert r.agrees
 
 
+@pytest.mark.slow  # the output fixture: easement paper with figures, about 6 s of CPU
 def test_printed_table2(output):
     _, text = output
     section = text.split("Table 2.")[1].split("Table 4.")[0]
@@ -147,6 +148,7 @@ def test_printed_table2(output):
 
 
 # --------------------------------------------------------------- the output
+@pytest.mark.slow  # the output fixture
 def test_output_names_source_errata_and_speed(output):
     _, text = output
     assert "Sánchez-Reyes" in text and "Chacón" in text
@@ -155,6 +157,7 @@ def test_output_names_source_errata_and_speed(output):
     assert "EXCEEDS" in text
 
 
+@pytest.mark.slow  # the output fixture
 def test_files_are_written_and_nothing_else(output):
     out, text = output
     assert {p.name for p in out.iterdir()} == EXPECTED_FILES  # no temporary files left
@@ -162,6 +165,7 @@ def test_files_are_written_and_nothing_else(output):
         assert str(out / name) in text
 
 
+@pytest.mark.slow  # the output fixture
 def test_svg_files_are_svg(output):
     out, _ = output
     for name in sorted(EXPECTED_FILES):
@@ -170,6 +174,7 @@ def test_svg_files_are_svg(output):
             assert root.tag == "{http://www.w3.org/2000/svg}svg", name
 
 
+@pytest.mark.slow  # the output fixture
 def test_png_files_are_png(output):
     out, _ = output
     for name in sorted(EXPECTED_FILES):
@@ -191,6 +196,7 @@ class _Links(HTMLParser):
         self.links += [value for key, value in attrs if key in ("src", "href") and value]
 
 
+@pytest.mark.slow  # the output fixture
 def test_index_html_is_self_contained_and_shows_every_figure(output):
     out, _ = output
     page = (out / "index.html").read_text("utf-8")
