@@ -130,6 +130,7 @@ def test_vertices_lie_on_the_curve_and_include_the_knots(each):
     assert p.curve.length() - 1e-3 < length < p.curve.length()
 
 
+@pytest.mark.slow  # 18 cases: about 5 s of CPU
 @pytest.mark.parametrize("tolerance", [0.1, 0.001, 1e-5])
 @pytest.mark.parametrize("case, form", CASES, ids=IDS)
 def test_polyline_within_the_chord_tolerance(tmp_path, case, form, tolerance):
