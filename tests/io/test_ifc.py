@@ -294,6 +294,7 @@ def test_end_direction_closed_form(written):
 
 
 # ------------------------------------------------- IfcOpenShell's geometry
+@pytest.mark.slow  # 6 cases: about 4 s of CPU
 def test_tessellation_lies_on_the_curve(written):
     settings = ifcopenshell.geom.settings()
     settings.set("dimensionality", ifcopenshell_wrapper.CURVES)
