@@ -90,6 +90,7 @@ def test_the_written_files_are_analysed(tmp_path, originals, suffix):
     assert summary["kind"] and math.isfinite(summary["length"])
 
 
+@pytest.mark.slow  # 6 formats: about 4 s of CPU
 @pytest.mark.parametrize("suffix", SUFFIXES)
 def test_mutated_files_are_a_summary_or_one_line(tmp_path_factory, originals, suffix):
     data = originals[suffix]
