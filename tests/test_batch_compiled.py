@@ -42,6 +42,7 @@ def _assert_same(got, want):
             assert_close(got[q], want[q])
 
 
+@pytest.mark.slow  # 6 cases: about 3.5 s of CPU
 @pytest.mark.parametrize("form", ["bezier", "bspline"])
 @pytest.mark.parametrize("case", EXAMPLE_CASES)
 def test_paper_curves_every_quantity(case, form):
