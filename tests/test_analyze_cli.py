@@ -424,6 +424,7 @@ posix_only = pytest.mark.skipif(not hasattr(__import__("os"), "mkfifo") or not P
                                 reason="FIFOs and /dev/zero are POSIX")
 
 
+@pytest.mark.slow  # 5 cases: about 2 s of CPU
 @posix_only
 @pytest.mark.parametrize("name", ["f.xml", "f.json", "f.step", "f.iges", "f.dxf"])
 def test_analyze_a_fifo_is_one_line_at_once(tmp_path, name):
