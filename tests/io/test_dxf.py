@@ -231,6 +231,7 @@ def test_polyline_layer_within_tolerance(each):
     assert errors.max() > 0.3 * TOLERANCE  # adaptive, not wastefully fine
 
 
+@pytest.mark.slow  # 4 cases: about 2 s of CPU
 @pytest.mark.parametrize("tolerance", [1.0, 1e-2, 1e-4, 1e-6])
 def test_polyline_abscissae_chord_error(tolerance):
     p = placed("c", "bspline")
