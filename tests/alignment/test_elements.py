@@ -99,6 +99,7 @@ def test_arc_chord_form_for_huge_radius():
     assert p[1] == pytest.approx(0.5 * 1e-9 * 100.0**2, rel=1e-9)
 
 
+@pytest.mark.slow  # 2 cases: about 2 s of CPU
 @pytest.mark.parametrize("kappa", [1 / 100.0, -1 / 100.0])
 def test_arc_project_matches_brute_force(kappa):
     arc = CircularArc((0.0, 0.0), 0.3, kappa, 220.0)  # 126 degrees
