@@ -119,6 +119,7 @@ def test_station_inversion(case, form):
     np.testing.assert_allclose(curve.point_at_station(s)[:, 1], curve.y(curve.x_at_station(s)), rtol=0, atol=1e-12 * curve.delta)
 
 
+@pytest.mark.slow  # about 1.8 s of CPU
 def test_scalar_and_array_identical():
     curve = design(example_conditions("c"), "bspline")
     x = np.concatenate([[0.0, 12.5, 186.3333, 400.1], np.linspace(0, 559.0, 2001)])
