@@ -160,6 +160,7 @@ def test_paper_examples_row_by_row(form):
         assert curve.conditions == c
 
 
+@pytest.mark.slow  # hypothesis: about 1.3 s of CPU
 @SETTINGS
 @given(st.lists(condition_sets(), min_size=1, max_size=12), st.sampled_from(["bezier", "bspline"]),
        st.sampled_from(["auto", "general"]))
@@ -489,6 +490,7 @@ def _exact_scale(knots, degree, coef, t, order):
     return here + nxt
 
 
+@pytest.mark.slow  # 6 cases: about 1.7 s of CPU
 @pytest.mark.parametrize("curve", paper_curves(), ids=lambda c: f"{c.form}{c.degree}")
 def test_fast_path_error_against_exact_rational_evaluation(curve):
     """|fast − exact| <= 2 ε · scale, exact = Cox–de Boor in Fractions at the same float x.
