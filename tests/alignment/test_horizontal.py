@@ -301,6 +301,7 @@ def test_shape_range_at_and_just_beyond_its_edges(case, form, lam):
     assert monotone_margin(case, form, hi + beyond, lam) < -1e-10
 
 
+@pytest.mark.slow  # about 1.5 s of CPU
 def test_shape_range_exhaustive_over_delta_over_radius():
     """The (C, Δ/R) plane: monotone over the whole range, not monotone just outside, for 0 < Δ/R ≤ 3."""
     for case, form in CASE_FORMS:
