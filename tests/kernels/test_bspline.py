@@ -406,6 +406,7 @@ def test_basis_matrix_scalar_and_times_coefficients(spline):
 # ---------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # hypothesis: about 1 s of CPU
 @settings_fast
 @given(splines())
 def test_evaluate_against_cox_de_boor(spline):
@@ -492,6 +493,7 @@ def test_evaluate_empty_and_does_not_modify_coefficients():
 # ---------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # hypothesis: about 1.5 s of CPU
 @settings(max_examples=40, deadline=None)
 @given(splines(max_degree=6))
 def test_derivative_against_cox_de_boor_and_scipy(spline):
@@ -627,6 +629,7 @@ def test_insert_knot_small_case_and_points():
 # ---------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # hypothesis: about 1.1 s of CPU
 @settings_fast
 @given(splines(), st.lists(st.floats(0.0, 1.0), min_size=1, max_size=6))
 def test_to_bezier_segments_reproduce_the_spline(spline, ss):
