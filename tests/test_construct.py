@@ -44,6 +44,7 @@ def test_paper_examples_closed_equals_general(case, form):
     assert_meets(closed, c, rtol=1e-12)
 
 
+@pytest.mark.slow  # hypothesis: about 1.2 s of CPU
 @SETTINGS
 @given(condition_sets(), st.sampled_from(["bezier", "bspline"]))
 def test_random_conditions_are_met(conditions, form):
@@ -57,6 +58,7 @@ def test_random_conditions_are_met(conditions, form):
     assert_meets(curve, conditions)
 
 
+@pytest.mark.slow  # hypothesis: about 1.4 s of CPU
 @SETTINGS
 @given(condition_sets(), st.sampled_from(["bezier", "bspline"]))
 def test_closed_forms_equal_general_solver(conditions, form):
@@ -68,6 +70,7 @@ def test_closed_forms_equal_general_solver(conditions, form):
     np.testing.assert_allclose(closed, general, rtol=0, atol=1e-11 * scale)
 
 
+@pytest.mark.slow  # hypothesis: about 1.3 s of CPU
 @SETTINGS
 @given(condition_sets(), st.sampled_from(["bezier", "bspline"]))
 def test_auto_equals_general_solver(conditions, form):
