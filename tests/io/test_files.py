@@ -242,6 +242,7 @@ def test_every_reader_refuses_a_file_beyond_max_file_bytes(tmp_path, index):
     assert peak < 2_000_000
 
 
+@pytest.mark.slow  # 3 cases: about 1.2 s of CPU
 @posix_only
 @pytest.mark.parametrize("command, name", [("design", "spec.toml"), ("design", "spec.json"),
                                            ("alignment", "route.toml")])
