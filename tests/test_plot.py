@@ -211,6 +211,7 @@ def test_save_svg_png_pdf(figure, tmp_path):
     assert (tmp_path / "f.pdf").read_bytes()[:5] == b"%PDF-"
 
 
+@pytest.mark.slow  # about 1.2 s of CPU
 def test_save_replaces_an_existing_file(figure, tmp_path):
     target = tmp_path / "f.svg"
     target.write_text("old")
