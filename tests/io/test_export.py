@@ -232,6 +232,7 @@ def test_options_reach_the_writers(tmp_path):
     assert "0.5 m" in line.get("desc")
 
 
+@pytest.mark.slow  # about 1.2 s of CPU
 def test_figure_uses_the_spec_speed(tmp_path, monkeypatch):
     require_library(".svg")
     from easement import plot
