@@ -161,6 +161,7 @@ def test_no_partial_file(tmp_path, monkeypatch):
     assert target.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["x.csv"]
 
 
+@pytest.mark.slow  # about 1.1 s of CPU
 def test_stations_of_a_long_route_in_bounded_memory():
     # Issue 10: the regular stations were matched to the key stations with an (m x k) array;
     # for this 300-PI route at 2 m that is 170,000 x 2,100 doubles (2.9 GB).
