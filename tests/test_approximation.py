@@ -143,6 +143,7 @@ def test_defaults():
     assert LIMITS.max_approximation_spans < LIMITS.max_control_points  # an approximation reads back
 
 
+@pytest.mark.slow  # hypothesis: about 1.1 s of CPU
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(conditions(), st.integers(4, 7), st.sampled_from(["bezier", "bspline"]),
        st.sampled_from([1e-3, 1e-4, 1e-5]))
