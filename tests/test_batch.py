@@ -318,6 +318,34 @@ def test_random_rows_accept_and_refuse_exactly_as_the_single_design(rows, form):
                                    rtol=0, atol=1e-11 * max(200.0, np.abs(want.ordinates).max()))
 
 
+def test_a_row_error_carries_its_column_and_row():
+    rows = [GOOD_ROW, BAD_ROWS[2], BAD_ROWS[0]]
+    with pytest.raises(ConditionError) as info:
+        batch.design(_columns(rows), errors="raise")
+    assert info.value.field == "start_angle[1]" and info.value.value == 95.0
+    result = batch.design(_columns(rows))
+    with pytest.raises(ConditionError) as info:
+        result.curve(2)
+    assert info.value.field == "delta[2]" and info.value.value == -5.0
+    assert "_columns" not in repr(result) and "_options" not in repr(result)
+
+
+def test_one_pattern_of_many_rows_takes_one_plan_and_one_solve():
+    """Rows of cases b and c in one call: each pattern's rows are designed together, closed forms bit for bit."""
+    rng = np.random.default_rng(13)
+    n = 400
+    case = np.where(rng.uniform(size=n) < 0.5, "b", "c")
+    columns = {"delta": rng.uniform(300, 800, n), "case": case, "start_angle": rng.uniform(5, 30, n),
+               "start_radius": rng.uniform(-3000, -500, n), "end_y": rng.uniform(-5, 5, n),
+               "end_angle": rng.uniform(-3, 3, n), "end_radius": np.where(case == "c", rng.uniform(300, 900, n), np.nan)}
+    result = batch.design(columns)
+    assert result.ok.all() and result.closed.all()
+    assert result.degree.tolist() == [4 if c == "b" else 5 for c in case]
+    for i in range(0, n, 37):
+        want = result.curve(i)
+        np.testing.assert_array_equal(design(want.conditions).ordinates, result.ordinates[i, : result.count[i]])
+
+
 def test_batch_wide_arguments_are_checked_once():
     cols = batch.table([example_conditions("b")])
     with pytest.raises(EasementError, match="form = 'nurbs' is not known"):

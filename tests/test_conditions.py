@@ -199,3 +199,98 @@ def test_cases_are_immutable():
     import easement
 
     assert easement.CASES is CASES
+
+
+# ------------------------------------------------------------- the same rules over columns
+import numpy as np  # noqa: E402
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from easement.conditions import ConditionsTable, conditions_of_row, end_derivatives, read_columns  # noqa: E402
+
+CELLS = {
+    "delta": st.sampled_from([100.0, -5.0, np.nan, 1e-300, 2e9]),
+    "case": st.sampled_from(["a", "b", "c", "d", "e", None, "z"]),
+    "start_y": st.sampled_from([0.0, 3.0, np.inf, np.nan, 2e9]),
+    "start_angle": st.sampled_from([10.0, -89.9, 90.0, np.nan]),
+    "start_radius": st.sampled_from([np.inf, 400.0, -1e-320, 0.0, np.nan]),
+    "start_smooth": st.booleans(),
+    "end_y": st.sampled_from([0.0, 1.5, np.nan]),
+    "end_angle": st.sampled_from([0.0, -20.0, np.nan]),
+    "end_curvature": st.sampled_from([0.0, 1 / 300, np.nan, np.inf]),
+    "end_curvature_rate": st.sampled_from([0.0, 1e-6, np.nan]),
+}
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.fixed_dictionaries({"delta": CELLS["delta"]}, optional={k: v for k, v in CELLS.items()
+                                                                           if k != "delta"}),
+                min_size=1, max_size=10))
+def test_a_table_refuses_exactly_the_rows_their_own_rules_refuse(rows):
+    """ConditionsTable.from_columns (columns) and conditions_of_row (one row): one set of rules."""
+    keys = sorted({k for r in rows for k in r})
+    columns = {}
+    for k in keys:
+        if k == "case":
+            columns[k] = np.array([r.get(k) for r in rows], dtype=object)
+        elif k.endswith("_smooth"):
+            columns[k] = np.array([bool(r.get(k, False)) for r in rows])
+        else:
+            columns[k] = np.array([r.get(k, np.nan) for r in rows], dtype=float)
+    table, ok = ConditionsTable.from_columns(columns)
+    columns, _ = read_columns(columns)
+    for i in range(len(rows)):
+        try:
+            want = conditions_of_row(columns, i)
+        except ConditionError as error:
+            assert not ok[i], str(error)
+            assert error.field
+            continue
+        assert ok[i]
+        assert table.conditions(i) == want and table.conditions(i).case == want.case
+        for label in ("start", "end"):
+            assert getattr(table.conditions(i), label).given_radius == getattr(want, label).given_radius
+
+
+def test_a_row_is_what_the_scalar_constructors_build():
+    columns = {"delta": [559.0, 100.0], "case": ["c", "a"], "start_angle": [18.43494882292201, 10.0],
+               "start_radius": [-995.0, np.nan], "end_y": [0.0, np.nan], "end_angle": [0.0, np.nan],
+               "end_radius": [497.5, 200.0]}
+    table, ok = ConditionsTable.from_columns(columns)
+    assert ok.all() and table.count().tolist() == [6, 5]
+    c = preset("c", 559.0, EndCondition.make(angle=18.43494882292201, radius=-995.0, label="start"),
+               EndCondition.make(y=0.0, angle=0.0, radius=497.5))
+    assert table.conditions(0) == c and table.conditions(0).end.radius == 497.5
+    a = preset("a", 100.0, EndCondition(angle=10.0), EndCondition(curvature=1 / 200.0))
+    assert table.conditions(1) == a and table.conditions(1).case == "a"
+    back = ConditionsTable.from_conditions([c, a])
+    np.testing.assert_array_equal(back.delta, [559.0, 100.0])
+    assert back.conditions(0) == c and back.conditions(1) == a
+    assert back.take([1]).conditions(0) == a
+
+
+def test_row_errors_name_the_rule_of_the_row():
+    columns, _ = read_columns({"delta": [100.0, 100.0], "start_y": 0.0, "start_angle": [10.0, 95.0], "end_y": 1.0})
+    with pytest.raises(ConditionError, match=r"^start\.angle = 95 degrees is not a tangent angle") as info:
+        conditions_of_row(columns, 1)
+    assert info.value.field == "start.angle" and info.value.value == 95.0
+    with pytest.raises(ConditionError, match=r"unknown column 'start_raduis'; did you mean 'start_radius'") as info:
+        read_columns({"delta": 1.0, "start_raduis": 3.0})
+    assert info.value.field == "start_raduis"
+
+
+def test_end_derivatives_over_columns_are_the_formulas_written_out():
+    """y' = tan θ, y'' = κ (1 + y'²)^{3/2}, y''' = (κ' w³ + 3 y' y''²) / w for arrays, 0-d and floats alike."""
+    angle = np.array([0.0, 20.0, -35.0, 60.0])
+    kappa = np.array([0.0, 1 / 300, -1 / 800, 1 / 50])
+    rate = np.array([0.0, 2e-5, 0.0, -1e-6])
+    y, d1, d2, d3 = end_derivatives(1.5, angle, kappa, rate)
+    for i in range(4):
+        p = math.tan(math.radians(angle[i]))
+        q = 0.0 if kappa[i] == 0 else kappa[i] * (1 + p * p) ** 1.5
+        w = 1 + p * p
+        assert d1[i] == p and d2[i] == q and d3[i] == (rate[i] * w**3 + 3 * p * q * q) / w
+        one = EndCondition(y=1.5, angle=float(angle[i]), curvature=float(kappa[i]),
+                           curvature_rate=float(rate[i])).derivatives()
+        assert one == {0: 1.5, 1: d1[i], 2: d2[i], 3: d3[i]}
+    assert y == 1.5

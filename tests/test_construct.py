@@ -283,3 +283,129 @@ def test_end_errors_uses_the_value_or_the_curve_size_as_scale():
     assert errors["curvature"][0][0] == pytest.approx(1e-6, rel=1e-6)  # relative to the value
     assert errors["curvature_rate"][0][0] == 0.0
     assert errors["curvature"][1] == CONDITION_RTOL["curvature"] == 1e-7
+
+
+# ------------------------------------------------------------- one construction, over rows
+def _rows(n, seed=3):
+    rng = np.random.default_rng(seed)
+    return rng, rng.uniform(80, 900, n)
+
+
+def test_closed_forms_over_rows_are_the_formulas_written_out():
+    """Case b, Bézier quartic, 500 rows at once: Eqs. 5-7 at the start, 5-6 mirrored at the end."""
+    from easement.conditions import ConditionsTable
+    from easement.construct import design_rows, plan
+
+    rng, delta = _rows(500)
+    theta0, kappa0 = rng.uniform(-0.7, 0.7, 500), rng.uniform(-1 / 300, 1 / 300, 500)
+    yn, thetan = rng.uniform(-30, 30, 500), rng.uniform(-0.5, 0.5, 500)
+    table, ok = ConditionsTable.from_columns({
+        "delta": delta, "start_y": 0.0, "start_angle": np.degrees(theta0), "start_curvature": kappa0,
+        "end_y": yn, "end_angle": np.degrees(thetan)})
+    assert ok.all()
+    recipe = plan(table.conditions(0))
+    assert recipe.route == "closed" and recipe.degree == 4 and recipe.counts == (3, 2)
+    y = design_rows(recipe, table.delta, table.ends)
+    assert y.shape == (5, 500)
+    for i in range(0, 500, 7):
+        d, t0, tn = delta[i], math.tan(math.radians(math.degrees(theta0[i]))), math.tan(math.radians(math.degrees(thetan[i])))
+        c0 = math.cos(math.radians(math.degrees(theta0[i])))
+        want = [0.0, d / 4 * t0, 2 * d / 4 * t0 + kappa0[i] * d**2 / (12 * c0**3), yn[i] - d / 4 * tn, yn[i]]
+        np.testing.assert_allclose(y[:, i], want, rtol=4e-16, atol=4 * np.spacing(max(d, 30.0)))
+
+
+def test_general_solver_over_rows_is_case_a_written_out():
+    """Case a (free end position), Bézier quartic: y0..y2 from the start (κ0 = 0: aligned), then the
+    horizontal end gives y3 = y4 and Eq. 7 mirrored y2 - y4 = κn Δ² / 12, for 300 rows in one solve."""
+    from easement.conditions import ConditionsTable
+    from easement.construct import design_rows, plan
+
+    rng, delta = _rows(300, seed=5)
+    angle, radius = rng.uniform(-30, 30, 300), rng.choice([-1, 1], 300) * rng.uniform(200, 3000, 300)
+    table, ok = ConditionsTable.from_columns({"delta": delta, "case": "a", "start_angle": angle, "end_radius": radius})
+    assert ok.all()
+    recipe = plan(table.conditions(0))
+    assert recipe.route == "general" and recipe.fixed == ("start", 3)
+    y = design_rows(recipe, table.delta, table.ends)
+    t = np.tan(np.radians(angle))
+    np.testing.assert_array_equal(y[0], 0.0)
+    np.testing.assert_allclose(y[1], delta / 4 * t, rtol=1e-15, atol=1e-13)
+    np.testing.assert_allclose(y[2], 2 * delta / 4 * t, rtol=1e-15, atol=1e-13)
+    assert np.all(np.abs(y[3] - y[4]) <= 1e-12 * delta)
+    np.testing.assert_allclose(y[2] - y[4], delta**2 / radius / 12, rtol=1e-11)
+
+
+@SETTINGS
+@given(st.lists(condition_sets(), min_size=1, max_size=6), st.sampled_from(["bezier", "bspline"]))
+def test_design_is_a_one_row_call_of_design_rows(sets, form):
+    """The single design and the rows of a many-row call of one pattern: the very same numbers (closed forms,
+    bit for bit) or the same refusal."""
+    from easement.conditions import ConditionsTable, Refusals
+    from easement.construct import design_rows, plan
+
+    first = sets[0]
+    same = [c for c in sets if (c.start.given, c.end.given) == (first.start.given, first.end.given)
+            and (c.start.curvature == 0, c.end.curvature == 0, c.start.curvature_rate == 0, c.end.curvature_rate == 0)
+            == (first.start.curvature == 0, first.end.curvature == 0, first.start.curvature_rate == 0,
+                first.end.curvature_rate == 0)]
+    try:
+        recipe = plan(first, form)
+    except EasementError:
+        assume(False)
+    table = ConditionsTable.from_conditions(same)
+    refused = Refusals(len(same))
+    rows = design_rows(recipe, table.delta, table.ends, refused)
+    for i, c in enumerate(same):
+        try:
+            single = design(c, form)
+        except ConditionError:
+            assert refused.bad[i]
+            continue
+        assert not refused.bad[i]
+        if recipe.route == "closed":
+            np.testing.assert_array_equal(rows[:, i], single.ordinates)
+        else:
+            scale = max(c.delta, np.abs(single.ordinates).max())
+            np.testing.assert_allclose(rows[:, i], single.ordinates, rtol=0, atol=1e-12 * scale)
+
+
+def test_plans_depend_on_the_pattern_only():
+    from easement.construct import plan
+
+    b1 = example_conditions("b")
+    b2 = Conditions(300.0, EndCondition(y=0.0, angle=5.0, curvature=1e-3), EndCondition(y=3.0, angle=1.0))
+    assert plan(b1) is plan(b2)  # one value per pattern and options
+    assert plan(b1, "bspline") is not plan(b1)
+    with pytest.raises(ConditionError, match="closed forms do not apply") as info:
+        plan(preset("a", 100.0, EndCondition(angle=10.0), EndCondition(curvature=1 / 200)), method="closed")
+    assert info.value.field == "method"
+
+
+def test_construction_errors_carry_their_field():
+    with pytest.raises(DegreeError) as info:
+        design(example_conditions("b"), degree=5)
+    assert info.value.field == "degree"
+    with pytest.raises(KnotError) as info:
+        design(example_conditions("b"), "bspline", interior_knots=[0.6, 0.3])
+    assert info.value.field == "interior_knots" and info.value.value == [0.6, 0.3]
+    with pytest.raises(ConditionError) as info:
+        design(_case_c(1e-12))
+    assert info.value.field == "start.curvature" and info.value.value == pytest.approx(-1 / 995.0)
+    with pytest.raises(EasementError) as info:
+        design(example_conditions("b"), "nurbs")
+    assert info.value.field == "form"
+
+
+def test_the_core_imports_no_spec_parser_nor_file_format():
+    """conditions, construct and batch are core: no import of easement.io (nor cli, web)."""
+    import ast
+    from pathlib import Path
+
+    import easement
+
+    root = Path(easement.__file__).parent
+    for name in ("conditions.py", "construct.py", "batch.py"):
+        tree = ast.parse((root / name).read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.level:
+                assert not (node.module or "").split(".")[0] in ("io", "cli", "web"), (name, node.module)

@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import analysis
-from .conditions import QUANTITIES, Conditions, ConditionsTable, EndCondition, end_derivatives, raise_if
+from .conditions import QUANTITIES, Conditions, ConditionsTable, EndCondition, Refusals, end_derivatives, raise_if
 from .curves import TransitionCurve
 from .errors import ConditionError, DegreeError, EasementError, KnotError
 from .kernels import bspline
@@ -338,11 +338,20 @@ def design_rows(plan: Plan, delta, ends: tuple, fail=raise_if, rtol=CONDITION_RT
     Each rule a row can break (end derivatives beyond double precision, a
     singular system, ordinates beyond easement's range, a design that misses
     its conditions: :func:`verify`) is passed to ``fail(mask, error)``: the
-    default raises the error (one row, :func:`design`); a collector marks the
-    rows instead (:func:`easement.batch.design`).
+    default raises the error of the first row refused (one row: :func:`design`);
+    a :class:`~easement.conditions.Refusals` marks the rows instead
+    (:func:`easement.batch.design`).
     """
     delta = np.asarray(delta, dtype=float)
     size = delta.size
+    if fail is raise_if and size > 1:  # raise the first refused row's own error: that row alone, again
+        refused = Refusals(size)
+        y = design_rows(plan, delta, ends, refused, rtol)
+        if refused.bad.any():
+            i = int(np.flatnonzero(refused.bad)[0])
+            design_rows(plan, delta[i:i + 1], tuple(tuple(v if np.ndim(v) == 0 else v[i:i + 1] for v in end)
+                                                    for end in ends), raise_if, rtol)
+        return y
     y = np.empty((plan.count, size))
     with np.errstate(all="ignore"):
         if plan.route == "closed":
@@ -435,13 +444,16 @@ def _verify_rules(plan: Plan, y: np.ndarray, delta, ends, largest, fail, rtol=CO
             if not orders:
                 continue
             top = max(orders)  # the curvature needs y' too, the rate y' and y'': top >= 1 then, as the orders
-            rows = plan.ends[e][: top + 1]
-            t = rows @ y  # d^j y / dt^j, j = 0..top
-            derivatives = [t[0]]
-            scale = inverse
-            for j in range(1, top + 1):
-                derivatives.append(t[j] * scale)
-                scale = scale * inverse
+            derivatives = []
+            scale = None
+            for j in range(top + 1):  # d^j y/dt^j at the end: a few ordinates each (a matrix product is slower)
+                row = plan.ends[e][j]
+                t = None
+                for k in np.flatnonzero(row):
+                    t = row[k] * y[k] if t is None else t + row[k] * y[k]
+                t = np.zeros(y.shape[1]) if t is None else t
+                derivatives.append(t if j == 0 else t * scale)
+                scale = inverse if j == 0 else scale * inverse
             derivatives += [None] * (4 - len(derivatives))
             values = ends[e]
             want = {name: np.multiply(values[1], math.pi / 180.0) if name == "angle" else values[j]
