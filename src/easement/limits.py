@@ -170,7 +170,7 @@ def check_magnitude(field: str, value, limits: Limits = LIMITS, error: type[Ease
     Non-numbers, NaN and the infinities (a radius may be ``inf``) are left to
     the caller's type and finiteness checks; an integer beyond the float range
     is refused.  The message names ``field`` (with ``prefix``, a file name,
-    before it).
+    before it), and so does the error's ``field`` (without the prefix).
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         return
@@ -183,7 +183,7 @@ def check_magnitude(field: str, value, limits: Limits = LIMITS, error: type[Ease
             return
     if size != 0 and not ((limits.min_magnitude <= size or not lower) and size <= limits.max_magnitude):
         raise error(f"{prefix}{field} = {shown(value)} is outside easement's range of numbers: give 0 or a "
-                    f"magnitude from {limits.min_magnitude:g} to {limits.max_magnitude:g}")
+                    f"magnitude from {limits.min_magnitude:g} to {limits.max_magnitude:g}", field=field, value=value)
 
 
 def check_magnitudes(value, limits: Limits = LIMITS, error: type[EasementError] = EasementError, *,

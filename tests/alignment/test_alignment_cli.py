@@ -129,8 +129,8 @@ def test_errors_exit_2_with_one_line(capsys, tmp_path, seeded):
     big = tmp_path / "big.toml"
     big.write_text(SEEDED_TOML.replace("radius = 800.0", "radius = 80000.0"), encoding="utf-8")
     err = one_line_error(capsys, "alignment", big, "--plot", tmp_path / "big.png")
-    assert ("pis[2] (E 433600.000 m, N 4581400.000 m) and pis[3] (E 434600.000 m, N 4581800.000 m): the curves "
-            "overlap" in err) and "use a smaller radius than 80000 m at pis[3]" in err
+    assert ("pi[2] (E 433600.000 m, N 4581400.000 m) and pi[3] (E 434600.000 m, N 4581800.000 m): the curves "
+            "overlap" in err) and "use a smaller radius than 80000 m at pi[3]" in err
     assert not (tmp_path / "big.png").exists()  # nothing written on bad input
     err = one_line_error(capsys, "alignment", seeded, "--plot", tmp_path / "figure.gif")
     assert "cannot plot" in err and "unknown suffix '.gif'; valid suffixes: .svg, .png, .pdf" in err

@@ -190,16 +190,16 @@ def test_pi_errors(pi, message):
 
 def test_layout_errors_name_the_pi():
     message = error_of(spec_with(pi=[tat(radius=5000.0)]))
-    assert message.startswith("a.toml: pis[0] (E 800.000 m, N 0.000 m): ")
+    assert message.startswith("a.toml: pi[0] (E 800.000 m, N 0.000 m): ")
     with pytest.raises(LayoutError):
         parse_alignment_spec(spec_with(pi=[tat(radius=5000.0)]), "a.toml").route()
     # shape C out of its monotone range: the range is in the message
     message = error_of(spec_with(pi=[tat(entry={"length": 100.0, "shape": 0.9})]))
-    assert "pis[0] (E 800.000 m, N 0.000 m) entry transition: shape C = 0.9 is outside the range" in message
+    assert "pi[0] (E 800.000 m, N 0.000 m) entry transition: shape C = 0.9 is outside the range" in message
     assert "C in [1/3, 0.666667] for case a bezier" in message
     # coincident PIs
     message = error_of(spec_with(pi=[tat(), tat()]))
-    assert "pis[0] (E 800.000 m, N 0.000 m) and pis[1] (E 800.000 m, N 0.000 m) coincide" in message
+    assert "pi[0] (E 800.000 m, N 0.000 m) and pi[1] (E 800.000 m, N 0.000 m) coincide" in message
 
 
 PROFILE_OK = [{"station": 0.0, "elevation": 10.0}, {"station": 500.0, "elevation": 16.0},

@@ -322,7 +322,7 @@ def test_shape_range_exhaustive_over_delta_over_radius():
 ])
 def test_shape_out_of_range_is_refused_with_the_range(case, form, shape, message):
     spec = TransitionSpec(case=case, form=form, length=200.0, shape=shape)
-    with pytest.raises(LayoutError, match=r"pis\[0\] \(E 431700.000 m, N 4581000.000 m\) (entry|exit) transition: "
+    with pytest.raises(LayoutError, match=r"pi\[0\] \(E 431700.000 m, N 4581000.000 m\) (entry|exit) transition: "
                                           r"shape C = .* is outside the range .*" + message):
         tat_alignment(spec, spec)
     inside = TransitionSpec(case=case, form=form, length=200.0, shape=min(max(shape, 0.4), 0.6))
@@ -427,9 +427,9 @@ def straight_pis(spec1, spec2=None, gap=400.0):
 def test_overlapping_curves_between_two_pis():
     pis, end = straight_pis(ArcSpec(600.0), ArcSpec(600.0), gap=250.0)
     with pytest.raises(LayoutError, match=(
-            r"pis\[0\] \(E 431500.000 m, N 4581000.000 m\) and pis\[1\] \(E 431719.396 m, N 4581119.856 m\): "
+            r"pi\[0\] \(E 431500.000 m, N 4581000.000 m\) and pi\[1\] \(E 431719.396 m, N 4581119.856 m\): "
             r"the curves overlap: tangent lengths 153.\d+ m \+ 153.\d+ m = 306.\d+ m exceed the 250 m between the "
-            r"PIs; use a smaller radius than 600 m at pis\[0\] or use a smaller radius than 600 m at pis\[1\]")):
+            r"PIs; use a smaller radius than 600 m at pi\[0\] or use a smaller radius than 600 m at pi\[1\]")):
         HorizontalAlignment.from_pis(ORIGIN, pis, end)
 
 
@@ -437,7 +437,7 @@ def test_radius_too_large_for_the_deflection():
     pis, end = straight_pis(ArcSpec(2500.0))
     # T = 2500 tan(0.25) = 638.4 m > 500 m to the start; largest radius 500 / tan(0.25)
     with pytest.raises(LayoutError, match=(
-            r"pis\[0\] \(E 431500.000 m, N 4581000.000 m\): the radius is too large for the deflection 28.6479 "
+            r"pi\[0\] \(E 431500.000 m, N 4581000.000 m\): the radius is too large for the deflection 28.6479 "
             r"degrees: its tangent length 638.\d+ m exceeds the 500 m to the start point; use a smaller radius "
             r"than 2500 m \(the largest radius that fits is 1958.16 m\)")):
         HorizontalAlignment.from_pis(ORIGIN, pis, end)
@@ -450,7 +450,7 @@ def test_curve_too_large_towards_the_end_point():
     pis = [PI(*(ORIGIN + (900.0, 0.0)), GeneralTransitionSpec(min_radius=900.0))]
     end = ORIGIN + (900.0 + 100.0 * math.cos(0.5), 100.0 * math.sin(0.5))
     with pytest.raises(LayoutError, match=(
-            r"pis\[0\] .*: the curve is too large for the deflection 28.6479 degrees: its tangent length .* m "
+            r"pi\[0\] .*: the curve is too large for the deflection 28.6479 degrees: its tangent length .* m "
             r"exceeds the 100 m to the end point; use a smaller min_radius than 900 m \(the largest min_radius "
             r"that fits is .* m\)")):
         HorizontalAlignment.from_pis(ORIGIN, pis, end)
@@ -458,21 +458,21 @@ def test_curve_too_large_towards_the_end_point():
 
 def test_deflection_zero_and_180_degrees():
     spec = ArcSpec(300.0)
-    with pytest.raises(LayoutError, match=r"pis\[0\] \(E 431500.000 m, N 4581000.000 m\): the deflection is 0 degrees"):
+    with pytest.raises(LayoutError, match=r"pi\[0\] \(E 431500.000 m, N 4581000.000 m\): the deflection is 0 degrees"):
         HorizontalAlignment.from_pis(ORIGIN, [PI(*(ORIGIN + (500.0, 0.0)), spec)], ORIGIN + (900.0, 0.0))
-    with pytest.raises(LayoutError, match=r"pis\[0\] .*: the deflection is 180 degrees \(the route turns back"):
+    with pytest.raises(LayoutError, match=r"pi\[0\] .*: the deflection is 180 degrees \(the route turns back"):
         HorizontalAlignment.from_pis(ORIGIN, [PI(*(ORIGIN + (500.0, 0.0)), spec)], ORIGIN + (100.0, 0.0))
 
 
 def test_coincident_points():
     spec = ArcSpec(300.0)
     p = ORIGIN + (500.0, 0.0)
-    with pytest.raises(LayoutError, match=(r"pis\[0\] \(E 431500.000 m, N 4581000.000 m\) and pis\[1\] "
+    with pytest.raises(LayoutError, match=(r"pi\[0\] \(E 431500.000 m, N 4581000.000 m\) and pi\[1\] "
                                            r"\(E 431500.000 m, N 4581000.000 m\) coincide")):
         HorizontalAlignment.from_pis(ORIGIN, [PI(*p, spec), PI(*p, spec)], ORIGIN + (900.0, 400.0))
-    with pytest.raises(LayoutError, match=r"the start point and pis\[0\] .* coincide"):
+    with pytest.raises(LayoutError, match=r"the start point and pi\[0\] .* coincide"):
         HorizontalAlignment.from_pis(ORIGIN, [PI(*ORIGIN, spec)], ORIGIN + (900.0, 400.0))
-    with pytest.raises(LayoutError, match=r"pis\[0\] .* and the end point coincide"):
+    with pytest.raises(LayoutError, match=r"pi\[0\] .* and the end point coincide"):
         HorizontalAlignment.from_pis(ORIGIN, [PI(*p, spec)], p)
 
 
@@ -481,7 +481,7 @@ def test_transitions_longer_than_the_deflection_allows():
     pis = [PI(*(ORIGIN + (600.0, 0.0)), spec)]
     end = ORIGIN + (600.0 + 600.0 * math.cos(0.5), 600.0 * math.sin(0.5))
     with pytest.raises(LayoutError, match=(
-            r"pis\[0\] .*: the transitions turn 18.4349 \+ 18.4349 degrees but the deflection is only 28.6479 "
+            r"pi\[0\] .*: the transitions turn 18.4349 \+ 18.4349 degrees but the deflection is only 28.6479 "
             r"degrees: the arc angle would be -8.22\d+ degrees; use shorter transitions")):
         HorizontalAlignment.from_pis(ORIGIN, pis, end)
 
@@ -507,8 +507,8 @@ def test_general_transition_with_too_unequal_tangents():
     (lambda: GeneralTransitionSpec(t1=100.0), r"needs t1 and t2 .* or min_radius .* alone; got t1"),
     (lambda: GeneralTransitionSpec(t1=1.0, t2=2.0, min_radius=3.0), r"got t1, t2, min_radius"),
     (lambda: GeneralTransitionSpec(min_radius=-3.0), r"min_radius = -3.0 must be a finite number > 0"),
-    (lambda: HorizontalAlignment.from_pis((0, 0), [(1, 2)], (3, 4)), r"pis\[0\] = \(1, 2\) must be a PI"),
-    (lambda: HorizontalAlignment.from_pis((0, 0), [(1, 2, 3)], (3, 4)), r"pis\[0\].curve is a int; give an ArcSpec"),
+    (lambda: HorizontalAlignment.from_pis((0, 0), [(1, 2)], (3, 4)), r"pi\[0\] = \(1, 2\) must be a PI"),
+    (lambda: HorizontalAlignment.from_pis((0, 0), [(1, 2, 3)], (3, 4)), r"pi\[0\].curve is a int; give an ArcSpec"),
     (lambda: HorizontalAlignment.from_pis((0, math.inf), [], (3, 4)), r"start northing = inf must be a finite"),
     (lambda: HorizontalAlignment.from_pis((0, 0), [], (3, 4), start_station="0"), r"start_station = '0' is not a"),
 ])

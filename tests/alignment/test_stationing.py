@@ -125,7 +125,7 @@ def test_offsets_have_the_right_sign():
 
 
 def test_offsets_on_a_right_hand_transition_alignment(road):
-    # pis[0] turns right: the centre of its arc is on the right, so a right offset (−) approaches it
+    # pi[0] turns right: the centre of its arc is on the right, so a right offset (−) approaches it
     arc = road.elements[2]
     assert arc.kind == "arc" and arc.radius == pytest.approx(-420.0)
     mid = 0.5 * (arc.start_station + arc.end_station)
@@ -260,8 +260,8 @@ def test_offset_line(road):
     assert np.abs(o + 7.5).max() < 1e-6 and np.abs(s - stations).max() < 1e-6
     # an offset beyond the centre of the smallest radius on its side loops
     with pytest.raises(EasementError, match=(r"offset = 160.0 m \(left\) reaches the centre of curvature of element 5 "
-                                             r"\(transition at pis\[1\], radius 150 m, stations")):
+                                             r"\(transition at pi\[1\], radius 150 m, stations")):
         road.offset_line(160.0, 20.0)
     road.offset_line(-160.0, 20.0)  # on the right the smallest radius is 420 m
-    with pytest.raises(EasementError, match=r"element 1 \(transition at pis\[0\], radius 420 m"):
+    with pytest.raises(EasementError, match=r"element 1 \(transition at pi\[0\], radius 420 m"):
         road.offset_line(-450.0, 20.0)

@@ -840,7 +840,7 @@ def test_page_and_static_files(client):
 
 def test_docs_and_openapi_list_every_endpoint(client):
     documented = re.findall(r"``(GET|POST) (/\S+)``", web_app.__doc__)
-    assert len(documented) == 10
+    assert len(documented) == 11  # GET /api/formats too
     paths = client.get("/openapi.json").json()["paths"]
     for method, path in documented:
         assert method.lower() in paths.get(path, {}), (method, path)
@@ -885,15 +885,21 @@ def test_design_errors_name_their_field(client, case_c, change, field, words):
                                      "type": "value_error"}]
 
 
+# The solver's refusal names no single key: the conditions as a whole do not fix the curve.
+RANK_DEFICIENT = {"delta": 100, "form": "bspline", "degree": 2, "interior_knots": [0.3, 0.6, 0.9, 0.95],
+                  "start": {"y": 0, "angle": 10, "radius": 100, "smooth": True}, "end": {"y": 1, "angle": 5, "radius": 200}}
+
+
 def test_an_error_without_a_field(client):
-    answer = error(client, "/api/design", {"spec": {"delta": 100}})
+    answer = error(client, "/api/design", {"spec": RANK_DEFICIENT})
     assert answer["field"] is None and answer["detail"][0]["loc"] == ["body", "spec"]
-    assert answer["message"].startswith("no conditions are given at either end")
+    assert answer["message"].startswith("the 7 conditions do not fix the curve of degree 2 (rank 3 < 4)")
 
 
 ALIGNMENT_ERRORS = [
     (["pi", 0, "radius"], -5, "pi[0].radius", ["body", "spec", "pi", "0", "radius"], "pi[0].radius = -5 must be"),
-    (["pi", 0, "radius"], 1e9, "pi[0]", ["body", "spec", "pi", "0"], "pis[0] (E 432000.000 m, N 4581400.000 m)"),
+    (["pi", 0, "radius"], 1e9, "pi[0].radius", ["body", "spec", "pi", "0", "radius"],
+     "pi[0] (E 432000.000 m, N 4581400.000 m)"),
     (["start", "northing"], None, "start.northing", ["body", "spec", "start", "northing"],
      "missing key 'northing' in [start]"),
     (["profile", "vpi", 1, "length"], "x", "profile.vpi[1].length",
@@ -1002,7 +1008,8 @@ def test_magnitudes_at_the_limits_are_accepted_and_beyond_refused():
     knots = {**spec, "form": "bspline", "interior_knots": [0.3, 1e-13]}
     with TestClient(create_app()) as plain:
         body = plain.post("/api/design", json={"spec": knots}).json()
-        assert body["field"] == "interior_knots" and body["message"].startswith("interior_knots[1] = 1e-13 is outside")
+        assert body["field"] == "interior_knots[1]" and body["detail"][0]["loc"] == ["body", "spec", "interior_knots", "1"]
+        assert body["message"].startswith("interior_knots[1] = 1e-13 is outside")
 
 
 # =============================================================== properties

@@ -1,13 +1,11 @@
-"""The pure functions of easement.web.service: field names found in messages, file stems, spec text.
+"""The pure functions of easement.web.service: file stems, spec text, the fields its own errors name.
 
-The field table holds the messages the command line's spec parsers really
-raise (each case is produced here from a bad spec, not typed in), so that a
-reworded message that :func:`field_of` no longer understands fails here.
+The fields of the spec parsers' errors, through the service and the API, are
+tested in ``test_error_fields.py``.
 """
 
 from __future__ import annotations
 
-import copy
 import json
 import tomllib
 from pathlib import Path
@@ -17,7 +15,6 @@ import pytest
 from easement.errors import EasementError, SpecError
 from easement.web import service
 from easement.web.service import (
-    field_of,
     file_stem,
     media_type,
     parse_spec_text,
@@ -28,127 +25,6 @@ from easement.web.service import (
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 ROAD = tomllib.loads((EXAMPLES / "road_100kmh.toml").read_text("utf-8"))
 CASE_C = service.case_specs()["c"]["spec"]
-
-
-def _set(path, value):
-    """A mutation of a spec: set (or with value DELETE, remove) the key at ``path`` (keys and list indices)."""
-    def apply(spec):
-        table = spec
-        for key in path[:-1]:
-            table = table[key]
-        if value is DELETE:
-            del table[path[-1]]
-        else:
-            table[path[-1]] = value
-    return apply
-
-
-DELETE = object()
-
-# (mutation of case c, field the message names)
-DESIGN_FIELDS = [
-    (_set(["start", "angle"], 95), "start.angle"),
-    (_set(["start", "angle"], "steep"), "start.angle"),
-    (_set(["end", "radius"], 0), "end.radius"),
-    (_set(["end", "curvature"], 0.1), "end.radius"),  # "end: both radius = … and curvature = …"
-    (_set(["end", "smooth"], "yes"), "end.smooth"),
-    (_set(["start"], "x"), "start"),
-    (_set(["start", "raduis"], 5), "start.raduis"),
-    (_set(["delta"], -1), "delta"),
-    (_set(["delta"], DELETE), "delta"),
-    (_set(["degree"], 3), "degree"),
-    (_set(["degree"], "five"), "degree"),
-    (_set(["interior_knots"], [0.5]), "interior_knots"),
-    (_set(["form"], "bezeir"), "form"),
-    (_set(["case"], "z"), "case"),
-    (_set(["speed_kmh"], 0), "speed_kmh"),
-    (_set(["speed"], 30), "speed"),
-    (_set(["comfort_limit"], -1), "comfort_limit"),
-    (_set(["place"], 1), "place"),
-    (_set(["place"], {"bearing": "north"}), "place.bearing"),
-    (_set(["place"], {"bear": 1}), "place.bear"),
-    (_set(["bogus"], 1), "bogus"),
-]
-
-# (mutation of the example road, field the message names)
-ALIGNMENT_FIELDS = [
-    (_set(["start"], DELETE), "start"),
-    (_set(["start"], "x"), "start"),
-    (_set(["start", "easting"], "x"), "start.easting"),
-    (_set(["start", "northing"], DELETE), "start.northing"),
-    (_set(["start", "elevation"], 100.0), "start.elevation"),
-    (_set(["pi", 0, "radius"], -5), "pi[0].radius"),
-    (_set(["pi", 0, "type"], DELETE), "pi[0].type"),
-    (_set(["pi", 0, "raduis"], 5), "pi[0].raduis"),
-    (_set(["pi", 0, "entry", "length"], "long"), "pi[0].entry.length"),
-    (_set(["pi", 0, "entry", "length"], DELETE), "pi[0].entry.length"),
-    (_set(["pi", 0, "radius"], 1e9), "pi[0]"),  # the layout: "pis[0] (E …, N …): the curve is too large …"
-    (_set(["pi", 0, "entry", "length"], 1e5), "pi[0]"),
-    (_set(["pi", 0, "entry", "shape"], 50), "pi[0].entry"),  # "pis[0] (E …) entry transition: shape C …"
-    (_set(["pi", 1, "t1"], 5), "pi[1]"),
-    (_set(["pi", 1, "easting"], 432000.0), "pi[0]"),  # "pis[0] (…) and pis[1] (…) …"
-    (_set(["pi"], "x"), "pi"),
-    (_set(["profile"], 5), "profile"),
-    (_set(["profile", "vp"], 5), "profile.vp"),
-    (_set(["profile", "vpi", 1, "length"], "x"), "profile.vpi[1].length"),
-    (_set(["profile", "vpi", 1, "station"], "zz"), "profile.vpi[1].station"),
-    (_set(["profile", "vpi", 1, "length"], 1e5), "profile.vpi[1]"),  # "profile: VPI 1 (station 2500 m): …"
-    (_set(["profile", "vpi", 2, "station"], 1100), "profile.vpi[2]"),  # "VPI 2 (…) is not after VPI 1 (…)"
-    (_set(["e_max"], 5), "e_max"),
-    (_set(["f_max"], "x"), "f_max"),
-    (_set(["g"], -1), "g"),
-    (_set(["comfort_limit"], 0), "comfort_limit"),
-    (_set(["speed_kmh"], DELETE), "speed_kmh"),
-    (_set(["name"], 5), "name"),
-    (_set(["start_station"], "1+0"), "start_station"),
-    (_set(["foo"], 1), "foo"),
-]
-
-
-def _message(function, spec) -> str:
-    with pytest.raises(EasementError) as caught:
-        function(spec)
-    return " ".join(str(caught.value).split())
-
-
-@pytest.mark.parametrize("mutate, field", DESIGN_FIELDS)
-def test_field_of_design_messages(mutate, field):
-    spec = copy.deepcopy(CASE_C)
-    mutate(spec)
-    message = _message(lambda s: service.design_view(s, samples=2), spec)
-    assert message.startswith("spec: ")
-    assert field_of(message) == field, message
-    assert field_of(message.removeprefix("spec: ")) == field, message
-
-
-@pytest.mark.parametrize("mutate, field", ALIGNMENT_FIELDS)
-def test_field_of_alignment_messages(mutate, field):
-    spec = copy.deepcopy(ROAD)
-    mutate(spec)
-    message = _message(lambda s: service.alignment_view(s, samples=2), spec)
-    assert message.startswith("spec: ")
-    assert field_of(message) == field, message
-
-
-@pytest.mark.parametrize("message, field", [
-    ("spec: no conditions are given at either end; give at least one position y", None),
-    ("spec: ordinates must be finite, got [nan, inf]", None),
-    ("give exactly one of x (abscissae, m) and stations (arc lengths, m)", "x"),
-    ("x = 700 m is outside the curve; abscissae lie in [0, 559] m", "x"),
-    ("stations has 4 points; give 1 to 3", "stations"),
-    ("samples = 1 is out of range: give a whole number from 2 to 200", "samples"),
-    ("options.interval = 1 m gives more than 10 rows; give interval >= 56.540 m", "options.interval"),
-    # a word inside a quoted value or in prose is not a field
-    ('spec: start = "x" is a string; give a table [start] of conditions', "start"),
-    ("spec: the points of a graph y(x) must be finite", None),
-])
-def test_field_of_other_messages(message, field):
-    assert field_of(message) == field
-
-
-def test_field_of_only_the_first_field():
-    assert field_of("spec: case b leaves end.curvature free, but end.curvature = 0.002 is given") == "end.curvature"
-    assert field_of("spec: no position is given: set start.y or end.y") == "start.y"
 
 
 @pytest.mark.parametrize("name, stem", [
@@ -202,11 +78,11 @@ def test_parse_spec_text_errors_name_the_text_not_a_file():
     with pytest.raises(SpecError) as caught:
         parse_spec_text("delta = 559\n[start\ny = 0\n", "toml")
     message = str(caught.value)
-    assert message.startswith("spec: invalid TOML: ") and "(at line 2, column 7)" in message
-    assert "/" not in message.split(": ", 1)[0] and "easement-web" not in message
-    with pytest.raises(SpecError, match=r"^spec: invalid JSON: .*\(at line 1, column 15\)$"):  # the "}" after the comma
+    assert message.startswith("invalid TOML: ") and "(at line 2, column 7)" in message
+    assert "/" not in message and "easement-web" not in message
+    with pytest.raises(SpecError, match=r"^invalid JSON: .*\(at line 1, column 15\)$"):  # the "}" after the comma
         parse_spec_text('{"delta": 559,}', "json")
-    with pytest.raises(SpecError, match=r"^spec: invalid JSON: key 'delta' is given twice$"):
+    with pytest.raises(SpecError, match=r"^invalid JSON: key 'delta' is given twice$"):
         parse_spec_text('{"delta": 559, "delta": 1}', "json")
     with pytest.raises(SpecError, match="not list"):
         parse_spec_text("[1, 2]", "json")
@@ -214,13 +90,13 @@ def test_parse_spec_text_errors_name_the_text_not_a_file():
         parse_spec_text("a: 1", "yaml")
 
 
-def test_a_number_of_a_list_names_the_list():
-    # easement.limits.check_magnitudes names the element (interior_knots[1]); the page marks the list's field.
+def test_a_number_of_a_list_names_the_element():
+    # easement.limits.check_magnitudes names the element: interior_knots[1] (the page binds it to the list's input).
     with pytest.raises(SpecError) as caught:
         service.design_view({**CASE_C, "form": "bspline", "interior_knots": [0.3, 1e-13]})
     message = str(caught.value)
     assert message.startswith("interior_knots[1] = 1e-13 is outside easement's range of numbers")
-    assert field_of(message) == "interior_knots"
+    assert (caught.value.field, caught.value.value) == ("interior_knots[1]", 1e-13)
 
 
 def test_the_alignment_drawing_is_bounded():
@@ -236,4 +112,4 @@ def test_the_alignment_drawing_is_bounded():
     assert str(caught.value) == (f"samples = 2 gives more than {drawn - 1} points to draw for this route's 11 "
                                  f"elements, above this server's limit of {drawn - 1}; give fewer samples per span, "
                                  "or a shorter route")
-    assert field_of(str(caught.value)) == "samples"
+    assert (caught.value.field, caught.value.value) == ("samples", 2)

@@ -146,9 +146,14 @@ def test_a_nesting_too_deep_to_send_is_422():
 
 
 @pytest.mark.parametrize("error, status, message, field, loc", [
-    (SpecError("spec: start.angle = 95 degrees is not a tangent angle"), 422,
+    (SpecError("start.angle = 95 degrees is not a tangent angle", field="start.angle", value=95), 422,
      "start.angle = 95 degrees is not a tangent angle", "start.angle", ["body", "spec", "start", "angle"]),
-    (SpecError("samples = 1 is out of range"), 422, "samples = 1 is out of range", "samples", ["body", "samples"]),
+    (SpecError("samples = 1 is out of range", field="samples"), 422, "samples = 1 is out of range", "samples",
+     ["body", "samples"]),
+    (SpecError("pi[2] (E 5 m, N 1 m): the radius is too large", field="pi[2].radius"), 422,
+     "pi[2] (E 5 m, N 1 m): the radius is too large", "pi[2].radius", ["body", "spec", "pi", "2", "radius"]),
+    (SpecError("the field is in the error, not in its words: start.angle = 95", field=None), 422,
+     "the field is in the error, not in its words: start.angle = 95", None, ["body", "spec"]),
     (service.FormatUnavailable("ifc export needs ifcopenshell"), 501, "ifc export needs ifcopenshell", "format",
      ["body", "format"]),
     (OverflowError("(34, 'Numerical result out of range')"), 422,

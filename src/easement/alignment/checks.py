@@ -118,11 +118,21 @@ _ORDER_NAMES = {-1: "none", 0: "G0", 1: "G1", 2: "G2", 3: "G3"}
 
 def _fraction(name: str, value, low: float, high: float, example: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise EasementError(f"{name} = {value!r} is not a number; give a fraction, e.g. {example}")
+        raise EasementError(f"{name} = {value!r} is not a number; give a fraction, e.g. {example}", field=name,
+                            value=value)
     number = float(value)
     if not (math.isfinite(number) and low < number < high):
-        raise EasementError(f"{name} = {value!r} must be a fraction in ({low:g}, {high:g}), e.g. {example}")
+        raise EasementError(f"{name} = {value!r} must be a fraction in ({low:g}, {high:g}), e.g. {example}",
+                            field=name, value=value)
     return number
+
+
+def _positive(name: str, value, unit: str) -> float:
+    """:func:`easement.checks.positive`, its error naming ``name`` as its field."""
+    try:
+        return positive(name, value, unit)
+    except EasementError as error:
+        raise (error if error.field else error.at(name)) from None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -156,16 +166,16 @@ class DesignCriteria:
     g: float = DEFAULT_GRAVITY
 
     def __post_init__(self):
-        object.__setattr__(self, "speed", positive("speed", self.speed, "m/s"))
+        object.__setattr__(self, "speed", _positive("speed", self.speed, "m/s"))
         object.__setattr__(self, "e_max", _fraction("e_max", self.e_max, -1.0, 1.0, "0.07 for 7 %"))
         object.__setattr__(self, "f_max", _fraction("f_max", self.f_max, 0.0, 1.0, "0.12"))
         if self.e_max + self.f_max <= 0:
             raise EasementError(
                 f"e_max + f_max = {self.e_max:g} + {self.f_max:g} must be > 0 for a minimum radius "
-                "v^2 / (g (e_max + f_max))"
+                "v^2 / (g (e_max + f_max))", field="f_max", value=self.f_max
             )
-        object.__setattr__(self, "comfort_limit", positive("comfort_limit", self.comfort_limit, "m/s^3"))
-        object.__setattr__(self, "g", positive("g", self.g, "m/s^2"))
+        object.__setattr__(self, "comfort_limit", _positive("comfort_limit", self.comfort_limit, "m/s^3"))
+        object.__setattr__(self, "g", _positive("g", self.g, "m/s^2"))
 
     @classmethod
     def from_kmh(cls, speed_kmh: float, **limits) -> DesignCriteria:
@@ -587,7 +597,7 @@ def _joint_check(alignment: HorizontalAlignment, joint, criteria, tolerances) ->
 
 def _tolerance(name: str, value, unit: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value >= 0):
-        raise EasementError(f"{name} = {value!r} must be a finite number >= 0 in {unit}")
+        raise EasementError(f"{name} = {value!r} must be a finite number >= 0 in {unit}", field=name, value=value)
     return float(value)
 
 

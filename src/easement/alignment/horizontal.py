@@ -89,8 +89,8 @@ from ..construct import FORMS, design
 from ..curves import TransitionCurve
 from ..errors import EasementError, LayoutError
 from ..placement import PlacedCurve, Placement
-from .elements import CircularArc, Element, Line, Transition
-from .stationing import COINCIDENT, SettingOutRow, StationedPath, format_station
+from .elements import CircularArc, Element, Line, Transition, _refield
+from .stationing import SettingOutRow, StationedPath, format_station, merge_key_points, table_stations
 
 __all__ = [
     "LayoutError",
@@ -124,19 +124,23 @@ _ORDER = {"a": 2, "d": 3, "e": 3, "arc": 1, "line": 3}
 
 
 # --------------------------------------------------------------- checking
-def _number(name: str, value, unit: str, positive: bool = True) -> float:
+def _number(name: str, value, unit: str, positive: bool = True, field: str | None = None) -> float:
+    """A finite number (> 0 if ``positive``), else an error naming ``name``, with ``field`` (default ``name``)."""
+    field = name if field is None else field
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise EasementError(f"{name} = {value!r} is not a number; give a finite number in {unit}")
+        raise EasementError(f"{name} = {value!r} is not a number; give a finite number in {unit}", field=field,
+                            value=value)
     number = float(value)
     if not math.isfinite(number) or (positive and number <= 0):
         need = "a finite number > 0" if positive else "a finite number"
-        raise EasementError(f"{name} = {value!r} must be {need} in {unit}")
+        raise EasementError(f"{name} = {value!r} must be {need} in {unit}", field=field, value=value)
     return number
 
 
-def _choice(name: str, value, valid) -> str:
+def _choice(name: str, value, valid, field: str | None = None) -> str:
     if value not in valid:
-        raise EasementError(f"{name} = {value!r} is not known; valid: {', '.join(repr(v) for v in valid)}")
+        raise EasementError(f"{name} = {value!r} is not known; valid: {', '.join(repr(v) for v in valid)}",
+                            field=name if field is None else field, value=value)
     return value
 
 
@@ -189,11 +193,11 @@ class TransitionSpec:
     form: str = "bezier"
 
     def __post_init__(self):
-        object.__setattr__(self, "length", _number("transition length", self.length, "m"))
-        _choice("transition case", self.case, TRANSITION_CASES)
-        _choice("transition length_kind", self.length_kind, LENGTH_KINDS)
-        object.__setattr__(self, "shape", _number("transition shape", self.shape, "(dimensionless C)"))
-        _choice("transition form", self.form, FORMS)
+        object.__setattr__(self, "length", _number("transition length", self.length, "m", field="length"))
+        _choice("transition case", self.case, TRANSITION_CASES, "case")
+        _choice("transition length_kind", self.length_kind, LENGTH_KINDS, "length_kind")
+        object.__setattr__(self, "shape", _number("transition shape", self.shape, "(dimensionless C)", field="shape"))
+        _choice("transition form", self.form, FORMS, "form")
 
 
 @dataclass(frozen=True)
@@ -211,7 +215,7 @@ class TransitionArcTransitionSpec:
             if value is None and name == "exit":
                 continue
             if not isinstance(value, TransitionSpec):
-                raise EasementError(f"{name} is a {type(value).__name__}, not a TransitionSpec")
+                raise EasementError(f"{name} is a {type(value).__name__}, not a TransitionSpec", field=name)
         if self.exit is None:
             object.__setattr__(self, "exit", self.entry)
 
@@ -241,7 +245,7 @@ class GeneralTransitionSpec:
             )
         for name in given:
             object.__setattr__(self, name, _number(name, getattr(self, name), "m"))
-        _choice("general transition form", self.form, FORMS)
+        _choice("general transition form", self.form, FORMS, "form")
 
 
 CurveSpec = ArcSpec | TransitionArcTransitionSpec | GeneralTransitionSpec
@@ -377,7 +381,8 @@ def shape_range(case: str, form: str, delta_over_radius: float = 0.0) -> tuple[f
     _choice("form", form, FORMS)
     lam = _number("delta_over_radius", delta_over_radius, "(dimensionless Δ/R)", positive=False)
     if lam < 0:
-        raise EasementError(f"delta_over_radius = {delta_over_radius!r} must be >= 0")
+        raise EasementError(f"delta_over_radius = {delta_over_radius!r} must be >= 0", field="delta_over_radius",
+                            value=delta_over_radius)
     if case == "a":
         return (1 / 3, 2 / 3) if form == "bezier" else (1 / 4, 3 / 4)
     if form == "bezier":
@@ -398,8 +403,11 @@ def _range_text(case: str, form: str, lam: float) -> str:
 def _paper_curve(case: str, form: str, delta: float, shape: float, radius: float, turn: int) -> TransitionCurve:
     """The paper's case a/d curve, line (x = 0) to arc (x = Δ), turning ``turn`` (+1 left, −1 right)."""
     theta0 = -turn * math.atan(shape * delta / radius)
-    conditions = preset(case, delta, EndCondition(angle=math.degrees(theta0)), EndCondition(curvature=turn / radius))
-    return design(conditions, form)
+    try:
+        conditions = preset(case, delta, EndCondition(angle=math.degrees(theta0)), EndCondition(curvature=turn / radius))
+        return design(conditions, form)
+    except EasementError as error:
+        raise _refield(error) from None
 
 
 def _solve_increasing(f, lo: float, hi: float, flo: float, fhi: float, xtol: float, max_iter: int = 100) -> float:
@@ -450,17 +458,17 @@ def design_transition(spec: TransitionSpec, radius: float, turn: int = 1, *,
     (120.0, 1.0)
     """
     if not isinstance(spec, TransitionSpec):
-        raise EasementError(f"spec is a {type(spec).__name__}, not a TransitionSpec")
+        raise EasementError(f"spec is a {type(spec).__name__}, not a TransitionSpec", field="spec")
     radius = _number("radius", radius, "m")
     if turn not in (1, -1):
-        raise EasementError(f"turn = {turn!r} must be +1 (left) or -1 (right)")
+        raise EasementError(f"turn = {turn!r} must be +1 (left) or -1 (right)", field="turn", value=turn)
     tol = _number("shape_tolerance", shape_tolerance, "(dimensionless C)", positive=False)
     c = spec.shape
     lo, _ = shape_range(spec.case, spec.form, 0.0)
     if c < lo - tol or (spec.case == "a" and c > shape_range(spec.case, spec.form)[1] + tol):
         raise LayoutError(
             f"{where}: shape C = {c!r} is outside the range where the curvature grows monotonically, "
-            f"C in {_range_text(spec.case, spec.form, spec.length / radius)}"
+            f"C in {_range_text(spec.case, spec.form, spec.length / radius)}", field="shape", value=c
         )
     if spec.length_kind == "delta":
         delta = spec.length
@@ -484,7 +492,7 @@ def design_transition(spec: TransitionSpec, radius: float, turn: int = 1, *,
     if not lo - tol <= c <= hi + tol:
         raise LayoutError(
             f"{where}: shape C = {c!r} is outside the range where the curvature grows monotonically, "
-            f"C in {_range_text(spec.case, spec.form, lam)}"
+            f"C in {_range_text(spec.case, spec.form, lam)}", field="shape", value=c
         )
     return _paper_curve(spec.case, spec.form, delta, c, radius, turn)
 
@@ -561,7 +569,7 @@ class _Plan(NamedTuple):
 
 
 def _where(i: int, pi: PI) -> str:
-    return f"pis[{i}] (E {pi.easting:.3f} m, N {pi.northing:.3f} m)"
+    return f"pi[{i}] (E {pi.easting:.3f} m, N {pi.northing:.3f} m)"
 
 
 def _plan_arc(spec: ArcSpec, where, pi_xy, u_in, u_out, turn, deflection) -> _Plan:
@@ -593,8 +601,14 @@ def _designed(designs: dict, spec: TransitionSpec, radius: float, turn: int, sha
 def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection, shape_tolerance,
               designs: dict) -> _Plan:
     r = spec.radius
-    entry, g1 = _designed(designs, spec.entry, r, turn, shape_tolerance, f"{where} entry transition")
-    exit_, g2 = _designed(designs, spec.exit, r, -turn, shape_tolerance, f"{where} exit transition")
+    try:
+        entry, g1 = _designed(designs, spec.entry, r, turn, shape_tolerance, f"{where} entry transition")
+    except EasementError as error:
+        raise error.at("entry") from None
+    try:
+        exit_, g2 = _designed(designs, spec.exit, r, -turn, shape_tolerance, f"{where} exit transition")
+    except EasementError as error:  # an exit left out is the entry's: the spec's key is the entry's then
+        raise error.at("exit" if spec.exit is not spec.entry else "entry") from None
     arc_angle = deflection - g1.angle - g2.angle
     if arc_angle <= 0:
         raise LayoutError(
@@ -629,8 +643,12 @@ def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn
 
 
 def _general_curve(form: str, delta: float, theta0: float, theta_n: float) -> TransitionCurve:
-    conditions = preset("e", delta, EndCondition(angle=math.degrees(theta0)), EndCondition(y=0.0, angle=math.degrees(theta_n)))
-    return design(conditions, form)
+    try:
+        conditions = preset("e", delta, EndCondition(angle=math.degrees(theta0)),
+                            EndCondition(y=0.0, angle=math.degrees(theta_n)))
+        return design(conditions, form)
+    except EasementError as error:
+        raise _refield(error) from None
 
 
 def _plan_general(spec: GeneralTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection) -> _Plan:
@@ -680,15 +698,16 @@ def _as_pi(i: int, item) -> PI:
             e, n, curve = item
         except (TypeError, ValueError):
             raise EasementError(
-                f"pis[{i}] = {item!r} must be a PI(easting, northing, curve) or an (easting, northing, curve) triple"
+                f"pi[{i}] = {item!r} must be a PI(easting, northing, curve) or an (easting, northing, curve) triple",
+                field=f"pi[{i}]"
             ) from None
         pi = PI(e, n, curve)
-    e = _number(f"pis[{i}].easting", pi.easting, "m", positive=False)
-    n = _number(f"pis[{i}].northing", pi.northing, "m", positive=False)
+    e = _number(f"pi[{i}].easting", pi.easting, "m", positive=False)
+    n = _number(f"pi[{i}].northing", pi.northing, "m", positive=False)
     if not isinstance(pi.curve, (ArcSpec, TransitionArcTransitionSpec, GeneralTransitionSpec)):
         raise EasementError(
-            f"pis[{i}].curve is a {type(pi.curve).__name__}; give an ArcSpec, a TransitionArcTransitionSpec "
-            f"or a GeneralTransitionSpec"
+            f"pi[{i}].curve is a {type(pi.curve).__name__}; give an ArcSpec, a TransitionArcTransitionSpec "
+            f"or a GeneralTransitionSpec", field=f"pi[{i}]"
         )
     return PI(e, n, pi.curve)
 
@@ -697,8 +716,9 @@ def _as_point(name: str, value) -> np.ndarray:
     try:
         e, n = value
     except (TypeError, ValueError):
-        raise EasementError(f"{name} = {value!r} must be an (easting, northing) pair in m") from None
-    return np.array([_number(f"{name} easting", e, "m", positive=False), _number(f"{name} northing", n, "m", positive=False)])
+        raise EasementError(f"{name} = {value!r} must be an (easting, northing) pair in m", field=name) from None
+    return np.array([_number(f"{name} easting", e, "m", positive=False, field=f"{name}.easting"),
+                     _number(f"{name} northing", n, "m", positive=False, field=f"{name}.northing")])
 
 
 def _largest(plan: _Plan, available: float, t: float) -> str:
@@ -801,10 +821,11 @@ class HorizontalAlignment(StationedPath):
         try:
             items = list(pis)
         except TypeError:
-            raise EasementError(f"pis = {pis!r} must be a sequence of PIs") from None
+            raise EasementError(f"pis = {pis!r} must be a sequence of PIs", field="pi") from None
         pis = tuple(_as_pi(i, item) for i, item in enumerate(items))
         points = [p0] + [np.array([pi.easting, pi.northing]) for pi in pis] + [p1]
         names = ["the start point"] + [_where(i, pi) for i, pi in enumerate(pis)] + ["the end point"]
+        fields = ["start"] + [f"pi[{i}]" for i in range(len(pis))] + ["end"]  # the same points, as spec paths
 
         legs, lengths = [], []
         for j in range(len(points) - 1):
@@ -813,7 +834,7 @@ class HorizontalAlignment(StationedPath):
             if length <= tol:
                 raise LayoutError(
                     f"{names[j]} and {names[j + 1]} coincide ({length:.3g} m apart); consecutive points must be "
-                    f"more than {tol:g} m apart"
+                    f"more than {tol:g} m apart", field=fields[j + 1] if j == 0 else fields[j]
                 )
             legs.append(v / length)
             lengths.append(length)
@@ -828,22 +849,26 @@ class HorizontalAlignment(StationedPath):
             deflection = abs(signed)
             if deflection <= atol:
                 raise LayoutError(
-                    f"{where}: the deflection is 0 degrees (the tangents are in line); leave out this PI or move it"
+                    f"{where}: the deflection is 0 degrees (the tangents are in line); leave out this PI or move it",
+                    field=fields[i + 1]
                 )
             if math.pi - deflection <= atol:
                 raise LayoutError(
                     f"{where}: the deflection is 180 degrees (the route turns back on itself); a curve needs a "
-                    f"deflection strictly between 0 and 180 degrees"
+                    f"deflection strictly between 0 and 180 degrees", field=fields[i + 1]
                 )
             turn = 1 if signed > 0 else -1
             xy = points[i + 1]
             spec = pi.curve
-            if isinstance(spec, ArcSpec):
-                plan = _plan_arc(spec, where, xy, u_in, u_out, turn, deflection)
-            elif isinstance(spec, TransitionArcTransitionSpec):
-                plan = _plan_tat(spec, where, xy, u_in, u_out, turn, deflection, stol, designs)
-            else:
-                plan = _plan_general(spec, where, xy, u_in, u_out, turn, deflection)
+            try:  # the plans name the key of the curve at fault (entry.shape), or none: the PI's
+                if isinstance(spec, ArcSpec):
+                    plan = _plan_arc(spec, where, xy, u_in, u_out, turn, deflection)
+                elif isinstance(spec, TransitionArcTransitionSpec):
+                    plan = _plan_tat(spec, where, xy, u_in, u_out, turn, deflection, stol, designs)
+                else:
+                    plan = _plan_general(spec, where, xy, u_in, u_out, turn, deflection)
+            except EasementError as error:
+                raise error.at(fields[i + 1]) from None
             plans.append((plan, turn, deflection))
 
         runs = []
@@ -858,16 +883,20 @@ class HorizontalAlignment(StationedPath):
                     raise LayoutError(
                         f"{names[j]} and {names[j + 1]}: the curves overlap: tangent lengths {t_out:.6g} m + "
                         f"{t_in:.6g} m = {t_out + t_in:.6g} m exceed the {length:.6g} m between the PIs; "
-                        f"{before.hint} at pis[{j - 1}] or {after.hint} at pis[{j}]"
+                        f"{before.hint} at pi[{j - 1}] or {after.hint} at pi[{j}]", field=fields[j]
                     )
                 # Only one PI on this leg: the first (from the start point) or the last (to the end point).
                 plan, t, side = (after, t_in, "start point") if after else (before, t_out, "end point")
                 i = j if after else j - 1
                 kind = "radius" if isinstance(pis[i].curve, ArcSpec) else "curve"
+                # The key to change: the radius (min_radius), else the tangent length on this side (t1 or t2).
+                key = plan.scalable or ("radius" if not isinstance(pis[i].curve, GeneralTransitionSpec)
+                                        else "t1" if after else "t2")
                 raise LayoutError(
                     f"{names[i + 1]}: the {kind} is too large for the deflection "
                     f"{math.degrees(plans[i][2]):.6g} degrees: its tangent length {t:.6g} m exceeds the "
-                    f"{length:.6g} m to the {side}; {plan.hint}{_largest(plan, length, t)}"
+                    f"{length:.6g} m to the {side}; {plan.hint}{_largest(plan, length, t)}",
+                    field=f"{fields[i + 1]}.{key}"
                 )
             runs.append(run)
 
@@ -931,28 +960,9 @@ class HorizontalAlignment(StationedPath):
 
     # -------------------------------------------------------- setting out
     def _table_stations(self, interval: float) -> tuple[np.ndarray, list[str]]:
-        entries = [(k.station, k.label) for k in self.key_points]
-        merged: list[list] = []
-        for station, label in entries:
-            if merged and station - merged[-1][0] <= COINCIDENT:
-                if label not in merged[-1][1]:
-                    merged[-1][1].append(label)
-            else:
-                merged.append([station, [label]])
-        keys = np.array([m[0] for m in merged])
-        regular = self.regular_stations(interval)
-        if regular.size:
-            # The key points on either side of each regular station (both sorted): O((m + k) log k).
-            at = np.searchsorted(keys, regular)
-            near = np.zeros(regular.shape, dtype=bool)
-            for side in (at - 1, at):
-                inside = (side >= 0) & (side < keys.size)
-                near[inside] |= np.abs(regular[inside] - keys[side[inside]]) <= COINCIDENT
-            regular = regular[~near]
-        stations = np.concatenate([keys, regular])
-        labels = ["/".join(labels) for _, labels in merged] + [""] * regular.size
-        order = np.argsort(stations, kind="stable")
-        return stations[order], [labels[i] for i in order.tolist()]
+        keys = merge_key_points((k.station, k.label) for k in self.key_points)
+        stations, labels, _, _ = table_stations(keys, self.regular_stations(interval))
+        return stations, labels
 
     def setting_out(self, interval: float, offsets=()) -> list[SettingOutRow]:
         """The setting-out table: every ``interval`` m of round station plus the key points.
@@ -1005,12 +1015,12 @@ class HorizontalAlignment(StationedPath):
             if max(offset * kmin, offset * kmax) >= 1.0:
                 side = "left" if offset > 0 else "right"
                 radius = 1.0 / max(abs(kmin), abs(kmax))
-                pi = "" if e.pi is None else f" at pis[{e.pi}]"
+                pi = "" if e.pi is None else f" at pi[{e.pi}]"
                 raise EasementError(
                     f"offset = {offset!r} m ({side}) reaches the centre of curvature of element {e.index} "
                     f"({e.kind}{pi}, radius {radius:.6g} m, stations {format_station(e.start_station)} to "
                     f"{format_station(e.end_station)}): the offset line would loop; |offset| must be below the "
-                    f"radius on its side"
+                    f"radius on its side", field="offset", value=offset
                 )
         stations, _ = self._table_stations(interval)
         return self.offset_point(stations, offset)

@@ -83,7 +83,7 @@ class Route:
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip():
-            raise EasementError(f"route name = {self.name!r} must be a non-empty string")
+            raise EasementError(f"route name = {self.name!r} must be a non-empty string", field="name", value=self.name)
         where = f"route {self.name!r}"
         if not isinstance(self.horizontal, HorizontalAlignment):
             raise EasementError(
@@ -100,13 +100,15 @@ class Route:
             raise EasementError(
                 f"{where}: the profile starts at station {format_station(p.start)}, after the start of the "
                 f"horizontal alignment at {format_station(lo)}; the profile must cover the whole horizontal "
-                f"alignment (its first VPI at or before {format_station(lo)})"
+                f"alignment (its first VPI at or before {format_station(lo)})", field="profile.vpi[0].station",
+                value=p.start
             )
         if p.end < hi:
             raise EasementError(
                 f"{where}: the profile ends at station {format_station(p.end)}, before the end of the "
                 f"horizontal alignment at {format_station(hi)}; the profile must cover the whole horizontal "
-                f"alignment (its last VPI at or after {format_station(hi)})"
+                f"alignment (its last VPI at or after {format_station(hi)})",
+                field=f"profile.vpi[{len(p.vpis) - 1}].station", value=p.end
             )
 
     def __repr__(self) -> str:

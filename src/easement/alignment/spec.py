@@ -87,11 +87,11 @@ Rules:
   ``f_max`` in (0, 1), with e_max + f_max > 0.
 * Stations (``start_station``, ``profile.vpi[].station``) are numbers of
   metres or text ``km+mmm.mmm`` (:func:`~easement.alignment.stationing.parse_station`).
-* PIs are numbered from 0 in file order: ``pi[0]`` is the first ``[[pi]]``;
-  the layout's own messages call it ``pis[0]``.  VPIs likewise:
-  ``profile.vpi[0]`` is VPI 0.  The first and last VPIs are the ends of the
-  profile and cannot have a curve.  The profile must cover the stations of
-  the horizontal alignment (its last VPI at or after the end station).
+* PIs are numbered from 0 in file order: ``pi[0]`` is the first ``[[pi]]``,
+  in the layout's messages too.  VPIs likewise: ``profile.vpi[0]`` is VPI 0.
+  The first and last VPIs are the ends of the profile and cannot have a
+  curve.  The profile must cover the stations of the horizontal alignment
+  (its last VPI at or after the end station).
 * Without ``[[pi]]`` the alignment is one straight line.
 * Every number is 0 or of a magnitude from 1e-12 to 1e9, and there are at
   most 20,000 PIs and VPIs (:data:`easement.limits.LIMITS`, the same for the
@@ -99,7 +99,8 @@ Rules:
   ``form``, ...) is refused with a message that names ``easement design``.
 
 Every problem raises an :class:`~easement.errors.EasementError` with a
-one-line message prefixed by the file name: :class:`~easement.errors.SpecError`
+one-line message prefixed by the file name, and its ``field`` the spec path
+at fault (``pi[2].entry.length``) where it is known: :class:`~easement.errors.SpecError`
 for file, key and type problems,
 :class:`~easement.errors.LayoutError` for a layout that is impossible (naming
 the PI), and :class:`~easement.errors.EasementError` for values the alignment
@@ -132,7 +133,7 @@ from pathlib import Path
 
 from ..construct import FORMS
 from ..errors import EasementError, SpecError
-from ..io.mapping import is_number, kind, read_mapping, show, wrong_kind
+from ..io.mapping import is_number, kind, named, read_mapping, show, under, wrong_kind
 from ..limits import LIMITS, check_magnitudes
 from .checks import DEFAULT_COMFORT_LIMIT, DEFAULT_GRAVITY, DesignCriteria
 from .horizontal import (
@@ -191,207 +192,215 @@ _CURVE_KEYS = {"parabola": ("length",), "polynomial": ("length", "smooth", "form
 
 
 # ------------------------------------------------------------------ checks
-def _check_keys(table: Mapping, known, where: str, source: str) -> None:
+def _check_keys(table: Mapping, known, where: str, path: str = "") -> None:
     for key in table:
         if key in known:
             continue
         close = difflib.get_close_matches(str(key), known, n=1)
         hint = f"did you mean {close[0]!r}?" if close else f"valid keys: {', '.join(known)}"
-        raise SpecError(f"{source}: unknown key {str(key)!r} {where}; {hint}")
+        raise SpecError(f"unknown key {str(key)!r} {where}; {hint}", field=f"{path}.{key}" if path else str(key))
 
 
-def _table(value, field: str, source: str, what: str) -> Mapping:
+def _table(value, field: str, what: str) -> Mapping:
     if not isinstance(value, Mapping):
-        raise SpecError(f"{source}: {field} = {show(value)} is {kind(value)}; give a table of {what}")
+        raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a table of {what}", field=field, value=value)
     return value
 
 
-def _require(table: Mapping, key: str, field: str, source: str, what: str):
+def _require(table: Mapping, key: str, path: str, where: str, what: str):
+    """``table[key]``; a missing key is an error naming ``where`` and the field ``path.key``."""
     if key not in table:
-        raise SpecError(f"{source}: missing key {key!r} in {field} ({what})")
+        raise SpecError(f"missing key {key!r} in {where} ({what})", field=f"{path}.{key}")
     return table[key]
 
 
-def _number(value, field: str, unit: str, source: str, *, positive: bool = False) -> float:
+def _number(value, field: str, unit: str, *, positive: bool = False) -> float:
     if not is_number(value):
-        raise SpecError(f"{source}: {field} = {show(value)} is {kind(value)}; give a number in {unit}")
+        raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a number in {unit}", field=field, value=value)
     number = float(value)
     if not math.isfinite(number) or (positive and number <= 0):
         need = "a finite number > 0" if positive else "a finite number"
-        raise SpecError(f"{source}: {field} = {show(value)} must be {need} in {unit}")
+        raise SpecError(f"{field} = {show(value)} must be {need} in {unit}", field=field, value=value)
     return number
 
 
-def _choice(value, field: str, valid, source: str) -> str:
+def _choice(value, field: str, valid) -> str:
     options = ", ".join(json.dumps(v) for v in valid)
     if not isinstance(value, str):
-        raise SpecError(f"{source}: {field} = {show(value)} is {kind(value)}; valid: {options}")
+        raise SpecError(f"{field} = {show(value)} is {kind(value)}; valid: {options}", field=field, value=value)
     if value not in valid:
         close = difflib.get_close_matches(value, valid, n=1)
         hint = f"; did you mean {json.dumps(close[0])}?" if close else ""
-        raise SpecError(f"{source}: {field} = {show(value)} is not known; valid: {options}{hint}")
+        raise SpecError(f"{field} = {show(value)} is not known; valid: {options}{hint}", field=field, value=value)
     return value
 
 
-def _station(value, field: str, source: str) -> float:
+def _station(value, field: str) -> float:
     if isinstance(value, str):
         try:
             return parse_station(value)
         except EasementError:
             raise SpecError(
-                f"{source}: {field} = {show(value)} is not a station; write a number of metres or "
-                "\"km+mmm.mmm\" (three digits after '+', e.g. \"1+234.567\")"
+                f"{field} = {show(value)} is not a station; write a number of metres or "
+                "\"km+mmm.mmm\" (three digits after '+', e.g. \"1+234.567\")", field=field, value=value
             ) from None
     if not is_number(value) or not math.isfinite(float(value)):
         raise SpecError(
-            f"{source}: {field} = {show(value)} is {kind(value)}; give a station: a number of metres or "
-            "\"km+mmm.mmm\""
+            f"{field} = {show(value)} is {kind(value)}; give a station: a number of metres or \"km+mmm.mmm\"",
+            field=field, value=value
         )
     return float(value)
 
 
-def _point(table, label: str, source: str) -> tuple[float, float]:
+def _point(table, label: str) -> tuple[float, float]:
     if table is None:
-        raise SpecError(f"{source}: missing table [{label}] (the {label} point: easting and northing in m)")
-    table = _table(table, label, source, "easting and northing (m)")
+        raise SpecError(f"missing table [{label}] (the {label} point: easting and northing in m)", field=label)
+    table = _table(table, label, "easting and northing (m)")
     if "elevation" in table:
-        raise SpecError(f"{source}: unknown key 'elevation' in [{label}]; elevations come from the [profile] "
-                        "(its [[profile.vpi]] tables)")
-    _check_keys(table, POINT_KEYS, f"in [{label}]", source)
-    return tuple(
-        _number(_require(table, k, f"[{label}]", source, "m"), f"{label}.{k}", "m", source) for k in POINT_KEYS
-    )
+        raise SpecError(f"unknown key 'elevation' in [{label}]; elevations come from the [profile] "
+                        "(its [[profile.vpi]] tables)", field=f"{label}.elevation", value=table["elevation"])
+    _check_keys(table, POINT_KEYS, f"in [{label}]", label)
+    return tuple(_number(_require(table, k, label, f"[{label}]", "m"), f"{label}.{k}", "m") for k in POINT_KEYS)
 
 
 # ---------------------------------------------------------------------- PIs
-def _transition(table, field: str, source: str) -> TransitionSpec:
-    table = _table(table, field, source, f"transition keys ({', '.join(TRANSITION_KEYS)})")
-    _check_keys(table, TRANSITION_KEYS, f"in {field}", source)
-    length = _number(_require(table, "length", field, source, "the transition's length in m, > 0"),
-                     f"{field}.length", "m", source, positive=True)
-    case = _choice(table.get("case", "a"), f"{field}.case", TRANSITION_CASES, source)
-    kind = _choice(table.get("length_kind", "delta"), f"{field}.length_kind", LENGTH_KINDS, source)
-    shape = _number(table.get("shape", DEFAULT_SHAPE), f"{field}.shape", "(dimensionless C)", source, positive=True)
-    form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS, source)
+def _transition(table, field: str) -> TransitionSpec:
+    table = _table(table, field, f"transition keys ({', '.join(TRANSITION_KEYS)})")
+    _check_keys(table, TRANSITION_KEYS, f"in {field}", field)
+    length = _number(_require(table, "length", field, field, "the transition's length in m, > 0"),
+                     f"{field}.length", "m", positive=True)
+    case = _choice(table.get("case", "a"), f"{field}.case", TRANSITION_CASES)
+    kind = _choice(table.get("length_kind", "delta"), f"{field}.length_kind", LENGTH_KINDS)
+    shape = _number(table.get("shape", DEFAULT_SHAPE), f"{field}.shape", "(dimensionless C)", positive=True)
+    form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS)
     return TransitionSpec(length=length, case=case, length_kind=kind, shape=shape, form=form)
 
 
-def _pi(i: int, table, source: str) -> PI:
+def _missing_tangent(field: str, given: list) -> str:
+    """The key to mend in a "transition" PI that gives neither t1 and t2 nor min_radius alone."""
+    if "min_radius" in given:
+        return f"{field}.min_radius"  # with t1 or t2: the one too many
+    if given:
+        return f"{field}.{'t2' if given == ['t1'] else 't1'}"  # the other tangent length is missing
+    return field
+
+
+def _pi(i: int, table) -> PI:
     field = f"pi[{i}]"
-    table = _table(table, field, source, "PI keys (easting, northing, type, ...)")
-    _check_keys(table, PI_KEYS, f"in {field}", source)
-    easting = _number(_require(table, "easting", field, source, "m"), f"{field}.easting", "m", source)
-    northing = _number(_require(table, "northing", field, source, "m"), f"{field}.northing", "m", source)
-    kind = _choice(_require(table, "type", field, source, f"one of {', '.join(map(json.dumps, PI_TYPES))}"),
-                   f"{field}.type", PI_TYPES, source)
+    table = _table(table, field, "PI keys (easting, northing, type, ...)")
+    _check_keys(table, PI_KEYS, f"in {field}", field)
+    easting = _number(_require(table, "easting", field, field, "m"), f"{field}.easting", "m")
+    northing = _number(_require(table, "northing", field, field, "m"), f"{field}.northing", "m")
+    kind = _choice(_require(table, "type", field, field, f"one of {', '.join(map(json.dumps, PI_TYPES))}"),
+                   f"{field}.type", PI_TYPES)
     for key in table:
         if key in ("easting", "northing", "type") or key in TYPE_KEYS[kind]:
             continue
         owners = " or ".join(json.dumps(t) for t, keys in TYPE_KEYS.items() if key in keys)
         raise SpecError(
-            f"{source}: {field}.{key} is not used by type = {json.dumps(kind)} (it belongs to type = {owners}); "
-            f"a {json.dumps(kind)} PI takes {', '.join(TYPE_KEYS[kind])}"
+            f"{field}.{key} is not used by type = {json.dumps(kind)} (it belongs to type = {owners}); "
+            f"a {json.dumps(kind)} PI takes {', '.join(TYPE_KEYS[kind])}", field=f"{field}.{key}", value=table[key]
         )
     if kind == "arc":
-        radius = _number(_require(table, "radius", field, source, "the arc's radius in m, > 0"),
-                         f"{field}.radius", "m", source, positive=True)
+        radius = _number(_require(table, "radius", field, field, "the arc's radius in m, > 0"),
+                         f"{field}.radius", "m", positive=True)
         curve = ArcSpec(radius)
     elif kind == "transition-arc-transition":
-        radius = _number(_require(table, "radius", field, source, "the arc's radius in m, > 0"),
-                         f"{field}.radius", "m", source, positive=True)
-        entry = _transition(_require(table, "entry", field, source, "a table [pi.entry] with the transition's length"),
-                            f"{field}.entry", source)
-        exit_ = _transition(table["exit"], f"{field}.exit", source) if "exit" in table else None
+        radius = _number(_require(table, "radius", field, field, "the arc's radius in m, > 0"),
+                         f"{field}.radius", "m", positive=True)
+        entry = _transition(_require(table, "entry", field, field, "a table [pi.entry] with the transition's length"),
+                            f"{field}.entry")
+        exit_ = _transition(table["exit"], f"{field}.exit") if "exit" in table else None
         curve = TransitionArcTransitionSpec(radius, entry, exit_)
     else:
         given = [k for k in ("t1", "t2", "min_radius") if k in table]
         if given not in (["t1", "t2"], ["min_radius"]):
             raise SpecError(
-                f"{source}: {field}: a \"transition\" PI needs t1 and t2 (tangent lengths from the PI, m) or "
-                f"min_radius (m) alone; got {', '.join(given) or 'none of them'}"
+                f"{field}: a \"transition\" PI needs t1 and t2 (tangent lengths from the PI, m) or "
+                f"min_radius (m) alone; got {', '.join(given) or 'none of them'}", field=_missing_tangent(field, given)
             )
-        values = {k: _number(table[k], f"{field}.{k}", "m", source, positive=True) for k in given}
-        form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS, source)
+        values = {k: _number(table[k], f"{field}.{k}", "m", positive=True) for k in given}
+        form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS)
         curve = GeneralTransitionSpec(**values, form=form)
     return PI(easting, northing, curve)
 
 
 # ------------------------------------------------------------------ profile
-def _vpi_curve(i: int, table: Mapping, last: int, source: str):
+def _vpi_curve(i: int, table: Mapping, last: int):
     field = f"profile.vpi[{i}]"
     if "curve" not in table:
         extra = [k for k in table if k not in ("station", "elevation")]
         if extra:
-            raise SpecError(
-                f"{source}: {field}.{extra[0]} is given without a curve; add curve = \"parabola\" or \"polynomial\""
-            )
+            raise SpecError(f"{field}.{extra[0]} is given without a curve; add curve = \"parabola\" or \"polynomial\"",
+                            field=f"{field}.{extra[0]}", value=table[extra[0]])
         return None
-    curve = _choice(table["curve"], f"{field}.curve", VPI_CURVES, source)
+    curve = _choice(table["curve"], f"{field}.curve", VPI_CURVES)
     if i in (0, last):
         end = "first" if i == 0 else "last"
         raise SpecError(
-            f"{source}: {field}.curve = {json.dumps(curve)}: the {end} VPI is the {'start' if i == 0 else 'end'} of "
-            "the profile and cannot have a vertical curve; curves go at interior VPIs"
+            f"{field}.curve = {json.dumps(curve)}: the {end} VPI is the {'start' if i == 0 else 'end'} of "
+            "the profile and cannot have a vertical curve; curves go at interior VPIs", field=f"{field}.curve",
+            value=curve
         )
     for key in table:
         if key in ("station", "elevation", "curve") or key in _CURVE_KEYS[curve]:
             continue
         raise SpecError(
-            f"{source}: {field}.{key} is not used by curve = {json.dumps(curve)}; a {curve} takes "
-            f"{', '.join(_CURVE_KEYS[curve])}"
+            f"{field}.{key} is not used by curve = {json.dumps(curve)}; a {curve} takes "
+            f"{', '.join(_CURVE_KEYS[curve])}", field=f"{field}.{key}", value=table[key]
         )
-    length = _number(_require(table, "length", field, source, "the vertical curve's horizontal length in m, > 0"),
-                     f"{field}.length", "m", source, positive=True)
+    length = _number(_require(table, "length", field, field, "the vertical curve's horizontal length in m, > 0"),
+                     f"{field}.length", "m", positive=True)
     if curve == "parabola":
         return ParabolaSpec(length)
     smooth = table.get("smooth", False)
     if not isinstance(smooth, bool):
-        raise SpecError(f"{source}: {field}.smooth = {show(smooth)} is {kind(smooth)}; give true (G3) or false (G2)")
-    form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS, source)
+        raise SpecError(f"{field}.smooth = {show(smooth)} is {kind(smooth)}; give true (G3) or false (G2)",
+                        field=f"{field}.smooth", value=smooth)
+    form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS)
     before = None
     if "before" in table:
-        before = _number(table["before"], f"{field}.before", "m", source, positive=True)
+        before = _number(table["before"], f"{field}.before", "m", positive=True)
     knots = table.get("interior_knots")
     if knots is not None:
         if not isinstance(knots, list) or not all(is_number(k) for k in knots):
-            raise SpecError(
-                f"{source}: {field}.interior_knots = {show(knots)} must be a list of numbers strictly inside (0, 1)"
-            )
+            raise SpecError(f"{field}.interior_knots = {show(knots)} must be a list of numbers strictly inside (0, 1)",
+                            field=f"{field}.interior_knots", value=knots)
         knots = tuple(float(k) for k in knots)
     try:
         return PolynomialSpec(length, smooth=smooth, form=form, interior_knots=knots, before=before)
     except SpecError:
         raise
-    except EasementError as error:
-        raise type(error)(f"{source}: {field}: {error}") from None
+    except EasementError as error:  # its field is the key (before, interior_knots): put under this VPI
+        problem = under(error, field)
+        raise type(problem)(f"{field}: {problem}", field=problem.field, value=problem.value) from None
 
 
-def _profile(table, source: str) -> VerticalProfile:
-    table = _table(table, "profile", source, "[[profile.vpi]] entries")
-    _check_keys(table, PROFILE_KEYS, "in [profile]", source)
-    vpis = _require(table, "vpi", "[profile]", source, "at least two [[profile.vpi]] tables")
+def _profile(table) -> VerticalProfile:
+    table = _table(table, "profile", "[[profile.vpi]] entries")
+    _check_keys(table, PROFILE_KEYS, "in [profile]", "profile")
+    vpis = _require(table, "vpi", "profile", "[profile]", "at least two [[profile.vpi]] tables")
     if not isinstance(vpis, list) or len(vpis) < 2:
         count = f"{len(vpis)} VPI" if isinstance(vpis, list) else kind(vpis)
-        raise SpecError(
-            f"{source}: profile.vpi is {count}; give at least two [[profile.vpi]] tables (station, elevation)"
-        )
+        raise SpecError(f"profile.vpi is {count}; give at least two [[profile.vpi]] tables (station, elevation)",
+                        field="profile.vpi", value=vpis if not isinstance(vpis, list) else None)
     points, specs = [], []
     last = len(vpis) - 1
     for i, entry in enumerate(vpis):
         field = f"profile.vpi[{i}]"
-        entry = _table(entry, field, source, "VPI keys (station, elevation, curve, ...)")
-        _check_keys(entry, VPI_KEYS, f"in {field}", source)
-        station = _station(_require(entry, "station", field, source, "m or \"km+mmm.mmm\""), f"{field}.station",
-                           source)
-        elevation = _number(_require(entry, "elevation", field, source, "m"), f"{field}.elevation", "m", source)
+        entry = _table(entry, field, "VPI keys (station, elevation, curve, ...)")
+        _check_keys(entry, VPI_KEYS, f"in {field}", field)
+        station = _station(_require(entry, "station", field, field, "m or \"km+mmm.mmm\""), f"{field}.station")
+        elevation = _number(_require(entry, "elevation", field, field, "m"), f"{field}.elevation", "m")
         points.append((station, elevation))
-        spec = _vpi_curve(i, entry, last, source)
+        spec = _vpi_curve(i, entry, last)
         if 0 < i < last:
             specs.append(spec)
     try:
         return VerticalProfile(points, specs)
-    except EasementError as error:
-        raise type(error)(f"{source}: profile: {error}") from None
+    except EasementError as error:  # it names the VPI (profile.vpi[2].station); else the profile as a whole
+        problem = under(error, "profile")
+        raise type(problem)(f"profile: {problem}", field=problem.field, value=problem.value) from None
 
 
 # ------------------------------------------------------------------- spec
@@ -413,7 +422,7 @@ class AlignmentSpec:
         Station of the start point, m.
     profile : VerticalProfile or None
     source : str
-        Prefix of error messages (the file name).
+        Prefix of the layout's error messages (the file name); ``""``: none.
     """
 
     name: str
@@ -430,8 +439,8 @@ class AlignmentSpec:
         try:
             horizontal = HorizontalAlignment.from_pis(self.start, self.pis, self.end, self.start_station)
             return Route(horizontal, self.profile, self.name)
-        except EasementError as error:
-            raise type(error)(f"{self.source}: {error}") from None
+        except EasementError as error:  # the layout names its PI or VPI (pi[2].radius, profile.vpi[1])
+            raise named(error, self.source) from None
 
     def route(self) -> Route:
         """The route laid out from the PIs (:meth:`HorizontalAlignment.from_pis`) with the profile.
@@ -444,69 +453,70 @@ class AlignmentSpec:
         return self._route
 
 
-def _parse(mapping, source: str, default_name: str) -> AlignmentSpec:
+def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
     if not isinstance(mapping, Mapping):
-        raise SpecError(f"{source}: an alignment spec is a table of keys (a JSON object), not {kind(mapping)}")
-    wrong_kind(mapping, "alignment", source)
-    _check_keys(mapping, TOP_KEYS, "at top level", source)
-    check_magnitudes(mapping, LIMITS, SpecError, prefix=f"{source}: ")
+        raise SpecError(f"an alignment spec is a table of keys (a JSON object), not {kind(mapping)}")
+    wrong_kind(mapping, "alignment", "")
+    _check_keys(mapping, TOP_KEYS, "at top level")
+    check_magnitudes(mapping, LIMITS, SpecError)
     pis = mapping.get("pi")
     if isinstance(pis, list) and len(pis) > LIMITS.max_pis:
-        raise SpecError(f"{source}: pi has {len(pis)} PIs, above easement's limit of {LIMITS.max_pis} "
-                        "(easement.limits.LIMITS.max_pis)")
+        raise SpecError(f"pi has {len(pis)} PIs, above easement's limit of {LIMITS.max_pis} "
+                        "(easement.limits.LIMITS.max_pis)", field="pi")
     profile = mapping.get("profile")
     vpis = profile.get("vpi") if isinstance(profile, Mapping) else None
     if isinstance(vpis, list) and len(vpis) > LIMITS.max_vpis:
-        raise SpecError(f"{source}: profile.vpi has {len(vpis)} VPIs, above easement's limit of {LIMITS.max_vpis} "
-                        "(easement.limits.LIMITS.max_vpis)")
+        raise SpecError(f"profile.vpi has {len(vpis)} VPIs, above easement's limit of {LIMITS.max_vpis} "
+                        "(easement.limits.LIMITS.max_vpis)", field="profile.vpi")
     name = mapping.get("name", default_name)
     if not isinstance(name, str) or not name.strip():
-        raise SpecError(f"{source}: name = {show(name)} must be a non-empty string")
-    start_station = _station(mapping.get("start_station", 0.0), "start_station", source)
+        raise SpecError(f"name = {show(name)} must be a non-empty string", field="name", value=name)
+    start_station = _station(mapping.get("start_station", 0.0), "start_station")
 
     if "speed" in mapping and "speed_kmh" in mapping:
         raise SpecError(
-            f"{source}: both speed = {show(mapping['speed'])} (m/s) and speed_kmh = "
-            f"{show(mapping['speed_kmh'])} (km/h) are given; give one of them"
+            f"both speed = {show(mapping['speed'])} (m/s) and speed_kmh = "
+            f"{show(mapping['speed_kmh'])} (km/h) are given; give one of them", field="speed", value=mapping["speed"]
         )
     if "speed" in mapping:
-        speed = _number(mapping["speed"], "speed", "m/s", source, positive=True)
+        speed = _number(mapping["speed"], "speed", "m/s", positive=True)
     elif "speed_kmh" in mapping:
-        speed = _number(mapping["speed_kmh"], "speed_kmh", "km/h", source, positive=True) / 3.6
+        speed = _number(mapping["speed_kmh"], "speed_kmh", "km/h", positive=True) / 3.6
     else:
-        raise SpecError(f"{source}: missing key 'speed_kmh' (the design speed in km/h; or speed in m/s)")
+        raise SpecError("missing key 'speed_kmh' (the design speed in km/h; or speed in m/s)", field="speed_kmh")
     limits = {}
     for key, what in (("e_max", "the largest superelevation, a fraction such as 0.07"),
                       ("f_max", "the largest side friction factor, a fraction such as 0.12")):
         if key not in mapping:
-            raise SpecError(f"{source}: missing key {key!r} ({what}; the minimum radius check needs it)")
+            raise SpecError(f"missing key {key!r} ({what}; the minimum radius check needs it)", field=key)
         limits[key] = mapping[key]
     limits["comfort_limit"] = mapping.get("comfort_limit", DEFAULT_COMFORT_LIMIT)
     limits["g"] = mapping.get("g", DEFAULT_GRAVITY)
-    try:  # DesignCriteria checks the types and ranges of the limits
+    try:  # DesignCriteria checks the types and ranges of the limits (and names them: e_max, g, ...)
         criteria = DesignCriteria(speed=speed, **limits)
     except EasementError as error:
-        raise SpecError(f"{source}: {error}") from None
+        raise SpecError(str(error), field=error.field, value=error.value) from None
 
-    start = _point(mapping.get("start"), "start", source)
-    end = _point(mapping.get("end"), "end", source)
+    start = _point(mapping.get("start"), "start")
+    end = _point(mapping.get("end"), "end")
     pis = mapping.get("pi", [])
     if not isinstance(pis, list):
-        raise SpecError(f"{source}: pi = {show(pis)} is {kind(pis)}; give [[pi]] tables (a list of PIs)")
-    pis = tuple(_pi(i, table, source) for i, table in enumerate(pis))
-    profile = _profile(mapping["profile"], source) if "profile" in mapping else None
-    return AlignmentSpec(name.strip(), start, end, pis, criteria, start_station, profile, source)
+        raise SpecError(f"pi = {show(pis)} is {kind(pis)}; give [[pi]] tables (a list of PIs)", field="pi", value=pis)
+    pis = tuple(_pi(i, table) for i, table in enumerate(pis))
+    profile = _profile(mapping["profile"]) if "profile" in mapping else None
+    return AlignmentSpec(name.strip(), start, end, pis, criteria, start_station, profile, source or "")
 
 
-def parse_alignment_spec(mapping: Mapping, source: str = "alignment spec", name: str = "route") -> AlignmentSpec:
+def parse_alignment_spec(mapping: Mapping, source: str | None = "alignment spec", name: str = "route") -> AlignmentSpec:
     """Validate an alignment spec mapping (a parsed TOML table or JSON object).
 
     Parameters
     ----------
     mapping : Mapping
         The keys of this module's docstring.
-    source : str
-        Prefix of error messages (the file name).
+    source : str or None
+        Name put before every error message (the file name); ``None`` or
+        ``""``: none (the web, whose specs are no files).
     name : str
         The route's name when the mapping has no ``name``.
 
@@ -516,8 +526,15 @@ def parse_alignment_spec(mapping: Mapping, source: str = "alignment spec", name:
         Unknown keys, wrong types, missing keys, conflicting keys, bad criteria.
     EasementError
         Values a vertical curve or the profile refuses (prefixed with ``source``).
+
+    Every error's ``field`` is the spec path at fault (``"pi[2].entry.length"``,
+    ``"profile.vpi[1].length"``, ``"start.easting"``) where it is known, else ``None``;
+    so are the layout's errors from :meth:`AlignmentSpec.route`.
     """
-    return _parse(mapping, source, name)
+    try:
+        return _parse(mapping, source, name)
+    except EasementError as error:
+        raise named(error, source) from None
 
 
 def load_alignment_spec(path: str | os.PathLike) -> AlignmentSpec:

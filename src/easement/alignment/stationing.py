@@ -54,9 +54,11 @@ __all__ = [
     "format_station",
     "parse_station",
     "COINCIDENT",
+    "merge_key_points",
+    "table_stations",
 ]
 
-#: Stations closer than this (m) are one setting-out row.
+#: Stations closer than this (m) are one setting-out row (of a route and of a single transition alike).
 COINCIDENT = 1e-9
 
 _STATION = re.compile(r"^\s*([+-]?)(\d+)\+(\d{3})(\.\d*)?\s*$")
@@ -143,11 +145,74 @@ class SettingOutRow(NamedTuple):
     offset_points: np.ndarray
 
 
+def merge_key_points(entries, rank=None) -> list[tuple[float, str]]:
+    """Key points ``(station, label)`` as the rows of a setting-out table: coinciding ones are one.
+
+    ``entries`` are in order of station.  A point within :data:`COINCIDENT`
+    of the first station of the row before it joins that row (a label once);
+    a row's labels are joined by ``/``, in the order met or, with ``rank``
+    (label → number), in that order.  The one rule for a route
+    (:meth:`HorizontalAlignment.setting_out`) and for a single transition
+    (:func:`easement.io.setting_out.setting_out_rows`).
+
+    >>> merge_key_points([(0.0, "POB"), (10.0, "KNOT"), (10.0 + 1e-12, "E"), (20.0, "POE")],
+    ...                  rank={"POB": 0, "I": 1, "E": 2, "KNOT": 3, "POE": 4})
+    [(0.0, 'POB'), (10.0, 'E/KNOT'), (20.0, 'POE')]
+    """
+    merged: list[list] = []
+    for station, label in entries:
+        if merged and station - merged[-1][0] <= COINCIDENT:
+            if label not in merged[-1][1]:
+                merged[-1][1].append(label)
+        else:
+            merged.append([station, [label]])
+    if rank is not None:
+        for m in merged:
+            m[1].sort(key=rank.__getitem__)
+    return [(station, "/".join(labels)) for station, labels in merged]
+
+
+def table_stations(keys, regular: np.ndarray) -> tuple[np.ndarray, list[str], np.ndarray, np.ndarray]:
+    """The stations of a setting-out table: the key points ``keys`` and the ``regular`` stations off them.
+
+    ``keys`` are ``(station, label)`` rows, one per key station (as
+    :func:`merge_key_points` gives them); a regular station within
+    :data:`COINCIDENT` of one of them is that key point's row and is left out.
+
+    Returns
+    -------
+    stations : ndarray
+        Sorted (stable: a key point before a regular station at the same station).
+    labels : list of str
+        The rows' labels, ``""`` for a regular station.
+    order : ndarray of int
+        ``stations = concatenate([key stations, kept])[order]``, to put
+        values computed for the key points and the kept stations in the table's order.
+    kept : ndarray
+        The regular stations kept, in their order.
+    """
+    key_stations = np.array([k[0] for k in keys], dtype=float)
+    regular = np.asarray(regular, dtype=float)
+    if regular.size and key_stations.size:
+        # The key stations on either side of each regular one (sorted): O((m + k) log k), not an m x k array.
+        ordered = np.sort(key_stations)
+        at = np.searchsorted(ordered, regular)
+        near = np.zeros(regular.shape, dtype=bool)
+        for side in (at - 1, at):
+            inside = (side >= 0) & (side < ordered.size)
+            near[inside] |= np.abs(regular[inside] - ordered[side[inside]]) <= COINCIDENT
+        regular = regular[~near]
+    stations = np.concatenate([key_stations, regular])
+    labels = [k[1] for k in keys] + [""] * regular.size
+    order = np.argsort(stations, kind="stable")
+    return stations[order], [labels[i] for i in order.tolist()], order, regular
+
+
 def _finite(name: str, value, unit: str, positive: bool = False) -> float:
     number = float(value) if isinstance(value, numbers.Real) and not isinstance(value, bool) else math.nan
     if not math.isfinite(number) or (positive and number <= 0):
         need = "a finite number > 0" if positive else "a finite number"
-        raise EasementError(f"{name} = {value!r} must be {need} in {unit}")
+        raise EasementError(f"{name} = {value!r} must be {need} in {unit}", field=name, value=value)
     return number
 
 
@@ -371,7 +436,8 @@ class StationedPath:
         if not all(math.isfinite(e) for e in ends):
             raise EasementError(f"interval = {shown(interval)} m is too small for stations of "
                                 f"{shown(max(abs(self.start_station), abs(self.end_station)))} m; at most "
-                                f"{limits.max_rows} rows are allowed (max_rows): use a larger interval")
+                                f"{limits.max_rows} rows are allowed (max_rows): use a larger interval",
+                                field="interval", value=interval)
         first = last = 0
         if estimate <= limits.max_rows + 1:
             first = math.floor(ends[0]) + 1
@@ -382,7 +448,7 @@ class StationedPath:
             raise EasementError(
                 f"interval = {shown(interval)} m gives {count} stations on {self.length:.3f} m; at most "
                 f"{limits.max_rows} are allowed (max_rows): use a larger interval, at least "
-                f"{self.length / limits.max_rows:.6g} m"
+                f"{self.length / limits.max_rows:.6g} m", field="interval", value=interval
             )
         values = (float(first) + np.arange(max(0, last - first + 1), dtype=float)) * interval
         keep = (values > self.start_station + COINCIDENT) & (values < self.end_station - COINCIDENT)

@@ -75,6 +75,7 @@ from ..construct import design, layout
 from ..curves import TransitionCurve
 from ..errors import DomainError, EasementError
 from ..kernels import bernstein, bspline
+from .elements import _refield
 
 __all__ = [
     "ParabolaSpec",
@@ -90,13 +91,15 @@ __all__ = [
 def _positive(owner: str, name: str, value) -> float:
     """A finite length > 0 in metres, or an EasementError naming ``owner.name``."""
     if isinstance(value, bool):
-        raise EasementError(f"{owner}.{name} = {value!r} is not a length; give metres > 0")
+        raise EasementError(f"{owner}.{name} = {value!r} is not a length; give metres > 0", field=name, value=value)
     try:
         number = float(value)
     except (TypeError, ValueError):
-        raise EasementError(f"{owner}.{name} = {value!r} is not a number; give a length in metres > 0") from None
+        raise EasementError(f"{owner}.{name} = {value!r} is not a number; give a length in metres > 0", field=name,
+                            value=value) from None
     if not (math.isfinite(number) and number > 0):
-        raise EasementError(f"{owner}.{name} = {value!r} m is not valid; give a finite length in metres > 0")
+        raise EasementError(f"{owner}.{name} = {value!r} m is not valid; give a finite length in metres > 0",
+                            field=name, value=value)
     return number
 
 
@@ -218,10 +221,12 @@ class PolynomialSpec:
         length = _positive("PolynomialSpec", "length", self.length)
         object.__setattr__(self, "length", length)
         if not isinstance(self.smooth, (bool, np.bool_)):
-            raise EasementError(f"PolynomialSpec.smooth = {self.smooth!r} must be True (G3) or False (G2)")
+            raise EasementError(f"PolynomialSpec.smooth = {self.smooth!r} must be True (G3) or False (G2)",
+                                field="smooth", value=self.smooth)
         object.__setattr__(self, "smooth", bool(self.smooth))
         if self.form not in ("bezier", "bspline"):
-            raise EasementError(f"PolynomialSpec.form = {self.form!r} is not known; valid forms: 'bezier', 'bspline'")
+            raise EasementError(f"PolynomialSpec.form = {self.form!r} is not known; valid forms: 'bezier', 'bspline'",
+                                field="form", value=self.form)
         degree = None
         if self.form == "bspline":
             degree = 4 if self.smooth else 3
@@ -231,19 +236,25 @@ class PolynomialSpec:
                     knots = tuple(float(k) for k in np.asarray(self.interior_knots, dtype=float).reshape(-1))
                 except (TypeError, ValueError):
                     raise EasementError(
-                        f"PolynomialSpec.interior_knots = {self.interior_knots!r} must be numbers strictly inside (0, 1)"
+                        f"PolynomialSpec.interior_knots = {self.interior_knots!r} must be numbers strictly inside (0, 1)",
+                        field="interior_knots", value=self.interior_knots
                     ) from None
                 if len(knots) != count:
                     raise EasementError(
                         f"PolynomialSpec.interior_knots = {list(knots)}: a {'G3' if self.smooth else 'G2'} vertical "
-                        f"curve is a {'quartic' if self.smooth else 'cubic'} B-spline with exactly {count} interior knots"
+                        f"curve is a {'quartic' if self.smooth else 'cubic'} B-spline with exactly {count} interior knots",
+                        field="interior_knots", value=list(knots)
                     )
                 object.__setattr__(self, "interior_knots", knots)
         elif self.interior_knots is not None:
             raise EasementError(
-                f"PolynomialSpec.interior_knots = {self.interior_knots!r} is for form = 'bspline'; a Bézier curve has none"
+                f"PolynomialSpec.interior_knots = {self.interior_knots!r} is for form = 'bspline'; a Bézier curve has none",
+                field="interior_knots", value=self.interior_knots
             )
-        p, knots = layout(self._unit_conditions(), self.form, degree, self.interior_knots)
+        try:
+            p, knots = layout(self._unit_conditions(), self.form, degree, self.interior_knots)
+        except EasementError as error:  # the knots (spacing, range): the only input layout() checks here
+            raise error.at("interior_knots") if error.field is None else error from None
         if self.form == "bspline":
             object.__setattr__(self, "interior_knots", tuple(float(k) for k in knots[p + 1 : -(p + 1)]))
         knots = np.array(knots, dtype=float)
@@ -257,7 +268,8 @@ class PolynomialSpec:
                 f"PolynomialSpec.before = {before:g} m is {before / length:.4g} of length = {length:g} m; for a "
                 f"{self.form} of degree {p} ({'G3' if self.smooth else 'G2'}) the VPI must lie between its last "
                 f"control point on the grade in and its first on the grade out: before in [{lo:.6g}, {hi:.6g}] m "
-                f"({lo / length:.4g} to {hi / length:.4g} of the length), else the vertical curvature changes sign"
+                f"({lo / length:.4g} to {hi / length:.4g} of the length), else the vertical curvature changes sign",
+                field="before", value=before
             )
         object.__setattr__(self, "before", before)
 
@@ -341,9 +353,14 @@ class VerticalCurve:
         if self.grade_out == self.grade_in:
             raise EasementError(
                 f"VPI {self.vpi} (station {self.station:g} m): the grade does not change "
-                f"({100 * self.grade_in:g} % in and out), so a vertical curve there is a straight line; give no curve"
+                f"({100 * self.grade_in:g} % in and out), so a vertical curve there is a straight line; give no curve",
+                field=f"profile.vpi[{self.vpi}].curve"
             )
-        object.__setattr__(self, "curve", self.spec.curve(self.grade_in, self.grade_out))
+        try:
+            curve = self.spec.curve(self.grade_in, self.grade_out)
+        except EasementError as error:  # the design of computed conditions: it names the VPI, not its own keys
+            raise _refield(error, f"profile.vpi[{self.vpi}]") from None
+        object.__setattr__(self, "curve", curve)
 
     # ------------------------------------------------------------ geometry
     @property
@@ -525,21 +542,24 @@ def _vpi_array(vpis) -> np.ndarray:
         a = np.array(vpis, dtype=float)
     except (TypeError, ValueError):
         raise EasementError(
-            f"vpis = {vpis!r} must be (station, elevation) pairs in metres, shape (k, 2) with k >= 2"
+            f"vpis = {vpis!r} must be (station, elevation) pairs in metres, shape (k, 2) with k >= 2",
+            field="profile.vpi"
         ) from None
     if a.ndim != 2 or a.shape[1] != 2 or a.shape[0] < 2:
         raise EasementError(
-            f"vpis must be (station, elevation) pairs in metres, shape (k, 2) with k >= 2; got shape {a.shape}"
+            f"vpis must be (station, elevation) pairs in metres, shape (k, 2) with k >= 2; got shape {a.shape}",
+            field="profile.vpi"
         )
     bad = np.flatnonzero(~np.all(np.isfinite(a), axis=1))
     if bad.size:
-        raise EasementError(f"VPI {bad[0]} = {a[bad[0]].tolist()} must be a finite (station, elevation) in metres")
+        raise EasementError(f"VPI {bad[0]} = {a[bad[0]].tolist()} must be a finite (station, elevation) in metres",
+                            field=f"profile.vpi[{bad[0]}]")
     steps = np.flatnonzero(np.diff(a[:, 0]) <= 0)
     if steps.size:
         i = int(steps[0]) + 1
         raise EasementError(
             f"VPI {i} (station {a[i, 0]:g} m) is not after VPI {i - 1} (station {a[i - 1, 0]:g} m); "
-            "VPI stations must strictly increase"
+            "VPI stations must strictly increase", field=f"profile.vpi[{i}].station", value=float(a[i, 0])
         )
     a.setflags(write=False)
     return a
@@ -596,7 +616,7 @@ class VerticalProfile:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
                     or not (math.isfinite(value) and value >= 0):
-                raise EasementError(f"{name} = {value!r} must be a finite number >= 0")
+                raise EasementError(f"{name} = {value!r} must be a finite number >= 0", field=name, value=value)
             object.__setattr__(self, name, float(value))
         specs = self._spec_tuple(self.specs, k)
         object.__setattr__(self, "specs", specs)
@@ -614,7 +634,8 @@ class VerticalProfile:
                 raise EasementError(
                     f"VPI {i} (station {s[i]:g} m): the grade does not change ({100 * grades[i - 1]:.6g} % in, "
                     f"{100 * grades[i]:.6g} % out, |A| = {abs(change):.3g} <= grade_tolerance = "
-                    f"{self.grade_tolerance:g}), so a vertical curve there is a straight line; give None for this VPI"
+                    f"{self.grade_tolerance:g}), so a vertical curve there is a straight line; give None for this VPI",
+                    field=f"profile.vpi[{i}].curve"
                 )
             curves[i] = VerticalCurve(i, float(s[i]), float(e[i]), float(grades[i - 1]), float(grades[i]), spec)
         self._check_spacing(curves, s)
@@ -630,19 +651,20 @@ class VerticalProfile:
             return (None,) * (k - 2)
         if isinstance(specs, (str, bytes, ParabolaSpec, PolynomialSpec)) or not hasattr(specs, "__len__"):
             raise EasementError(
-                f"specs = {specs!r} must be a sequence with one ParabolaSpec, PolynomialSpec or None per interior VPI"
+                f"specs = {specs!r} must be a sequence with one ParabolaSpec, PolynomialSpec or None per interior VPI",
+                field="specs"
             )
         specs = tuple(specs)
         if len(specs) != k - 2:
             raise EasementError(
                 f"specs has {len(specs)} entries, but {k} VPIs have {k - 2} interior VPIs (VPI 1 to {k - 2}); "
-                "give one ParabolaSpec, PolynomialSpec or None for each"
+                "give one ParabolaSpec, PolynomialSpec or None for each", field="specs"
             )
         for i, spec in enumerate(specs, start=1):
             if spec is not None and not isinstance(spec, (ParabolaSpec, PolynomialSpec)):
                 raise EasementError(
                     f"VPI {i}: specs[{i - 1}] = {spec!r} is not a vertical curve; give ParabolaSpec(length), "
-                    "PolynomialSpec(length, ...) or None"
+                    "PolynomialSpec(length, ...) or None", field=f"profile.vpi[{i}].curve"
                 )
         return specs
 
@@ -657,17 +679,19 @@ class VerticalProfile:
             if j == 0:
                 raise EasementError(
                     f"VPI 1 (station {s[1]:g} m): its vertical curve starts {before:g} m before the VPI, before the "
-                    f"start of the profile at VPI 0 (station {s[0]:g} m, {spacing:g} m away); shorten it"
+                    f"start of the profile at VPI 0 (station {s[0]:g} m, {spacing:g} m away); shorten it",
+                    field="profile.vpi[1].length"
                 )
             if j + 1 == last:
                 raise EasementError(
                     f"VPI {j} (station {s[j]:g} m): its vertical curve ends {after:g} m after the VPI, after the end "
-                    f"of the profile at VPI {last} (station {s[last]:g} m, {spacing:g} m away); shorten it"
+                    f"of the profile at VPI {last} (station {s[last]:g} m, {spacing:g} m away); shorten it",
+                    field=f"profile.vpi[{j}].length"
                 )
             raise EasementError(
                 f"VPI {j} (station {s[j]:g} m) and VPI {j + 1} (station {s[j + 1]:g} m): the vertical curves "
                 f"overlap: {after:g} m after VPI {j} + {before:g} m before VPI {j + 1} = {after + before:g} m "
-                f"exceeds their spacing of {spacing:g} m; shorten them"
+                f"exceeds their spacing of {spacing:g} m; shorten them", field=f"profile.vpi[{j}].length"
             )
 
     @staticmethod
@@ -743,13 +767,14 @@ class VerticalProfile:
         try:
             s = np.asarray(station, dtype=float)
         except (TypeError, ValueError):
-            raise DomainError(f"station = {station!r} must be numbers in metres") from None
+            raise DomainError(f"station = {station!r} must be numbers in metres", field="station") from None
         if not np.all(np.isfinite(s)):
-            raise DomainError(f"station must be finite numbers in metres, got {s.tolist()}")
+            raise DomainError(f"station must be finite numbers in metres, got {s.tolist()}", field="station")
         if s.size and (s.min() < self.start or s.max() > self.end):
             bad = s.min() if s.min() < self.start else s.max()
             raise DomainError(
-                f"station = {float(bad)!r} m is outside the profile [{self.start!r}, {self.end!r}] m"
+                f"station = {float(bad)!r} m is outside the profile [{self.start!r}, {self.end!r}] m",
+                field="station", value=float(bad)
             )
         return s
 

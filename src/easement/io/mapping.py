@@ -28,7 +28,7 @@ from ..errors import EasementError, SpecError
 from ..limits import LIMITS, MAX_DEPTH, Limits, shown
 
 __all__ = ["SYNTAXES", "parse_mapping", "read_mapping", "show", "kind", "is_number", "spec_kind", "ALIGNMENT_KEYS",
-           "DESIGN_KEYS"]
+           "DESIGN_KEYS", "named", "under"]
 
 _TOO_MANY_DIGITS = ("a number has thousands of digits; numbers here are 64-bit (integers up to 2^63, floats up to "
                     "1.8e308)")
@@ -102,8 +102,45 @@ def wrong_kind(mapping, expected: str, source: str, error: type[EasementError] =
     keys = [k for k in (ALIGNMENT_KEYS if found == "alignment" else DESIGN_KEYS) if k in mapping]
     what = {"alignment": "an alignment spec (a route laid out from PIs)", "design": "a transition design spec"}
     command = {"alignment": "easement alignment", "design": "easement design"}
-    raise error(f"{source}: this is {what[found]}, not {what[expected]} (it has {', '.join(map(repr, keys))}); "
+    raise error(f"{_lead(source)}this is {what[found]}, not {what[expected]} (it has {', '.join(map(repr, keys))}); "
                 f"read it with {command[found]!r}")
+
+
+def _lead(name: str | None) -> str:
+    """The start of a message about the file ``name``: ``"name: "``, or nothing without a name (the web's text)."""
+    return f"{name}: " if name else ""
+
+
+def named(error: EasementError, name: str | None) -> EasementError:
+    """``error`` with ``name: `` (its file's name) in front of its message, of the same class, field and value.
+
+    Without a name (``None`` or ``""``: text that is no file, as the web's) it is ``error`` itself.
+
+    >>> e = named(SpecError("delta = -1 m must be > 0", field="delta", value=-1), "a.toml")
+    >>> str(e), e.field, e.value
+    ('a.toml: delta = -1 m must be > 0', 'delta', -1)
+    """
+    if not name:
+        return error
+    out = type(error).__new__(type(error))
+    EasementError.__init__(out, f"{name}: {error}", field=error.field, value=error.value)
+    return out
+
+
+def under(error: EasementError, prefix: str) -> EasementError:
+    """``error`` with its ``field`` put under ``prefix`` (``angle`` → ``start.angle``) unless it is there already.
+
+    A lower layer may name the key relative to its table (``"angle"``) or in
+    full (``"start.angle"``); without a field it is ``prefix`` itself
+    (:meth:`~easement.errors.EasementError.at`).
+
+    >>> [under(SpecError("...", field=f), "start").field for f in ("angle", "start.angle", None)]
+    ['start.angle', 'start.angle', 'start']
+    """
+    field = error.field
+    if field and (field == prefix or field.startswith((prefix + ".", prefix + "["))):
+        return error
+    return error.at(prefix)
 
 
 class _DuplicateKey(Exception):
@@ -135,50 +172,53 @@ def _check_parsed(mapping, name: str, error: type[EasementError]) -> None:
     """Nesting deeper than :data:`easement.limits.MAX_DEPTH` and integers beyond 64 bits are ``error``."""
     for path, item, depth in _walk(mapping):
         if depth > MAX_DEPTH:
-            raise error(f"{name}: {path} is nested more than {MAX_DEPTH} levels deep; a spec holds tables of "
-                        "numbers and text, not deeper structures")
+            raise error(f"{_lead(name)}{path} is nested more than {MAX_DEPTH} levels deep; a spec holds tables of "
+                        "numbers and text, not deeper structures", field=path or None)
         if isinstance(item, int) and not isinstance(item, bool) and abs(item) >= 2**63:
-            raise error(f"{name}: {path} = {shown(item)} is too large for a number of this file; numbers here "
-                        "are 64-bit (integers up to 2^63, floats up to 1.8e308)")
+            raise error(f"{_lead(name)}{path} = {shown(item)} is too large for a number of this file; numbers here "
+                        "are 64-bit (integers up to 2^63, floats up to 1.8e308)", field=path or None)
 
 
 def parse_mapping(data: bytes | str, syntax: str, name: str, *, error: type[EasementError] = SpecError):
     """The keys and values of a file's contents (``syntax`` ``"toml"`` or ``"json"``), called ``name`` in messages.
+
+    Messages start with ``name: ``; with ``name=""`` (text that is no file, as the web's) they do not.
 
     Text that is not UTF-8, a syntax error (with its line and column), a JSON
     key given twice, nesting deeper than :data:`easement.limits.MAX_DEPTH`
     levels and an integer beyond 64 bits are ``error``; the caller checks what
     the mapping holds.
     """
+    lead = _lead(name)
     if syntax not in SYNTAXES:
         raise error(f"syntax = {syntax!r} is not known; valid: {', '.join(map(repr, SYNTAXES))}")
     if isinstance(data, bytes):
         try:
             text = data.decode("utf-8-sig")
         except UnicodeDecodeError as problem:
-            raise error(f"{name}: not UTF-8 text (byte {problem.start}); save the file as UTF-8") from None
+            raise error(f"{lead}not UTF-8 text (byte {problem.start}); save the file as UTF-8") from None
     else:
         text = data.removeprefix("\ufeff")
     if syntax == "toml":
         try:
             mapping = tomllib.loads(text)
         except tomllib.TOMLDecodeError as problem:
-            raise error(f"{name}: invalid TOML: {' '.join(str(problem).split())}") from None
+            raise error(f"{lead}invalid TOML: {' '.join(str(problem).split())}") from None
         except RecursionError:
-            raise error(f"{name}: invalid TOML: nested too deeply (a spec nests at most {MAX_DEPTH} levels)") from None
+            raise error(f"{lead}invalid TOML: nested too deeply (a spec nests at most {MAX_DEPTH} levels)") from None
         except ValueError:  # an integer of more digits than Python converts (int_max_str_digits)
-            raise error(f"{name}: invalid TOML: {_TOO_MANY_DIGITS}") from None
+            raise error(f"{lead}invalid TOML: {_TOO_MANY_DIGITS}") from None
     else:
         try:
             mapping = json.loads(text, object_pairs_hook=_unique_keys)
         except json.JSONDecodeError as problem:
-            raise error(f"{name}: invalid JSON: {problem.msg} (at line {problem.lineno}, column {problem.colno})") from None
+            raise error(f"{lead}invalid JSON: {problem.msg} (at line {problem.lineno}, column {problem.colno})") from None
         except _DuplicateKey as problem:
-            raise error(f"{name}: invalid JSON: key {problem.args[0]!r} is given twice") from None
+            raise error(f"{lead}invalid JSON: key {problem.args[0]!r} is given twice") from None
         except RecursionError:
-            raise error(f"{name}: invalid JSON: nested too deeply (a spec nests at most {MAX_DEPTH} levels)") from None
+            raise error(f"{lead}invalid JSON: nested too deeply (a spec nests at most {MAX_DEPTH} levels)") from None
         except ValueError:  # an integer of more digits than Python converts (int_max_str_digits)
-            raise error(f"{name}: invalid JSON: {_TOO_MANY_DIGITS}") from None
+            raise error(f"{lead}invalid JSON: {_TOO_MANY_DIGITS}") from None
     _check_parsed(mapping, name, error)
     return mapping
 

@@ -62,7 +62,8 @@ Rules:
   (E = x, N = y).  The design itself never depends on the placement.
 
 Every problem raises an :class:`~easement.errors.EasementError` with a one-line
-message prefixed by the file name: :class:`~easement.errors.SpecError` for
+message prefixed by the file name, and its ``field`` the spec path at fault
+(``start.angle``, ``interior_knots[1]``) where it is known: :class:`~easement.errors.SpecError` for
 file, key and type problems (an unknown key gets the closest known one as a
 suggestion), and the core's :class:`~easement.errors.ConditionError`,
 :class:`~easement.errors.DegreeError` or :class:`~easement.errors.KnotError`
@@ -89,10 +90,10 @@ from dataclasses import dataclass
 from ..conditions import CASES, REQUIRED, Conditions, EndCondition, preset
 from ..construct import FORMS, design, layout
 from ..curves import TransitionCurve
-from ..errors import EasementError, SpecError
+from ..errors import DegreeError, EasementError, KnotError, SpecError
 from ..placement import PlacedCurve, Placement
 from ..limits import LIMITS, check_magnitudes
-from .mapping import is_number, kind, read_mapping, show, wrong_kind
+from .mapping import is_number, kind, named, read_mapping, show, under, wrong_kind
 
 __all__ = [
     "DesignSpec", "parse_spec", "load_spec", "spec_to_dict", "TOP_KEYS", "END_KEYS", "PLACE_KEYS", "SUFFIXES",
@@ -157,20 +158,20 @@ class DesignSpec:
 
 
 # ------------------------------------------------------------------ helpers
-def _number(value, field: str, unit: str, source: str):
+def _number(value, field: str, unit: str):
     if not is_number(value):
-        raise SpecError(f"{source}: {field} = {show(value)} is {kind(value)}; give a number in {unit}")
+        raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a number in {unit}", field=field, value=value)
     return value
 
 
-def _positive(value, field: str, unit: str, source: str) -> float:
-    number = float(_number(value, field, unit, source))
+def _positive(value, field: str, unit: str) -> float:
+    number = float(_number(value, field, unit))
     if not (math.isfinite(number) and number > 0):
-        raise SpecError(f"{source}: {field} = {show(value)} must be a finite number > 0 in {unit}")
+        raise SpecError(f"{field} = {show(value)} must be a finite number > 0 in {unit}", field=field, value=value)
     return number
 
 
-def _check_keys(table: Mapping, known, where: str, source: str) -> None:
+def _check_keys(table: Mapping, known, where: str, path: str = "") -> None:
     for key in table:
         if key in known:
             continue
@@ -187,19 +188,20 @@ def _check_keys(table: Mapping, known, where: str, source: str) -> None:
             hint = f"{place[0]!r} belongs in [place]"
         else:
             hint = f"valid keys: {', '.join(known)}"
-        raise SpecError(f"{source}: unknown key {str(key)!r} {where}; {hint}")
+        raise SpecError(f"unknown key {str(key)!r} {where}; {hint}", field=f"{path}.{key}" if path else str(key))
 
 
-def _end(table, label: str, case: str | None, source: str) -> EndCondition:
+def _end(table, label: str, case: str | None) -> EndCondition:
     """One ``[start]``/``[end]`` table → :class:`EndCondition` (values checked by the core)."""
     if table is None:
         table = {}
     if not isinstance(table, Mapping):
-        raise SpecError(f"{source}: {label} = {show(table)} is {kind(table)}; give a table [{label}] of conditions")
-    _check_keys(table, END_KEYS, f"in [{label}]", source)
+        raise SpecError(f"{label} = {show(table)} is {kind(table)}; give a table [{label}] of conditions",
+                        field=label, value=table)
+    _check_keys(table, END_KEYS, f"in [{label}]", label)
     for name, unit in (("y", "m"), ("angle", "degrees"), ("curvature", "1/m"), ("curvature_rate", "1/m^2")):
         if name in table:
-            _number(table[name], f"{label}.{name}", unit, source)
+            _number(table[name], f"{label}.{name}", unit)
     radius = table.get("radius")
     if radius is not None and not is_number(radius):
         infinite = False
@@ -210,11 +212,12 @@ def _end(table, label: str, case: str | None, source: str) -> EndCondition:
                 pass
         if not infinite:
             raise SpecError(
-                f"{source}: {label}.radius = {show(radius)} is {kind(radius)}; "
-                'give a number in m (signed), or "inf" for zero curvature'
+                f"{label}.radius = {show(radius)} is {kind(radius)}; "
+                'give a number in m (signed), or "inf" for zero curvature', field=f"{label}.radius", value=radius
             )
     if "smooth" in table and not isinstance(table["smooth"], bool):
-        raise SpecError(f"{source}: {label}.smooth = {show(table['smooth'])} is {kind(table['smooth'])}; give true or false")
+        raise SpecError(f"{label}.smooth = {show(table['smooth'])} is {kind(table['smooth'])}; give true or false",
+                        field=f"{label}.smooth", value=table["smooth"])
     values = {name: table[name] for name in END_KEYS if name in table}
     if case in CASES:
         # Fill the case's fixed values so that the core sees complete data (e.g. case d's
@@ -229,102 +232,131 @@ def _end(table, label: str, case: str | None, source: str) -> EndCondition:
             if name == "curvature_rate":
                 if values.get("smooth") is False and "curvature_rate" not in values:
                     raise SpecError(
-                        f"{source}: case {case} fixes {label}.smooth = true (dκ/dl = 0), "
-                        f"but {label}.smooth = false is given; leave it out"
+                        f"case {case} fixes {label}.smooth = true (dκ/dl = 0), "
+                        f"but {label}.smooth = false is given; leave it out", field=f"{label}.smooth", value=False
                     )
                 if "smooth" in values or "curvature_rate" in values:
                     continue
             values.setdefault(name, want)
-    return EndCondition.make(**values, label=label)
+    try:
+        return EndCondition.make(**values, label=label)
+    except EasementError as error:
+        raise under(error, label) from None
 
 
-def _place(table, source: str) -> Placement:
+def _place(table) -> Placement:
     """The ``[place]`` table → :class:`Placement` (absent: the identity placement)."""
     if table is None:
         return Placement()
     if not isinstance(table, Mapping):
-        raise SpecError(
-            f"{source}: place = {show(table)} is {kind(table)}; give a table [place] of easting, northing, bearing"
-        )
-    _check_keys(table, PLACE_KEYS, "in [place]", source)
+        raise SpecError(f"place = {show(table)} is {kind(table)}; give a table [place] of easting, northing, bearing",
+                        field="place", value=table)
+    _check_keys(table, PLACE_KEYS, "in [place]", "place")
     values = {}
     for name, unit in (("easting", "m"), ("northing", "m"), ("bearing", "degrees clockwise from north")):
         if name in table:
-            number = float(_number(table[name], f"place.{name}", unit, source))
+            number = float(_number(table[name], f"place.{name}", unit))
             if not math.isfinite(number):
-                raise SpecError(f"{source}: place.{name} = {show(table[name])} must be a finite number in {unit}")
+                raise SpecError(f"place.{name} = {show(table[name])} must be a finite number in {unit}",
+                                field=f"place.{name}", value=table[name])
             values[name] = number
     return Placement(**values)
 
 
-def _parse(mapping, source: str) -> DesignSpec:
+def _layout_field(error: EasementError, degree, knots) -> EasementError:
+    """A degree or knot-count mismatch of the core names what the spec gave: ``interior_knots``, else ``degree``.
+
+    A :class:`~easement.errors.KnotError` is about ``interior_knots``; a
+    :class:`~easement.errors.DegreeError` about the ``degree`` given, else the
+    knots given, else the conditions as a whole (no field).
+    """
+    if error.field is not None:
+        return error
+    if isinstance(error, KnotError):
+        return error.at("interior_knots")
+    if isinstance(error, DegreeError) and (degree is not None or knots is not None):
+        return error.at("degree" if degree is not None else "interior_knots")
+    return error
+
+
+def _parse(mapping) -> DesignSpec:
     if not isinstance(mapping, Mapping):
-        raise SpecError(f"{source}: a spec is a table of keys (a JSON object), not {kind(mapping)}")
-    wrong_kind(mapping, "design", source)
-    _check_keys(mapping, TOP_KEYS, "at top level", source)
-    check_magnitudes(mapping, LIMITS, SpecError, prefix=f"{source}: ")
+        raise SpecError(f"a spec is a table of keys (a JSON object), not {kind(mapping)}")
+    wrong_kind(mapping, "design", "")
+    _check_keys(mapping, TOP_KEYS, "at top level")
+    check_magnitudes(mapping, LIMITS, SpecError)
 
     form = mapping.get("form", "bezier")
     if not isinstance(form, str):
-        raise SpecError(f"{source}: form = {show(form)} is {kind(form)}; valid forms: {', '.join(map(repr, FORMS))}")
+        raise SpecError(f"form = {show(form)} is {kind(form)}; valid forms: {', '.join(map(repr, FORMS))}",
+                        field="form", value=form)
     if form not in FORMS:
         close = difflib.get_close_matches(form, FORMS, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise SpecError(f"{source}: form = {show(form)} is not known; valid forms: {', '.join(map(repr, FORMS))}{hint}")
+        raise SpecError(f"form = {show(form)} is not known; valid forms: {', '.join(map(repr, FORMS))}{hint}",
+                        field="form", value=form)
 
     if "delta" not in mapping:
-        raise SpecError(f"{source}: missing key 'delta' (the abscissa of the end point, m > 0)")
-    delta = _number(mapping["delta"], "delta", "m", source)
+        raise SpecError("missing key 'delta' (the abscissa of the end point, m > 0)", field="delta")
+    delta = _number(mapping["delta"], "delta", "m")
 
     case = mapping.get("case")
     if case is not None:
         if not isinstance(case, str):
-            raise SpecError(f"{source}: case = {show(case)} is {kind(case)}; give one of the paper's cases \"a\" to \"e\"")
+            raise SpecError(f"case = {show(case)} is {kind(case)}; give one of the paper's cases \"a\" to \"e\"",
+                            field="case", value=case)
         key = case.strip().lower()
         if key not in CASES:
-            preset(case, delta)  # raises ConditionError naming the valid cases
+            try:
+                preset(case, delta)  # raises ConditionError naming the valid cases
+            except EasementError as error:
+                raise under(error, "case") from None
         case = key
 
-    start = _end(mapping.get("start"), "start", case, source)
-    end = _end(mapping.get("end"), "end", case, source)
+    start = _end(mapping.get("start"), "start", case)
+    end = _end(mapping.get("end"), "end", case)
     conditions = Conditions(delta, start, end) if case is None else preset(case, delta, start, end)
 
     degree = mapping.get("degree")
     if degree is not None and (isinstance(degree, bool) or not isinstance(degree, int)):
-        raise SpecError(f"{source}: degree = {show(degree)} is {kind(degree)}; give a whole number >= 1")
+        raise SpecError(f"degree = {show(degree)} is {kind(degree)}; give a whole number >= 1", field="degree",
+                        value=degree)
     knots = mapping.get("interior_knots")
     if knots is not None:
         if not isinstance(knots, list) or not all(is_number(k) for k in knots):
-            raise SpecError(
-                f"{source}: interior_knots = {show(knots)} must be a list of numbers strictly inside (0, 1)"
-            )
+            raise SpecError(f"interior_knots = {show(knots)} must be a list of numbers strictly inside (0, 1)",
+                            field="interior_knots", value=knots)
         knots = tuple(float(k) for k in knots)
-    layout(conditions, form, degree, knots)  # the core's degree / knot count checks
+    try:
+        layout(conditions, form, degree, knots)  # the core's degree / knot count checks
+    except EasementError as error:
+        raise _layout_field(error, degree, knots) from None
 
     if "speed" in mapping and "speed_kmh" in mapping:
         raise SpecError(
-            f"{source}: both speed = {show(mapping['speed'])} (m/s) and speed_kmh = "
-            f"{show(mapping['speed_kmh'])} (km/h) are given; give one of them"
+            f"both speed = {show(mapping['speed'])} (m/s) and speed_kmh = "
+            f"{show(mapping['speed_kmh'])} (km/h) are given; give one of them", field="speed", value=mapping["speed"]
         )
     if "speed" in mapping:
-        speed = _positive(mapping["speed"], "speed", "m/s", source)
+        speed = _positive(mapping["speed"], "speed", "m/s")
     else:
-        speed = _positive(mapping.get("speed_kmh", DEFAULT_SPEED_KMH), "speed_kmh", "km/h", source) / 3.6
-    comfort = _positive(mapping.get("comfort_limit", DEFAULT_COMFORT_LIMIT), "comfort_limit", "m/s^3", source)
-    placement = _place(mapping.get("place"), source)
+        speed = _positive(mapping.get("speed_kmh", DEFAULT_SPEED_KMH), "speed_kmh", "km/h") / 3.6
+    comfort = _positive(mapping.get("comfort_limit", DEFAULT_COMFORT_LIMIT), "comfort_limit", "m/s^3")
+    placement = _place(mapping.get("place"))
     return DesignSpec(conditions, form, degree, knots, speed, comfort, placement)
 
 
 # ------------------------------------------------------------------- public
-def parse_spec(mapping: Mapping, source: str = "spec") -> DesignSpec:
+def parse_spec(mapping: Mapping, source: str | None = "spec") -> DesignSpec:
     """Validate a spec mapping (a parsed TOML table or JSON object) into a :class:`DesignSpec`.
 
     Parameters
     ----------
     mapping : Mapping
         The keys described in this module's docstring.
-    source : str
-        Name used as the prefix of error messages (the file name).
+    source : str or None
+        Name put before every error message (the file name); ``None`` or
+        ``""``: none (the web, whose specs are no files).
 
     Raises
     ------
@@ -332,13 +364,20 @@ def parse_spec(mapping: Mapping, source: str = "spec") -> DesignSpec:
         Unknown keys, wrong types, missing ``delta``, conflicting keys.
     ConditionError, DegreeError, KnotError
         Values the core refuses, with ``source`` prefixed to the core's message.
+
+    Every error's ``field`` is the spec path at fault (``"start.angle"``,
+    ``"interior_knots[1]"``, ``"delta"``) where it is known, else ``None``.
+
+    >>> try:
+    ...     parse_spec({"delta": 100, "start": {"y": 0}, "end": {"y": 1, "smooth": 1}}, "a.toml")
+    ... except SpecError as error:
+    ...     print(error.field, error.value, "|", error)
+    end.smooth 1 | a.toml: end.smooth = 1 is an integer; give true or false
     """
     try:
-        return _parse(mapping, source)
-    except SpecError:
-        raise
+        return _parse(mapping)
     except EasementError as error:
-        raise type(error)(f"{source}: {error}") from None
+        raise named(error, source) from None
 
 
 def load_spec(path: str | os.PathLike) -> DesignSpec:

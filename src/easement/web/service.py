@@ -7,17 +7,22 @@ Python floats, ints, strings and lists that :func:`json.dumps` writes with
 ``allow_nan=False`` (an infinite radius is the string ``"inf"``, as in
 :func:`easement.report.summarize`).  Bad input raises
 :class:`~easement.errors.EasementError` (or a subclass) with the message the
-command line would print; :func:`field_of` finds the spec field a message
-names, so that the page can show it next to that field.  Nothing here
-imports FastAPI: :mod:`easement.web.app` wraps these functions in HTTP.
+command line would print, without a file name in front (the web's specs are no
+files), and its ``field``: the spec or request field at fault
+(``"start.angle"``, ``"pi[2].entry.length"``, ``"samples"``) or ``None``, so
+that the page can show it next to that field.  Nothing here imports FastAPI:
+:mod:`easement.web.app` wraps these functions in HTTP.
 
 >>> view = design_view({"case": "c", "delta": 559.0,
 ...                     "start": {"angle": 18.43494882292201, "radius": -995.0},
 ...                     "end": {"y": 0.0, "angle": 0.0, "radius": 497.5}}, samples=50)
 >>> [round(y, 3) for _, y in view["designs"][0]["control_points"]]
 [0.0, 37.267, 56.142, 31.405, 0.0, 0.0]
->>> field_of("spec: start.angle = 95 degrees is not a tangent angle of a graph y(x)")
-'start.angle'
+>>> try:
+...     design_view({"delta": 100.0, "start": {"y": 0.0, "angle": 10.0}, "end": {"raduis": 5}})
+... except SpecError as error:
+...     print(error.field, "|", error)
+end.raduis | unknown key 'raduis' in [end]; did you mean 'radius'?
 """
 
 from __future__ import annotations
@@ -39,7 +44,7 @@ from ..errors import EasementError, SpecError
 from ..limits import LIMITS, Limits, check_magnitudes
 
 __all__ = [
-    "DESIGN_EXPORTS", "ALIGNMENT_EXPORTS", "field_of", "design_view", "analysis_view",
+    "DESIGN_EXPORTS", "ALIGNMENT_EXPORTS", "design_view", "analysis_view",
     "alignment_view", "export_design", "export_route", "parse_spec_text", "spec_text", "spec_kind", "case_specs",
     "media_type", "file_stem", "strict_json", "check_format", "export_format", "export_formats", "FormatUnavailable",
 ]
@@ -63,64 +68,6 @@ def _exports(kind: str) -> dict:
 DESIGN_EXPORTS = _exports("design")
 #: Download formats of a whole route: name → (file suffix, media type); STEP and IGES are for single curves.
 ALIGNMENT_EXPORTS = _exports("alignment")
-
-_TOP_FIELDS = (
-    "form", "delta", "case", "degree", "interior_knots", "speed_kmh", "speed", "comfort_limit", "samples", "points",
-    "stations", "x", "name", "start_station", "e_max", "f_max", "g", "pi", "interval",
-)
-_TABLES = "start|end|place|profile"
-_INDEXED = r"(?:profile\.vpi|pis?)\[\d+\](?:\.\w+)*"  # pi[0].radius; the layout's messages say pis[0]
-_FIELD = re.compile(
-    r"(?<![\w.'\"])(?:"
-    # missing key 'northing' in [start]; unknown key 'raduis' in pi[0]; missing key 'delta' (...)
-    r"(?:missing|unknown) key '(?P<key>\w+)'(?: in (?:\[(?P<key_table>\w+)\]|(?P<key_path>" + _INDEXED + r")))?"
-    r"|(?P<path>" + _INDEXED + r")(?:(?: \([^)]*\))? (?P<side>entry|exit) transition)?"
-    r"|VPI (?P<vpi>\d+)\b"  # the profile's own messages: VPI 2 (station 1100 m) ...
-    r"|(?P<table>" + _TABLES + r")(?:\.(?P<table_key>\w+)|: (?:both )?(?P<table_key2>\w+) =| =)"
-    r"|\[(?P<bracket>" + _TABLES + r")\]"
-    r"|(?P<option>options\.\w+)"
-    # delta = ...; interior_knots[1] = ... (a number of a list names the list)
-    r"|(?P<top>" + "|".join(_TOP_FIELDS) + r")(?:\[\d+\])?(?= =| must | is | has | are |: | \()"
-    r")"
-)
-
-
-def _pi_name(path: str) -> str:
-    return "pi" + path[3:] if path.startswith("pis[") else path
-
-
-def field_of(message: str) -> str | None:
-    """The spec field an error message names first (``"start.angle"``, ``"delta"``, ``"pi[2].radius"``), or None.
-
-    >>> field_of("spec: degree = 40: a Bézier curve of degree 40 has 41 ordinates")
-    'degree'
-    >>> field_of("spec: start: smooth = true needs start.curvature (radius or curvature)")
-    'start.smooth'
-    >>> field_of("spec: missing key 'northing' in [start] (m)")
-    'start.northing'
-    >>> field_of("spec: pis[1] (E 5.000 m, N 1.000 m): the curve is too large for the deflection")
-    'pi[1]'
-    >>> field_of("spec: profile: VPI 2 (station 1100 m) is not after VPI 1 (station 2500 m)")
-    'profile.vpi[2]'
-    >>> field_of("spec: no conditions are given at either end") is None
-    True
-    """
-    text = message.split(": ", 1)[1] if message.startswith("spec: ") else message
-    match = _FIELD.search(text)
-    if match is None:
-        return None
-    if match["key"]:
-        where = match["key_table"] or match["key_path"]
-        return f"{_pi_name(where)}.{match['key']}" if where else match["key"]
-    if match["path"]:
-        return _pi_name(match["path"]) + (f".{match['side']}" if match["side"] else "")
-    if match["vpi"]:
-        return f"profile.vpi[{match['vpi']}]"
-    if match["table"]:
-        key = match["table_key"] or match["table_key2"]
-        return f"{match['table']}.{key}" if key else match["table"]
-    return match["bracket"] or match["option"] or match["top"]
-
 
 # ------------------------------------------------------------------ helpers
 def _inf(value: float):
@@ -152,35 +99,50 @@ def strict_json(value):
 
 def _whole(value, field: str, low: int, high: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
-        raise SpecError(f"{field} = {value!r} must be a whole number from {low} to {high}")
+        raise SpecError(f"{field} = {value!r} must be a whole number from {low} to {high}", field=field, value=value)
     if not low <= value <= high:
-        raise SpecError(f"{field} = {value} is out of range: give a whole number from {low} to {high}")
+        raise SpecError(f"{field} = {value} is out of range: give a whole number from {low} to {high}", field=field,
+                        value=value)
     return value
 
 
 def _mapping(spec, what: str) -> Mapping:
     if not isinstance(spec, Mapping):
-        raise SpecError(f"spec: {what} is a table of keys (a JSON object), not {type(spec).__name__}")
+        raise SpecError(f"{what} is a table of keys (a JSON object), not {type(spec).__name__}", field="spec")
     return spec
+
+
+def _within(mapping, what: str, limits: Limits, lists) -> Mapping:
+    """A spec mapping held to this server's ``limits`` before it is parsed (the parsers apply easement's own).
+
+    Every number's magnitude, and the length of each list named in ``lists``:
+    ``(path, limit, what its items are)`` with ``path`` a top-level key or
+    ``"table.key"``; a list longer than its limit is refused naming ``path``.
+    """
+    mapping = _mapping(mapping, what)
+    check_magnitudes(mapping, limits, SpecError)
+    for path, limit, items in lists:
+        table, _, key = path.rpartition(".")
+        holder = mapping.get(table) if table else mapping
+        values = holder.get(key) if isinstance(holder, Mapping) else None
+        if isinstance(values, list) and len(values) > limit:
+            raise SpecError(f"{path} has {len(values)} {items}, above this server's limit of {limit}", field=path)
+    return mapping
 
 
 def _design_spec(mapping, limits: Limits):
     """Parse a design spec mapping with the command line's rules, then apply the web limits."""
     from ..io.spec import parse_spec
 
-    mapping = _mapping(mapping, "a design spec")
-    check_magnitudes(mapping, limits, SpecError)
+    mapping = _within(mapping, "a design spec", limits, [("interior_knots", limits.max_interior_knots, "knots")])
     degree = mapping.get("degree")
     if isinstance(degree, int) and not isinstance(degree, bool) and degree > limits.max_degree:
-        raise SpecError(f"spec: degree = {degree} is above this server's limit; give a degree <= {limits.max_degree}")
-    knots = mapping.get("interior_knots")
-    if isinstance(knots, list) and len(knots) > limits.max_interior_knots:
-        raise SpecError(f"spec: interior_knots has {len(knots)} knots, above this server's limit of "
-                        f"{limits.max_interior_knots}")
-    spec = parse_spec(mapping, "spec")
-    curve = spec.design()
+        raise SpecError(f"degree = {degree} is above this server's limit; give a degree <= {limits.max_degree}",
+                        field="degree", value=degree)
+    spec = parse_spec(mapping, None)
+    curve = spec.design()  # the solver's errors name a field where the core knows one (None otherwise)
     if curve.degree > limits.max_degree:  # a minimal degree can exceed it only with many conditions
-        raise SpecError(f"spec: the conditions need degree {curve.degree}, above this server's limit of "
+        raise SpecError(f"the conditions need degree {curve.degree}, above this server's limit of "
                         f"{limits.max_degree}")
     return spec, curve
 
@@ -299,7 +261,7 @@ def design_view(spec: Mapping, *, samples: int = 200, compare: bool = False, lim
             other, other_curve = _design_spec(_other_form(spec), limits)
             designs.append(_curve_view(other, other_curve, samples))
         except EasementError as problem:  # the message as the API's 422 answers give it
-            error = " ".join(str(problem).split()).removeprefix("spec: ")
+            error = " ".join(str(problem).split())
     return {"designs": designs, "spec": spec_to_dict(parsed), "compare_error": error}
 
 
@@ -316,21 +278,22 @@ def analysis_view(spec: Mapping, *, x=None, stations=None, limits: Limits = LIMI
     from ..report import summarize
 
     if (x is None) == (stations is None):
-        raise SpecError("give exactly one of x (abscissae, m) and stations (arc lengths, m)")
+        raise SpecError("give exactly one of x (abscissae, m) and stations (arc lengths, m)", field="x")
     field, values = ("x", x) if x is not None else ("stations", stations)
     if not isinstance(values, list) or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
                                                for v in values):
-        raise SpecError(f"{field} must be a list of numbers in m")
+        raise SpecError(f"{field} must be a list of numbers in m", field=field)
     if not 1 <= len(values) <= limits.max_points:
-        raise SpecError(f"{field} has {len(values)} points; give 1 to {limits.max_points}")
+        raise SpecError(f"{field} has {len(values)} points; give 1 to {limits.max_points}", field=field)
     parsed, curve = _design_spec(spec, limits)
     values = np.asarray(values, dtype=float)
     if not np.all(np.isfinite(values)):
-        raise SpecError(f"{field} must hold finite numbers in m")
+        raise SpecError(f"{field} must hold finite numbers in m", field=field)
     if field == "x":
         bad = (values < 0) | (values > curve.delta)
         if np.any(bad):
-            raise SpecError(f"x = {values[bad][0]:g} m is outside the curve; abscissae lie in [0, {curve.delta:g}] m")
+            raise SpecError(f"x = {values[bad][0]:g} m is outside the curve; abscissae lie in [0, {curve.delta:g}] m",
+                            field="x", value=float(values[bad][0]))
         xs = values
         st = np.asarray(curve.station(xs), dtype=float)
     else:
@@ -338,7 +301,7 @@ def analysis_view(spec: Mapping, *, x=None, stations=None, limits: Limits = LIMI
         bad = (values < 0) | (values > length)
         if np.any(bad):
             raise SpecError(f"stations = {values[bad][0]:g} m is outside the curve; stations lie in "
-                            f"[0, {length:.6f}] m")
+                            f"[0, {length:.6f}] m", field="stations", value=float(values[bad][0]))
         xs = np.asarray(curve.x_at_station(values), dtype=float).reshape(-1)
         st = values
     return {
@@ -353,16 +316,9 @@ def analysis_view(spec: Mapping, *, x=None, stations=None, limits: Limits = LIMI
 def _alignment_spec(mapping, limits: Limits):
     from ..alignment.spec import parse_alignment_spec
 
-    mapping = _mapping(mapping, "an alignment spec")
-    check_magnitudes(mapping, limits, SpecError)
-    pis = mapping.get("pi")
-    if isinstance(pis, list) and len(pis) > limits.max_pis:
-        raise SpecError(f"pi has {len(pis)} PIs, above this server's limit of {limits.max_pis}")
-    profile = mapping.get("profile")
-    vpis = profile.get("vpi") if isinstance(profile, Mapping) else None
-    if isinstance(vpis, list) and len(vpis) > limits.max_vpis:
-        raise SpecError(f"profile.vpi has {len(vpis)} VPIs, above this server's limit of {limits.max_vpis}")
-    return parse_alignment_spec(mapping, "spec", name=str(mapping.get("name", "route")))
+    mapping = _within(mapping, "an alignment spec", limits,
+                      [("pi", limits.max_pis, "PIs"), ("profile.vpi", limits.max_vpis, "VPIs")])
+    return parse_alignment_spec(mapping, None, name=str(mapping.get("name", "route")))
 
 
 def _route(mapping, limits: Limits):
@@ -378,12 +334,12 @@ def _interval(interval, route, limits: Limits, field: str = "interval") -> float
         return None
     if isinstance(interval, bool) or not isinstance(interval, (int, float)) or not (
             math.isfinite(interval) and interval > 0):
-        raise SpecError(f"{field} = {interval!r} must be a number of m > 0")
+        raise SpecError(f"{field} = {interval!r} must be a number of m > 0", field=field, value=interval)
     rows = route.length / interval
     if rows > limits.max_rows:
         raise SpecError(f"{field} = {interval:g} m gives {math.ceil(rows)} rows on {route.length:.1f} m, above "
                         f"this server's limit of {limits.max_rows}; give interval >= "
-                        f"{route.length / limits.max_rows:.3f} m")
+                        f"{route.length / limits.max_rows:.3f} m", field=field, value=interval)
     return float(interval)
 
 
@@ -425,7 +381,8 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
         if drawn > limits.max_drawing_points:  # refused before the answer grows past the bound
             raise SpecError(f"samples = {samples} gives more than {limits.max_drawing_points} points to draw for "
                             f"this route's {len(route.horizontal.elements)} elements, above this server's limit "
-                            f"of {limits.max_drawing_points}; give fewer samples per span, or a shorter route")
+                            f"of {limits.max_drawing_points}; give fewer samples per span, or a shorter route",
+                            field="samples", value=samples)
         kind = e.kind
         if kind == "transition" and e.geometry.placed.name == "general transition":
             kind = "general transition"
@@ -516,10 +473,12 @@ def export_design(spec: Mapping, fmt: str, *, name: str = "transition", options:
         interval = options["interval"]
         if isinstance(interval, bool) or not isinstance(interval, (int, float)) or not (
                 math.isfinite(interval) and interval > 0):
-            raise SpecError(f"options.interval = {interval!r} must be a number of m > 0")
+            raise SpecError(f"options.interval = {interval!r} must be a number of m > 0", field="options.interval",
+                            value=interval)
         if curve.length() / interval > limits.max_rows:
             raise SpecError(f"options.interval = {interval:g} m gives more than {limits.max_rows} rows; "
-                            f"give interval >= {curve.length() / limits.max_rows:.3f} m")
+                            f"give interval >= {curve.length() / limits.max_rows:.3f} m", field="options.interval",
+                            value=interval)
     stem = file_stem(name, "transition")
 
     def write(target: Path) -> None:
@@ -556,12 +515,15 @@ def export_route(spec: Mapping, fmt: str, *, options: Mapping | None = None,
 
 
 def parse_spec_text(text: str, syntax: str = "toml") -> dict:
-    """A spec file's text (``syntax`` ``"toml"`` or ``"json"``) as a mapping, with the command line's errors."""
+    """A spec file's text (``syntax`` ``"toml"`` or ``"json"``) as a mapping, with the command line's errors.
+
+    The messages name no file (the text is none): ``invalid TOML: ... (at line 2, column 7)``.
+    """
     from ..io.mapping import parse_mapping
 
-    mapping = parse_mapping(text, syntax, "spec")
+    mapping = parse_mapping(text, syntax, "")
     if not isinstance(mapping, dict):
-        raise SpecError(f"spec: a spec is a table of keys (a JSON object), not {type(mapping).__name__}")
+        raise SpecError(f"a spec is a table of keys (a JSON object), not {type(mapping).__name__}")
     return mapping
 
 
@@ -575,7 +537,7 @@ def spec_text(spec: Mapping, syntax: str = "toml") -> str:
             raise SpecError("spec holds a number that is not finite (NaN or infinity), which JSON cannot hold; "
                             "give finite numbers (radius = \"inf\" as text for zero curvature)") from None
     if syntax != "toml":
-        raise SpecError(f"syntax = {syntax!r} is not known; valid: 'toml', 'json'")
+        raise SpecError(f"syntax = {syntax!r} is not known; valid: 'toml', 'json'", field="syntax", value=syntax)
     try:
         import tomli_w
     except ModuleNotFoundError:

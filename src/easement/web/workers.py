@@ -54,7 +54,7 @@ __all__ = ["WorkerPool", "JOBS", "Answer", "problem", "error_answer", "json_answ
 log = logging.getLogger("easement.web")
 
 #: Fields of a request beside its spec: an error naming one of them is located at the body's top level.
-REQUEST_FIELDS = ("samples", "x", "stations", "interval", "options")
+REQUEST_FIELDS = ("samples", "x", "stations", "interval", "options", "format", "syntax")
 
 #: What the forkserver imports once, so that every worker starts with them loaded (an optional library
 #: that is not installed is skipped): a fresh worker answers its first request without seconds of imports.
@@ -100,8 +100,8 @@ def json_answer(value) -> Answer:
 def error_answer(error: BaseException) -> Answer:
     """The answer to an exception a job raised: 422 for bad input, 501, 503 or 500 in the one error shape.
 
-    An :class:`~easement.errors.EasementError` is bad input (422, its field
-    found by :func:`~easement.web.service.field_of`), or 501 for an export
+    An :class:`~easement.errors.EasementError` is bad input (422, with its
+    ``field`` and a ``loc`` built from it: :func:`field_loc`), or 501 for an export
     whose library is not installed.  Numbers beyond double precision
     (``ArithmeticError``) and structures nested too deeply (``RecursionError``)
     are bad input too, as on the command line.  ``MemoryError`` is 503.
@@ -109,13 +109,10 @@ def error_answer(error: BaseException) -> Answer:
     traceback in the body (the traceback goes to the server's log).
     """
     if isinstance(error, EasementError):
-        message = " ".join(str(error).split()).removeprefix("spec: ")  # the command line's file-name prefix
+        message = " ".join(str(error).split())
         if isinstance(error, service.FormatUnavailable):
             return problem(501, message, ["body", "format"], "format")
-        field = service.field_of(message)
-        parts = field.replace("[", ".").replace("]", "").split(".") if field else []
-        where = ["body"] if parts[:1] and parts[0] in REQUEST_FIELDS else ["body", "spec"]
-        return problem(422, message, where + parts, field)
+        return problem(422, message, field_loc(error.field), error.field)
     if isinstance(error, ArithmeticError):
         return problem(422, "the input's numbers are beyond what double precision can compute "
                             f"({type(error).__name__}); give values of a real road or railway", ["body"], None)
@@ -127,6 +124,19 @@ def error_answer(error: BaseException) -> Answer:
                        ["body"], None, "server_error")
     return problem(500, f"internal error ({type(error).__name__}); the server's log has the details",
                    ["body"], None, "server_error")
+
+
+def field_loc(field: str | None) -> list:
+    """Where the input ``field`` names is in a request body, in FastAPI's ``loc`` convention.
+
+    A spec path is under ``spec``, a request field (:data:`REQUEST_FIELDS`) at
+    the top; list indices are strings, as the keys are.
+
+    >>> field_loc("pi[2].entry.length"), field_loc("samples"), field_loc(None)
+    (['body', 'spec', 'pi', '2', 'entry', 'length'], ['body', 'samples'], ['body', 'spec'])
+    """
+    parts = field.replace("[", ".").replace("]", "").split(".") if field else []
+    return (["body"] if parts[:1] and parts[0] in REQUEST_FIELDS else ["body", "spec"]) + parts
 
 
 # ------------------------------------------------------------------- jobs
