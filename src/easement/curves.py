@@ -26,6 +26,7 @@ from . import analysis, piecewise
 from .errors import DomainError, EasementError
 from .limits import LIMITS, check_magnitude
 from .kernels import bernstein, bspline, fast, geometry, quadrature
+from .validate import speed as _speed  # a finite speed >= 0 in m/s (engine.py imports it from here)
 from .values import readonly
 
 __all__ = ["TransitionCurve", "Segment", "NurbsData", "CurvatureExtremum"]
@@ -459,13 +460,3 @@ def _side(side) -> str:
     if side not in ("right", "left"):
         raise EasementError(f"side = {side!r} is not known; valid: 'right' (the span after a knot), 'left' (before)")
     return side
-
-
-def _speed(speed) -> float:
-    try:
-        v = float(speed)
-    except (TypeError, ValueError):
-        raise EasementError(f"speed = {speed!r} must be a number in m/s") from None
-    if not np.isfinite(v) or v < 0:
-        raise EasementError(f"speed = {speed!r} m/s must be a finite number >= 0")
-    return v

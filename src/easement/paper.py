@@ -36,10 +36,11 @@ from . import __version__
 from .conditions import Conditions, EndCondition, preset
 from .construct import design
 from .curves import TransitionCurve
-from .checks import positive
 from .errors import EasementError
 from .io.atomic import write_text
 from .reference import EXAMPLE_CASES, example_conditions, load, parse_entry
+from .units import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH, kmh_to_ms, ms_to_kmh
+from .validate import positive
 
 __all__ = [
     "run",
@@ -166,7 +167,7 @@ class Table4Row(NamedTuple):
 
 
 def _speed(speed_kmh) -> float:
-    return positive("speed_kmh", speed_kmh, "km/h") / 3.6
+    return kmh_to_ms(positive("speed_kmh", speed_kmh, "km/h"))
 
 
 
@@ -210,7 +211,7 @@ def _values(prefix: str, computed, printed) -> tuple[Value, ...]:
     return tuple(out)
 
 
-def table4_rows(speed_kmh: float = 120.0, comfort_limit: float = 0.6) -> list[Table4Row]:
+def table4_rows(speed_kmh: float = DEFAULT_SPEED_KMH, comfort_limit: float = DEFAULT_COMFORT_LIMIT) -> list[Table4Row]:
     """Table 4 computed by the library, with length and max |z| at ``speed_kmh`` (km/h).
 
     One row per worked example (b, c, e) and form (Bézier, B-spline), in
@@ -350,7 +351,7 @@ def format_table4(rows: list[Table4Row]) -> str:
 def _comfort_summary(rows: list[Table4Row]) -> str:
     speed = rows[0].speed
     limit = rows[0].comfort_limit
-    lines = [f"Comfort at v = {speed:.4g} m/s ({speed * 3.6:.4g} km/h), limit |z| ≤ {limit:g} m/s³:"]
+    lines = [f"Comfort at v = {speed:.4g} m/s ({ms_to_kmh(speed):.4g} km/h), limit |z| ≤ {limit:g} m/s³:"]
     for r in rows:
         lines.append(f"  case {r.case}  {r.label:<14} max |z| = {abs(r.max_z):.4f} m/s³  "
                      f"{'EXCEEDS' if r.exceeds else 'ok'}")
@@ -364,12 +365,13 @@ def _comfort_summary(rows: list[Table4Row]) -> str:
 def _rounding_note(rows: list[Table4Row]) -> str:
     """At 120 km/h: the paper's v = 33.3 m/s is rounded, and what that changes."""
     speed = rows[0].speed
-    if abs(speed * 3.6 - 120.0) > 1e-9:
+    if abs(ms_to_kmh(speed) - DEFAULT_SPEED_KMH) > 1e-9:
         return ""
     first = rows[0]
     at_paper = abs(first.curve.max_abs_z(PAPER_SPEED)[1])
     lower = 100.0 * (1.0 - (PAPER_SPEED / speed) ** 3)
-    return (f"The paper rounds 120 km/h to v = {PAPER_SPEED:g} m/s; easement uses 120/3.6 = {speed:.4g} m/s. "
+    return (f"The paper rounds {DEFAULT_SPEED_KMH:g} km/h to v = {PAPER_SPEED:g} m/s; easement uses "
+            f"{DEFAULT_SPEED_KMH:g}/3.6 = {speed:.4g} m/s. "
             f"z grows as v³, so at the paper's speed every |z| is {lower:.1f} % lower: {at_paper:.4f} m/s³ "
             f"for the case {first.case} {first.label} curve.")
 
@@ -550,7 +552,7 @@ none, so representative values are used ({_h("; ".join(f"{r.case}: {describe_con
 {_table2_html(t2)}
 
 <h2>Comfort: lateral change of acceleration</h2>
-<p>z = v³ dκ/dl (Eq. 16) at v = {speed:.4g} m/s ({speed * 3.6:.4g} km/h), against the recommended
+<p>z = v³ dκ/dl (Eq. 16) at v = {speed:.4g} m/s ({ms_to_kmh(speed):.4g} km/h), against the recommended
 maximum |z| ≤ {t4[0].comfort_limit:g} m/s³. The paper: “{_h(COMFORT_REMARK)}.”</p>
 <table><tr><th class="l">case</th><th class="l">curve</th><th>max |z| (m/s³)</th><th>at t</th>
 <th>length (m)</th><th>comfort</th></tr>
@@ -571,8 +573,8 @@ fractions and roots must agree exactly.</p>
 # -------------------------------------------------------------------- run
 def run(
     out_dir: Path,
-    speed_kmh: float = 120.0,
-    comfort_limit: float = 0.6,
+    speed_kmh: float = DEFAULT_SPEED_KMH,
+    comfort_limit: float = DEFAULT_COMFORT_LIMIT,
     stream: TextIO = sys.stdout,
     figures: bool = True,
     *,
@@ -607,7 +609,7 @@ def run(
     speed = _speed(speed_kmh)
     comfort_limit = positive("comfort_limit", comfort_limit, "m/s³")
     if not isinstance(figures, bool):
-        raise EasementError(f"figures = {figures!r} must be true or false")
+        raise EasementError(f"figures = {figures!r} must be true or false", field="figures", value=figures)
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise EasementError(f"{name} {str(out)!r} is a file, not a folder; give a folder to write the tables"

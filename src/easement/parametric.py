@@ -59,6 +59,8 @@ from .errors import DomainError, EasementError
 from .nurbs import SplineData
 from .kernels import bernstein, bspline, geometry, quadrature
 from .recognize import normalized_knots
+from .validate import positive
+from .validate import speed as _speed_value  # a finite speed >= 0 in m/s
 from .values import readonly
 
 __all__ = ["ParametricCurve", "ParametricExtremum", "summarize_parametric", "format_parametric"]
@@ -70,16 +72,6 @@ class ParametricExtremum(NamedTuple):
     t: float
     curvature: float
     kind: str  # "max" or "min" of the signed curvature κ
-
-
-def _speed_value(speed) -> float:
-    try:
-        v = float(speed)
-    except (TypeError, ValueError):
-        raise EasementError(f"speed = {speed!r} must be a number in m/s") from None
-    if not math.isfinite(v) or v < 0:
-        raise EasementError(f"speed = {speed!r} m/s must be a finite number >= 0")
-    return v
 
 
 @dataclass(frozen=True, eq=False)
@@ -428,12 +420,7 @@ def summarize_parametric(curve: ParametricCurve, speed: float, comfort_limit: fl
     """
     if not isinstance(curve, ParametricCurve):
         raise EasementError(f"summarize_parametric() needs a ParametricCurve, got {type(curve).__name__}")
-    try:
-        limit = float(comfort_limit)
-    except (TypeError, ValueError):
-        raise EasementError(f"comfort_limit = {comfort_limit!r} must be a number in m/s^3") from None
-    if not (math.isfinite(limit) and limit > 0):
-        raise EasementError(f"comfort_limit = {comfort_limit!r} m/s^3 must be a finite number > 0")
+    limit = positive("comfort_limit", comfort_limit, "m/s^3", unit_with_value=True)
     v = _speed_value(speed)
     z_t, z = curve.max_abs_z(v)
     k_t, k = curve.max_abs_curvature()

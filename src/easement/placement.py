@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .curves import NurbsData, TransitionCurve
-from .checks import finite
 from .errors import EasementError
+from .validate import finite
 
 __all__ = ["Placement", "PlacedCurve", "as_placed"]
 

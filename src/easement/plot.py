@@ -30,9 +30,10 @@ from typing import TYPE_CHECKING, NamedTuple, Sequence
 import numpy as np
 
 from .curves import TransitionCurve
-from .checks import positive
 from .errors import EasementError
 from .io.atomic import atomic_path
+from .units import ms_to_kmh
+from .validate import nonnegative, positive
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -313,7 +314,7 @@ def _z_panel(ax, curves: Sequence[TransitionCurve], speed: float, comfort_limit:
     for lo, hi in ((comfort_limit, top), (-top, -comfort_limit)):  # beyond the limit: lightly shaded
         ax.axhspan(lo, hi, color=_LIMIT, alpha=0.07, lw=0, zorder=0)
     ax.set_xlim(0.0, 1.0)
-    ax.set_title(f"Lateral change of acceleration z(t) at v = {speed:.4g} m/s ({speed * 3.6:.4g} km/h)",
+    ax.set_title(f"Lateral change of acceleration z(t) at v = {speed:.4g} m/s ({ms_to_kmh(speed):.4g} km/h)",
                  fontsize=_LABEL_SIZE + 0.5)
     ax.set_xlabel("t = x / Δ", fontsize=_LABEL_SIZE)
     ax.set_ylabel("z (m/s³)", fontsize=_LABEL_SIZE)
@@ -371,13 +372,7 @@ def transition_figure(
     if comb_scale is None:
         comb_scale = 0.0 if peak == 0 else 0.2 * max(c.delta for c in curves) / peak
     else:
-        try:
-            value = float(comb_scale)
-        except (TypeError, ValueError):
-            value = math.nan
-        if isinstance(comb_scale, bool) or not (math.isfinite(value) and value >= 0):
-            raise EasementError(f"comb_scale = {comb_scale!r} must be a finite number >= 0 in m²")
-        comb_scale = value
+        comb_scale = nonnegative("comb_scale", comb_scale, "m²")
 
     n = len(curves)
     width = 6.4 * n if n > 1 else 8.0

@@ -14,8 +14,8 @@ import math
 import numpy as np
 
 from .curves import TransitionCurve
-from .checks import positive
 from .errors import EasementError
+from .validate import positive
 
 __all__ = ["polyline_abscissae", "chord_error_bound", "MAX_VERTICES"]
 
@@ -80,7 +80,7 @@ def _equidistributed(curve: TransitionCurve, tol: float, name: str) -> tuple[np.
         count = max(1, math.ceil(cumulative[-1] / math.sqrt(_AIM)))
         if count > MAX_VERTICES:
             raise EasementError(f"{name} = {tol!r} m needs more than {MAX_VERTICES} vertices on this "
-                                f"{curve.delta:g} m curve; use a larger tolerance")
+                                f"{curve.delta:g} m curve; use a larger tolerance", field=name, value=tol)
         x = np.interp(np.linspace(0.0, cumulative[-1], count + 1), cumulative, cells)
         x[0], x[-1] = lo, hi
         x = np.unique(x)
@@ -121,7 +121,7 @@ def polyline_abscissae(curve: TransitionCurve, tolerance: float, *, name: str = 
         if sum(x.size for x in done_a) + int(parts.sum()) > MAX_VERTICES:
             raise EasementError(
                 f"{name} = {tolerance!r} m needs more than {MAX_VERTICES} vertices on this "
-                f"{curve.delta:g} m curve; use a larger tolerance"
+                f"{curve.delta:g} m curve; use a larger tolerance", field=name, value=tolerance
             )
         index = np.concatenate([np.arange(k) for k in parts])
         lo, width, count = np.repeat(a, parts), np.repeat(b - a, parts), np.repeat(parts, parts)

@@ -63,6 +63,7 @@ from .errors import EasementError
 from .nurbs import SplineData
 from .kernels import bspline
 from .placement import PlacedCurve, Placement
+from .validate import fraction
 
 __all__ = ["Recognized", "recognize", "normalized_knots"]
 
@@ -187,16 +188,6 @@ class Recognized:
         return "\n".join(lines)
 
 
-def _tolerance(value) -> float:
-    try:
-        tol = float(value)
-    except (TypeError, ValueError):
-        raise EasementError(f"tolerance = {value!r} must be a number (relative to delta)") from None
-    if not (math.isfinite(tol) and 0.0 < tol < 1.0):
-        raise EasementError(f"tolerance = {value!r} must be a number in (0, 1), relative to delta")
-    return tol
-
-
 def recognize(spline: SplineData, *, tolerance: float = 1e-9) -> Recognized:
     """Decide whether ``spline`` is a nonparametric curve y(x) in some frame, and find it.
 
@@ -223,7 +214,7 @@ def recognize(spline: SplineData, *, tolerance: float = 1e-9) -> Recognized:
     """
     if not isinstance(spline, SplineData):
         raise EasementError(f"recognize() needs a SplineData, got {type(spline).__name__}")
-    tol = _tolerance(tolerance)
+    tol = fraction("tolerance", tolerance, 0.0, 1.0, "1e-9 (relative to delta)")
     source = spline.source or "spline"
 
     def parametric(reason, deviation=None, plane_z=None):

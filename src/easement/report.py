@@ -51,7 +51,8 @@ import math
 
 from .conditions import Conditions
 from .curves import TransitionCurve
-from .errors import EasementError
+from .units import ms_to_kmh
+from .validate import positive
 
 __all__ = ["summarize", "format_summary"]
 
@@ -77,12 +78,7 @@ def summarize(curve: TransitionCurve, speed: float, comfort_limit: float) -> dic
     See the module docstring for the keys.  Every number is a Python float
     (or int for ``degree``); nothing is NaN or infinite.
     """
-    try:
-        limit = float(comfort_limit)
-    except (TypeError, ValueError):
-        raise EasementError(f"comfort_limit = {comfort_limit!r} must be a number in m/s^3") from None
-    if not (math.isfinite(limit) and limit > 0):
-        raise EasementError(f"comfort_limit = {comfort_limit!r} m/s^3 must be a finite number > 0")
+    limit = positive("comfort_limit", comfort_limit, "m/s^3", unit_with_value=True)
     z_x, z = curve.max_abs_z(speed)  # validates the speed
     k_x, k = curve.max_abs_curvature()
     conditions = curve.conditions if isinstance(curve.conditions, Conditions) else None
@@ -101,7 +97,7 @@ def summarize(curve: TransitionCurve, speed: float, comfort_limit: float) -> dic
         "min_abs_radius": {"x": k_x, "radius": _radius(k), "curvature": k},
         "max_abs_z": {"x": z_x, "z": z},
         "speed": float(speed),
-        "speed_kmh": float(speed) * 3.6,
+        "speed_kmh": ms_to_kmh(float(speed)),
         "comfort_limit": limit,
         "exceeds_comfort_limit": bool(abs(z) > limit),
         "inflections": [float(x) for x in curve.inflections()],

@@ -41,6 +41,7 @@ import numpy as np
 
 from ..errors import EasementError
 from ..plot import require_matplotlib
+from ..validate import whole
 from .checks import DesignCheckReport
 from .elements import CircularArc, Transition
 from .route import Route
@@ -128,8 +129,7 @@ def element_samples(element, start_station: float, speed: float, samples: int = 
         m/s³.  At an interior knot of a transition the span after it (in x) is
         taken, and the span before it is sampled up to 1e-9 Δ short of the knot.
     """
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 2:
-        raise EasementError(f"samples = {samples!r} must be a whole number >= 2")
+    samples = whole("samples", samples, 2)
     if isinstance(element, Transition):
         curve = element.curve
         breaks = curve.breakpoints
@@ -425,8 +425,7 @@ def alignment_figure(route: Route, checks: DesignCheckReport, *, title: str = ""
     if (checks.start_station, checks.end_station) != (route.start_station, route.end_station) or \
             len(checks.elements) != len(route.horizontal.elements):
         raise EasementError("checks are not of this route (other stations or elements); run check_alignment(route, ...)")
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 2:
-        raise EasementError(f"samples = {samples!r} must be a whole number >= 2")
+    samples = whole("samples", samples, 2)
     Figure, _ = require_matplotlib()
 
     h = route.horizontal
