@@ -186,94 +186,95 @@ def test_design_spec_is_frozen():
 
 # ----------------------------------------------------------------- bad input
 BAD = [
-    # (mapping, exception type, substrings the one-line message must contain)
-    (plain_c(start={"y": 0, "angle": 90.0}), ConditionError, ["start.angle", "90", "-90"]),
-    (plain_c(end={"y": 0, "angle": -95.5}), ConditionError, ["end.angle", "-95.5"]),
-    (plain_c(delta=0), ConditionError, ["delta", "0", "> 0"]),
-    (plain_c(delta=-559.0), ConditionError, ["delta", "-559", "> 0"]),
-    (plain_c(end={"y": 0, "angle": 0, "radius": 0}), ConditionError, ["end.radius", "0", "inf"]),
-    (plain_c(end={"y": 0, "angle": 0, "radius": 497.5, "curvature": 0.002}), ConditionError,
+    # (mapping, exception type, the field it names (None: no one key), substrings the one-line message must contain)
+    (plain_c(start={"y": 0, "angle": 90.0}), ConditionError, "start.angle", ["start.angle", "90", "-90"]),
+    (plain_c(end={"y": 0, "angle": -95.5}), ConditionError, "end.angle", ["end.angle", "-95.5"]),
+    (plain_c(delta=0), ConditionError, "delta", ["delta", "0", "> 0"]),
+    (plain_c(delta=-559.0), ConditionError, "delta", ["delta", "-559", "> 0"]),
+    (plain_c(end={"y": 0, "angle": 0, "radius": 0}), ConditionError, "end.radius", ["end.radius", "0", "inf"]),
+    (plain_c(end={"y": 0, "angle": 0, "radius": 497.5, "curvature": 0.002}), ConditionError, "end.radius",
      ["radius", "497.5", "curvature", "0.002"]),
-    (plain_c(start={"y": 0, "angle": 3, "radius": "big"}), SpecError, ["start.radius", '"big"', "inf"]),
-    (plain_c(start={"y": 0, "angle": 3, "radius": "500"}), SpecError, ["start.radius", '"500"', "number"]),
-    (plain_c(start={"y": 0, "smooth": True}), ConditionError, ["smooth", "start.angle", "start.curvature"]),
-    (plain_c(start={"y": 0, "angle": 5, "curvature_rate": 1e-5}), ConditionError,
+    (plain_c(start={"y": 0, "angle": 3, "radius": "big"}), SpecError, "start.radius", ["start.radius", '"big"', "inf"]),
+    (plain_c(start={"y": 0, "angle": 3, "radius": "500"}), SpecError, "start.radius", ["start.radius", '"500"', "number"]),
+    (plain_c(start={"y": 0, "smooth": True}), ConditionError, "start.smooth", ["smooth", "start.angle", "start.curvature"]),
+    (plain_c(start={"y": 0, "angle": 5, "curvature_rate": 1e-5}), ConditionError, "start.curvature_rate",
      ["curvature_rate", "1e-05", "start.curvature"]),
-    (plain_c(start={"y": 0, "radius": 300.0}), ConditionError, ["start.curvature", "0.00333333", "start.angle"]),
+    (plain_c(start={"y": 0, "radius": 300.0}), ConditionError, "start.curvature", ["start.curvature", "0.00333333", "start.angle"]),
     (plain_c(start={"y": 0, "angle": 5, "radius": 300.0, "smooth": True, "curvature_rate": 1e-5}),
-     ConditionError, ["smooth", "curvature_rate", "1e-05"]),
-    (plain_c(degree=4), DegreeError, ["degree = 4", "use degree = 5"]),
-    (plain_c(degree=7), DegreeError, ["degree = 7", "use degree = 5"]),
-    (plain_c(degree=0), DegreeError, ["degree = 0", ">= 1"]),
-    (plain_c(form="bspline", degree=3, interior_knots=[0.5]), DegreeError, ["degree = 3", "1 interior knots"]),
-    (plain_c(form="bspline", interior_knots=[0.1, 0.2, 0.3, 0.4, 0.5]), DegreeError, ["5 interior knots"]),
-    (plain_c(form="bspline", interior_knots=[0.0, 0.5]), KnotError, ["interior_knots", "0.0", "(0, 1)"]),
-    (plain_c(form="bspline", interior_knots=[0.5, 1.5]), KnotError, ["interior_knots", "1.5", "(0, 1)"]),
-    (plain_c(form="bspline", interior_knots=[0.7, 0.3]), KnotError, ["interior_knots", "0.7, 0.3", "increasing"]),
-    (plain_c(form="bspline", interior_knots=[0.4, 0.4]), KnotError, ["interior_knots", "0.4, 0.4", "increasing"]),
-    (plain_c(interior_knots=[0.5]), KnotError, ["interior_knots", "bspline"]),
-    (plain_c(form="bspline", interior_knots=0.5), SpecError, ["interior_knots", "0.5", "list"]),
-    (plain_c(form="bspline", interior_knots=["0.5"]), SpecError, ["interior_knots", '"0.5"', "list of numbers"]),
-    (plain_c(raduis=4), SpecError, ["unknown key 'raduis' at top level; 'radius' belongs in [start] or [end]"]),
-    (plain_c(qqq=4), SpecError, ["unknown key 'qqq' at top level; valid keys: form, delta, case"]),
-    (plain_c(fomr="bezier"), SpecError, ["unknown key 'fomr' at top level", "did you mean 'form'?"]),
-    (plain_c(speedkmh=100), SpecError, ["unknown key 'speedkmh'", "did you mean 'speed_kmh'?"]),
-    (plain_c(start={"y": 0, "angle": 5, "raduis": 300}), SpecError,
+     ConditionError, "start.curvature_rate", ["smooth", "curvature_rate", "1e-05"]),
+    (plain_c(degree=4), DegreeError, "degree", ["degree = 4", "use degree = 5"]),
+    (plain_c(degree=7), DegreeError, "degree", ["degree = 7", "use degree = 5"]),
+    (plain_c(degree=0), DegreeError, "degree", ["degree = 0", ">= 1"]),
+    (plain_c(form="bspline", degree=3, interior_knots=[0.5]), DegreeError, "degree", ["degree = 3", "1 interior knots"]),
+    (plain_c(form="bspline", interior_knots=[0.1, 0.2, 0.3, 0.4, 0.5]), DegreeError, "interior_knots", ["5 interior knots"]),
+    (plain_c(form="bspline", interior_knots=[0.0, 0.5]), KnotError, "interior_knots", ["interior_knots", "0.0", "(0, 1)"]),
+    (plain_c(form="bspline", interior_knots=[0.5, 1.5]), KnotError, "interior_knots", ["interior_knots", "1.5", "(0, 1)"]),
+    (plain_c(form="bspline", interior_knots=[0.7, 0.3]), KnotError, "interior_knots", ["interior_knots", "0.7, 0.3", "increasing"]),
+    (plain_c(form="bspline", interior_knots=[0.4, 0.4]), KnotError, "interior_knots", ["interior_knots", "0.4, 0.4", "increasing"]),
+    (plain_c(interior_knots=[0.5]), KnotError, "interior_knots", ["interior_knots", "bspline"]),
+    (plain_c(form="bspline", interior_knots=0.5), SpecError, "interior_knots", ["interior_knots", "0.5", "list"]),
+    (plain_c(form="bspline", interior_knots=["0.5"]), SpecError, "interior_knots", ["interior_knots", '"0.5"', "list of numbers"]),
+    (plain_c(raduis=4), SpecError, "raduis", ["unknown key 'raduis' at top level; 'radius' belongs in [start] or [end]"]),
+    (plain_c(qqq=4), SpecError, "qqq", ["unknown key 'qqq' at top level; valid keys: form, delta, case"]),
+    (plain_c(fomr="bezier"), SpecError, "fomr", ["unknown key 'fomr' at top level", "did you mean 'form'?"]),
+    (plain_c(speedkmh=100), SpecError, "speedkmh", ["unknown key 'speedkmh'", "did you mean 'speed_kmh'?"]),
+    (plain_c(start={"y": 0, "angle": 5, "raduis": 300}), SpecError, "start.raduis",
      ["unknown key 'raduis' in [start]; did you mean 'radius'?"]),
-    (plain_c(end={"y": 0, "angel": 0}), SpecError, ["unknown key 'angel' in [end]; did you mean 'angle'?"]),
-    (plain_c(end={"y": 0, "zzzz": 0}), SpecError, ["unknown key 'zzzz' in [end]", "valid keys: y, angle, radius"]),
-    (plain_c(delta="559"), SpecError, ["delta", '"559"', "string", "number"]),
-    (plain_c(delta=True), SpecError, ["delta", "true", "boolean"]),
-    (plain_c(start={"y": True, "angle": 5}), SpecError, ["start.y", "true", "boolean"]),
-    (plain_c(start={"y": 0, "angle": [5]}), SpecError, ["start.angle", "[5]", "list"]),
-    (plain_c(start={"y": 0, "angle": 5, "radius": 300, "smooth": "yes"}), SpecError,
+    (plain_c(end={"y": 0, "angel": 0}), SpecError, "end.angel", ["unknown key 'angel' in [end]; did you mean 'angle'?"]),
+    (plain_c(end={"y": 0, "zzzz": 0}), SpecError, "end.zzzz", ["unknown key 'zzzz' in [end]", "valid keys: y, angle, radius"]),
+    (plain_c(delta="559"), SpecError, "delta", ["delta", '"559"', "string", "number"]),
+    (plain_c(delta=True), SpecError, "delta", ["delta", "true", "boolean"]),
+    (plain_c(start={"y": True, "angle": 5}), SpecError, "start.y", ["start.y", "true", "boolean"]),
+    (plain_c(start={"y": 0, "angle": [5]}), SpecError, "start.angle", ["start.angle", "[5]", "list"]),
+    (plain_c(start={"y": 0, "angle": 5, "radius": 300, "smooth": "yes"}), SpecError, "start.smooth",
      ["start.smooth", '"yes"', "true or false"]),
-    (plain_c(start={"y": 0, "angle": 5, "radius": 300, "smooth": 1}), SpecError, ["start.smooth = 1 is an integer", "true or false"]),
-    (plain_c(start=5), SpecError, ["start", "5", "table"]),
-    (plain_c(degree=5.0), SpecError, ["degree", "5.0", "whole number"]),
-    (plain_c(degree=True), SpecError, ["degree", "true", "whole number"]),
-    (plain_c(degree="5"), SpecError, ["degree", '"5"', "whole number"]),
-    (plain_c(form="bezeir"), SpecError, ["form", '"bezeir"', "'bezier', 'bspline'", "did you mean 'bezier'?"]),
-    (plain_c(form="nurbs"), SpecError, ["form", '"nurbs"', "'bezier', 'bspline'"]),
-    (plain_c(form=3), SpecError, ["form", "3", "'bezier', 'bspline'"]),
-    (with_(CASE_C, case="f"), ConditionError, ["case", "'f'", "a, b, c, d, e"]),
-    (with_(CASE_C, case=3), SpecError, ["case", "3", '"a" to "e"']),
-    (with_(CASE_C, start={"angle": THETA0}), ConditionError, ["case c", "start.curvature"]),
-    (with_(CASE_C, end={"y": 0.0, "angle": 0.0, "radius": 497.5, "smooth": True}), ConditionError,
+    (plain_c(start={"y": 0, "angle": 5, "radius": 300, "smooth": 1}), SpecError, "start.smooth", ["start.smooth = 1 is an integer", "true or false"]),
+    (plain_c(start=5), SpecError, "start", ["start", "5", "table"]),
+    (plain_c(degree=5.0), SpecError, "degree", ["degree", "5.0", "whole number"]),
+    (plain_c(degree=True), SpecError, "degree", ["degree", "true", "whole number"]),
+    (plain_c(degree="5"), SpecError, "degree", ["degree", '"5"', "whole number"]),
+    (plain_c(form="bezeir"), SpecError, "form", ["form", '"bezeir"', "'bezier', 'bspline'", "did you mean 'bezier'?"]),
+    (plain_c(form="nurbs"), SpecError, "form", ["form", '"nurbs"', "'bezier', 'bspline'"]),
+    (plain_c(form=3), SpecError, "form", ["form", "3", "'bezier', 'bspline'"]),
+    (with_(CASE_C, case="f"), ConditionError, "case", ["case", "'f'", "a, b, c, d, e"]),
+    (with_(CASE_C, case=3), SpecError, "case", ["case", "3", '"a" to "e"']),
+    (with_(CASE_C, start={"angle": THETA0}), ConditionError, "start.curvature", ["case c", "start.curvature"]),
+    (with_(CASE_C, end={"y": 0.0, "angle": 0.0, "radius": 497.5, "smooth": True}), ConditionError, "end.curvature_rate",
      ["case c", "end.curvature_rate", "free"]),
     ({"delta": 150.0, "case": "d", "start": {"angle": 9.0}, "end": {"radius": 350.0, "angle": 2.0}},
-     ConditionError, ["case d", "end.angle", "2"]),
+     ConditionError, "end.angle", ["case d", "end.angle", "2"]),
     ({"delta": 150.0, "case": "d", "start": {"angle": 9.0}, "end": {"radius": 350.0, "smooth": False}},
-     SpecError, ["case d", "end.smooth", "false"]),
+     SpecError, "end.smooth", ["case d", "end.smooth", "false"]),
     ({"delta": 150.0, "case": "a", "start": {"angle": 9.0, "radius": 500.0}, "end": {"radius": 350.0}},
-     ConditionError, ["case a", "start.curvature", "0.002"]),
-    (plain_c(speed=30.0, speed_kmh=108.0), SpecError, ["speed = 30.0", "speed_kmh = 108.0", "one of them"]),
-    (plain_c(speed=0), SpecError, ["speed", "0", "> 0"]),
-    (plain_c(speed_kmh=-120), SpecError, ["speed_kmh", "-120", "> 0"]),
-    (plain_c(speed="fast"), SpecError, ["speed", '"fast"', "number"]),
-    (plain_c(comfort_limit=0.0), SpecError, ["comfort_limit", "0.0", "> 0"]),
-    (plain_c(comfort_limit=False), SpecError, ["comfort_limit", "false", "boolean"]),
-    (with_(CASE_C, delta=None), SpecError, ["missing key 'delta'"]),
-    ({"delta": 10.0}, ConditionError, ["no conditions"]),
-    ({"delta": 10.0, "start": {"angle": 3.0}, "end": {"angle": 1.0}}, ConditionError, ["no position", "start.y"]),
+     ConditionError, "start.curvature", ["case a", "start.curvature", "0.002"]),
+    (plain_c(speed=30.0, speed_kmh=108.0), SpecError, "speed", ["speed = 30.0", "speed_kmh = 108.0", "one of them"]),
+    (plain_c(speed=0), SpecError, "speed", ["speed", "0", "> 0"]),
+    (plain_c(speed_kmh=-120), SpecError, "speed_kmh", ["speed_kmh", "-120", "> 0"]),
+    (plain_c(speed="fast"), SpecError, "speed", ["speed", '"fast"', "number"]),
+    (plain_c(comfort_limit=0.0), SpecError, "comfort_limit", ["comfort_limit", "0.0", "> 0"]),
+    (plain_c(comfort_limit=False), SpecError, "comfort_limit", ["comfort_limit", "false", "boolean"]),
+    (with_(CASE_C, delta=None), SpecError, "delta", ["missing key 'delta'"]),
+    ({"delta": 10.0}, ConditionError, "start.y", ["no conditions"]),
+    ({"delta": 10.0, "start": {"angle": 3.0}, "end": {"angle": 1.0}}, ConditionError, "start.y", ["no position", "start.y"]),
     # TOML and JSON both allow nan and inf; the core refuses them where a finite number is needed.
-    (plain_c(delta=math.nan), ConditionError, ["delta", "nan", "finite"]),
-    (plain_c(delta=math.inf), ConditionError, ["delta", "inf", "finite"]),
-    (plain_c(start={"y": math.nan, "angle": 5}), ConditionError, ["start.y", "nan", "finite"]),
-    (plain_c(start={"y": 0, "angle": -math.inf}), ConditionError, ["start.angle", "-inf", "finite"]),
-    (plain_c(start={"y": 0, "angle": 5, "radius": math.nan}), ConditionError, ["start.radius", "nan"]),
-    (plain_c(start={"y": 0, "angle": 5, "curvature": math.inf}), ConditionError, ["start.curvature", "inf", "finite"]),
-    (plain_c(speed=math.inf), SpecError, ["speed", "inf", "finite"]),
-    (plain_c(comfort_limit=math.nan), SpecError, ["comfort_limit", "nan", "finite"]),
-    (plain_c(form="bspline", interior_knots=[0.3, math.nan]), KnotError, ["interior_knots", "nan", "finite"]),
-    ([1, 2], SpecError, ["table", "list"]),
+    (plain_c(delta=math.nan), ConditionError, "delta", ["delta", "nan", "finite"]),
+    (plain_c(delta=math.inf), ConditionError, "delta", ["delta", "inf", "finite"]),
+    (plain_c(start={"y": math.nan, "angle": 5}), ConditionError, "start.y", ["start.y", "nan", "finite"]),
+    (plain_c(start={"y": 0, "angle": -math.inf}), ConditionError, "start.angle", ["start.angle", "-inf", "finite"]),
+    (plain_c(start={"y": 0, "angle": 5, "radius": math.nan}), ConditionError, "start.radius", ["start.radius", "nan"]),
+    (plain_c(start={"y": 0, "angle": 5, "curvature": math.inf}), ConditionError, "start.curvature", ["start.curvature", "inf", "finite"]),
+    (plain_c(speed=math.inf), SpecError, "speed", ["speed", "inf", "finite"]),
+    (plain_c(comfort_limit=math.nan), SpecError, "comfort_limit", ["comfort_limit", "nan", "finite"]),
+    (plain_c(form="bspline", interior_knots=[0.3, math.nan]), KnotError, "interior_knots", ["interior_knots", "nan", "finite"]),
+    ([1, 2], SpecError, None, ["table", "list"]),
 ]
 
 
-@pytest.mark.parametrize("mapping, kind, words", BAD, ids=[f"bad{i}" for i in range(len(BAD))])
-def test_bad_input(mapping, kind, words):
+@pytest.mark.parametrize("mapping, kind, field, words", BAD, ids=[f"bad{i}" for i in range(len(BAD))])
+def test_bad_input(mapping, kind, field, words):
     with pytest.raises(kind) as info:
         parse_spec(mapping, source="my.toml")
+    assert info.value.field == field
     message = str(info.value)
     assert "\n" not in message
     assert message.startswith("my.toml: ")
@@ -433,25 +434,26 @@ def test_place_round_trip(place):
 
 
 BAD_PLACE = [
-    (with_(CASE_C, place={"easting": "431250"}), ["place.easting", '"431250"', "string", "number in m"]),
-    (with_(CASE_C, place={"northing": True}), ["place.northing = true", "boolean"]),
-    (with_(CASE_C, place={"bearing": math.nan}), ["place.bearing = nan", "finite"]),
-    (with_(CASE_C, place={"easting": math.inf}), ["place.easting = inf", "finite"]),
-    (with_(CASE_C, place={"bearing": [1]}), ["place.bearing = [1]", "list"]),
-    (with_(CASE_C, place={"baring": 5}), ["unknown key 'baring' in [place]; did you mean 'bearing'?"]),
-    (with_(CASE_C, place={"x": 5}), ["unknown key 'x' in [place]", "valid keys: easting, northing, bearing"]),
-    (with_(CASE_C, place=5), ["place = 5", "table [place]"]),
-    (with_(CASE_C, easting=5), ["unknown key 'easting' at top level; 'easting' belongs in [place]"]),
-    (with_(CASE_C, bearing=5), ["unknown key 'bearing' at top level; 'bearing' belongs in [place]"]),
-    (with_(CASE_C, northin=5), ["unknown key 'northin' at top level; 'northing' belongs in [place]"]),
-    (with_(CASE_C, plac={}), ["unknown key 'plac' at top level; did you mean 'place'?"]),
+    (with_(CASE_C, place={"easting": "431250"}), "place.easting", ["place.easting", '"431250"', "string", "number in m"]),
+    (with_(CASE_C, place={"northing": True}), "place.northing", ["place.northing = true", "boolean"]),
+    (with_(CASE_C, place={"bearing": math.nan}), "place.bearing", ["place.bearing = nan", "finite"]),
+    (with_(CASE_C, place={"easting": math.inf}), "place.easting", ["place.easting = inf", "finite"]),
+    (with_(CASE_C, place={"bearing": [1]}), "place.bearing", ["place.bearing = [1]", "list"]),
+    (with_(CASE_C, place={"baring": 5}), "place.baring", ["unknown key 'baring' in [place]; did you mean 'bearing'?"]),
+    (with_(CASE_C, place={"x": 5}), "place.x", ["unknown key 'x' in [place]", "valid keys: easting, northing, bearing"]),
+    (with_(CASE_C, place=5), "place", ["place = 5", "table [place]"]),
+    (with_(CASE_C, easting=5), "easting", ["unknown key 'easting' at top level; 'easting' belongs in [place]"]),
+    (with_(CASE_C, bearing=5), "bearing", ["unknown key 'bearing' at top level; 'bearing' belongs in [place]"]),
+    (with_(CASE_C, northin=5), "northin", ["unknown key 'northin' at top level; 'northing' belongs in [place]"]),
+    (with_(CASE_C, plac={}), "plac", ["unknown key 'plac' at top level; did you mean 'place'?"]),
 ]
 
 
-@pytest.mark.parametrize("mapping, words", BAD_PLACE, ids=[f"place{i}" for i in range(len(BAD_PLACE))])
-def test_bad_place(mapping, words):
+@pytest.mark.parametrize("mapping, field, words", BAD_PLACE, ids=[f"place{i}" for i in range(len(BAD_PLACE))])
+def test_bad_place(mapping, field, words):
     with pytest.raises(SpecError) as info:
         parse_spec(mapping, source="my.toml")
+    assert info.value.field == field
     message = str(info.value)
     assert message.startswith("my.toml: ") and "\n" not in message
     for word in words:
@@ -474,8 +476,9 @@ def test_a_design_spec_is_named_as_one_by_the_alignment_reader():
 
 @pytest.mark.parametrize("value, shown", [(1e-300, "1e-300"), (1e10, "1e+10"), (-1e12, "-1e+12")])
 def test_numbers_outside_the_limits_are_refused_naming_the_key(value, shown):
-    with pytest.raises(SpecError, match=rf"spec: start\.y = {re.escape(shown)} is outside easement's range"):
+    with pytest.raises(SpecError, match=rf"spec: start\.y = {re.escape(shown)} is outside easement's range") as info:
         parse_spec({"delta": 100.0, "start": {"y": value, "angle": 0}, "end": {"y": 1}})
+    assert (info.value.field, info.value.value) == ("start.y", value)
 
 
 @pytest.mark.parametrize("text, syntax", [("a = " + "[" * 3000 + "]" * 3000, "toml"),

@@ -48,9 +48,12 @@ def tat(**extra):
             "entry": {"length": 100.0}} | extra
 
 
-def error_of(mapping, source="a.toml") -> str:
+def error_of(mapping, source="a.toml", field=...) -> str:
+    """The one-line message of the error ``mapping`` gives, after checking its ``field`` (if one is given)."""
     with pytest.raises(EasementError) as error:
         parse_alignment_spec(mapping, source).route()
+    if field is not ...:
+        assert error.value.field == field, str(error.value)
     message = str(error.value)
     assert "\n" not in message and message.startswith(f"{source}: ")
     return message
@@ -126,79 +129,91 @@ def test_arc_general_and_profile_keys():
 
 
 # ------------------------------------------------------------------ errors
-@pytest.mark.parametrize("changes, message", [
-    ({"nmae": "x"}, "unknown key 'nmae' at top level; did you mean 'name'?"),
-    ({"speed_kmh": None}, "missing key 'speed_kmh' (the design speed in km/h; or speed in m/s)"),
-    ({"speed": 20.0}, "both speed = 20.0 (m/s) and speed_kmh = 100 (km/h) are given; give one of them"),
-    ({"speed_kmh": "100"}, 'speed_kmh = "100" is a string; give a number in km/h'),
-    ({"speed_kmh": -5}, "speed_kmh = -5 must be a finite number > 0 in km/h"),
-    ({"e_max": None}, "missing key 'e_max' (the largest superelevation, a fraction such as 0.07"),
-    ({"f_max": None}, "missing key 'f_max'"),
-    ({"e_max": 7}, "e_max = 7 must be a fraction in (-1, 1), e.g. 0.07 for 7 %"),
-    ({"f_max": True}, "f_max = True is not a number; give a fraction"),
-    ({"comfort_limit": 0}, "comfort_limit = 0 must be a finite number > 0 in m/s^3"),
-    ({"name": ""}, 'name = "" must be a non-empty string'),
-    ({"start_station": "1+23"}, 'start_station = "1+23" is not a station; write a number of metres or "km+mmm.mmm"'),
-    ({"start_station": True}, "start_station = true is a boolean; give a station"),
-    ({"start": None}, "missing table [start] (the start point: easting and northing in m)"),
-    ({"start": {"easting": 0.0}}, "missing key 'northing' in [start] (m)"),
-    ({"end": {"easting": 0.0, "northing": 1.0, "elevation": 3.0}}, ("unknown key 'elevation' in [end]; elevations "
-                                                                    "come from the [profile]")),
-    ({"end": {"easting": 0.0, "northing": 1.0, "z": 3.0}}, "unknown key 'z' in [end]; valid keys: easting, northing"),
-    ({"end": [1, 2]}, "end = [1, 2] is a list; give a table of easting and northing (m)"),
-    ({"start": {"easting": math.inf, "northing": 0.0}}, "start.easting = inf must be a finite number in m"),
-    ({"pi": {"easting": 1}}, "pi = a table is a table; give [[pi]] tables (a list of PIs)"),
-    ({"pi": [5]}, "pi[0] = 5 is an integer; give a table of PI keys"),
+@pytest.mark.parametrize("changes, field, message", [
+    ({"nmae": "x"}, "nmae", "unknown key 'nmae' at top level; did you mean 'name'?"),
+    ({"speed_kmh": None}, "speed_kmh", "missing key 'speed_kmh' (the design speed in km/h; or speed in m/s)"),
+    ({"speed": 20.0}, "speed", "both speed = 20.0 (m/s) and speed_kmh = 100 (km/h) are given; give one of them"),
+    ({"speed_kmh": "100"}, "speed_kmh", 'speed_kmh = "100" is a string; give a number in km/h'),
+    ({"speed_kmh": -5}, "speed_kmh", "speed_kmh = -5 must be a finite number > 0 in km/h"),
+    ({"e_max": None}, "e_max", "missing key 'e_max' (the largest superelevation, a fraction such as 0.07"),
+    ({"f_max": None}, "f_max", "missing key 'f_max'"),
+    ({"e_max": 7}, "e_max", "e_max = 7 must be a fraction in (-1, 1), e.g. 0.07 for 7 %"),
+    ({"f_max": True}, "f_max", "f_max = True is not a number; give a fraction"),
+    ({"comfort_limit": 0}, "comfort_limit", "comfort_limit = 0 must be a finite number > 0 in m/s^3"),
+    ({"name": ""}, "name", 'name = "" must be a non-empty string'),
+    ({"start_station": "1+23"}, "start_station",
+     'start_station = "1+23" is not a station; write a number of metres or "km+mmm.mmm"'),
+    ({"start_station": True}, "start_station", "start_station = true is a boolean; give a station"),
+    ({"start": None}, "start", "missing table [start] (the start point: easting and northing in m)"),
+    ({"start": {"easting": 0.0}}, "start.northing", "missing key 'northing' in [start] (m)"),
+    ({"end": {"easting": 0.0, "northing": 1.0, "elevation": 3.0}}, "end.elevation",
+     ("unknown key 'elevation' in [end]; elevations "
+      "come from the [profile]")),
+    ({"end": {"easting": 0.0, "northing": 1.0, "z": 3.0}}, "end.z",
+     "unknown key 'z' in [end]; valid keys: easting, northing"),
+    ({"end": [1, 2]}, "end", "end = [1, 2] is a list; give a table of easting and northing (m)"),
+    ({"start": {"easting": math.inf, "northing": 0.0}}, "start.easting",
+     "start.easting = inf must be a finite number in m"),
+    ({"pi": {"easting": 1}}, "pi", "pi = a table is a table; give [[pi]] tables (a list of PIs)"),
+    ({"pi": [5]}, "pi[0]", "pi[0] = 5 is an integer; give a table of PI keys"),
 ])
-def test_top_level_errors(changes, message):
-    assert message in error_of(spec_with(**changes))
+def test_top_level_errors(changes, field, message):
+    assert message in error_of(spec_with(**changes), field=field)
 
 
-@pytest.mark.parametrize("pi, message", [
-    (tat(raduis=5), "unknown key 'raduis' in pi[0]; did you mean 'radius'?"),
-    (tat(type="transition-arc-transtion"), ('pi[0].type = "transition-arc-transtion" is not known; valid: "arc", '
-                                           '"transition-arc-transition", "transition"; did you mean '
-                                           '"transition-arc-transition"?')),
-    ({"easting": 1.0, "northing": 2.0}, "missing key 'type' in pi[0] (one of \"arc\""),
-    ({"northing": 2.0, "type": "arc"}, "missing key 'easting' in pi[0] (m)"),
-    (tat(radius=None) | {"radius": -600.0}, "pi[0].radius = -600.0 must be a finite number > 0 in m"),
-    ({"easting": 800.0, "northing": 0.0, "type": "arc"}, "missing key 'radius' in pi[0] (the arc's radius in m, > 0)"),
-    (tat(min_radius=100.0), ('pi[0].min_radius is not used by type = "transition-arc-transition" (it belongs to '
-                            'type = "transition"); a "transition-arc-transition" PI takes radius, entry, exit')),
-    ({"easting": 800.0, "northing": 0.0, "type": "arc", "radius": 300.0, "entry": {"length": 50.0}},
+@pytest.mark.parametrize("pi, field, message", [
+    (tat(raduis=5), "pi[0].raduis", "unknown key 'raduis' in pi[0]; did you mean 'radius'?"),
+    (tat(type="transition-arc-transtion"), "pi[0].type",
+     ('pi[0].type = "transition-arc-transtion" is not known; valid: "arc", '
+      '"transition-arc-transition", "transition"; did you mean '
+      '"transition-arc-transition"?')),
+    ({"easting": 1.0, "northing": 2.0}, "pi[0].type", "missing key 'type' in pi[0] (one of \"arc\""),
+    ({"northing": 2.0, "type": "arc"}, "pi[0].easting", "missing key 'easting' in pi[0] (m)"),
+    (tat(radius=None) | {"radius": -600.0}, "pi[0].radius", "pi[0].radius = -600.0 must be a finite number > 0 in m"),
+    ({"easting": 800.0, "northing": 0.0, "type": "arc"}, "pi[0].radius",
+     "missing key 'radius' in pi[0] (the arc's radius in m, > 0)"),
+    (tat(min_radius=100.0), "pi[0].min_radius",
+     ('pi[0].min_radius is not used by type = "transition-arc-transition" (it belongs to '
+      'type = "transition"); a "transition-arc-transition" PI takes radius, entry, exit')),
+    ({"easting": 800.0, "northing": 0.0, "type": "arc", "radius": 300.0, "entry": {"length": 50.0}}, "pi[0].entry",
      'pi[0].entry is not used by type = "arc" (it belongs to type = "transition-arc-transition")'),
-    ({"easting": 800.0, "northing": 0.0, "type": "transition-arc-transition", "radius": 600.0},
+    ({"easting": 800.0, "northing": 0.0, "type": "transition-arc-transition", "radius": 600.0}, "pi[0].entry",
      "missing key 'entry' in pi[0] (a table [pi.entry] with the transition's length)"),
-    (tat(entry={"length": 100.0, "cas": "d"}), "unknown key 'cas' in pi[0].entry; did you mean 'case'?"),
-    (tat(entry={"case": "d"}), "missing key 'length' in pi[0].entry (the transition's length in m, > 0)"),
-    (tat(entry={"length": 100.0, "case": "b"}), 'pi[0].entry.case = "b" is not known; valid: "a", "d"'),
-    (tat(exit={"length": 100.0, "length_kind": "chord"}), ('pi[0].exit.length_kind = "chord" is not known; valid: '
-                                                          '"delta", "arc"')),
-    (tat(entry={"length": 100.0, "form": "bezeir"}), 'did you mean "bezier"?'),
-    (tat(entry={"length": 100.0, "shape": "1/2"}), 'pi[0].entry.shape = "1/2" is a string; give a number'),
-    (tat(exit=3.0), "pi[0].exit = 3.0 is a float; give a table of transition keys"),
-    ({"easting": 800.0, "northing": 0.0, "type": "transition", "t1": 100.0},
+    (tat(entry={"length": 100.0, "cas": "d"}), "pi[0].entry.cas",
+     "unknown key 'cas' in pi[0].entry; did you mean 'case'?"),
+    (tat(entry={"case": "d"}), "pi[0].entry.length",
+     "missing key 'length' in pi[0].entry (the transition's length in m, > 0)"),
+    (tat(entry={"length": 100.0, "case": "b"}), "pi[0].entry.case",
+     'pi[0].entry.case = "b" is not known; valid: "a", "d"'),
+    (tat(exit={"length": 100.0, "length_kind": "chord"}), "pi[0].exit.length_kind",
+     ('pi[0].exit.length_kind = "chord" is not known; valid: '
+      '"delta", "arc"')),
+    (tat(entry={"length": 100.0, "form": "bezeir"}), "pi[0].entry.form", 'did you mean "bezier"?'),
+    (tat(entry={"length": 100.0, "shape": "1/2"}), "pi[0].entry.shape",
+     'pi[0].entry.shape = "1/2" is a string; give a number'),
+    (tat(exit=3.0), "pi[0].exit", "pi[0].exit = 3.0 is a float; give a table of transition keys"),
+    ({"easting": 800.0, "northing": 0.0, "type": "transition", "t1": 100.0}, "pi[0].t2",
      'pi[0]: a "transition" PI needs t1 and t2 (tangent lengths from the PI, m) or min_radius (m) alone; got t1'),
     ({"easting": 800.0, "northing": 0.0, "type": "transition", "t1": 100.0, "t2": 90.0, "min_radius": 500.0},
-     "alone; got t1, t2, min_radius"),
-    ({"easting": 800.0, "northing": 0.0, "type": "transition", "min_radius": 0},
+     "pi[0].min_radius", "alone; got t1, t2, min_radius"),
+    ({"easting": 800.0, "northing": 0.0, "type": "transition", "min_radius": 0}, "pi[0].min_radius",
      "pi[0].min_radius = 0 must be a finite number > 0 in m"),
 ])
-def test_pi_errors(pi, message):
-    assert message in error_of(spec_with(pi=[pi]))
+def test_pi_errors(pi, field, message):
+    assert message in error_of(spec_with(pi=[pi]), field=field)
 
 
 def test_layout_errors_name_the_pi():
-    message = error_of(spec_with(pi=[tat(radius=5000.0)]))
+    message = error_of(spec_with(pi=[tat(radius=5000.0)]), field="pi[0].radius")
     assert message.startswith("a.toml: pi[0] (E 800.000 m, N 0.000 m): ")
     with pytest.raises(LayoutError):
         parse_alignment_spec(spec_with(pi=[tat(radius=5000.0)]), "a.toml").route()
     # shape C out of its monotone range: the range is in the message
-    message = error_of(spec_with(pi=[tat(entry={"length": 100.0, "shape": 0.9})]))
+    message = error_of(spec_with(pi=[tat(entry={"length": 100.0, "shape": 0.9})]), field="pi[0].entry.shape")
     assert "pi[0] (E 800.000 m, N 0.000 m) entry transition: shape C = 0.9 is outside the range" in message
     assert "C in [1/3, 0.666667] for case a bezier" in message
     # coincident PIs
-    message = error_of(spec_with(pi=[tat(), tat()]))
+    message = error_of(spec_with(pi=[tat(), tat()]), field="pi[0]")
     assert "pi[0] (E 800.000 m, N 0.000 m) and pi[1] (E 800.000 m, N 0.000 m) coincide" in message
 
 
@@ -212,38 +227,49 @@ def profile_with(index, **entry):
     return {"vpi": vpis}
 
 
-@pytest.mark.parametrize("profile, message", [
-    ([1, 2], "profile = [1, 2] is a list; give a table of [[profile.vpi]] entries"),
-    ({"vpis": []}, "unknown key 'vpis' in [profile]; did you mean 'vpi'?"),
-    ({}, "missing key 'vpi' in [profile] (at least two [[profile.vpi]] tables)"),
-    ({"vpi": [{"station": 0.0, "elevation": 1.0}]}, "profile.vpi is 1 VPI; give at least two [[profile.vpi]] tables"),
-    (profile_with(1, elevaton=3.0), "unknown key 'elevaton' in profile.vpi[1]; did you mean 'elevation'?"),
-    (profile_with(1, station=None), "missing key 'station' in profile.vpi[1]"),
-    (profile_with(1, station="5+00"), 'profile.vpi[1].station = "5+00" is not a station'),
-    (profile_with(2, elevation="high"), 'profile.vpi[2].elevation = "high" is a string; give a number in m'),
-    (profile_with(0, curve="parabola", length=100.0), ('profile.vpi[0].curve = "parabola": the first VPI is the start '
-                                                      "of the profile and cannot have a vertical curve")),
-    (profile_with(2, curve="parabola", length=100.0), "the last VPI is the end of the profile"),
-    (profile_with(1, curve="parabolic", length=100.0), ('profile.vpi[1].curve = "parabolic" is not known; valid: '
-                                                       '"parabola", "polynomial"; did you mean "parabola"?')),
-    (profile_with(1, length=100.0), ('profile.vpi[1].length is given without a curve; add curve = "parabola" or '
-                                    '"polynomial"')),
-    (profile_with(1, curve="parabola"), "missing key 'length' in profile.vpi[1]"),
-    (profile_with(1, curve="parabola", length=100.0, smooth=True), ('profile.vpi[1].smooth is not used by curve = '
-                                                                   '"parabola"; a parabola takes length')),
-    (profile_with(1, curve="polynomial", length=100.0, smooth="yes"), ('profile.vpi[1].smooth = "yes" is a string; '
-                                                                      "give true (G3) or false (G2)")),
-    (profile_with(1, curve="polynomial", length=100.0, interior_knots=0.5),
+@pytest.mark.parametrize("profile, field, message", [
+    ([1, 2], "profile", "profile = [1, 2] is a list; give a table of [[profile.vpi]] entries"),
+    ({"vpis": []}, "profile.vpis", "unknown key 'vpis' in [profile]; did you mean 'vpi'?"),
+    ({}, "profile.vpi", "missing key 'vpi' in [profile] (at least two [[profile.vpi]] tables)"),
+    ({"vpi": [{"station": 0.0, "elevation": 1.0}]}, "profile.vpi",
+     "profile.vpi is 1 VPI; give at least two [[profile.vpi]] tables"),
+    (profile_with(1, elevaton=3.0), "profile.vpi[1].elevaton",
+     "unknown key 'elevaton' in profile.vpi[1]; did you mean 'elevation'?"),
+    (profile_with(1, station=None), "profile.vpi[1].station", "missing key 'station' in profile.vpi[1]"),
+    (profile_with(1, station="5+00"), "profile.vpi[1].station", 'profile.vpi[1].station = "5+00" is not a station'),
+    (profile_with(2, elevation="high"), "profile.vpi[2].elevation",
+     'profile.vpi[2].elevation = "high" is a string; give a number in m'),
+    (profile_with(0, curve="parabola", length=100.0), "profile.vpi[0].curve",
+     ('profile.vpi[0].curve = "parabola": the first VPI is the start '
+      "of the profile and cannot have a vertical curve")),
+    (profile_with(2, curve="parabola", length=100.0), "profile.vpi[2].curve", "the last VPI is the end of the profile"),
+    (profile_with(1, curve="parabolic", length=100.0), "profile.vpi[1].curve",
+     ('profile.vpi[1].curve = "parabolic" is not known; valid: '
+      '"parabola", "polynomial"; did you mean "parabola"?')),
+    (profile_with(1, length=100.0), "profile.vpi[1].length",
+     ('profile.vpi[1].length is given without a curve; add curve = "parabola" or '
+      '"polynomial"')),
+    (profile_with(1, curve="parabola"), "profile.vpi[1].length", "missing key 'length' in profile.vpi[1]"),
+    (profile_with(1, curve="parabola", length=100.0, smooth=True), "profile.vpi[1].smooth",
+     ('profile.vpi[1].smooth is not used by curve = '
+      '"parabola"; a parabola takes length')),
+    (profile_with(1, curve="polynomial", length=100.0, smooth="yes"), "profile.vpi[1].smooth",
+     ('profile.vpi[1].smooth = "yes" is a string; '
+      "give true (G3) or false (G2)")),
+    (profile_with(1, curve="polynomial", length=100.0, interior_knots=0.5), "profile.vpi[1].interior_knots",
      "profile.vpi[1].interior_knots = 0.5 must be a list of numbers strictly inside (0, 1)"),
-    (profile_with(1, curve="polynomial", length=100.0, before=10.0), "profile.vpi[1]: PolynomialSpec.before = 10 m"),
-    (profile_with(1, curve="parabola", length=1200.0), ("profile: VPI 1 (station 500 m): its vertical curve starts "
-                                                       "600 m before the VPI, before the start of the profile")),
-    (profile_with(2, station=300.0), "profile: VPI 2 (station 300 m) is not after VPI 1 (station 500 m)"),
-    ({"vpi": [{"station": 0.0, "elevation": 10.0}, {"station": 1000.0, "elevation": 16.0}]},
+    (profile_with(1, curve="polynomial", length=100.0, before=10.0), "profile.vpi[1].before",
+     "profile.vpi[1]: PolynomialSpec.before = 10 m"),
+    (profile_with(1, curve="parabola", length=1200.0), "profile.vpi[1].length",
+     ("profile: VPI 1 (station 500 m): its vertical curve starts "
+      "600 m before the VPI, before the start of the profile")),
+    (profile_with(2, station=300.0), "profile.vpi[2].station",
+     "profile: VPI 2 (station 300 m) is not after VPI 1 (station 500 m)"),
+    ({"vpi": [{"station": 0.0, "elevation": 10.0}, {"station": 1000.0, "elevation": 16.0}]}, "profile.vpi[1].station",
      "the profile ends at station 1+000.000, before the end of the horizontal alignment at 1+486.607"),
 ])
-def test_profile_errors(profile, message):
-    assert message in error_of(spec_with(profile=profile))
+def test_profile_errors(profile, field, message):
+    assert message in error_of(spec_with(profile=profile), field=field)
 
 
 # -------------------------------------------------------------- file errors

@@ -198,7 +198,8 @@ def _check_keys(table: Mapping, known, where: str, path: str = "") -> None:
             continue
         close = difflib.get_close_matches(str(key), known, n=1)
         hint = f"did you mean {close[0]!r}?" if close else f"valid keys: {', '.join(known)}"
-        raise SpecError(f"unknown key {str(key)!r} {where}; {hint}", field=f"{path}.{key}" if path else str(key))
+        raise SpecError(f"unknown key {str(key)!r} {where}; {hint}", field=f"{path}.{key}" if path else str(key),
+                        value=table[key])
 
 
 def _table(value, field: str, what: str) -> Mapping:

@@ -188,7 +188,8 @@ def _check_keys(table: Mapping, known, where: str, path: str = "") -> None:
             hint = f"{place[0]!r} belongs in [place]"
         else:
             hint = f"valid keys: {', '.join(known)}"
-        raise SpecError(f"unknown key {str(key)!r} {where}; {hint}", field=f"{path}.{key}" if path else str(key))
+        raise SpecError(f"unknown key {str(key)!r} {where}; {hint}", field=f"{path}.{key}" if path else str(key),
+                        value=table[key])
 
 
 def _end(table, label: str, case: str | None) -> EndCondition:
@@ -272,11 +273,13 @@ def _layout_field(error: EasementError, degree, knots) -> EasementError:
     """
     if error.field is not None:
         return error
-    if isinstance(error, KnotError):
-        return error.at("interior_knots")
-    if isinstance(error, DegreeError) and (degree is not None or knots is not None):
-        return error.at("degree" if degree is not None else "interior_knots")
-    return error
+    if isinstance(error, KnotError) or (isinstance(error, DegreeError) and degree is None and knots is not None):
+        field, value = "interior_knots", None if knots is None else list(knots)
+    elif isinstance(error, DegreeError) and degree is not None:
+        field, value = "degree", degree
+    else:
+        return error
+    return type(error)(str(error), field=field, value=value)
 
 
 def _parse(mapping) -> DesignSpec:
