@@ -279,13 +279,13 @@ def test_bad_value_is_explained_next_to_its_input_and_the_drawing_stays(page):
     assert ready(page) == "invalid"
     expect(message).to_contain_text("missing key 'radius' in pi[0]")
 
-    # A general error box for a layout that cannot be made (no single input to blame), with PI 0 outlined.
+    # A layout that cannot be made: the server names the radius (its field), so the message is next to it,
+    # with PI 0 outlined.  (A field no input holds goes to the general box: test_an_error_of_a_whole_pi_….)
     radius.fill("5000")
     assert ready(page) == "invalid"
-    expect(message).to_have_text("")
-    expect(page.locator("#alignment-error")).to_be_visible()
-    expect(page.locator("#alignment-error")).to_contain_text("pis[0]")
-    expect(page.locator("#alignment-error")).to_contain_text("use a smaller radius than 5000 m")
+    expect(message).to_contain_text("pi[0] (E ")
+    expect(message).to_contain_text("use a smaller radius than 5000 m")
+    expect(page.locator("#alignment-error")).to_be_hidden()
     expect(page.locator('#alignment-form tbody[data-pi="0"]')).to_have_class(re.compile(r"\brow-invalid\b"))
 
     radius.fill("650")
@@ -930,21 +930,109 @@ def test_a_tablet_shows_the_checks_and_the_plan_on_its_first_screen(new_page, ex
     assert page.console_errors == []
 
 
-def test_an_export_the_server_cannot_write_says_so_at_its_button(new_page, server_without_ifcopenshell):
+IFC_501 = "ifc export needs ifcopenshell, which is not installed on this server: pip install 'easement[ifc]'"
+
+
+def test_an_export_the_server_cannot_write_is_a_disabled_button_naming_its_extra(new_page,
+                                                                                  server_without_ifcopenshell):
     page = new_page(1400, 900, base_url=server_without_ifcopenshell)
+    open_view(page)
+    button = page.locator("#alignment-exports button[data-format='ifc']")
+    expect(button).to_be_disabled()
+    assert button.text_content() == "IFC — not on this server"
+    assert "pip install 'easement[ifc]'" in button.get_attribute("title")
+    assert page.locator("#alignment-exports button.unavailable").count() == 1
+    assert page.locator("#alignment-exports button:disabled").count() == 1
+    assert [e for e in page.console_errors if "501" in e] == []
+
+
+def _all_available(route):
+    """Answer GET /api/formats as the server does, but with every format available."""
+    response = route.fetch()
+    route.fulfill(response=response, json=[{**f, "available": True} for f in response.json()])
+
+
+def test_an_export_the_server_answers_501_for_says_so_at_its_button(new_page, server_without_ifcopenshell):
+    page = new_page(1400, 900, base_url=server_without_ifcopenshell)
+    page.route("**/api/formats", _all_available)
     open_view(page)
     button = page.locator("#alignment-exports button[data-format='ifc']")
     button.click()
     status = page.locator("#alignment-export-status.warn")
     status.wait_for()
-    message = "ifc export needs ifcopenshell, which is not installed on this server: pip install 'easement[ifc]'"
-    assert status.text_content() == message
+    assert status.text_content() == IFC_501
     screen = {"x": 0, "y": 0, **page.viewport_size}
     for box in (status.bounding_box(), button.bounding_box()):
         assert box["x"] >= 0 and box["y"] >= 0 and box["x"] + box["width"] <= screen["width"] \
             and box["y"] + box["height"] <= screen["height"]
-    gap = status.bounding_box()["y"] - (button.bounding_box()["y"] + button.bounding_box()["height"])
-    assert 0 <= gap < 60
-    assert button.text_content() == "IFC — not on this server" and button.get_attribute("title") == message
+    buttons = page.locator("#alignment-exports").bounding_box()
+    gap = status.bounding_box()["y"] - (buttons["y"] + buttons["height"])
+    assert 0 <= gap < 60  # just below the rows of buttons
+    assert button.text_content() == "IFC — not on this server" and button.get_attribute("title") == IFC_501
     assert page.locator("#alignment-exports button.unavailable").count() == 1
     assert [e for e in page.console_errors if "501" not in e] == []
+
+
+# ----------------------------------------------------------- errors by their field
+def _answer_422(field, message):
+    """A route handler that answers POST /api/alignment with the server's 422 shape naming `field`."""
+    body = {"detail": [{"loc": ["body", "spec"], "msg": message, "type": "value_error"}], "message": message,
+            "field": field}
+    return lambda route: route.fulfill(status=422, json=body)
+
+
+@pytest.mark.parametrize("field, row", [
+    ("pi[1].min_radius", 'tbody[data-pi="1"]'),               # a PI's own input
+    ("pi[2].entry.length", 'tbody[data-pi="2"]'),             # nested in a PI's transition
+    ("profile.vpi[1].station", 'tbody[data-vpi="1"]'),        # a VPI's
+    ("start.northing", None),
+])
+def test_an_error_lands_by_its_field_not_by_its_words(page, field, row):
+    """The message names no field: the page places it by the answer's field, and outlines the row it is in."""
+    open_view(page)
+    page.route("**/api/alignment", _answer_422(field, "this value is not right"))
+    page.fill('#alignment-form [data-field="name"]', "Another name")
+    assert ready(page) == "invalid"
+    slot = page.locator(f'#alignment-form [data-error-for="{field}"]')
+    expect(slot).to_have_text("this value is not right")
+    control = page.locator(f'#alignment-form [data-field="{field}"]')
+    assert control.get_attribute("aria-invalid") == "true"
+    assert slot.get_attribute("id") == control.get_attribute("aria-describedby")
+    assert slot.get_attribute("aria-live") == "polite"
+    expect(page.locator("#alignment-error")).to_be_hidden()
+    assert page.locator("#alignment-form .field-error:not(:empty)").count() == 1
+    outlined = page.eval_on_selector_all("#alignment-form .row-invalid", "els => els.length")
+    if row:
+        expect(page.locator(f"#alignment-form {row}")).to_have_class(re.compile(r"\brow-invalid\b"))
+        assert outlined == 1
+    else:
+        assert outlined == 0
+
+
+def test_an_error_of_a_whole_pi_goes_above_the_form_with_its_row_outlined(page):
+    open_view(page)
+    page.route("**/api/alignment", _answer_422("pi[1]", "this PI cannot be laid out"))
+    page.fill('#alignment-form [data-field="name"]', "Another name")
+    assert ready(page) == "invalid"
+    expect(page.locator("#alignment-error")).to_have_text("this PI cannot be laid out")
+    expect(page.locator('#alignment-form tbody[data-pi="1"]')).to_have_class(re.compile(r"\brow-invalid\b"))
+    assert page.locator("#alignment-form .field-error:not(:empty)").count() == 0
+
+
+def test_a_decimal_comma_and_a_true_minus_are_numbers(page, example_mapping):
+    """As in the designer: "650,5" is 650.5 and "−3" is -3, in the spec sent and kept in the URL."""
+    open_view(page)
+    page.fill('#alignment-form [data-field="pi[0].radius"]', "650,5")
+    page.fill('#alignment-form [data-field="profile.vpi[1].elevation"]', "\u22123,25")
+    page.fill('#alignment-form [data-field="profile.vpi[2].station"]', "4+000,5")
+    assert ready(page) == "ready"
+    expected = copy.deepcopy(example_mapping)
+    expected["pi"][0]["radius"] = 650.5
+    expected["profile"]["vpi"][1]["elevation"] = -3.25
+    expected["profile"]["vpi"][2]["station"] = "4+000.5"
+    assert hash_spec(page) == expected
+    _, _, summary = layout(expected)
+    arcs = [e for e in summary["elements"] if e["kind"] == "arc" and e["pi"] == 0]
+    assert abs(arcs[0]["radius"]) == pytest.approx(650.5)
+    assert [e["end"] for e in elements_drawn(page)] == pytest.approx([e["end_station"] for e in summary["elements"]],
+                                                                     abs=TOL)

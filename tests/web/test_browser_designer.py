@@ -400,8 +400,42 @@ def test_a_tablet_shows_the_figure_and_the_case_on_its_first_screen(new_page):
     assert page.console_errors == []
 
 
-def test_an_export_the_server_cannot_write_says_so_at_its_button(new_page, server_without_ifcopenshell):
+IFC_501 = "ifc export needs ifcopenshell, which is not installed on this server: pip install 'easement[ifc]'"
+
+
+def test_an_export_the_server_cannot_write_is_a_disabled_button_naming_its_extra(new_page,
+                                                                                  server_without_ifcopenshell):
+    """GET /api/formats says IFC is not available: its button is disabled, its title names the extra to install,
+    and the page never asks for the file (no 501)."""
     page = new_page(1400, 900, base_url=server_without_ifcopenshell)
+    page.goto("/")
+    _wait_drawn(page)
+    button = page.locator("#design-exports button[data-format='ifc']")
+    assert button.is_disabled() and "unavailable" in button.get_attribute("class")
+    assert button.text_content() == "IFC — not on this server"
+    assert "pip install 'easement[ifc]'" in button.get_attribute("title")
+    assert button.get_attribute("aria-description") == button.get_attribute("title")
+    assert page.locator("#design-exports button.unavailable").count() == 1
+    assert page.locator("#design-exports button:disabled").count() == 1
+    # The Alignment view's IFC button says the same.
+    page.click("#tab-alignment")
+    page.wait_for_selector("#alignment-view[data-state=ready]", state="attached")
+    other = page.locator("#alignment-exports button[data-format='ifc']")
+    assert other.is_disabled() and other.text_content() == "IFC — not on this server"
+    assert [e for e in page.console_errors if "501" in e] == []
+
+
+def _all_available(route):
+    """Answer GET /api/formats as the server does, but with every format available."""
+    response = route.fetch()
+    route.fulfill(response=response, json=[{**f, "available": True} for f in response.json()])
+
+
+def test_an_export_the_server_answers_501_for_says_so_at_its_button(new_page, server_without_ifcopenshell):
+    """A format the list calls available but the server cannot write (answered 501): said at its button, which
+    is marked with the server's reason, on both views."""
+    page = new_page(1400, 900, base_url=server_without_ifcopenshell)
+    page.route("**/api/formats", _all_available)
     page.goto("/")
     _wait_drawn(page)
     button = page.locator("#design-exports button[data-format='ifc']")
@@ -409,11 +443,11 @@ def test_an_export_the_server_cannot_write_says_so_at_its_button(new_page, serve
     status = page.locator("#export-status.warn")
     status.wait_for()
     message = status.text_content()
-    assert message == ("ifc export needs ifcopenshell, which is not installed on this server: "
-                       "pip install 'easement[ifc]'")
+    assert message == IFC_501
     screen, near, at = _viewport(page), status.bounding_box(), button.bounding_box()
+    buttons = page.locator("#design-exports").bounding_box()
     assert _inside(near, screen) and _inside(at, screen)
-    assert 0 <= near["y"] - (at["y"] + at["height"]) < 60  # just below the row of buttons
+    assert 0 <= near["y"] - (buttons["y"] + buttons["height"]) < 60  # just below the rows of buttons
     # The button says so, with the server's reason as its title; the other formats are untouched.
     assert "unavailable" in button.get_attribute("class")
     assert button.text_content() == "IFC — not on this server"
@@ -424,3 +458,113 @@ def test_an_export_the_server_cannot_write_says_so_at_its_button(new_page, serve
     page.click("#tab-alignment")
     page.wait_for_selector("#alignment-view[data-state=ready]", state="attached")
     assert page.locator("#alignment-exports button[data-format='ifc']").text_content() == "IFC — not on this server"
+
+
+# ------------------------------------------------------------ the page's architecture
+FORMATS = [  # a server's GET /api/formats, made up: one format unavailable, labels of its own
+    {"name": "dxf", "kind": "curve", "suffixes": [".dxf"], "media_type": "image/vnd.dxf", "label": "DXF drawing",
+     "extra": "easement[dxf]", "available": True},
+    {"name": "ifc", "kind": "curve", "suffixes": [".ifc"], "media_type": "application/x-step", "label": "IFC model",
+     "extra": "easement[ifc]", "available": False},
+    {"name": "csv", "kind": "curve", "suffixes": [".csv"], "media_type": "text/csv", "label": "setting-out CSV",
+     "extra": None, "available": True},
+    {"name": "landxml", "kind": "route", "suffixes": [".xml"], "media_type": "application/xml", "label": "LandXML",
+     "extra": None, "available": True},
+    {"name": "ifc", "kind": "route", "suffixes": [".ifc"], "media_type": "application/x-step", "label": "IFC model",
+     "extra": "easement[ifc]", "available": False},
+]
+
+
+def test_export_buttons_are_built_from_the_servers_format_list(page):
+    page.route("**/api/formats", lambda route: route.fulfill(json=FORMATS))
+    page.goto("/")
+    _wait_drawn(page)
+    buttons = page.eval_on_selector_all("#design-exports button", """els => els.map(e => [e.dataset.format,
+        e.childNodes[0].textContent, e.disabled, e.title])""")
+    assert [b[:3] for b in buttons] == [["dxf", "DXF drawing", False], ["ifc", "IFC model", True],
+                                        ["csv", "setting-out CSV", False]]
+    assert buttons[1][3] == ("IFC model is not available on this server: it needs easement[ifc] "
+                             "(pip install 'easement[ifc]')")
+    # An available one writes its file.
+    with page.expect_download() as info:
+        page.click("#design-exports button[data-format='csv']")
+    assert info.value.suggested_filename == "transition.csv"
+    expect(page.locator("#export-status")).to_have_text("Saved transition.csv.")
+    # The Alignment view shows the route's formats of the same list.
+    page.click("#tab-alignment")
+    page.wait_for_selector("#alignment-view[data-state=ready]", state="attached")
+    route = page.eval_on_selector_all("#alignment-exports button", "els => els.map(e => [e.dataset.format, e.disabled])")
+    assert route == [["landxml", False], ["ifc", True]]
+
+
+def expect(target):
+    from playwright.sync_api import expect as playwright_expect
+
+    return playwright_expect(target)
+
+
+def _answer_422(field, message):
+    """A route handler that answers POST /api/design with the server's 422 shape naming `field`."""
+    body = {"detail": [{"loc": ["body", "spec"], "msg": message, "type": "value_error"}], "message": message,
+            "field": field}
+    return lambda route: route.fulfill(status=422, json=body)
+
+
+@pytest.mark.parametrize("field, where", [
+    ("end.angle", "end.angle"),            # a field shown by its own input
+    ("start.curvature", "start.radius"),   # the spec's curvature is the radius input
+    ("end.curvature_rate", "end.smooth"),  # ... and curvature_rate = 0 the smooth switch
+    ("interior_knots", "interior_knots"),
+])
+def test_an_error_lands_by_its_field_not_by_its_words(page, field, where):
+    """The message names no field at all: the page places it by the answer's field."""
+    page.goto("/")
+    _wait_drawn(page)
+    page.select_option("#case", "")
+    page.wait_for_function("!document.querySelector('[data-field=\"end.angle\"]').disabled")
+    page.route("**/api/design", _answer_422(field, "this value is not right"))
+    page.fill("#delta", "560")
+    slot = page.locator(f"[data-error-for='{where}']")
+    expect(slot).to_have_text("this value is not right")
+    control = page.locator(f"[data-field='{where}']")
+    assert control.get_attribute("aria-invalid") == "true"
+    assert slot.get_attribute("id") == control.get_attribute("aria-describedby")
+    assert slot.get_attribute("aria-live") == "polite"
+    assert page.locator("#design-error").is_hidden()
+    assert page.locator(".field-error:not(:empty)").count() == 1
+    # A field no input shows goes above the form.
+    page.route("**/api/design", _answer_422("place.bearing", "the bearing is not right"))
+    page.fill("#delta", "561")
+    expect(page.locator("#design-error")).to_have_text("the bearing is not right")
+    expect(slot).to_have_text("")
+
+
+def test_every_designer_input_names_its_error_slot_and_the_sliders_their_values(page):
+    page.goto("/")
+    _wait_drawn(page)
+    page.select_option("#case", "")
+    missing = page.eval_on_selector_all("#design-form [data-field]", """els => els.filter(e => {
+        const slot = document.getElementById(e.getAttribute('aria-describedby'));
+        return !slot || slot.dataset.errorFor !== e.dataset.field || slot.getAttribute('aria-live') !== 'polite';
+    }).map(e => e.outerHTML)""")
+    assert missing == []
+    nameless = page.eval_on_selector_all("#design-form input, #design-form select", """els => els.filter(e =>
+        !(e.labels && e.labels.length) && !e.getAttribute('aria-label')).map(e => e.outerHTML)""")
+    assert nameless == []
+    for handle in ("#end-angle-handle", "#delta-handle"):
+        assert page.get_attribute(handle, "aria-valuemax") is not None
+        assert page.get_attribute(handle, "aria-valuetext")
+    assert page.get_attribute("#delta-handle", "aria-valuetext") == f"Δ = {float(page.input_value('#delta')):.3f} m"
+
+
+def test_a_decimal_comma_and_a_true_minus_are_numbers(page):
+    page.goto("/")
+    revision = _wait_drawn(page)
+    page.select_option("#case", "")
+    revision = _wait_drawn(page, revision)
+    page.fill("[data-field='start.radius']", "\u2212995")
+    page.fill("#delta", "600,5")
+    page.wait_for_function("Math.abs(Number(document.querySelector('#delta-handle').getAttribute('aria-valuenow'))"
+                           " - 600.5) < 1e-9")
+    np.testing.assert_allclose(_drawn_points(page, "bezier"), _case_c("bezier", delta=600.5).control_points,
+                               rtol=1e-12, atol=1e-9)

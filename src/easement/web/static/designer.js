@@ -1,11 +1,13 @@
-// easement web designer: the transition designer.
+// easement web page: the transition designer.
 // The form holds a design spec (the command line's keys); every change posts it to /api/design and
 // redraws the curve, its control polygon, the curvature comb, z along the curve and the numbers.
 // The spec and the view options live in the URL hash under "design", so a link reopens the design.
-import {
-  ApiError, Chart, api, copyText, download, exportOutcome, extent, fmt, fmtSig, hashValue, html, latestOnly,
-  openTextFile, setHashValue, svg,
-} from "./common.js";
+// The form is built from FIELDS by fields.js, as the Alignment view's is: every input has its error slot.
+import { ApiError, api } from "./api.js";
+import { Chart, Tooltip, legend as drawLegend } from "./charts.js";
+import { copyText, extent, fmt, fmtSig, hashValue, html, latestOnly, setHashValue, svg } from "./common.js";
+import { ErrorBinder, errorSlot, field, fieldText, labelled, parseNumber, readField } from "./fields.js";
+import { ExportButtons, openSpec, saveSpec, say } from "./files.js";
 
 const DEFAULT_CASE = "c";
 const HANDLE_ARM = 64;  // px: length of the tangent handles
@@ -16,92 +18,124 @@ const state = {
   view: { comb: true, combScale: 0, compare: false, equal: false },
   result: null,  // the last valid answer of /api/design
   cases: null,  // /api/cases
+  limits: null,  // /api/limits
   frozen: null,  // the chart domain while a handle is dragged
 };
-let root, form, curveChart, zChart;
+let root, form, curveChart, zChart, errors;
 
-// ------------------------------------------------------------ spec <-> form
-function field(name) { return form.querySelector(`[data-field="${name}"]`); }
+// ------------------------------------------------------------------- form
+const CASES = [
+  ["", "custom (any consistent set)"], ["a", "a — line to arc, G²"], ["b", "b — G² start, point and tangent at end"],
+  ["c", "c — G² Hermite at both ends"], ["d", "d — line to arc, G³"], ["e", "e — line to line, G³"],
+];
+const END_FIELDS = [  // [key, label, kind, placeholder]
+  ["y", "y (m)", "number", "free"], ["angle", "angle (°)", "number", "free"],
+  ["radius", "radius (m)", "radius", "free, or inf"],
+];
+/** Spec paths the server may name that this form shows in another input. */
+const ALIASES = {
+  "start.curvature": "start.radius", "end.curvature": "end.radius",
+  "start.curvature_rate": "start.smooth", "end.curvature_rate": "end.smooth", speed: "speed_kmh",
+};
 
-/** A number typed in a field: a Number, "inf"/"-inf" for radii, the raw text if it is no number, or undefined. */
-function readNumber(input, { radius = false, whole = false } = {}) {
-  const text = input.value.trim().replace(/\u2212/g, "-").replace(",", ".");
-  if (text === "") return undefined;
-  if (radius && /^[+-]?(inf|infinity|∞)$/i.test(text)) return text.startsWith("-") ? "-inf" : "inf";
-  const value = Number(text);
-  if (text === "" || Number.isNaN(value)) return input.value.trim();
-  if (whole && !Number.isInteger(value)) return input.value.trim();
-  return value;
+/** Build the Conditions, Form and Comfort fieldsets (fields.js) after the general error box. */
+function buildForm() {
+  const row = (text, f) => [labelled(text, f.el, "row"), f.error];
+  const kase = field("case", { kind: "choice", options: CASES, id: "case" });
+  const delta = field("delta", { id: "delta", attrs: { required: true } });
+  const ends = html("div", { class: "ends" }, [["start", "Start (x = 0)"], ["end", "End (x = Δ)"]].map(([end, title]) => {
+    const box = html("fieldset", { class: "end", "data-end": end }, [html("legend", {}, [], title)]);
+    for (const [key, text, kind, placeholder] of END_FIELDS) {
+      const f = field(`${end}.${key}`, { kind, placeholder, id: `${end}-${key}` });
+      box.append(labelled(text, f.el), f.error);
+    }
+    const smooth = field(`${end}.smooth`, { kind: "checkbox", id: `${end}-smooth` });
+    box.append(html("label", { class: "check" }, [smooth.el, " smooth curvature"]), smooth.error);
+    return box;
+  }));
+  const conditions = html("fieldset", {}, [html("legend", {}, [], "Conditions"),
+    ...row("Case", kase), html("p", { class: "case-note", id: "case-note" }), ...row("Δ (m)", delta), ends]);
+
+  const formError = errorSlot("form", "form-error");  // the radios' one slot
+  const radio = (value, text) => html("label", { class: "check" }, [html("input", {
+    type: "radio", name: "form", value, "data-field": "form", "data-kind": "choice",
+    "aria-describedby": formError.id,
+  }), ` ${text}`]);
+  const degree = field("degree", { kind: "whole", placeholder: "minimal", id: "degree" });
+  const knots = field("interior_knots", { kind: "text", placeholder: "even, e.g. 0.3, 0.6", id: "interior-knots" });
+  const shape = html("fieldset", {}, [html("legend", {}, [], "Form"),
+    html("div", { class: "radios", role: "radiogroup", "aria-label": "Form" },
+      [radio("bezier", "Bézier"), radio("bspline", "B-spline")]), formError,
+    ...row("degree", degree), ...row("interior knots", knots)]);
+  shape.querySelector('input[value="bezier"]').checked = true;
+
+  const speed = field("speed_kmh", { id: "speed-kmh" });
+  const limit = field("comfort_limit", { id: "comfort-limit" });
+  const comfort = html("fieldset", {}, [html("legend", {}, [], "Comfort"),
+    ...row("speed (km/h)", speed), ...row("limit on |z| (m/s³)", limit)]);
+  root.querySelector("#design-error").after(conditions, shape, comfort);
 }
 
+// ------------------------------------------------------------ spec <-> form
+function control(name) { return form.querySelector(`[data-field="${name}"]`); }
+
+/** Interior knots typed as numbers apart (spaces, commas or semicolons), or the text if one is no number. */
 function readKnots(input) {
   const text = input.value.trim();
   if (text === "") return undefined;
-  const parts = text.split(/[\s,;]+/).filter(Boolean).map(Number);
-  return parts.some(Number.isNaN) ? text : parts;
+  const parts = text.split(/[\s,;]+/).filter(Boolean).map((part) => parseNumber(part));
+  return parts.every((v) => typeof v === "number") ? parts : text;
 }
 
 /** The spec the form describes (what is sent to the API and kept in the URL). */
 function readForm() {
   const spec = {};
-  const kase = field("case").value;
+  const kase = control("case").value;
   if (kase) spec.case = kase;
   spec.form = form.querySelector('input[name="form"]:checked').value;
-  const delta = readNumber(field("delta"));
-  if (delta !== undefined) spec.delta = delta;
-  const degree = readNumber(field("degree"), { whole: true });
-  if (degree !== undefined) spec.degree = degree;
-  const knots = readKnots(field("interior_knots"));
-  if (knots !== undefined) spec.interior_knots = knots;
+  const put = (table, key, value) => { if (value !== undefined) table[key] = value; };
+  put(spec, "delta", readField(control("delta")));
+  put(spec, "degree", readField(control("degree")));
+  put(spec, "interior_knots", readKnots(control("interior_knots")));
   for (const end of ["start", "end"]) {
     const table = {};
-    for (const name of ["y", "angle", "radius"]) {
-      const input = field(`${end}.${name}`);
-      if (input.disabled) continue;
-      const value = readNumber(input, { radius: name === "radius" });
-      if (value !== undefined) table[name] = value;
+    for (const [key] of END_FIELDS) {
+      const input = control(`${end}.${key}`);
+      if (!input.disabled) put(table, key, readField(input));
     }
-    const smooth = field(`${end}.smooth`);
+    const smooth = control(`${end}.smooth`);
     if (!smooth.disabled && smooth.checked) table.smooth = true;
     spec[end] = table;
   }
-  const speed = readNumber(field("speed_kmh"));
-  if (speed !== undefined) spec.speed_kmh = speed;
-  const limit = readNumber(field("comfort_limit"));
-  if (limit !== undefined) spec.comfort_limit = limit;
+  put(spec, "speed_kmh", readField(control("speed_kmh")));
+  put(spec, "comfort_limit", readField(control("comfort_limit")));
   if (state.spec && state.spec.place) spec.place = state.spec.place;  // kept from an opened file
   return spec;
 }
 
-function show(value) {
-  if (value === undefined || value === null) return "";
-  if (value === "inf") return "inf";
-  if (value === "-inf") return "-inf";
-  return String(value);
-}
-
 /** Fill the form from a spec; the case decides which fields are fixed (disabled) and which are free. */
 function writeForm(spec) {
-  field("case").value = spec.case || "";
+  control("case").value = spec.case || "";
   for (const radio of form.querySelectorAll('input[name="form"]')) radio.checked = radio.value === (spec.form || "bezier");
-  field("delta").value = show(spec.delta);
-  field("degree").value = show(spec.degree);
-  field("interior_knots").value = Array.isArray(spec.interior_knots) ? spec.interior_knots.join(", ") : show(spec.interior_knots);
+  control("delta").value = fieldText(spec.delta);
+  control("degree").value = fieldText(spec.degree);
+  control("interior_knots").value = Array.isArray(spec.interior_knots) ? spec.interior_knots.join(", ")
+    : fieldText(spec.interior_knots);
   const kmh = spec.speed_kmh !== undefined ? spec.speed_kmh : (spec.speed !== undefined ? spec.speed * 3.6 : 120);
-  field("speed_kmh").value = show(typeof kmh === "number" ? Number(kmh.toPrecision(12)) : kmh);
-  field("comfort_limit").value = show(spec.comfort_limit !== undefined ? spec.comfort_limit : 0.6);
+  control("speed_kmh").value = fieldText(typeof kmh === "number" ? Number(kmh.toPrecision(12)) : kmh);
+  control("comfort_limit").value = fieldText(spec.comfort_limit !== undefined ? spec.comfort_limit : 0.6);
   const imposes = spec.case && state.cases && state.cases[spec.case] ? state.cases[spec.case].imposes : null;
   for (const end of ["start", "end"]) {
     const table = spec[end] || {};
     const fixed = imposes ? imposes[end] : null;
-    for (const name of ["y", "angle", "radius"]) {
-      const input = field(`${end}.${name}`);
+    for (const [name] of END_FIELDS) {
+      const input = control(`${end}.${name}`);
       let value = table[name];
       if (name === "radius" && value === undefined && table.curvature !== undefined) {
         value = table.curvature === 0 ? "inf" : 1 / table.curvature;
       }
       if (fixed && name in fixed && fixed[name] !== null) {
-        input.value = show(fixed[name]);
+        input.value = fieldText(fixed[name]);
         input.disabled = true;
         input.title = `fixed by case ${spec.case}`;
       } else if (fixed && !(name in fixed)) {
@@ -109,12 +143,12 @@ function writeForm(spec) {
         input.disabled = true;
         input.title = `free in case ${spec.case}`;
       } else {
-        input.value = show(value);
+        input.value = fieldText(value);
         input.disabled = false;
         input.title = "";
       }
     }
-    const smooth = field(`${end}.smooth`);
+    const smooth = control(`${end}.smooth`);
     if (fixed) {
       smooth.checked = fixed.smooth === true;
       smooth.disabled = true;
@@ -143,28 +177,19 @@ function toCustom() {
   return spec;
 }
 
-// ------------------------------------------------------------------ errors
-function clearErrors() {
-  for (const el of form.querySelectorAll(".field-error")) el.textContent = "";
-  for (const el of form.querySelectorAll(".invalid")) { el.classList.remove("invalid"); el.removeAttribute("aria-invalid"); }
-  const general = root.querySelector("#design-error");
-  general.hidden = true;
-  general.textContent = "";
+function toCustomFrom(spec) {
+  // The case select was set to "custom": keep the current curve, with the case's fixed values spelled out.
+  const previous = spec && spec.case;
+  control("case").value = previous || "";
+  const custom = toCustom();
+  control("case").value = "";
+  return custom;
 }
 
+// ------------------------------------------------------------------ errors
+/** Show an API error next to its field (or above the form) and grey the last valid figure. */
 function showError(error) {
-  const message = error.message;
-  const name = error.field ? error.field.replace(/\.curvature$/, ".radius").replace(/\.curvature_rate$/, ".smooth") : null;
-  const slot = name ? form.querySelector(`[data-error-for="${name}"]`) : null;
-  if (slot) {
-    slot.textContent = message;
-    const input = field(name);
-    if (input) { input.classList.add("invalid"); input.setAttribute("aria-invalid", "true"); }
-  } else {
-    const general = root.querySelector("#design-error");
-    general.textContent = message;
-    general.hidden = false;
-  }
+  errors.show(error);
   for (const el of [curveChart.el, zChart.el]) el.classList.add("stale");
 }
 
@@ -173,16 +198,15 @@ const request = latestOnly(async (spec) => {
   try {
     const result = await api("/api/design", { spec, samples: 300, compare: state.view.compare });
     state.result = result;
-    clearErrors();
+    errors.clear();
     for (const el of [curveChart.el, zChart.el]) el.classList.remove("stale");
     draw();
     numbers();
-    root.dataset.revision = String(Number(root.dataset.revision || 0) + 1);  // for tests: a new drawing
+    root.dataset.revision = String(Number(root.dataset.revision || 0) + 1);  // test interface (main.js)
   } catch (error) {
     if (!(error instanceof ApiError)) throw error;
-    clearErrors();
     showError(error);
-    root.dataset.errors = String(Number(root.dataset.errors || 0) + 1);  // for tests: a new error shown
+    root.dataset.errors = String(Number(root.dataset.errors || 0) + 1);  // test interface (main.js)
   }
 });
 
@@ -292,11 +316,7 @@ function draw() {
 
 /** The legend, in a row above the figure: it never hides the curve's ends or the handles. */
 function legend(rows) {
-  root.querySelector("#curve-legend").replaceChildren(...rows.map(([cls, text]) => {
-    const swatch = svg("svg", { class: "swatch", width: 30, height: 12, viewBox: "0 0 30 12", "aria-hidden": "true" });
-    svg("line", { x1: 1, x2: 29, y1: 6, y2: 6, class: cls, fill: "none" }, swatch);
-    return html("span", { class: "legend-item" }, [swatch, text]);
-  }));
+  drawLegend(root.querySelector("#curve-legend"), rows);
 }
 
 /**
@@ -360,7 +380,7 @@ function screenDirection(angle) {
 function drawHandles(design) {
   const layer = svg("g", { class: "handles" }, curveChart.overlay);
   for (const [index, end] of ["start", "end"].entries()) {
-    const input = field(`${end}.angle`);
+    const input = control(`${end}.angle`);
     if (input.disabled) continue;
     const e = design.ends[index];
     const [ux, uy] = screenDirection(e.angle);
@@ -371,7 +391,7 @@ function drawHandles(design) {
     const handle = svg("circle", {
       cx: hx, cy: hy, r: 8, class: "handle", tabindex: 0, role: "slider", id: `${end}-angle-handle`,
       "aria-label": `${end} tangent angle, degrees`, "aria-valuemin": -ANGLE_LIMIT, "aria-valuemax": ANGLE_LIMIT,
-      "aria-valuenow": e.angle.toFixed(4), "data-end": end,
+      "aria-valuenow": e.angle.toFixed(4), "aria-valuetext": `${fmt(e.angle, 2)} degrees`, "data-end": end,
     }, layer);
     svg("title", {}, handle, `${end} tangent angle ${fmt(e.angle, 4)}° — drag, or use the arrow keys`);
     dragHandle(handle, (p) => {
@@ -383,12 +403,13 @@ function drawHandles(design) {
     });
     keyHandle(handle, input, 0.1, 1, -ANGLE_LIMIT, ANGLE_LIMIT);
   }
-  const deltaInput = field("delta");
+  const deltaInput = control("delta");
   const e = design.ends[1];
   const side = 14;
   const handle = svg("rect", {
     x: curveChart.x(e.x) - side / 2, y: curveChart.y(e.y) - side / 2, width: side, height: side, class: "handle",
     tabindex: 0, role: "slider", id: "delta-handle", "aria-label": "delta, m", "aria-valuenow": e.x, "aria-valuemin": 0,
+    "aria-valuemax": maxDelta(), "aria-valuetext": `Δ = ${fmt(e.x)} m`,
   }, layer);
   svg("title", {}, handle, `Δ = ${fmt(e.x)} m — drag sideways, or use the arrow keys`);
   dragHandle(handle, (p) => {
@@ -396,8 +417,11 @@ function drawHandles(design) {
     deltaInput.value = String(Number(Math.max(min, p[0]).toPrecision(7)));
     return true;
   });
-  keyHandle(handle, deltaInput, 1, 10, 1e-3, Infinity);
+  keyHandle(handle, deltaInput, 1, 10, 1e-3, maxDelta());
 }
+
+/** The largest Δ (m) the server takes: its limit on any length (/api/limits). */
+function maxDelta() { return state.limits ? state.limits.max_magnitude : 1e9; }
 
 function dragHandle(el, move) {
   // The figure is redrawn while the handle moves (the handle with it), so the drag follows the
@@ -426,7 +450,8 @@ function keyHandle(el, input, step, bigStep, low, high) {
     const dir = { ArrowUp: 1, ArrowRight: 1, ArrowDown: -1, ArrowLeft: -1 }[event.key];
     if (!dir) return;
     event.preventDefault();
-    const value = Number(input.value) || 0;
+    const typed = parseNumber(input.value);
+    const value = typeof typed === "number" ? typed : 0;
     input.value = String(Number(Math.max(low, Math.min(high, value + dir * (event.shiftKey ? bigStep : step))).toFixed(6)));
     changed();
     requestAnimationFrame(() => { const again = document.getElementById(el.id); if (again) again.focus(); });
@@ -488,53 +513,27 @@ function numbers() {
   }
 }
 
-// --------------------------------------------------------------- tooltips
-function tooltips() {
-  const tip = document.getElementById("tooltip");
-  for (const chart of [curveChart, zChart]) {
-    chart.el.addEventListener("pointerover", (event) => {
-      const title = event.target.querySelector && event.target.querySelector("title");
-      if (!title) return;
-      tip.textContent = title.textContent;
-      tip.hidden = false;
-    });
-    chart.el.addEventListener("pointermove", (event) => {
-      tip.style.left = `${event.clientX + 14}px`;
-      tip.style.top = `${event.clientY + 12}px`;
-    });
-    chart.el.addEventListener("pointerout", () => { tip.hidden = true; });
-  }
-}
-
 // ------------------------------------------------------------------ files
-async function openSpec() {
-  const file = await openTextFile(".toml,.json");
-  if (!file) return;
-  const syntax = file.name.toLowerCase().endsWith(".json") ? "json" : "toml";
+async function open() {
   try {
-    const answer = await api("/api/spec/parse", { text: file.text, syntax });
-    if (answer.kind !== "design") throw new ApiError(422, `${file.name} is an alignment spec: open it in the Alignment view`, null);
-    state.spec = answer.spec;
+    const file = await openSpec("design");
+    if (!file) return;
+    state.spec = file.spec;
     writeForm(state.spec);
     changed();
   } catch (error) {
     if (!(error instanceof ApiError)) throw error;
-    clearErrors();
-    showError(new ApiError(error.status, `${file.name}: ${error.message}`, null));
+    showError(new ApiError(error.status, error.message, null));  // about the file: above the form
   }
 }
 
-async function exportAs(format) {
+async function save(syntax) {
   const status = root.querySelector("#export-status");
-  exportOutcome(status, format, `writing ${format.toUpperCase()}…`);  // in view while the server writes
   try {
-    const name = await download("/api/export/design", { spec: readForm(), format, name: "transition" });
-    exportOutcome(status, format, `saved ${name}`);
+    say(status, `Saved ${await saveSpec(readForm(), syntax, "transition")}.`);
   } catch (error) {
     if (!(error instanceof ApiError)) throw error;
-    // A 501 names the format itself ("ifc export needs ifcopenshell, …"); other messages are about the spec.
-    const text = error.status === 501 ? error.message : `${format.toUpperCase()}: ${error.message}`;
-    exportOutcome(status, format, text, error);
+    say(status, error.message, true);
   }
 }
 
@@ -542,9 +541,13 @@ async function exportAs(format) {
 export async function initDesigner(section) {
   root = section;
   form = section.querySelector("#design-form");
+  buildForm();
+  errors = new ErrorBinder(form, section.querySelector("#design-error"), ALIASES);
   curveChart = new Chart(section.querySelector("#curve-chart"), { width: 960, height: 420 });
   zChart = new Chart(section.querySelector("#z-chart"), { width: 960, height: 230 });
-  tooltips();
+  new Tooltip().titles(curveChart.el, zChart.el);
+  new ExportButtons(section.querySelector("#design-exports"), section.querySelector("#export-status"), "curve",
+    (format) => ({ spec: readForm(), format, name: "transition" }));
   // Redrawn when the figure's width changes (observed on the figure: on a narrow screen .content has no box).
   let width = 0;
   const figure = section.querySelector("#curve-figure");
@@ -552,7 +555,7 @@ export async function initDesigner(section) {
     const w = figure.clientWidth;
     if (w && Math.abs(w - width) > 1) { width = w; if (state.result && !state.frozen) requestAnimationFrame(draw); }
   }).observe(figure);
-  state.cases = (await api("/api/cases"));
+  [state.cases, state.limits] = await Promise.all([api("/api/cases"), api("/api/limits")]);
   const saved = hashValue("design");
   if (saved && saved.spec) {
     state.spec = saved.spec;
@@ -560,8 +563,12 @@ export async function initDesigner(section) {
   } else {
     state.spec = state.cases[DEFAULT_CASE].spec;
   }
+  const combScaleInput = section.querySelector("#comb-scale");
+  const combText = () => combScaleInput.setAttribute("aria-valuetext",
+    `${fmtSig(Math.pow(10, state.view.combScale), 3)} times the default`);
   section.querySelector("#show-comb").checked = state.view.comb;
-  section.querySelector("#comb-scale").value = state.view.combScale;
+  combScaleInput.value = state.view.combScale;
+  combText();
   section.querySelector("#compare").checked = state.view.compare;
   section.querySelector("#equal-scale").checked = state.view.equal;
   writeForm(state.spec);
@@ -571,46 +578,23 @@ export async function initDesigner(section) {
     const t = event.target;
     if (t.dataset.field && t.id !== "case" && t.name !== "form") changed();
   });
-  field("case").addEventListener("change", () => {
-    const kase = field("case").value;
+  control("case").addEventListener("change", () => {
+    const kase = control("case").value;
     state.spec = kase ? state.cases[kase].spec : toCustomFrom(state.spec);
     writeForm(state.spec);
     changed();
   });
   for (const radio of form.querySelectorAll('input[name="form"]')) radio.addEventListener("change", changed);
   section.querySelector("#show-comb").addEventListener("change", (e) => { state.view.comb = e.target.checked; changed(); });
-  section.querySelector("#comb-scale").addEventListener("input", (e) => { state.view.combScale = Number(e.target.value); changed(); });
+  combScaleInput.addEventListener("input", (e) => { state.view.combScale = Number(e.target.value); combText(); changed(); });
   section.querySelector("#compare").addEventListener("change", (e) => { state.view.compare = e.target.checked; changed(); });
   section.querySelector("#equal-scale").addEventListener("change", (e) => { state.view.equal = e.target.checked; changed(); });
-  section.querySelector("#open-spec").addEventListener("click", openSpec);
-  section.querySelector("#save-toml").addEventListener("click", () => saveSpec("toml"));
-  section.querySelector("#save-json").addEventListener("click", () => saveSpec("json"));
+  section.querySelector("#open-spec").addEventListener("click", open);
+  section.querySelector("#save-toml").addEventListener("click", () => save("toml"));
+  section.querySelector("#save-json").addEventListener("click", () => save("json"));
   section.querySelector("#copy-link").addEventListener("click", async () => {
     await copyText(location.href);
-    exportOutcome(root.querySelector("#export-status"), "link", "link copied");
+    say(root.querySelector("#export-status"), "A link to this design is on the clipboard.");
   });
-  for (const button of section.querySelectorAll("#design-exports button")) {
-    button.addEventListener("click", () => exportAs(button.dataset.format));
-  }
   changed();
-}
-
-function toCustomFrom(spec) {
-  // The case select was set to "custom": keep the current curve, with the case's fixed values spelled out.
-  const previous = spec && spec.case;
-  field("case").value = previous || "";
-  const custom = toCustom();
-  field("case").value = "";
-  return custom;
-}
-
-async function saveSpec(syntax) {
-  const status = root.querySelector("#export-status");
-  try {
-    const name = await download("/api/spec/text", { spec: readForm(), syntax, name: "transition" });
-    exportOutcome(status, syntax, `saved ${name}`);
-  } catch (error) {
-    if (!(error instanceof ApiError)) throw error;
-    exportOutcome(status, syntax, error.message, error);
-  }
 }

@@ -1,7 +1,29 @@
-// easement web designer: the tabs, and the start of the two views.
+// easement web page: the tabs, and the start of the two views.
 // The open tab is kept in the URL hash (view=alignment), beside each view's own state.
+//
+// Modules: api.js (the JSON API and its errors), common.js (element builders, formatting, URL state),
+// fields.js (reading typed values, the one field renderer, the error binder), files.js (open, save, export
+// buttons from GET /api/formats), charts.js (Chart, legend, tooltip), designer.js (the Transition tab) and
+// alignment-*.js (the Alignment tab: alignment-view.js and one module per concern).
+//
+// ---------------------------------------------------------------- test interface
+// The page's attributes that exist for its tests (tests/web/test_browser_*.py) and for anyone who drives it;
+// they are kept stable and listed only here.
+//   #designer-view  data-revision   counts the designs drawn (one more after each valid answer)
+//                   data-errors     counts the errors shown (one more after each refused spec)
+//   #curve-chart    circle.control-point data-form, data-index, data-x, data-y (m); .mark-i / .mark-e data-x;
+//                   #z-chart .mark-z data-x, data-z; grid lines data-axis, data-value (charts.js)
+//   #alignment-view data-state      "loading", "busy", "ready" or "invalid" (the answer to the last edit is in)
+//   #alignment-plan data-domain     its view, "x0 x1 y0 y1" (map m), after every draw
+//                   path.element    data-kind, data-index, data-pi, data-start-station, data-end-station (m)
+//                   key points      data-label, data-station (m); path.highlight, rect.highlight-band (station
+//                                   charts) the chosen violation's data-check, data-start-station, data-end-station
+//   .violation-row  data-key, data-check, data-start-station, data-end-station, data-index
+//   both forms      [data-field] = the spec path an input edits; [data-error-for] = its error slot;
+//                   [data-error-scope] = the PI or VPI row outlined (.row-invalid) for an error inside it;
+//                   export buttons [data-format] = the format's name in GET /api/formats
 import { initDesigner } from "./designer.js";
-import { initAlignment } from "./alignment.js";
+import { initAlignment } from "./alignment-view.js";
 
 const TABS = [
   { tab: "tab-designer", panel: "designer-view", key: "designer" },

@@ -1,0 +1,374 @@
+// easement web page, Alignment view: the form — the route's fields, the PI and VPI tables, and the edits that
+// change the form itself (a PI's type, a VPI's curve, rows added, moved and removed).  Its fields are built by
+// fields.js, as the designer's are.
+import { html } from "./common.js";
+import { field, labelled, stationMetres } from "./fields.js";
+import { clone, getPath, isTable, keys } from "./alignment-route.js";
+
+export const PI_TYPES = [
+  ["arc", "arc"], ["transition-arc-transition", "transition–arc–transition"], ["transition", "general transition"],
+];
+export const CASES = [["a", "a (G²)"], ["d", "d (G³)"]];
+export const FORMS = [["bezier", "Bézier"], ["bspline", "B-spline"]];
+export const VPI_CURVES = [["", "none"], ["parabola", "parabola"], ["polynomial", "polynomial"]];
+
+/** The form's methods of AlignmentView (alignment-view.js). */
+export class FormPart {
+  /** A text input for a spec path and its error slot (fields.js); `label` names it for assistive technology. */
+  input(path, label, { kind = "number", placeholder = null } = {}) {
+    const { el, error } = field(path, { label, kind, placeholder, value: getPath(this.spec || {}, path) });
+    return [el, error];
+  }
+
+  /** A select for a spec path and its error slot; `structural` selects re-draw the form when they change. */
+  select(path, label, options, { structural = null, fallback = "" } = {}) {
+    const value = getPath(this.spec || {}, path) ?? fallback;
+    const { el, error } = field(path, { label, kind: "choice", options, value,
+      attrs: { "data-structural": structural } });
+    return [el, error];
+  }
+
+  buildRouteFields() {
+    const rows = [
+      ["name", "name", "text"],
+      ["start_station", "start station (m or km+mmm)", "station"],
+      ["speed_kmh", "design speed (km/h)", "number"],
+      ["e_max", "e_max, superelevation", "number"],
+      ["f_max", "f_max, side friction", "number"],
+      ["comfort_limit", "comfort limit |z| (m/s³)", "number"],
+    ];
+    this.routeInputs = {};
+    for (const [path, label, kind] of rows) {
+      const placeholder = { comfort_limit: "0.6", start_station: "0+000" }[path] ?? null;
+      const [el, error] = this.input(path, label, { kind, placeholder });
+      const row = labelled(label, el, "row");
+      this.routeFields.append(row, error);
+      this.routeInputs[path] = { el, error, text: row.firstChild };
+    }
+    this.routeFields.append(this.minRadiusNote);
+    const ends = html("div", { class: "ends" });
+    for (const end of ["start", "end"]) {
+      const box = html("fieldset", { class: "end" }, [html("legend", {}, [], end === "start" ? "Start (POB)" : "End (POE)")]);
+      for (const axis of ["easting", "northing"]) {
+        const [el, error] = this.input(`${end}.${axis}`, `${end} ${axis} (m)`);
+        box.append(labelled(`${axis} (m)`, el), error);
+      }
+      ends.append(box);
+    }
+    this.pointFields.append(ends);
+  }
+
+  /** Fill the form from this.spec: the fixed inputs' values, and the PI and VPI tables anew. */
+  renderForm() {
+    const spec = this.spec;
+    // The speed may be given in m/s (speed) instead of km/h (speed_kmh).
+    const speed = this.routeInputs.speed_kmh;
+    const inMs = spec.speed !== undefined && spec.speed_kmh === undefined;
+    const path = inMs ? "speed" : "speed_kmh";
+    speed.el.dataset.field = path;
+    speed.error.dataset.errorFor = path;
+    speed.text.textContent = inMs ? "design speed (m/s)" : "design speed (km/h)";
+    for (const input of this.form.querySelectorAll("fieldset input[data-field]")) {
+      if (input.closest("table")) continue;
+      const value = getPath(spec, input.dataset.field);
+      input.value = value === undefined || value === null ? "" : String(value);
+    }
+    this.renderPis();
+    this.renderVpis();
+  }
+
+  renderPis() {
+    const pis = Array.isArray(this.spec.pi) ? this.spec.pi : [];
+    const head = html("thead", {}, [html("tr", {}, [
+      html("th", { scope: "col" }, [], "PI"), html("th", { scope: "col" }, [], "easting (m)"),
+      html("th", { scope: "col" }, [], "northing (m)"),
+      html("th", { scope: "col" }, [html("span", { class: "sr-only" }, [], "move, insert, remove")]),
+    ])]);
+    const bodies = pis.map((pi, i) => this.piRows(pi, i, pis.length));
+    if (!pis.length) {
+      bodies.push(html("tbody", {}, [html("tr", {}, [html("td", { colspan: 4, class: "empty" }, [],
+        "No PIs: the route is one straight line. Add a PI to bend it.")])]));
+    }
+    this.piTable.replaceChildren(head, ...bodies);
+  }
+
+  piRows(pi, i, count) {
+    const p = `pi[${i}]`;
+    const errors = [];
+    const cell = (path, label) => {
+      const [el, error] = this.input(path, label);
+      errors.push(error);
+      return html("td", {}, [el]);
+    };
+    const act = (text, action, label, disabled = false) => html("button", {
+      type: "button", class: "icon", "data-action": action, "data-index": i, "aria-label": label, title: label,
+      disabled,
+    }, [], text);
+    const main = html("tr", { class: "pi-main" }, [
+      html("th", { scope: "row", class: "index" }, [], String(i)),
+      cell(`${p}.easting`, `PI ${i} easting (m)`),
+      cell(`${p}.northing`, `PI ${i} northing (m)`),
+      html("td", { class: "row-actions" }, [
+        act("↑", "pi-up", `Move PI ${i} up`, i === 0),
+        act("↓", "pi-down", `Move PI ${i} down`, i === count - 1),
+        act("+", "pi-insert", `Insert a PI after PI ${i}`),
+        act("✕", "pi-remove", `Remove PI ${i}`),
+      ]),
+    ]);
+    const params = html("div", { class: "params" });
+    const param = (label, [el, error], span = 1) => {
+      errors.push(error);
+      params.append(labelled(label, el, `param span-${span}`));
+    };
+    const table = isTable(pi) ? pi : {};
+    const general = table.type === "transition";
+    param("type", this.select(`${p}.type`, `PI ${i} type`, PI_TYPES, { structural: "pi-type" }), general ? 2 : 3);
+    if (general) {
+      param("form", this.select(`${p}.form`, `PI ${i} form`, FORMS, { fallback: "bezier" }), 2);
+      const tangents = table.t1 !== undefined || table.t2 !== undefined;
+      const solve = html("select", { "data-structural": "pi-solve", "data-index": i, id: `al-control-${++this.uid}` },
+        [["min_radius", "smallest radius"], ["tangents", "tangent lengths t1, t2"]]
+          .map(([v, text]) => html("option", { value: v }, [], text)));
+      solve.value = tangents ? "tangents" : "min_radius";
+      params.append(html("label", { class: "param span-2" }, [html("span", {}, [], "given"), solve]));
+      if (tangents) {
+        param("t1 (m)", this.input(`${p}.t1`, `PI ${i} t1 (m)`));
+        param("t2 (m)", this.input(`${p}.t2`, `PI ${i} t2 (m)`));
+      } else {
+        param("min radius (m)", this.input(`${p}.min_radius`, `PI ${i} smallest radius (m)`), 2);
+      }
+    } else {
+      param("radius (m)", this.input(`${p}.radius`, `PI ${i} radius (m)`));
+    }
+    if (table.type === "transition-arc-transition") {
+      for (const end of ["entry", "exit"]) {
+        const t = `${p}.${end}`;
+        const heading = html("div", { class: "param-group span-4" }, [], `${end} transition`);
+        params.append(heading);
+        if (end === "exit") {
+          const same = html("input", {
+            type: "checkbox", "data-structural": "pi-exit", "data-index": i, id: `al-control-${++this.uid}`,
+          });
+          same.checked = !isTable(table.exit);
+          heading.append(html("label", { class: "check inline" }, [same, "same as entry"]));
+          if (same.checked) continue;
+        }
+        param("length (m)", this.input(`${t}.length`, `PI ${i} ${end} length (m)`));
+        param("case", this.select(`${t}.case`, `PI ${i} ${end} case`, CASES, { fallback: "a" }));
+        param("form", this.select(`${t}.form`, `PI ${i} ${end} form`, FORMS, { fallback: "bezier" }));
+        param("shape C", this.input(`${t}.shape`, `PI ${i} ${end} shape C`, { placeholder: "0.5" }));
+      }
+    }
+    return html("tbody", { class: "pi-row", "data-pi": i, "data-error-scope": p }, [
+      main,
+      html("tr", { class: "pi-detail" }, [html("td", {}), html("td", { colspan: 3 }, [params])]),
+      html("tr", { class: "error-row" }, [html("td", { colspan: 4 }, errors)]),
+    ]);
+  }
+
+  renderVpis() {
+    const profile = this.spec.profile;
+    const on = profile !== undefined;
+    this.profileToggle.checked = on;
+    this.profileBody.hidden = !on;
+    if (!on) { this.vpiTable.replaceChildren(); return; }
+    const vpis = isTable(profile) && Array.isArray(profile.vpi) ? profile.vpi : [];
+    const head = html("thead", {}, [html("tr", {}, [
+      html("th", { scope: "col" }, [], "VPI"), html("th", { scope: "col" }, [], "station"),
+      html("th", { scope: "col" }, [], "elevation (m)"), html("th", { scope: "col" }, [], "curve"),
+      html("th", { scope: "col" }, [], "length (m)"),
+      html("th", { scope: "col" }, [html("span", { class: "sr-only" }, [], "insert, remove")]),
+    ])]);
+    const bodies = vpis.map((vpi, i) => {
+      const p = `profile.vpi[${i}]`;
+      const errors = [];
+      const cell = ([el, error]) => { errors.push(error); return html("td", {}, [el]); };
+      const table = isTable(vpi) ? vpi : {};
+      const end = i === 0 || i === vpis.length - 1;
+      const curve = this.select(`${p}.curve`, `VPI ${i} vertical curve`, VPI_CURVES, { structural: "vpi-curve" });
+      if (end && !table.curve) curve[0].disabled = true;
+      const length = this.input(`${p}.length`, `VPI ${i} curve length (m)`);
+      if (!table.curve && table.length === undefined) length[0].disabled = true;
+      const act = (text, action, label, disabled = false) => html("button", {
+        type: "button", class: "icon", "data-action": action, "data-index": i, "aria-label": label, title: label,
+        disabled,
+      }, [], text);
+      return html("tbody", { class: "vpi-row", "data-vpi": i, "data-error-scope": p }, [
+        html("tr", {}, [
+          html("th", { scope: "row", class: "index" }, [], String(i)),
+          cell(this.input(`${p}.station`, `VPI ${i} station (m or km+mmm)`, { kind: "station" })),
+          cell(this.input(`${p}.elevation`, `VPI ${i} elevation (m)`)),
+          cell(curve), cell(length),
+          html("td", { class: "row-actions" }, [
+            act("+", "vpi-insert", `Insert a VPI after VPI ${i}`, i === vpis.length - 1),
+            act("✕", "vpi-remove", `Remove VPI ${i}`, vpis.length <= 2),
+          ]),
+        ]),
+        html("tr", { class: "error-row" }, [html("td", { colspan: 6 }, errors)]),
+      ]);
+    });
+    this.vpiTable.replaceChildren(head, ...bodies);
+  }
+
+  /** A change that alters the form itself (a PI's type, a VPI's curve, ...): edit the spec, re-draw the form. */
+  structural(el) {
+    const kind = el.dataset.structural;
+    const spec = this.spec;
+    if (kind === "profile") {
+      if (el.checked) {
+        spec.profile = this.profileStash || this.defaultProfile();
+      } else {
+        this.profileStash = spec.profile;
+        delete spec.profile;
+      }
+    } else if (kind === "pi-type") {
+      const i = keys(el.dataset.field)[1];
+      this.switchType(spec.pi[i], el.value);
+    } else if (kind === "pi-solve") {
+      const i = Number(el.dataset.index);
+      const pi = spec.pi[i];
+      if (el.value === "tangents") {
+        const [t1, t2] = this.tangentLengths(i);
+        delete pi.min_radius;
+        pi.t1 = t1; pi.t2 = t2;
+      } else {
+        delete pi.t1; delete pi.t2;
+        pi.min_radius = this.smallestRadius(i) ?? 1000;
+      }
+    } else if (kind === "pi-exit") {
+      const pi = spec.pi[Number(el.dataset.index)];
+      if (el.checked) delete pi.exit;
+      else pi.exit = clone(isTable(pi.entry) ? pi.entry : { length: 100 });
+    } else if (kind === "vpi-curve") {
+      const vpi = getPath(spec, el.dataset.field.replace(/\.curve$/, ""));
+      for (const k of ["smooth", "form", "before", "interior_knots"]) if (el.value !== "polynomial") delete vpi[k];
+      if (!el.value) { delete vpi.curve; delete vpi.length; } else {
+        vpi.curve = el.value;
+        if (vpi.length === undefined) vpi.length = 200;
+      }
+    }
+    this.renderForm();
+    this.refocus(el);
+    this.changed();
+  }
+
+  /** Focus the control that plays the part of `el` (same data-field, or same action and row) after a re-draw. */
+  refocus(el) {
+    const d = el.dataset;
+    const target = d.field ? this.form.querySelector(`[data-field="${CSS.escape(d.field)}"]`)
+      : d.index !== undefined ? this.form.querySelector(`[data-structural="${d.structural}"][data-index="${d.index}"]`)
+        : el.id ? document.getElementById(el.id) : null;
+    if (target) target.focus();
+  }
+
+  switchType(pi, type) {
+    const stash = this.stashes.get(pi) || {};
+    for (const k of Object.keys(pi)) {
+      if (!["easting", "northing", "type"].includes(k)) { stash[k] = pi[k]; delete pi[k]; }
+    }
+    pi.type = type;
+    const radius = stash.radius ?? stash.min_radius ?? 1000;
+    if (type === "arc") pi.radius = radius;
+    else if (type === "transition-arc-transition") {
+      pi.radius = radius;
+      pi.entry = stash.entry ?? { length: 100 };
+      if (stash.exit !== undefined) pi.exit = stash.exit;
+    } else {
+      if (stash.t1 !== undefined && stash.t2 !== undefined) { pi.t1 = stash.t1; pi.t2 = stash.t2; }
+      else pi.min_radius = stash.min_radius ?? radius;
+      if (stash.form !== undefined) pi.form = stash.form;
+    }
+    this.stashes.set(pi, stash);
+  }
+
+  /** Distances (m, rounded) from PI i to its TS and ST in the last layout, for a switch to t1, t2. */
+  tangentLengths(i) {
+    const pi = this.spec.pi[i];
+    const points = this.result ? this.result.key_points.filter((k) => k.pi === i) : [];
+    const first = points[0], last = points[points.length - 1];
+    if (!first || !last) return [300, 300];
+    const d = (k) => Math.round(Math.hypot(k.easting - pi.easting, k.northing - pi.northing) * 1000) / 1000;
+    return [d(first), d(last)];
+  }
+
+  /** The smallest |radius| (m) of PI i's elements in the last layout, rounded, or null. */
+  smallestRadius(i) {
+    const checks = this.result && this.result.checks;
+    const radii = checks ? checks.elements.filter((e) => e.pi === i && typeof e.min_radius === "number")
+      .map((e) => Math.abs(e.min_radius)) : [];
+    return radii.length ? Math.round(Math.min(...radii)) : null;
+  }
+
+  defaultProfile() {
+    const start = stationMetres(this.spec.start_station ?? 0) || 0;
+    const end = this.result ? Math.ceil(this.result.end_station / 10) * 10 : start + 1000;
+    return { vpi: [{ station: start, elevation: 100 }, { station: end, elevation: 100 }] };
+  }
+
+  action(action, i) {
+    const spec = this.spec;
+    if (!Array.isArray(spec.pi)) spec.pi = [];
+    const pis = spec.pi;
+    let focus = null;
+    if (action === "pi-up" && i > 0) {
+      [pis[i - 1], pis[i]] = [pis[i], pis[i - 1]];
+      focus = `[data-action="pi-up"][data-index="${i - 1}"]`;
+      if (i - 1 === 0) focus = `[data-action="pi-down"][data-index="0"]`;
+    } else if (action === "pi-down" && i < pis.length - 1) {
+      [pis[i], pis[i + 1]] = [pis[i + 1], pis[i]];
+      focus = `[data-action="pi-down"][data-index="${i + 1}"]`;
+      if (i + 1 === pis.length - 1) focus = `[data-action="pi-up"][data-index="${i + 1}"]`;
+    } else if (action === "pi-insert" || action === "add-pi") {
+      const at = action === "add-pi" ? pis.length : i + 1;
+      pis.splice(at, 0, this.newPi(at));
+      focus = `[data-field="pi[${at}].easting"]`;
+    } else if (action === "pi-remove") {
+      pis.splice(i, 1);
+      focus = pis.length ? `[data-action="pi-remove"][data-index="${Math.min(i, pis.length - 1)}"]`
+        : `[data-action="add-pi"]`;
+    } else if (action === "vpi-insert" || action === "add-vpi" || action === "vpi-remove") {
+      const vpis = spec.profile.vpi;
+      if (action === "vpi-remove") {
+        vpis.splice(i, 1);
+        focus = `[data-action="vpi-remove"][data-index="${Math.min(i, vpis.length - 1)}"]`;
+      } else {
+        const at = action === "add-vpi" ? vpis.length : i + 1;
+        vpis.splice(at, 0, this.newVpi(vpis, at));
+        focus = `[data-field="profile.vpi[${at}].station"]`;
+      }
+    } else {
+      return;
+    }
+    this.renderForm();
+    const target = this.form.querySelector(focus);
+    if (target) target.focus();
+    this.changed();
+  }
+
+  /** A PI to insert at index `at`: off the middle of its leg (by 8 % of the leg, to the left), an arc. */
+  newPi(at) {
+    const pis = this.spec.pi;
+    const point = (t) => (isTable(t) ? [Number(t.easting), Number(t.northing)] : [NaN, NaN]);
+    const a = at === 0 ? point(this.spec.start) : point(pis[at - 1]);
+    const b = at === pis.length ? point(this.spec.end) : point(pis[at]);
+    if (![...a, ...b].every(Number.isFinite)) return { easting: 0, northing: 0, type: "arc", radius: 1000 };
+    const [de, dn] = [b[0] - a[0], b[1] - a[1]];
+    return {
+      easting: Math.round((a[0] + b[0]) / 2 - 0.08 * dn), northing: Math.round((a[1] + b[1]) / 2 + 0.08 * de),
+      type: "arc", radius: 1000,
+    };
+  }
+
+  newVpi(vpis, at) {
+    const s = (v) => (isTable(v) ? stationMetres(v.station) : NaN);
+    const z = (v) => (isTable(v) ? Number(v.elevation) : NaN);
+    if (at >= vpis.length) {
+      const last = vpis[vpis.length - 1];
+      return { station: Math.round((s(last) || 0) + 500), elevation: Number.isFinite(z(last)) ? z(last) : 100 };
+    }
+    const a = vpis[at - 1], b = vpis[at];
+    const station = Math.round((s(a) + s(b)) / 2);
+    const elevation = Math.round(((z(a) + z(b)) / 2) * 1000) / 1000;
+    return { station: Number.isFinite(station) ? station : 0, elevation: Number.isFinite(elevation) ? elevation : 100 };
+  }
+}
