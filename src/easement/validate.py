@@ -93,7 +93,7 @@ def _plain(value):
 
 
 def _as_float(value) -> float:
-    """``float(value)`` if ``value`` is a number by the module's rule; else :class:`_NotANumber` or :class:`_TooLarge`."""
+    """``float(value)`` if ``value`` is a number by the rule, else :class:`_NotANumber` or :class:`_TooLarge`."""
     if isinstance(value, np.ndarray):
         if value.ndim != 0:
             raise _NotANumber
@@ -230,7 +230,7 @@ def positive(name: str, value, unit: str | None, error: type[EasementError] = Ea
 
 def nonnegative(name: str, value, unit: str | None, error: type[EasementError] = EasementError, *,
                 field: str | None = None, unit_with_value: bool = False) -> float:
-    """``value`` as a float if it is a finite number >= 0 (``-0.0`` included), else ``error`` (parameters: :func:`finite`).
+    """``value`` as a float if it is a finite number >= 0 (``-0.0`` kept), else ``error`` (parameters: :func:`finite`).
 
     >>> nonnegative("rtol", 0, "(relative)")
     0.0

@@ -467,21 +467,24 @@ def test_spec_list_errors():
     with pytest.raises(EasementError, match=r"must be a sequence with one ParabolaSpec"):
         VerticalProfile(vpis, ParabolaSpec(50))
     for name in ("tolerance", "grade_tolerance"):
-        for bad in (-1.0, float("nan"), "x", True):
-            with pytest.raises(EasementError, match=rf"{name} = .* must be a finite number >= 0"):
+        for bad in (-1.0, float("nan")):
+            with pytest.raises(EasementError, match=rf"^{name} = .* must be a finite number >= 0$"):
+                VerticalProfile(vpis, **{name: bad})
+        for bad in ("x", True):
+            with pytest.raises(EasementError, match=rf"^{name} = .* is not a number; give a finite number >= 0$"):
                 VerticalProfile(vpis, **{name: bad})
 
 
 @pytest.mark.parametrize("make, message", [
-    (lambda: ParabolaSpec(0.0), r"ParabolaSpec.length = 0.0 m is not valid; give a finite length in metres > 0"),
-    (lambda: ParabolaSpec(-50), r"ParabolaSpec.length = -50 m is not valid"),
-    (lambda: ParabolaSpec(float("inf")), r"ParabolaSpec.length = inf m is not valid"),
+    (lambda: ParabolaSpec(0.0), r"ParabolaSpec.length = 0.0 must be a finite number > 0 in m"),
+    (lambda: ParabolaSpec(-50), r"ParabolaSpec.length = -50 must be a finite number > 0 in m"),
+    (lambda: ParabolaSpec(float("inf")), r"ParabolaSpec.length = inf must be a finite number > 0 in m"),
     (lambda: ParabolaSpec("long"), r"ParabolaSpec.length = 'long' is not a number"),
-    (lambda: ParabolaSpec(True), r"ParabolaSpec.length = True is not a length"),
-    (lambda: PolynomialSpec(0.0), r"PolynomialSpec.length = 0.0 m is not valid"),
-    (lambda: PolynomialSpec(-1.0, smooth=True), r"PolynomialSpec.length = -1.0 m is not valid"),
-    (lambda: PolynomialSpec(100.0, before=0.0), r"PolynomialSpec.before = 0.0 m is not valid"),
-    (lambda: PolynomialSpec(100.0, before=-5.0), r"PolynomialSpec.before = -5.0 m is not valid"),
+    (lambda: ParabolaSpec(True), r"ParabolaSpec.length = True is not a number; give a finite number > 0 in m"),
+    (lambda: PolynomialSpec(0.0), r"PolynomialSpec.length = 0.0 must be a finite number > 0 in m"),
+    (lambda: PolynomialSpec(-1.0, smooth=True), r"PolynomialSpec.length = -1.0 must be a finite number > 0 in m"),
+    (lambda: PolynomialSpec(100.0, before=0.0), r"PolynomialSpec.before = 0.0 must be a finite number > 0 in m"),
+    (lambda: PolynomialSpec(100.0, before=-5.0), r"PolynomialSpec.before = -5.0 must be a finite number > 0 in m"),
     (lambda: PolynomialSpec(100.0, before=100.0), r"before in \[40, 60\] m \(0.4 to 0.6 of the length\)"),
     (lambda: PolynomialSpec(100.0, smooth="yes"), r"PolynomialSpec.smooth = 'yes' must be True \(G3\) or False \(G2\)"),
     (lambda: PolynomialSpec(100.0, form="nurbs"), r"PolynomialSpec.form = 'nurbs' is not known"),

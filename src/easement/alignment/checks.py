@@ -86,8 +86,9 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import analysis
-from ..checks import positive
 from ..errors import EasementError
+from ..units import DEFAULT_COMFORT_LIMIT, G, kmh_to_ms, ms_to_kmh
+from ..validate import fraction, nonnegative, positive
 from .elements import CircularArc, Transition
 from .horizontal import GeneralTransitionSpec, HorizontalAlignment
 from .route import Route
@@ -108,31 +109,11 @@ __all__ = [
 
 #: The checks that can be violated, in report order.
 CHECKS = ("minimum_radius", "transition_length", "comfort", "continuity")
-#: Limit on |z| by default, m/s³.
-DEFAULT_COMFORT_LIMIT = 0.6
-#: Acceleration due to gravity by default, m/s².
-DEFAULT_GRAVITY = 9.81
+# DEFAULT_COMFORT_LIMIT (limit on |z| by default, 0.6 m/s³) is easement.units.DEFAULT_COMFORT_LIMIT.
+#: Acceleration due to gravity by default, m/s²: :data:`easement.units.G` (9.81).
+DEFAULT_GRAVITY = G
 
 _ORDER_NAMES = {-1: "none", 0: "G0", 1: "G1", 2: "G2", 3: "G3"}
-
-
-def _fraction(name: str, value, low: float, high: float, example: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise EasementError(f"{name} = {value!r} is not a number; give a fraction, e.g. {example}", field=name,
-                            value=value)
-    number = float(value)
-    if not (math.isfinite(number) and low < number < high):
-        raise EasementError(f"{name} = {value!r} must be a fraction in ({low:g}, {high:g}), e.g. {example}",
-                            field=name, value=value)
-    return number
-
-
-def _positive(name: str, value, unit: str) -> float:
-    """:func:`easement.checks.positive`, its error naming ``name`` as its field."""
-    try:
-        return positive(name, value, unit)
-    except EasementError as error:
-        raise (error if error.field else error.at(name)) from None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -166,26 +147,26 @@ class DesignCriteria:
     g: float = DEFAULT_GRAVITY
 
     def __post_init__(self):
-        object.__setattr__(self, "speed", _positive("speed", self.speed, "m/s"))
-        object.__setattr__(self, "e_max", _fraction("e_max", self.e_max, -1.0, 1.0, "0.07 for 7 %"))
-        object.__setattr__(self, "f_max", _fraction("f_max", self.f_max, 0.0, 1.0, "0.12"))
+        object.__setattr__(self, "speed", positive("speed", self.speed, "m/s"))
+        object.__setattr__(self, "e_max", fraction("e_max", self.e_max, -1.0, 1.0, "0.07 for 7 %"))
+        object.__setattr__(self, "f_max", fraction("f_max", self.f_max, 0.0, 1.0, "0.12"))
         if self.e_max + self.f_max <= 0:
             raise EasementError(
                 f"e_max + f_max = {self.e_max:g} + {self.f_max:g} must be > 0 for a minimum radius "
                 "v^2 / (g (e_max + f_max))", field="f_max", value=self.f_max
             )
-        object.__setattr__(self, "comfort_limit", _positive("comfort_limit", self.comfort_limit, "m/s^3"))
-        object.__setattr__(self, "g", _positive("g", self.g, "m/s^2"))
+        object.__setattr__(self, "comfort_limit", positive("comfort_limit", self.comfort_limit, "m/s^3"))
+        object.__setattr__(self, "g", positive("g", self.g, "m/s^2"))
 
     @classmethod
     def from_kmh(cls, speed_kmh: float, **limits) -> DesignCriteria:
         """Criteria for a design speed in km/h; ``limits`` are the other parameters (``e_max``, ``f_max``, …)."""
-        return cls(speed=positive("speed_kmh", speed_kmh, "km/h") / 3.6, **limits)
+        return cls(speed=kmh_to_ms(positive("speed_kmh", speed_kmh, "km/h")), **limits)
 
     @property
     def speed_kmh(self) -> float:
         """Design speed in km/h."""
-        return self.speed * 3.6
+        return ms_to_kmh(self.speed)
 
     @property
     def min_radius(self) -> float:
@@ -595,12 +576,6 @@ def _joint_check(alignment: HorizontalAlignment, joint, criteria, tolerances) ->
     return record, Violation(check, joint.station, joint.station, value, 0.0, unit, pi, None, joint.index, message)
 
 
-def _tolerance(name: str, value, unit: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value >= 0):
-        raise EasementError(f"{name} = {value!r} must be a finite number >= 0 in {unit}", field=name, value=value)
-    return float(value)
-
-
 def check_alignment(alignment, criteria: DesignCriteria, *, rtol: float = 1e-9, gap_tolerance: float = 1e-6,
                     angle_tolerance: float = 1e-9, acceleration_tolerance: float = 1e-6,
                     z_tolerance: float = 1e-6) -> DesignCheckReport:
@@ -631,12 +606,12 @@ def check_alignment(alignment, criteria: DesignCriteria, *, rtol: float = 1e-9, 
         )
     if not isinstance(criteria, DesignCriteria):
         raise EasementError(f"criteria is a {type(criteria).__name__}; give DesignCriteria(speed=..., e_max=..., f_max=...)")
-    rtol = _tolerance("rtol", rtol, "(relative)")
+    rtol = nonnegative("rtol", rtol, "(relative)")
     tolerances = (
-        _tolerance("gap_tolerance", gap_tolerance, "m"),
-        _tolerance("angle_tolerance", angle_tolerance, "rad"),
-        _tolerance("acceleration_tolerance", acceleration_tolerance, "m/s^2"),
-        _tolerance("z_tolerance", z_tolerance, "m/s^3"),
+        nonnegative("gap_tolerance", gap_tolerance, "m"),
+        nonnegative("angle_tolerance", angle_tolerance, "rad"),
+        nonnegative("acceleration_tolerance", acceleration_tolerance, "m/s^2"),
+        nonnegative("z_tolerance", z_tolerance, "m/s^3"),
     )
     analyses = _Analyses(criteria.speed)
     checks = tuple(_element_check(horizontal, e, criteria, analyses) for e in horizontal.elements)

@@ -61,6 +61,8 @@ from ..curves import TransitionCurve
 from ..errors import DomainError, EasementError
 from ..kernels import bernstein
 from ..placement import PlacedCurve, Placement
+from ..units import bearing_from_direction, direction_from_bearing  # their old home: kept importable from here
+from ..validate import finite, positive
 from ..values import readonly
 
 __all__ = [
@@ -77,25 +79,6 @@ __all__ = [
 NEAREST_SAMPLES = 16
 
 
-def bearing_from_direction(direction) -> np.ndarray:
-    """Bearing (degrees clockwise from grid north, in [0, 360)) of a direction φ (radians counter-clockwise from east).
-
-    >>> float(bearing_from_direction(0.0)), float(bearing_from_direction(np.pi / 2))
-    (90.0, 0.0)
-    """
-    b = np.mod(90.0 - np.degrees(np.asarray(direction, dtype=float)), 360.0)
-    return np.where(b >= 360.0, 0.0, b)[()]
-
-
-def direction_from_bearing(bearing) -> np.ndarray:
-    """Direction φ (radians counter-clockwise from east) of a bearing (degrees clockwise from grid north).
-
-    >>> round(float(direction_from_bearing(0.0)), 12)
-    1.570796326795
-    """
-    return np.radians(90.0 - np.asarray(bearing, dtype=float))[()]
-
-
 def _refield(error: EasementError, field: str | None = None) -> EasementError:
     """``error``, of the same class, message and value, naming ``field`` in place of its own.
 
@@ -105,17 +88,6 @@ def _refield(error: EasementError, field: str | None = None) -> EasementError:
     out = type(error).__new__(type(error))
     EasementError.__init__(out, str(error), field=field, value=error.value)
     return out
-
-
-def _finite(name: str, value, unit: str, positive: bool = False) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise EasementError(f"{name} = {value!r} is not a number; give a finite number in {unit}") from None
-    if isinstance(value, bool) or not math.isfinite(number) or (positive and number <= 0):
-        need = "a finite number > 0" if positive else "a finite number"
-        raise EasementError(f"{name} = {value!r} must be {need} in {unit}")
-    return number
 
 
 def _map_point(name: str, value) -> np.ndarray:
@@ -272,8 +244,9 @@ class Line(Element):
 
     def __post_init__(self):
         object.__setattr__(self, "start", _map_point("line start", self.start))
-        object.__setattr__(self, "direction_rad", _finite("line direction", self.direction_rad, "radians"))
-        object.__setattr__(self, "length", _finite("line length", self.length, "m", positive=True))
+        object.__setattr__(self, "direction_rad",
+                           finite("line direction", self.direction_rad, "radians", field="direction_rad"))
+        object.__setattr__(self, "length", positive("line length", self.length, "m", field="length"))
 
     @cached_property
     def _unit(self) -> np.ndarray:
@@ -321,12 +294,13 @@ class CircularArc(Element):
 
     def __post_init__(self):
         object.__setattr__(self, "start", _map_point("arc start", self.start))
-        object.__setattr__(self, "direction_rad", _finite("arc direction", self.direction_rad, "radians"))
-        k = _finite("arc curvature", self.curvature_per_m, "1/m")
+        object.__setattr__(self, "direction_rad",
+                           finite("arc direction", self.direction_rad, "radians", field="direction_rad"))
+        k = finite("arc curvature", self.curvature_per_m, "1/m", field="curvature_per_m")
         if k == 0.0:
             raise EasementError("arc curvature = 0 1/m is a straight line; an arc needs a non-zero signed curvature")
         object.__setattr__(self, "curvature_per_m", k)
-        length = _finite("arc length", self.length, "m", positive=True)
+        length = positive("arc length", self.length, "m", field="length")
         if abs(k) * length > 2.0 * math.pi:
             raise EasementError(
                 f"arc length = {length!r} m turns {math.degrees(abs(k) * length):.6g} degrees at radius "

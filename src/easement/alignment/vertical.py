@@ -75,6 +75,7 @@ from ..construct import design, layout
 from ..curves import TransitionCurve
 from ..errors import DomainError, EasementError
 from ..kernels import bernstein, bspline
+from ..validate import nonnegative, positive
 from .elements import _refield
 
 __all__ = [
@@ -86,21 +87,6 @@ __all__ = [
     "ProfileKeyPoint",
     "route_points",
 ]
-
-
-def _positive(owner: str, name: str, value) -> float:
-    """A finite length > 0 in metres, or an EasementError naming ``owner.name``."""
-    if isinstance(value, bool):
-        raise EasementError(f"{owner}.{name} = {value!r} is not a length; give metres > 0", field=name, value=value)
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise EasementError(f"{owner}.{name} = {value!r} is not a number; give a length in metres > 0", field=name,
-                            value=value) from None
-    if not (math.isfinite(number) and number > 0):
-        raise EasementError(f"{owner}.{name} = {value!r} m is not valid; give a finite length in metres > 0",
-                            field=name, value=value)
-    return number
 
 
 def _angle(grade: float) -> float:
@@ -136,7 +122,7 @@ class ParabolaSpec:
     kind: ClassVar[str] = "parabola"
 
     def __post_init__(self):
-        object.__setattr__(self, "length", _positive("ParabolaSpec", "length", self.length))
+        object.__setattr__(self, "length", positive("ParabolaSpec.length", self.length, "m", field="length"))
 
     @property
     def before(self) -> float:
@@ -218,7 +204,7 @@ class PolynomialSpec:
     kind: ClassVar[str] = "polynomial"
 
     def __post_init__(self):
-        length = _positive("PolynomialSpec", "length", self.length)
+        length = positive("PolynomialSpec.length", self.length, "m", field="length")
         object.__setattr__(self, "length", length)
         if not isinstance(self.smooth, (bool, np.bool_)):
             raise EasementError(f"PolynomialSpec.smooth = {self.smooth!r} must be True (G3) or False (G2)",
@@ -261,7 +247,8 @@ class PolynomialSpec:
         knots.setflags(write=False)
         object.__setattr__(self, "_degree", p)
         object.__setattr__(self, "_knots", knots)
-        before = length / 2.0 if self.before is None else _positive("PolynomialSpec", "before", self.before)
+        before = (length / 2.0 if self.before is None
+                  else positive("PolynomialSpec.before", self.before, "m", field="before"))
         lo, hi = self._range(length)
         if not lo <= before <= hi:
             raise EasementError(
@@ -613,11 +600,7 @@ class VerticalProfile:
         object.__setattr__(self, "vpis", a)
         k = a.shape[0]
         for name in ("tolerance", "grade_tolerance"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
-                    or not (math.isfinite(value) and value >= 0):
-                raise EasementError(f"{name} = {value!r} must be a finite number >= 0", field=name, value=value)
-            object.__setattr__(self, name, float(value))
+            object.__setattr__(self, name, nonnegative(name, getattr(self, name), None))
         specs = self._spec_tuple(self.specs, k)
         object.__setattr__(self, "specs", specs)
         s, e = a[:, 0], a[:, 1]
