@@ -10,12 +10,17 @@ import { fmtSig, html, niceTicks, svg } from "./common.js";
 export class Chart {
   constructor(el, { width = 900, height = 360, margin = { top: 16, right: 20, bottom: 42, left: 64 } } = {}) {
     this.el = el;
+    this.margin = margin;
+    el.setAttribute("preserveAspectRatio", "xMidYMid meet");
+    this.resize(width, height);
+    this.domain = [0, 1, 0, 1];
+  }
+
+  /** Set the size in px (the viewBox); the next reset() draws at it. */
+  resize(width, height) {
     this.width = width;
     this.height = height;
-    this.margin = margin;
-    el.setAttribute("viewBox", `0 0 ${width} ${height}`);
-    el.setAttribute("preserveAspectRatio", "xMidYMid meet");
-    this.domain = [0, 1, 0, 1];
+    this.el.setAttribute("viewBox", `0 0 ${width} ${height}`);
   }
 
   get inner() {

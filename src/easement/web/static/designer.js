@@ -247,8 +247,8 @@ function domainFor(designs) {
 /** Charts as wide in their viewBox as on the screen, so that their text keeps its CSS size. */
 function sizeCharts() {
   const width = Math.max(360, Math.round(curveChart.el.getBoundingClientRect().width || 960));
-  curveChart = new Chart(curveChart.el, { width, height: Math.round(Math.min(460, Math.max(300, 0.44 * width))) });
-  zChart = new Chart(zChart.el, { width, height: Math.round(Math.min(260, Math.max(190, 0.24 * width))) });
+  curveChart.resize(width, Math.round(Math.min(460, Math.max(300, 0.44 * width))));
+  zChart.resize(width, Math.round(Math.min(260, Math.max(190, 0.24 * width))));
 }
 
 function draw() {
