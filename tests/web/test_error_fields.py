@@ -268,3 +268,11 @@ def test_request_fields_are_named_too(client):
         assert answer.status_code == 422, answer.text
         assert answer.json()["field"] == field, answer.json()["message"]
         assert answer.json()["detail"][0]["loc"] == field_loc(field)
+
+
+def test_a_spec_that_is_no_table_is_the_request_field_spec():
+    # The service refuses it itself (the API's request model does before it): field "spec", at the body's "spec".
+    with pytest.raises(EasementError) as caught:
+        service.design_view([1, 2])
+    assert caught.value.field == "spec" and str(caught.value) == "a design spec is a table of keys (a JSON object), not list"
+    assert field_loc("spec") == ["body", "spec"]

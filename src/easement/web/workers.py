@@ -54,7 +54,7 @@ __all__ = ["WorkerPool", "JOBS", "Answer", "problem", "error_answer", "json_answ
 log = logging.getLogger("easement.web")
 
 #: Fields of a request beside its spec: an error naming one of them is located at the body's top level.
-REQUEST_FIELDS = ("samples", "x", "stations", "interval", "options", "format", "syntax")
+REQUEST_FIELDS = ("spec", "samples", "x", "stations", "interval", "options", "format", "syntax")
 
 #: What the forkserver imports once, so that every worker starts with them loaded (an optional library
 #: that is not installed is skipped): a fresh worker answers its first request without seconds of imports.
@@ -134,6 +134,8 @@ def field_loc(field: str | None) -> list:
 
     >>> field_loc("pi[2].entry.length"), field_loc("samples"), field_loc(None)
     (['body', 'spec', 'pi', '2', 'entry', 'length'], ['body', 'samples'], ['body', 'spec'])
+    >>> field_loc("spec")  # the spec as a whole (not a table of keys)
+    ['body', 'spec']
     """
     parts = field.replace("[", ".").replace("]", "").split(".") if field else []
     return (["body"] if parts[:1] and parts[0] in REQUEST_FIELDS else ["body", "spec"]) + parts
