@@ -110,7 +110,10 @@ def test_scalar_and_column_forms_agree(value, number, as_float, scalar, column, 
                 assert many[2] == "x[0]" and many[4] == one[4].replace("x = ", "x[0] = ", 1)
 
 
-@pytest.mark.parametrize(("value", "number", "as_float"), [t for t in TABLE if isinstance(t[0], np.ndarray) and t[0].ndim == 0])
+ZERO_D = [t for t in TABLE if isinstance(t[0], np.ndarray) and t[0].ndim == 0]
+
+
+@pytest.mark.parametrize(("value", "number", "as_float"), ZERO_D)
 def test_a_0d_array_is_checked_as_its_element(value, number, as_float):
     one, zero_d = outcome(validate.finite, "x", value, "m"), outcome(validate.finite_column, "x", value, "m")
     assert (one[0] == "ok") is (zero_d[0] == "ok")
@@ -177,6 +180,22 @@ def test_column_names_the_first_element_at_fault():
 
     with pytest.raises(EasementError, match=r"^x\[1\] = \[2\.0\] is not a number"):
         validate.finite_column("x", [1.0, [2.0]], "m")
+    ragged = [np.zeros((2, 2)), np.zeros((2, 3))]  # numpy cannot even hold it as objects
+    with pytest.raises(EasementError, match=r"is not an array of numbers; each element must be a finite number in m$") \
+            as info:
+        validate.finite_column("x", ragged, "m")
+    assert info.value.field == "x" and info.value.value is ragged
+
+
+def test_lists_take_the_fast_path_and_keep_their_elements():
+    """A list numpy makes numeric is converted at once; its bools are still found, its values shown as given."""
+    assert validate.finite_column("x", [1, 2.5, np.float32(3)], "m").tolist() == [1.0, 2.5, 3.0]
+    with pytest.raises(EasementError) as info:
+        validate.positive_column("x", [1.0, 0], "m")
+    assert str(info.value) == "x[1] = 0 must be a finite number > 0 in m" and type(info.value.value) is int
+    with pytest.raises(EasementError) as info:
+        validate.positive_column("x", [[1.0, 2.0], [np.bool_(True), 3.0]], "m")
+    assert info.value.field == "x[1][0]" and info.value.value is True
 
 
 def test_column_returns_a_new_float_array_of_the_same_shape():

@@ -42,6 +42,7 @@ easement.errors.EasementError: delta[1] = -2.0 m must be a finite number > 0
 
 from __future__ import annotations
 
+import math
 import numbers
 from dataclasses import dataclass
 from typing import Callable
@@ -155,34 +156,69 @@ def _index(index: tuple) -> str:
     return "".join(f"[{i}]" for i in index)
 
 
+def _float_or_nan(value) -> float:
+    try:
+        return _as_float(value)
+    except (_NotANumber, _TooLarge):
+        return math.nan
+
+
+def _is_number_element(value) -> bool:
+    try:
+        _as_float(value)
+    except (_NotANumber, _TooLarge):
+        return False
+    return True
+
+
+# The scalar rule applied to each element of an object array (one C call per element, not a Python loop).
+_FLOATS = np.frompyfunc(_float_or_nan, 1, 1)
+_NUMBERS = np.frompyfunc(_is_number_element, 1, 1)
+_BOOLS = np.frompyfunc(lambda value: isinstance(value, (bool, np.bool_)), 1, 1)
+
+
+def _numeric(values) -> np.ndarray | None:
+    """``values`` (not an ndarray) as a numeric array if numpy makes one and no element is a bool, else None.
+
+    numpy turns ``[True, 2.0]`` into ``[1.0, 2.0]``: the bools are looked for among the elements as given.
+    """
+    try:
+        array = np.asarray(values)
+    except (TypeError, ValueError, OverflowError):
+        return None
+    if array.dtype.kind not in "iuf" or np.any(_BOOLS(np.asarray(values, dtype=object))):
+        return None
+    return array
+
+
 def _column(name, values, unit, rule: _Rule, error, field, unit_with_value) -> np.ndarray:
     field = name if field is None else field
-    if isinstance(values, np.ndarray) and values.dtype.kind in "iuf":
-        elements = values
-        out = values.astype(float)  # a new array; the same conversion as float() of each element
+    numeric = values if isinstance(values, np.ndarray) else _numeric(values)
+    if numeric is not None and numeric.dtype.kind in "iuf":
+        out = numeric.astype(float)  # a new array; the same conversion as float() of each element
+        numbers = np.ones(out.shape, dtype=bool)
     else:
         try:
             elements = np.asarray(values, dtype=object)
         except (TypeError, ValueError):  # ragged nesting numpy cannot hold
-            raise error(f"{name} = {_plain(values)!r} is not an array of numbers; give {rule.text}s"
+            raise error(f"{name} = {_plain(values)!r} is not an array of numbers; each element must be {rule.text}"
                         f"{f' in {unit}' if unit else ''}", field=field, value=values) from None
-        out = np.empty(elements.shape, dtype=float)
-        for count, index in enumerate(np.ndindex(elements.shape)):
-            value = elements[index]
+        numbers = np.asarray(_NUMBERS(elements), dtype=bool).reshape(elements.shape)
+        out = np.asarray(_FLOATS(elements), dtype=float).reshape(elements.shape)
+    fault = ~numbers | ~rule.test(out)  # a non-number is NaN in out, and at fault either way
+    if np.any(fault):
+        index = tuple(int(i) for i in np.unravel_index(int(np.argmax(fault.reshape(-1))), fault.shape))
+        given = values if isinstance(values, np.ndarray) else np.asarray(values, dtype=object)
+        value = given[index]  # as given: the 0 of [1.0, 0] is not numpy's 0.0
+        what = "rule"
+        if not numbers[index]:
             try:
-                out[index] = _as_float(value)
-            except (_NotANumber, _TooLarge) as why:
-                before = ~rule.test(out.reshape(-1)[:count])  # an earlier element out of range comes first
-                if np.any(before):
-                    index = np.unravel_index(int(np.argmax(before)), elements.shape)
-                    index, value, why = tuple(int(i) for i in index), elements[index], None
-                what = "rule" if why is None else "not a number" if isinstance(why, _NotANumber) else "too large"
-                raise _fail(error, rule.text, unit, name + _index(index), field + _index(index), value, what,
-                            unit_with_value) from None
-    bad = ~rule.test(out)
-    if np.any(bad):
-        index = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise _fail(error, rule.text, unit, name + _index(index), field + _index(index), elements[index], "rule",
+                _as_float(value)
+            except _NotANumber:
+                what = "not a number"
+            except _TooLarge:
+                what = "too large"
+        raise _fail(error, rule.text, unit, name + _index(index), field + _index(index), value, what,
                     unit_with_value)
     return out
 
