@@ -62,7 +62,7 @@ from ..errors import DomainError, EasementError
 from ..kernels import bernstein
 from ..placement import PlacedCurve, Placement
 from ..units import bearing_from_direction, direction_from_bearing  # their old home: kept importable from here
-from ..validate import finite, positive
+from ..validate import finite, finite_column, positive
 from ..values import readonly
 
 __all__ = [
@@ -90,14 +90,14 @@ def _refield(error: EasementError, field: str | None = None) -> EasementError:
     return out
 
 
-def _map_point(name: str, value) -> np.ndarray:
+def _map_point(name: str, value, field: str) -> np.ndarray:
     try:
-        p = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise EasementError(f"{name} = {value!r} must be an (easting, northing) pair in m") from None
-    if p.shape != (2,) or not np.all(np.isfinite(p)):
-        raise EasementError(f"{name} = {value!r} must be an (easting, northing) pair of finite numbers in m")
-    return readonly(p)
+        shape = np.shape(value)
+    except ValueError:  # ragged
+        shape = None
+    if shape != (2,):
+        raise EasementError(f"{name} = {value!r} must be an (easting, northing) pair in m", field=field, value=value)
+    return readonly(finite_column(name, value, "m", field=field))
 
 
 def _points(points) -> np.ndarray:
@@ -243,7 +243,7 @@ class Line(Element):
     length: float
 
     def __post_init__(self):
-        object.__setattr__(self, "start", _map_point("line start", self.start))
+        object.__setattr__(self, "start", _map_point("line start", self.start, "start"))
         object.__setattr__(self, "direction_rad",
                            finite("line direction", self.direction_rad, "radians", field="direction_rad"))
         object.__setattr__(self, "length", positive("line length", self.length, "m", field="length"))
@@ -293,7 +293,7 @@ class CircularArc(Element):
     length: float
 
     def __post_init__(self):
-        object.__setattr__(self, "start", _map_point("arc start", self.start))
+        object.__setattr__(self, "start", _map_point("arc start", self.start, "start"))
         object.__setattr__(self, "direction_rad",
                            finite("arc direction", self.direction_rad, "radians", field="direction_rad"))
         k = finite("arc curvature", self.curvature_per_m, "1/m", field="curvature_per_m")
