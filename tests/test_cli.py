@@ -438,7 +438,7 @@ def test_export_every_available_format(capsys, placed_spec):
     assert xml.curve.ordinates.tobytes() == want.curve.ordinates.tobytes() and xml.placement == want.placement
     rows = (folder / "out.csv").read_text(encoding="utf-8").splitlines()
     assert rows[0].startswith("station_m,label,x_m,y_m,easting_m,northing_m,bearing_deg")
-    assert rows[1].startswith("0.000000,START,0.000000,0.000000,431250.500000,4581000.250000,")
+    assert rows[1].startswith("0.000000,POB,0.000000,0.000000,431250.500000,4581000.250000,")
     assert rows[2].startswith("10.000000,,")  # default interval 10 m
     if ".dxf" in suffixes:
         import ezdxf
@@ -459,7 +459,7 @@ def test_export_options(capsys, placed_spec):
                        "--interval", "25", "--start-station", "1000", "--chord-tolerance", "0.25")
     assert code == 0 and err == ""
     lines = (folder / "a.csv").read_text(encoding="utf-8").splitlines()
-    assert lines[1].startswith("1000.000000,START,") and lines[2].startswith("1025.000000,,")
+    assert lines[1].startswith("1000.000000,POB,") and lines[2].startswith("1025.000000,,")
     root = ET.parse(folder / "b.xml").getroot()
     ns = {"l": "http://www.landxml.org/schema/LandXML-1.2"}
     line = root.find(".//l:IrregularLine", ns)

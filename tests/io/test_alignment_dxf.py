@@ -19,7 +19,8 @@ import scipy.interpolate as si
 
 from easement.alignment.stationing import format_station
 from easement.errors import EasementError
-from easement.io import alignment_dxf, dxf
+from easement.io import dxf
+from easement.io.dxf import route as alignment_dxf  # the module itself: the tests patch it
 from easement.io.alignment_dxf import (
     EXAGGERATION_PROPERTY,
     PLAN_LAYERS,

@@ -172,7 +172,7 @@ def test_a_failing_writer_leaves_no_file(tmp_path):
 
 
 def test_an_unexpected_error_leaves_no_file(tmp_path, monkeypatch):
-    import easement.io.alignment_landxml as landxml
+    import easement.io.landxml.route as landxml  # the module the registry imports the writer from
 
     def boom(*args, **kwargs):
         raise OSError(errno.ENOSPC, "No space left on device")

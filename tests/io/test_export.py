@@ -206,7 +206,7 @@ def test_export_each_format(tmp_path, suffix):
         assert got.placement == PLACED.placement and got.name == "case_c"
     elif suffix == ".csv":
         assert "z_m_per_s3" in got[0]  # the spec's speed gives the z column
-        assert got[0]["label"] == "START" and float(got[0]["easting_m"]) == 431250.5
+        assert got[0]["label"] == "POB" and float(got[0]["easting_m"]) == 431250.5
     elif suffix == ".json":
         placed, spec = got
         assert spec == SPEC and placed.curve.ordinates.tobytes() == PLACED.curve.ordinates.tobytes()
@@ -264,7 +264,7 @@ def test_a_failing_writer_leaves_no_file(tmp_path):
 
 
 def test_an_unexpected_error_leaves_no_file(tmp_path, monkeypatch):
-    import easement.io.landxml as landxml
+    import easement.io.landxml.curve as landxml  # the module the registry imports the writer from
 
     def boom(*args, **kwargs):
         raise OSError(errno.ENOSPC, "No space left on device")

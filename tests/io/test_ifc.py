@@ -499,7 +499,7 @@ def test_too_many_segments(tmp_path, monkeypatch):
     with pytest.raises(EasementError, match=message):
         write_ifc(tmp_path / "x.ifc", CURVE, max_segment_length=0.01)
     assert list(tmp_path.iterdir()) == []
-    monkeypatch.setattr(ifc, "MAX_SEGMENTS", 3)
+    monkeypatch.setattr(ifc.curve, "MAX_SEGMENTS", 3)  # the module that uses it
     assert len(horizontal_segments(CURVE, max_segment_length=CURVE.length() / 2.5)) == 3
     with pytest.raises(EasementError, match="into 4 segments; at most 3 are written"):
         horizontal_segments(CURVE, max_segment_length=CURVE.length() / 3.5)

@@ -62,8 +62,8 @@ def test_stations_and_key_points(case, form):
     for r in rows:
         for label in filter(None, r["label"].split("/")):
             by_label.setdefault(label, []).append(r["x_m"])
-    assert by_label["START"] == [0.0] and by_label["END"] == [curve.delta]
-    assert rows[0]["label"].startswith("START") and rows[-1]["label"].endswith("END")
+    assert by_label["POB"] == [0.0] and by_label["POE"] == [curve.delta]
+    assert rows[0]["label"].startswith("POB") and rows[-1]["label"].endswith("POE")
     assert rows[0]["station_m"] == 0.0 and rows[-1]["station_m"] == pytest.approx(length, rel=1e-15)
     np.testing.assert_array_equal(by_label.get("I", []), curve.inflections())
     np.testing.assert_array_equal(sorted(by_label.get("E", [])), [e.x for e in curve.curvature_extrema()])
@@ -75,12 +75,12 @@ def test_labels_of_case_c():
     # Case c Bézier: one inflection (κ from -1/995 to +1/497.5) and one curvature minimum before it.
     rows = setting_out_rows(placed("c", "bezier"), interval=100.0)
     labels = [r["label"] for r in rows if r["label"]]
-    assert labels == ["START", "E", "I", "END"]
+    assert labels == ["POB", "E", "I", "POE"]
     # Case c cubic B-spline: the curvature extremum sits exactly on the first knot (dκ/dl jumps there).
     p_c = placed("c", "bspline")
     rows = setting_out_rows(p_c, interval=100.0)
     labels = [r["label"] for r in rows if r["label"]]
-    assert labels == ["START", "E/KNOT", "KNOT", "I", "END"]
+    assert labels == ["POB", "E/KNOT", "KNOT", "I", "POE"]
     (row,) = [r for r in rows if r["label"] == "E/KNOT"]
     assert row["x_m"] == p_c.curve.breakpoints[1] == pytest.approx(559.0 / 3, rel=1e-15)
 
@@ -133,7 +133,7 @@ def test_placement_is_applied():
 def test_round_chainages_from_a_start_station():
     p = placed("e", "bspline")
     rows = setting_out_rows(p, interval=10.0, start_station=1003.2)
-    assert rows[0]["station_m"] == 1003.2 and rows[0]["label"] == "START"
+    assert rows[0]["station_m"] == 1003.2 and rows[0]["label"] == "POB"
     regular = [r["station_m"] for r in rows if not r["label"]]
     assert regular[0] == 1010.0 and all(s % 10.0 == 0.0 for s in regular)
     assert rows[-1]["station_m"] == pytest.approx(1003.2 + p.curve.length(), abs=1e-9)
@@ -142,13 +142,13 @@ def test_round_chainages_from_a_start_station():
 def test_coincident_points_are_one_row():
     p = placed("b", "bezier")
     length = p.curve.length()
-    # The end station falls on a round chainage: one END row there, no regular one beside it.
+    # The end station falls on a round chainage: one POE row there, no regular one beside it.
     rows = setting_out_rows(p, interval=5.0, start_station=1000.0 - length)
-    assert abs(rows[-1]["station_m"] - 1000.0) < 1e-9 and rows[-1]["label"] == "END"
+    assert abs(rows[-1]["station_m"] - 1000.0) < 1e-9 and rows[-1]["label"] == "POE"
     assert abs(rows[-2]["station_m"] - 995.0) < 1e-9 and rows[-2]["label"] == ""
-    # Station 0 is START, not a regular station too.
+    # Station 0 is POB, not a regular station too.
     rows = setting_out_rows(p, interval=5.0)
-    assert [r["label"] for r in rows[:2]] == ["START", ""] and rows[1]["station_m"] == 5.0
+    assert [r["label"] for r in rows[:2]] == ["POB", ""] and rows[1]["station_m"] == 5.0
 
 
 def test_interval_longer_than_the_curve_gives_key_points_only():
@@ -285,7 +285,7 @@ def test_long_bspline_rows_are_the_independent_quadrature_stations():
     stations = np.array([r["station_m"] for r in rows])
     labels = [r["label"] for r in rows]
     assert labels.count("") == math.ceil(curve.length() / 150.0) - 1 == 534 and np.all(np.diff(x) > 0)
-    assert labels[0] == "START" and labels[-1] == "END" and labels.count("KNOT") == 3
+    assert labels[0] == "POB" and labels[-1] == "POE" and labels.count("KNOT") == 3
     want = scipy_stations(curve, x)
     # x_at_station finds x to 1e-11 m; the arc length is known to about 1e-14 relative (8e-10 m here).
     np.testing.assert_allclose(stations, want, rtol=0, atol=2e-8)
@@ -313,7 +313,7 @@ def test_the_steep_bspline_csv_in_bounded_memory(tmp_path):
     rows = read_csv(path)
     labels = [r["label"] for r in rows]
     assert labels.count("") == math.ceil(curve.length() / 65.0) - 1 == 37_510
-    assert labels[0] == "START" and labels[-1] == "END" and "KNOT" in labels
+    assert labels[0] == "POB" and labels[-1] == "POE" and "KNOT" in labels
     pick = rows[1::3751]
     x = np.array([float(r["x_m"]) for r in pick])
     # Against scipy at the CSV's abscissae (6 decimals: x is rounded to 0.5 µm, |y'| up to tan 85°).

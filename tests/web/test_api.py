@@ -567,8 +567,8 @@ def test_export_design_csv(client, case_c, tmp_path):
     path = export_design(client, case_c, "csv", tmp_path, options={"interval": 50})
     _, curve = core_curve(case_c)
     rows = list(csv.DictReader(io.StringIO(path.read_text("utf-8"), newline="")))
-    assert rows[0]["label"] == "START" and float(rows[0]["station_m"]) == 0.0
-    assert rows[-1]["label"] == "END"
+    assert rows[0]["label"] == "POB" and float(rows[0]["station_m"]) == 0.0
+    assert rows[-1]["label"] == "POE"
     assert float(rows[-1]["station_m"]) == pytest.approx(curve.length(), abs=1e-6)
     regular = [float(r["station_m"]) for r in rows if r["label"] == ""]
     assert regular == pytest.approx([50.0 * k for k in range(1, int(curve.length() // 50) + 1)], abs=1e-6)

@@ -74,7 +74,7 @@ def targets_of(path, fmt: ExportFormat, profile: bool, options: Mapping | None =
     """The files one export produces: the target, and for DXF with a profile its ``<stem>_profile.dxf``."""
     target = Path(path)
     if fmt.name == "dxf" and profile and (options or {}).get("profile", True) is not False:
-        from .alignment_dxf import profile_drawing_path
+        from .dxf.route import profile_drawing_path
 
         return target, profile_drawing_path(target)
     return (target,)

@@ -72,81 +72,28 @@ import math
 import numbers
 import os
 import xml.etree.ElementTree as ET
-from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
-from ..construct import FORMS
-from ..curves import TransitionCurve
-from ..errors import EasementError, FormatError
-from ..placement import PlacedCurve, Placement
-from ..checks import positive
-from ..limits import shown
-from ..polyline import polyline_abscissae
-from .atomic import write_bytes
-from ..nurbs import SplineData
+from ...construct import FORMS
+from ...curves import TransitionCurve
+from ...errors import EasementError, FormatError
+from ...placement import PlacedCurve, Placement
+from ...checks import positive
+from ...limits import shown
+from ...polyline import polyline_abscissae
+from ..atomic import write_bytes
+from ...nurbs import SplineData
+from .document import FEATURE_CODE, MATCH_TOLERANCE, METRIC_UNITS, NAMESPACE, landxml_root, ne, num, parse_file, q, w
 
 __all__ = ["write_landxml", "read_landxml", "load_landxml", "landxml_root",
            "NAMESPACE", "FEATURE_CODE", "FEATURE_VERSION", "MATCH_TOLERANCE", "METRIC_UNITS"]
 
-#: The LandXML 1.2 namespace (the version of the file is its namespace).
-NAMESPACE = "http://www.landxml.org/schema/LandXML-1.2"
-#: ``code`` of the Feature that holds the exact curve.
-FEATURE_CODE = "easement"
 #: Version of the Feature's property set.
 FEATURE_VERSION = 1
-#: Largest accepted distance (m) between the IrregularLine's ends and the exact curve's ends on reading.
-MATCH_TOLERANCE = 1e-3
-#: The attributes of ``Units/Metric``.  LandXML 1.2 requires ``areaUnit``, ``linearUnit``,
-#: ``volumeUnit``, ``temperatureUnit`` and ``pressureUnit``; easement writes no temperature or
-#: pressure, and declares the SI-style ones.  Angles and directions are decimal degrees.
-METRIC_UNITS = (("linearUnit", "meter"), ("areaUnit", "squareMeter"), ("volumeUnit", "cubicMeter"),
-                ("temperatureUnit", "celsius"), ("pressureUnit", "milliBars"),
-                ("angularUnit", "decimal degrees"), ("directionUnit", "decimal degrees"))
-
 _PROPERTIES = ("format_version", "form", "degree", "delta", "knots", "ordinates",
                "placement_easting", "placement_northing", "placement_bearing")
-
-
-def _q(tag: str) -> str:
-    return f"{{{NAMESPACE}}}{tag}"
-
-
-def _num(value: float) -> str:
-    return repr(float(value))
-
-
-# ------------------------------------------------------------------- writing
-def _ne(points) -> str:
-    """Map points ``(…, 2)`` (E, N) → LandXML text "N E N E …"."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    return " ".join(f"{_num(n)} {_num(e)}" for e, n in pts)
-
-
-def _w(tag: str) -> str:
-    # Written unqualified under the root's default xmlns: ElementTree's default_namespace
-    # option refuses unqualified attribute names, and LandXML's attributes are unqualified.
-    return tag
-
-
-def landxml_root(when: _dt.datetime) -> ET.Element:
-    """The ``LandXML`` root with its ``Units`` and ``Application``, shared by the single-curve and route writers.
-
-    ``Units/Metric`` carries every attribute LandXML 1.2 requires (:data:`METRIC_UNITS`).
-    """
-    from .. import __version__
-
-    root = ET.Element("LandXML", {
-        "xmlns": NAMESPACE, "version": "1.2", "date": when.strftime("%Y-%m-%d"), "time": when.strftime("%H:%M:%S"),
-        "language": "English", "readOnly": "false",
-    })
-    ET.SubElement(root, "Units").append(ET.Element("Metric", dict(METRIC_UNITS)))
-    ET.SubElement(root, "Application", {
-        "name": "easement", "version": __version__, "manufacturer": "easement",
-        "desc": "Transition curves as nonparametric Bezier and B-spline curves (Sanchez-Reyes & Chacon 2018)",
-    })
-    return root
 
 
 def _tree(placed: PlacedCurve, chord_tolerance: float, name: str, start_station: float, timestamp) -> ET.ElementTree:
@@ -157,33 +104,33 @@ def _tree(placed: PlacedCurve, chord_tolerance: float, name: str, start_station:
     when = timestamp if timestamp is not None else _dt.datetime.now()
 
     root = landxml_root(when)
-    alignments = ET.SubElement(root, _w("Alignments"), {"name": name})
-    alignment = ET.SubElement(alignments, _w("Alignment"), {
-        "name": name, "length": _num(curve.length()), "staStart": _num(start_station),
+    alignments = ET.SubElement(root, w("Alignments"), {"name": name})
+    alignment = ET.SubElement(alignments, w("Alignment"), {
+        "name": name, "length": num(curve.length()), "staStart": num(start_station),
         "desc": f"{curve.form}, degree {curve.degree}",
     })
-    geometry = ET.SubElement(alignment, _w("CoordGeom"))
-    line = ET.SubElement(geometry, _w("IrregularLine"), {
-        "name": name, "staStart": _num(start_station), "length": _num(polyline_length),
+    geometry = ET.SubElement(alignment, w("CoordGeom"))
+    line = ET.SubElement(geometry, w("IrregularLine"), {
+        "name": name, "staStart": num(start_station), "length": num(polyline_length),
         "desc": f"polyline, chord error <= {chord_tolerance!r} m",
     })
-    ET.SubElement(line, _w("Start")).text = _ne(vertices[0])
-    ET.SubElement(line, _w("End")).text = _ne(vertices[-1])
-    ET.SubElement(line, _w("PntList2D")).text = _ne(vertices)
-    feature = ET.SubElement(alignment, _w("Feature"), {"code": FEATURE_CODE, "source": "easement", "name": "nurbs"})
+    ET.SubElement(line, w("Start")).text = ne(vertices[0])
+    ET.SubElement(line, w("End")).text = ne(vertices[-1])
+    ET.SubElement(line, w("PntList2D")).text = ne(vertices)
+    feature = ET.SubElement(alignment, w("Feature"), {"code": FEATURE_CODE, "source": "easement", "name": "nurbs"})
     values = {
         "format_version": str(FEATURE_VERSION),
         "form": curve.form,
         "degree": str(int(curve.degree)),
-        "delta": _num(curve.delta),
-        "knots": " ".join(map(_num, curve.knots)),
-        "ordinates": " ".join(map(_num, curve.ordinates)),
-        "placement_easting": _num(p.easting),
-        "placement_northing": _num(p.northing),
-        "placement_bearing": _num(p.bearing),
+        "delta": num(curve.delta),
+        "knots": " ".join(map(num, curve.knots)),
+        "ordinates": " ".join(map(num, curve.ordinates)),
+        "placement_easting": num(p.easting),
+        "placement_northing": num(p.northing),
+        "placement_bearing": num(p.bearing),
     }
     for label in _PROPERTIES:
-        ET.SubElement(feature, _w("Property"), {"label": label, "value": values[label]})
+        ET.SubElement(feature, w("Property"), {"label": label, "value": values[label]})
     tree = ET.ElementTree(root)
     ET.indent(tree, space="  ")
     return tree
@@ -224,37 +171,6 @@ def write_landxml(path: str | os.PathLike, placed: PlacedCurve, *, chord_toleran
 
 
 # ------------------------------------------------------------------- reading
-def _parse_file(path, limits=None) -> tuple[ET.Element, str]:
-    from ..limits import LIMITS
-    from .files import read_bytes
-
-    path = Path(path)
-    name = str(path)
-    # A regular file of at most limits.max_file_bytes, never a FIFO or a device (io.files).
-    data = read_bytes(path, what="LandXML file", limits=LIMITS if limits is None else limits)
-    try:
-        root = ET.fromstring(data)
-    except ET.ParseError as error:
-        raise FormatError(f"{name}: malformed XML: {' '.join(str(error).split())}") from None
-    except LookupError as error:  # an XML declaration naming an unknown encoding (tests/test_analyze_fuzz.py)
-        raise FormatError(f"{name}: malformed XML: {error}; save the file as UTF-8") from None
-    tag = root.tag
-    if not tag.endswith("LandXML"):
-        raise FormatError(f"{name}: the root element is <{tag}>, not <LandXML>: not a LandXML file")
-    if tag != _q("LandXML"):
-        found = tag[1:].split("}")[0] if tag.startswith("{") else "no namespace"
-        raise FormatError(f"{name}: namespace {found!r} is not LandXML 1.2 ({NAMESPACE!r}); easement reads LandXML 1.2")
-    version = root.get("version")
-    if version is not None and version.strip() != "1.2":
-        raise FormatError(f"{name}: LandXML version = {version!r}; easement reads version '1.2'")
-    metric = root.find(f"{_q('Units')}/{_q('Metric')}")
-    if metric is None or metric.get("linearUnit") != "meter":
-        unit = None if metric is None else metric.get("linearUnit")
-        raise FormatError(f"{name}: linear unit {unit!r} is not 'meter' (Units/Metric linearUnit); "
-                            "easement reads metric files in metres")
-    return root, name
-
-
 def _numbers(text: str, label: str, name: str) -> np.ndarray:
     try:
         values = np.array([float(t) for t in text.split()], dtype=float)
@@ -285,20 +201,20 @@ def _curves(root: ET.Element) -> list[_Curve]:
     ``transition``.
     """
     found = []
-    for alignment in root.iter(_q("Alignment")):
+    for alignment in root.iter(q("Alignment")):
         label = alignment.get("name") or "transition"
-        easement = [f for f in alignment.findall(_q("Feature")) if f.get("code") == FEATURE_CODE]
+        easement = [f for f in alignment.findall(q("Feature")) if f.get("code") == FEATURE_CODE]
         found.extend(_Curve(label, alignment, f, -1) for f in easement if f.get("name") == "nurbs")
         if not any(f.get("name") == "alignment" for f in easement):
             continue
-        geometry = alignment.find(_q("CoordGeom"))
-        tags = {_q("Line"), _q("Curve"), _q("IrregularLine")}
+        geometry = alignment.find(q("CoordGeom"))
+        tags = {q("Line"), q("Curve"), q("IrregularLine")}
         nodes = [] if geometry is None else [n for n in geometry if n.tag in tags]
         for index, node in enumerate(nodes):
-            if node.tag != _q("IrregularLine"):
+            if node.tag != q("IrregularLine"):
                 continue
-            for feature in node.findall(_q("Feature")):
-                kinds = [p.get("value") for p in feature.findall(_q("Property")) if p.get("label") == "kind"]
+            for feature in node.findall(q("Feature")):
+                kinds = [p.get("value") for p in feature.findall(q("Property")) if p.get("label") == "kind"]
                 if feature.get("code") == FEATURE_CODE and feature.get("name") == "element" and kinds == ["transition"]:
                     found.append(_Curve(node.get("name") or f"element {index}", alignment, node, index))
                     break
@@ -337,16 +253,16 @@ def _select(root: ET.Element, name: str, wanted) -> tuple[_Curve, str]:
 def _parse(root: ET.Element, name: str, wanted) -> tuple[PlacedCurve, str]:
     chosen, note = _select(root, name, wanted)
     if chosen.index >= 0:  # a transition of a route: read and checked as the route reader does
-        from .alignment_landxml import _read_element
+        from .route import read_element
 
         where = f"{name}: Alignment {chosen.alignment.get('name')!r}"
         # In the direction of travel, as the IrregularLine (and a route's DXF and IFC geometry) runs.
-        forward = _read_element(chosen.node, chosen.index, where).forward().placed
+        forward = read_element(chosen.node, chosen.index, where).forward().placed
         placed = PlacedCurve(forward.curve, forward.placement, chosen.label)
         return placed, f"Alignment {chosen.alignment.get('name')!r}, IrregularLine {chosen.label!r}{note}"
     alignment, feature = chosen.alignment, chosen.node
     values = {}
-    for prop in feature.findall(_q("Property")):
+    for prop in feature.findall(q("Property")):
         label, value = prop.get("label"), prop.get("value")
         if label not in _PROPERTIES:
             raise FormatError(f"{name}: unknown Feature property {label!r}; valid: {', '.join(_PROPERTIES)}")
@@ -390,12 +306,12 @@ def _parse(root: ET.Element, name: str, wanted) -> tuple[PlacedCurve, str]:
 
 def _check_line(alignment: ET.Element, placed: PlacedCurve, name: str) -> None:
     """The IrregularLine's ends must be the exact curve's ends (the Feature belongs to this geometry)."""
-    line = alignment.find(f"{_q('CoordGeom')}/{_q('IrregularLine')}")
+    line = alignment.find(f"{q('CoordGeom')}/{q('IrregularLine')}")
     if line is None:
         raise FormatError(f"{name}: the easement Alignment has no CoordGeom/IrregularLine")
     ends = placed.point([0.0, placed.curve.delta])
     for tag, want in (("Start", ends[0]), ("End", ends[1])):
-        node = line.find(_q(tag))
+        node = line.find(q(tag))
         try:
             north, east = (float(t) for t in (node.text or "").split()[:2])
         except (AttributeError, ValueError):
@@ -445,7 +361,7 @@ def load_landxml(path: str | os.PathLike, name: str | None = None) -> PlacedCurv
         message lists those in the file), or a polyline that does not start
         and end on the Feature's curve.
     """
-    root, source = _parse_file(path)
+    root, source = parse_file(path)
     return _parse(root, source, _wanted(name))[0]
 
 
@@ -466,13 +382,13 @@ def read_landxml(path: str | os.PathLike, name: str | None = None, *, limits=Non
         and the curve (and, when the file holds several and none was named,
         says so and lists them).
     """
-    from ..limits import LIMITS
-    from .files import over_limit
+    from ...limits import LIMITS
+    from ..files import over_limit
 
     limits = LIMITS if limits is None else limits
-    root, source = _parse_file(path, limits)
+    root, source = parse_file(path, limits)
     bounds = {"knots": "max_knots", "ordinates": "max_control_points", "degree": "max_degree"}
-    for prop in root.iter(_q("Property")):  # counted, not converted: split at most bound + 1 times
+    for prop in root.iter(q("Property")):  # counted, not converted: split at most bound + 1 times
         label = prop.get("label")
         if label in bounds:
             bound = getattr(limits, bounds[label])

@@ -101,14 +101,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..curves import TransitionCurve
-from ..checks import positive
-from ..construct import FORMS
-from ..errors import EasementError, FormatError
-from ..limits import LIMITS, check_magnitude, shown
-from ..placement import PlacedCurve, Placement, as_placed
-from .atomic import atomic_path
-from ..nurbs import SplineData
+from ...curves import TransitionCurve
+from ...checks import positive
+from ...construct import FORMS
+from ...errors import EasementError, FormatError
+from ...limits import LIMITS, check_magnitude, shown
+from ...placement import PlacedCurve, Placement, as_placed
+from ...nurbs import SplineData
+from .model import check_tolerance, ifc_target, require_ifcopenshell, write_model, writer_names
 
 __all__ = [
     "write_ifc",
@@ -192,30 +192,6 @@ class HorizontalSegment(NamedTuple):
     transition: str
 
 
-def require_ifcopenshell():
-    """Import ifcopenshell; :class:`EasementError` with the install hint if it is missing."""
-    try:
-        import ifcopenshell
-        import ifcopenshell.guid  # noqa: F401
-    except ImportError:
-        raise EasementError("IFC files need ifcopenshell: pip install 'easement[ifc]'") from None
-    return ifcopenshell
-
-
-
-
-def _tolerance(value) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise EasementError(f"curvature_tolerance = {value!r} must be a number in 1/m") from None
-    if not (math.isfinite(number) and number >= 0):
-        raise EasementError(f"curvature_tolerance = {value!r} 1/m must be a finite number >= 0")
-    return number
-
-
-
-
 def _station(value) -> float:
     """A start station in m: a finite real number within easement's range (:mod:`easement.limits`)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
@@ -296,7 +272,7 @@ def horizontal_segments(
     placed = as_placed(placed)
     if max_segment_length is not None:
         max_segment_length = positive("max_segment_length", max_segment_length, "m")
-    tolerance = _tolerance(curvature_tolerance)
+    tolerance = check_tolerance(curvature_tolerance)
     curve, placement = placed.curve, placed.placement
     lo, hi = _domain(domain, curve.delta)
     breaks = np.asarray(curve.breakpoints, dtype=float)
@@ -378,15 +354,6 @@ def _curvature(d1: float, d2: float) -> float:
     return float(d2 / (1.0 + d1 * d1) ** 1.5)
 
 
-def _name(field: str, value, *, optional: bool = False) -> str | None:
-    if value is None and optional:
-        return None
-    if not isinstance(value, str) or not value.strip():
-        valid = "a non-empty string or None" if optional else "a non-empty string"
-        raise EasementError(f"{field} = {value!r} must be {valid}")
-    return value
-
-
 def write_ifc(
     path: str | os.PathLike,
     placed: PlacedCurve | TransitionCurve,
@@ -435,26 +402,13 @@ def write_ifc(
         the target is then untouched.
     """
     placed = as_placed(placed)
-    target = Path(os.fspath(path))
-    if target.suffix.lower() != ".ifc":
-        raise EasementError(f"path = {os.fspath(path)!r} must end in .ifc (an IFC-SPF file)")
-    project_name = _name("project_name", project_name)
-    alignment_name = _name("alignment_name", alignment_name, optional=True) or _name("placed.name", placed.name)
-    crs_name = _name("crs_name", crs_name, optional=True)
+    target = ifc_target(path)
+    project_name, alignment_name, crs_name = writer_names(project_name, alignment_name, crs_name,
+                                                          ("placed.name", placed.name))
     station = _station(start_station)
     segments = horizontal_segments(placed, max_segment_length, curvature_tolerance)
-    ifcopenshell = require_ifcopenshell()
-    try:
-        model = _model(ifcopenshell, placed, segments, project_name, alignment_name, crs_name, target.name,
-                       station)
-        text = model.to_string()
-    except (RuntimeError, ValueError, TypeError) as err:  # ifcopenshell's own errors, wrapped
-        raise EasementError(f"cannot build the IFC model for {os.fspath(path)!r}: {err}") from None
-    try:
-        with atomic_path(target) as tmp:
-            tmp.write_text(text, encoding="utf-8")
-    except OSError as err:
-        raise EasementError(f"cannot write IFC file {os.fspath(path)!r}: {err.strerror or err}") from None
+    write_model(path, target, lambda ifcopenshell: _model(ifcopenshell, placed, segments, project_name,
+                                                          alignment_name, crs_name, target.name, station))
 
 
 class IfcBuilder:
@@ -476,7 +430,7 @@ class IfcBuilder:
     """
 
     def __init__(self, ifcopenshell, file_name: str, project_name: str, crs_name: str | None):
-        from .. import __version__
+        from ... import __version__
 
         self._guid = ifcopenshell.guid.new
         f = self.file = ifcopenshell.file(schema=SCHEMA)
@@ -605,7 +559,7 @@ class IfcBuilder:
         (``1+000.000``) and carrying ``Pset_Stationing.Station`` =
         ``station`` (m).  The caller nests it in the alignment.
         """
-        from ..alignment.stationing import format_station
+        from ...alignment.stationing import format_station
 
         f = self.file
         linear = f.create_entity(
@@ -865,7 +819,7 @@ def _placed(found: _Found, source: str, limits):
             raise
         raise FormatError(f"{where}: {error}") from None
     if reverse:  # in the direction of travel, as the geometry runs (and LandXML and DXF give a route's)
-        from ..alignment.elements import Transition
+        from ...alignment.elements import Transition
 
         forward = Transition(PlacedCurve(curve, placement), True).forward().placed
         curve, placement = forward.curve, forward.placement

@@ -1,4 +1,4 @@
-r"""DXF drawings of placed transition curves, and SPLINEs read back from DXF files.
+r"""DXF drawings of placed transition curves, and SPLINEs read back from DXF files (:mod:`easement.io.dxf`).
 
 :func:`write_dxf` draws a :class:`~easement.placement.PlacedCurve` as an
 **exact** DXF ``SPLINE`` in map coordinates (easting, northing, metres), with
@@ -80,38 +80,20 @@ any error the target is untouched and no temporary file is left.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
-from ..approximation import DEFAULT_TOLERANCE, Approximation, approximate, check_max_degree, check_tolerance
-from ..checks import positive
-from ..errors import EasementError, FormatError
-from ..polyline import polyline_abscissae
-from ..placement import PlacedCurve, as_placed
-from .atomic import atomic_path, file_path
-from ..nurbs import SplineData
+from ...approximation import Approximation, approximate
+from ...checks import positive
+from ...errors import EasementError, FormatError
+from ...polyline import polyline_abscissae
+from ...placement import PlacedCurve, as_placed
+from ..atomic import file_path
+from ...nurbs import SplineData
+from .drawing import (PARSE_ERRORS, add_spline, approximation_options, flag, mark_approximation, new_drawing,
+                      require_ezdxf, save_drawing, state_approximations)
 
-__all__ = [
-    "write_dxf",
-    "read_dxf",
-    "require_ezdxf",
-    "new_drawing",
-    "add_spline",
-    "save_drawing",
-    "DXF_VERSION",
-    "LAYERS",
-    "INSUNITS",
-    "XDATA_APPID",
-    "NOTE_PROPERTIES",
-    "approximation_options",
-    "mark_approximation",
-    "state_approximations",
-    "approximation_note",
-]
-
-#: The DXF version written: R2013 (``AC1027``).
-DXF_VERSION = "R2013"
+__all__ = ["write_dxf", "read_dxf", "LAYERS", "INSUNITS"]
 
 #: Layer names and their AutoCAD Color Index (1 red, 8 grey, 3 green, 5 blue).
 LAYERS = {
@@ -121,12 +103,6 @@ LAYERS = {
     "TRANSITION_POLYLINE": 5,
     "TRANSITION_NOTE": 7,
 }
-
-#: Application name of the XDATA on an approximating SPLINE.
-XDATA_APPID = "EASEMENT"
-#: Custom header properties stating the approximation of a drawing: (max degree, tolerance m, deviation m, note).
-NOTE_PROPERTIES = ("easement_spline_max_degree", "easement_spline_tolerance", "easement_spline_deviation",
-                   "easement_spline_note")
 
 #: ``$INSUNITS`` code → (name, metres per unit).  Exact definitions: the
 #: international inch is 0.0254 m, the US survey foot 1200/3937 m.
@@ -159,33 +135,7 @@ INSUNITS = {
 }
 
 
-# What ezdxf's parser raises on a malformed file: DXFStructureError and the other
-# DXFError subclasses, OSError ("not a DXF file"), and plain Python errors from
-# deep inside the tag loader (StopIteration on a file cut short, ValueError, ...).
-#: What ezdxf raises on a damaged or hostile file besides its own DXFError (found by tests/test_analyze_fuzz.py:
-#: an "inf" group value is an OverflowError, a mutated $DWGCODEPAGE a LookupError, ...).
-_PARSE_ERRORS = (OSError, StopIteration, ValueError, TypeError, LookupError, AttributeError, ArithmeticError,
-                 IndexError, RecursionError, UnicodeError)
-
-
-def require_ezdxf():
-    """Import ezdxf; :class:`EasementError` with the install hint if it is missing."""
-    try:
-        import ezdxf
-        import ezdxf.appsettings  # noqa: F401
-        import ezdxf.zoom  # noqa: F401
-    except ImportError:
-        raise EasementError("DXF files need ezdxf: pip install 'easement[dxf]'") from None
-    return ezdxf
-
-
 # -------------------------------------------------------------------- write
-def _flag(name: str, value) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise EasementError(f"{name} = {value!r} must be True or False")
-    return bool(value)
-
-
 def write_dxf(
     path,
     placed: PlacedCurve,
@@ -248,8 +198,8 @@ def write_dxf(
     """
     name = file_path(path)
     placed = as_placed(placed)
-    control_polygon = _flag("control_polygon", control_polygon)
-    comb = _flag("comb", comb)
+    control_polygon = flag("control_polygon", control_polygon)
+    comb = flag("comb", comb)
     if comb_scale is not None:
         comb_scale = positive("comb_scale", comb_scale, "m²")
     if isinstance(comb_count, bool) or not isinstance(comb_count, (int, np.integer)) or comb_count < 2:
@@ -298,127 +248,6 @@ def write_dxf(
 
     save_drawing(ezdxf, doc, name)
     return approximation
-
-
-def approximation_options(max_degree, spline_tolerance) -> tuple[int | None, float | None]:
-    """Checked ``max_degree`` and ``spline_tolerance`` of a DXF writer: ``(None, None)`` or ``(degree, m)``.
-
-    ``spline_tolerance`` defaults to :data:`~easement.approximation.DEFAULT_TOLERANCE`
-    and is an error without ``max_degree`` (it would do nothing).
-    """
-    if max_degree is None:
-        if spline_tolerance is not None:
-            raise EasementError(f"spline_tolerance = {spline_tolerance!r} m applies only with max_degree "
-                                "(--dxf-max-degree), which is not given")
-        return None, None
-    degree = check_max_degree(max_degree, "max_degree")
-    tolerance = DEFAULT_TOLERANCE if spline_tolerance is None else check_tolerance(spline_tolerance,
-                                                                                   "spline_tolerance")
-    return degree, tolerance
-
-
-def mark_approximation(doc, spline, approximation: Approximation) -> None:
-    """Attach the XDATA of :data:`XDATA_APPID` to an approximating SPLINE (see the module documentation)."""
-    if XDATA_APPID not in doc.appids:
-        doc.appids.new(XDATA_APPID)
-    spline.set_xdata(XDATA_APPID, [
-        (1000, "approximation"),
-        (1070, int(approximation.design_degree)),
-        (1040, float(approximation.tolerance)),
-        (1040, float(approximation.deviation)),
-        (1040, float(approximation.x)),
-    ])
-
-
-def state_approximations(doc, approximations, max_degree: int, tolerance: float, note: str, height: float,
-                         layer: str, colour: int) -> None:
-    """State the approximations of a drawing in its header properties and, if any, in a TEXT note.
-
-    The custom header properties :data:`NOTE_PROPERTIES` get ``max_degree``,
-    ``tolerance`` (m), the largest deviation (m, 0 if every curve is exact)
-    and ``note``; when a curve was approximated, ``note`` is also written as
-    a TEXT ``height`` m high on ``layer`` (colour ``colour``), below the lower
-    left corner of what the drawing holds so far.
-    """
-    import ezdxf.bbox
-
-    deviation = max((a.deviation for a in approximations), default=0.0)
-    for key, value in zip(NOTE_PROPERTIES, (str(max_degree), repr(float(tolerance)), repr(float(deviation)), note)):
-        doc.header.custom_vars.append(key, value)
-    if not any(not a.exact for a in approximations):
-        return
-    msp = doc.modelspace()
-    box = ezdxf.bbox.extents(msp)
-    if layer not in doc.layers:
-        doc.layers.add(layer, color=colour)
-    text = msp.add_text(note, height=height, dxfattribs={"layer": layer})
-    text.set_placement((box.extmin.x, box.extmin.y - 2.0 * height, 0.0))
-
-
-def approximation_note(path) -> str | None:
-    """The approximation note of a DXF file easement wrote (``easement_spline_note``), or ``None``.
-
-    What ``easement design`` and ``easement alignment`` print for a ``.dxf``
-    export with ``--dxf-max-degree``.
-    """
-    ezdxf = require_ezdxf()
-    name = file_path(path)
-    try:
-        doc = ezdxf.readfile(name)
-    except (ezdxf.DXFError, *_PARSE_ERRORS) as err:
-        raise FormatError(f"{name!r} is not a readable DXF file: {str(err).strip() or type(err).__name__}") from None
-    return doc.header.custom_vars.get(NOTE_PROPERTIES[3])
-
-
-def new_drawing(ezdxf):
-    """A new DXF document as easement writes them: R2013, metres, metric, decimal units.
-
-    ``$INSUNITS = 6`` (metres), ``$MEASUREMENT = 1`` (metric), ``$LUNITS = 2``
-    (decimal).  Shared by :func:`write_dxf` and :mod:`easement.io.alignment_dxf`.
-    """
-    doc = ezdxf.new(DXF_VERSION, units=6)  # $INSUNITS = 6 (metres), $MEASUREMENT = 1
-    doc.header["$MEASUREMENT"] = 1
-    doc.header["$LUNITS"] = 2  # decimal
-    return doc
-
-
-def add_spline(msp, degree: int, knots, control_points, dxfattribs: dict):
-    """Add an exact planar SPLINE: ``degree``, the full knot vector as given, control points ``(n, 2)`` (z = 0).
-
-    No weights (a polynomial spline), no fit points, flags = 8 (planar),
-    extrusion (0, 0, 1).  Returns the entity.
-    """
-    from ezdxf.entities import Spline
-
-    spline = msp.add_spline(dxfattribs=dxfattribs)
-    spline.dxf.degree = int(degree)
-    spline.knots = np.asarray(knots, dtype=float).tolist()
-    spline.control_points = _xyz(np.asarray(control_points, dtype=float))
-    spline.dxf.flags = Spline.PLANAR
-    spline.dxf.extrusion = (0.0, 0.0, 1.0)
-    return spline
-
-
-def save_drawing(ezdxf, doc, name: str) -> None:
-    """Set the extents and the opening view to the drawing, and write it atomically to ``name``.
-
-    ``$EXTMIN``/``$EXTMAX`` and the model-space view are the drawing's
-    extents (so the drawing is on screen when it opens, however large its map
-    coordinates); an :class:`OSError` becomes an :class:`EasementError`
-    naming the file.
-    """
-    extents = ezdxf.appsettings.update_extents(doc)  # $EXTMIN, $EXTMAX
-    ezdxf.zoom.center(doc.modelspace(), extents.center, 1.1 * extents.size)  # the view that opens
-    try:
-        with atomic_path(name) as tmp:
-            with open(tmp, "w", encoding=doc.output_encoding, errors="dxfreplace") as stream:
-                doc.write(stream)
-    except OSError as err:
-        raise EasementError(f"cannot write DXF file {name!r}: {err.strerror or err}") from None
-
-
-def _xyz(points: np.ndarray) -> list[tuple[float, float, float]]:
-    return [(float(e), float(n), 0.0) for e, n in points]
 
 
 # --------------------------------------------------------------------- read
@@ -478,8 +307,8 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None, limit
     from ezdxf.filemanagement import dxf_stream_info
     from ezdxf.lldxf.validator import is_dxf_stream
 
-    from ..limits import LIMITS
-    from .files import over_limit, read_bytes
+    from ...limits import LIMITS
+    from ..files import over_limit, read_bytes
 
     limits = LIMITS if limits is None else limits
     data = read_bytes(name, what="DXF file", limits=limits)  # a regular file of bounded size, never a FIFO
@@ -495,7 +324,7 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None, limit
             info = dxf_stream_info(io.TextIOWrapper(io.BytesIO(data), encoding="utf-8", errors="ignore"))
             doc = ezdxf.read(io.TextIOWrapper(io.BytesIO(data), encoding=info.encoding, errors="surrogateescape"))
         doc.filename = name
-    except (ezdxf.DXFError, *_PARSE_ERRORS) as err:
+    except (ezdxf.DXFError, *PARSE_ERRORS) as err:
         detail = str(err).strip() or type(err).__name__
         raise FormatError(f"{name!r} is not a readable DXF file: {detail}") from None
     msp = doc.modelspace()
@@ -532,7 +361,7 @@ def read_dxf(path, *, handle: str | None = None, layer: str | None = None, limit
             knots = np.array(tool.knots(), dtype=float)
             weights = np.array([])
             note += f"; control points interpolated by ezdxf from {len(fit)} fit points (not stored in the file)"
-    except (ezdxf.DXFError, *_PARSE_ERRORS) as err:
+    except (ezdxf.DXFError, *PARSE_ERRORS) as err:
         raise FormatError(f"{where}: cannot read the SPLINE's data: {err}") from None
     if points.size == 0:
         raise FormatError(f"{where} has neither control points nor fit points")

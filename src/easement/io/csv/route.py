@@ -1,0 +1,151 @@
+r"""The setting-out table of a whole route, as rows or as a CSV file (:mod:`easement.io.csv`).
+
+A row for every whole multiple of ``interval`` metres of station strictly
+between the start and end of the route (round chainages), and one for every
+key point: the horizontal ones (``POB``, ``TS``, ``SC``, ``CS``, ``ST``,
+``PC``, ``PT``, ``E``, ``I``, ``POE``) and, with a profile, the vertical
+ones (``BVC``, ``VPI``, ``EVC``, ``HIGH``, ``LOW``), as
+:meth:`~easement.alignment.route.Route.key_stations` lists them: key points
+within 1e-9 m are one row with their labels joined by ``/``, and a regular
+station on a key point is that key point's row.
+
+Columns (units in the names):
+
+=============================== =====================================================
+``station_m``                   station, m
+``station``                     the same as text ``km+mmm.mmm``
+``label``                       key point labels joined by ``/``, or empty
+``easting_m``, ``northing_m``   the point on the alignment, m
+``bearing_deg``                 tangent bearing, degrees clockwise from grid north, [0, 360)
+``curvature_per_m``             signed curvature, 1/m (positive turning left); at a
+                                joint, that of the element starting there
+``radius_m``                    signed radius 1/κ, m; ``inf`` on a line
+``elevation_m``                 elevation on the profile, m (only with a profile)
+``grade_percent``               grade, % (only with a profile; at a grade break,
+                                that of the grade starting there)
+``offset_left_3.5_easting_m``,  the point 3.5 m left of the alignment (one pair of
+``offset_left_3.5_northing_m``  columns per offset, in the order given; ``right``
+                                for negative offsets, ``centre`` for 0)
+=============================== =====================================================
+
+In the file, lengths, coordinates and elevations have 6 decimals (µm),
+bearings 8 decimals of a degree, grades 8 decimals of a percent, curvature
+and radius 9 significant digits; :func:`alignment_setting_out_rows` gives
+the full doubles.  The file is UTF-8 RFC 4180 CSV (CRLF line ends) with one
+header row, written atomically.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import os
+
+import numpy as np
+
+from ...alignment.stationing import format_station, table_stations
+from ...checks import positive
+from ...errors import EasementError
+from ..alignment_export import route_parts
+from .table import point_columns, write_table
+
+__all__ = ["alignment_setting_out_rows", "write_alignment_csv", "offset_columns", "COLUMNS", "PROFILE_COLUMNS"]
+
+#: Columns of every table, in order.
+COLUMNS = ("station_m", "station", "label", "easting_m", "northing_m", "bearing_deg", "curvature_per_m", "radius_m")
+#: Columns added after them when the route has a profile.
+PROFILE_COLUMNS = ("elevation_m", "grade_percent")
+
+
+def _offsets(offsets) -> np.ndarray:
+    if isinstance(offsets, (str, bytes)) or not hasattr(offsets, "__iter__"):
+        raise EasementError(f"offsets = {offsets!r} must be a sequence of offsets in m (left +, right -)")
+    values = []
+    for i, value in enumerate(offsets):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
+            raise EasementError(f"offsets[{i}] = {value!r} must be a finite number in m (left +, right -)")
+        if float(value) in values:
+            raise EasementError(f"offsets[{i}] = {value!r} is given twice; each offset is one pair of columns")
+        values.append(float(value))
+    return np.array(values, dtype=float)
+
+
+def _side(offset: float) -> str:
+    if offset == 0.0:
+        return "centre_0.0"
+    return f"{'left' if offset > 0 else 'right'}_{abs(offset)!r}"
+
+
+def offset_columns(offset: float) -> tuple[str, str]:
+    """The column names of an offset (m, left +): ``('offset_left_3.5_easting_m', 'offset_left_3.5_northing_m')``.
+
+    >>> offset_columns(-3.5), offset_columns(0)
+    (('offset_right_3.5_easting_m', 'offset_right_3.5_northing_m'), ('offset_centre_0.0_easting_m', 'offset_centre_0.0_northing_m'))
+    """
+    side = _side(float(offset))
+    return f"offset_{side}_easting_m", f"offset_{side}_northing_m"
+
+
+def _stations(route, interval: float) -> tuple[np.ndarray, list[str]]:
+    """Sorted stations of the table and their labels: the key stations, then the regular ones between them."""
+    keys = [(k.station, k.label) for k in route.key_stations()]  # coinciding ones are already one
+    # at most LIMITS.max_rows regular stations, checked before allocating
+    stations, labels, _, _ = table_stations(keys, route.horizontal.regular_stations(interval))
+    return stations, labels
+
+
+def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> list[dict]:
+    """The setting-out table of a route as a list of rows (dicts keyed by the column names).
+
+    Parameters
+    ----------
+    route : Route
+        ``horizontal``, ``profile`` (or ``None``), ``name`` and ``key_stations()``
+        (:class:`~easement.alignment.route.Route`).
+    interval : float
+        Spacing of the regular stations, m, > 0.
+    offsets : sequence of float
+        Offsets in m (left of the direction of travel +, right −), e.g. lane
+        and shoulder edges: each adds a pair of columns (:func:`offset_columns`).
+
+    Returns
+    -------
+    list of dict
+        Sorted by station; ``station`` and ``label`` are strings, every other
+        value a float (``radius_m`` is ``math.inf`` on a line).
+    """
+    horizontal, profile, _ = route_parts(route)
+    interval = positive("interval", interval, "m")
+    offsets = _offsets(offsets)
+    stations, labels = _stations(route, interval)
+    points = horizontal.point(stations)
+    bearing = np.atleast_1d(horizontal.bearing(stations))
+    kappa = np.atleast_1d(horizontal.curvature(stations))
+    if profile is not None:
+        elevation = np.atleast_1d(profile.elevation(stations))
+        grade = np.atleast_1d(profile.grade_percent(stations))
+    off = horizontal.offset_point(stations[:, None], offsets[None, :]) if offsets.size else None
+    names = [offset_columns(o) for o in offsets]
+    rows = []
+    for i, station in enumerate(stations):
+        row = {"station_m": float(station), "station": format_station(float(station)), "label": labels[i],
+               **point_columns(points[i, 0], points[i, 1], bearing[i], kappa[i])}
+        if profile is not None:
+            row["elevation_m"] = float(elevation[i])
+            row["grade_percent"] = float(grade[i])
+        for j, (east, north) in enumerate(names):
+            row[east] = float(off[i, j, 0])
+            row[north] = float(off[i, j, 1])
+        rows.append(row)
+    return rows
+
+
+def write_alignment_csv(path: str | os.PathLike, route, *, interval: float = 20.0, offsets=()) -> None:
+    """Write the setting-out table of a route to a CSV file, atomically.
+
+    The parameters are those of :func:`alignment_setting_out_rows`; the
+    columns are :data:`COLUMNS`, then :data:`PROFILE_COLUMNS` with a profile,
+    then the offset columns.
+    """
+    rows = alignment_setting_out_rows(route, interval=interval, offsets=offsets)
+    write_table(path, list(rows[0]), rows)
