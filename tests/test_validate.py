@@ -268,3 +268,30 @@ def test_column_is_the_scalar_form_of_each_element(values):
         i, one = first
         assert many[0] == "error" and many[2] == f"x[{i}]" and same(many[3], one[3])
         assert many[4] == one[4].replace("x = ", f"x[{i}] = ", 1)
+
+
+def test_the_modules_use_the_one_rule():
+    """Where float() used to take a string or a bool, the one rule now refuses it, with field and value."""
+    from easement import design, plot, report
+    from easement.alignment import DesignCriteria
+    from easement.alignment.elements import Line
+    from easement.placement import Placement
+    from easement.reference import example_conditions
+
+    curve = design(example_conditions("c"), "bezier")
+    cases = [
+        (lambda: Placement("1", 2.0, 90.0), "place.easting", "1"),
+        (lambda: Placement(0.0, 0.0, True), "place.bearing", True),
+        (lambda: Line(["1", 2.0], 0.0, 10.0), "start[0]", "1"),
+        (lambda: Line([0.0, 0.0], 0.0, True), "length", True),
+        (lambda: DesignCriteria(speed=20.0, e_max=True, f_max=0.1), "e_max", True),
+        (lambda: DesignCriteria(speed="20", e_max=0.07, f_max=0.1), "speed", "20"),
+        (lambda: curve.z(10.0, "30"), "speed", "30"),
+        (lambda: curve.max_abs_z(True), "speed", True),
+        (lambda: report.summarize(curve, 20.0, "0.6"), "comfort_limit", "0.6"),
+        (lambda: plot.transition_figure(curve, speed=20.0, comfort_limit=0.6, comb_scale="1"), "comb_scale", "1"),
+    ]
+    for make, field, value in cases:
+        with pytest.raises(EasementError, match="is not a number") as info:
+            make()
+        assert (info.value.field, info.value.value) == (field, value)
