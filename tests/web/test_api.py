@@ -330,7 +330,8 @@ def test_analysis_point_limit():
 
 def test_analysis_wrong_types(client, case_c):
     answer = error(client, "/api/analysis", {"spec": case_c, "x": ["a"]})
-    assert answer["field"] == "x.0" and answer["detail"][0]["loc"] == ["body", "x", 0]
+    assert answer["field"] == "x[0]" and answer["detail"][0]["loc"] == ["body", "x", 0]  # a spec path's spelling
+    assert answer["message"].startswith("x[0]: ")
     answer = error(client, "/api/analysis", {"spec": case_c, "x": 5})
     assert answer["field"] == "x"
 

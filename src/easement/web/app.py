@@ -264,6 +264,14 @@ def _body_problem(cause: BaseException | None) -> tuple[int, str]:
     return 400, "the request body could not be read as JSON"
 
 
+def _path(parts) -> str:
+    """A place in the request in the spelling of a spec path: ``["x", 0]`` → ``x[0]``, ``["spec"]`` → ``spec``."""
+    out = ""
+    for part in parts:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
 def _markdown(text: str) -> str:
     """Docstring text for the API docs (Markdown): Sphinx roles as code, ``literals`` as `code`."""
     text = re.sub(r":(?:mod|func|class|meth|attr|data|exc):`~?([^`]+)`",
@@ -326,8 +334,9 @@ def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAP
             errors.append(entry)
         errors = service.strict_json(json.loads(json.dumps(errors, default=str)))
         first = errors[0] if errors else {"loc": ["body"], "msg": "invalid request"}
-        loc = [str(part) for part in first.get("loc", ())]
-        where = ".".join(loc[1:]) if loc[:1] == ["body"] else ".".join(loc)
+        parts = list(first.get("loc", ()))
+        loc = [str(part) for part in parts]
+        where = _path(parts[1:] if loc[:1] == ["body"] else parts)
         message = f"{where or 'request'}: {first.get('msg', 'invalid value')}"
         if first.get("type") == "json_invalid":  # loc is ["body", character offset]: no field
             where = None
