@@ -497,6 +497,22 @@ def test_export_buttons_are_built_from_the_servers_format_list(page):
     assert route == [["landxml", False], ["ifc", True]]
 
 
+def test_export_buttons_are_the_registrys_formats(page):
+    """Unrouted, the buttons are easement.io.formats' curve formats, in order, with their labels (PDF too)."""
+    from easement.io.formats import formats
+
+    page.goto("/")
+    _wait_drawn(page)
+    page.wait_for_selector("#design-exports button[data-format]")
+    shown = page.eval_on_selector_all("#design-exports button",
+                                      "els => els.map(e => [e.dataset.format, e.textContent])")
+    assert shown == [[f.name, f.label] for f in formats("curve")]
+    with page.expect_download() as info:
+        page.click("#design-exports button[data-format='pdf']")
+    assert info.value.suggested_filename == "transition.pdf"
+    assert Path(info.value.path()).read_bytes()[:5] == b"%PDF-"
+
+
 def expect(target):
     from playwright.sync_api import expect as playwright_expect
 

@@ -67,24 +67,9 @@ let formatList = null;
  * (GET /api/formats, asked once per page).
  */
 export function formats() {
-  if (!formatList) {
-    formatList = api("/api/formats").catch((error) => {
-      if (error instanceof ApiError && error.status === 404) return EARLIER_SERVER;
-      throw error;
-    });
-  }
+  if (!formatList) formatList = api("/api/formats");
   return formatList;
 }
-
-/** The formats of a server from before GET /api/formats (it answers 404): its 501 answers mark the rest. */
-const EARLIER_SERVER = [
-  ["dxf", "DXF", [".dxf"], "easement[dxf]", "cr"], ["step", "STEP", [".step"], null, "c"],
-  ["iges", "IGES", [".iges"], null, "c"], ["ifc", "IFC", [".ifc"], "easement[ifc]", "cr"],
-  ["landxml", "LandXML", [".xml"], null, "cr"], ["csv", "CSV", [".csv"], null, "cr"], ["json", "JSON", [".json"], null, "cr"],
-  ["svg", "SVG", [".svg"], "easement[plot]", "cr"], ["png", "PNG", [".png"], "easement[plot]", "cr"],
-].flatMap(([name, label, suffixes, extra, kinds]) => [...kinds].map((k) => ({
-  name, label, suffixes, extra, kind: k === "c" ? "curve" : "route", media_type: null, available: true,
-})));
 
 const ENDPOINT = { curve: "/api/export/design", route: "/api/export/alignment" };
 /** Formats this server answered 501 for: name → the server's reason (marked on both views' buttons). */
