@@ -276,7 +276,14 @@ def _general_plan(form, p, knots, orders, fixed, ends) -> Plan:
 
 
 # ----------------------------------------------------------------- the closed forms, over rows
-def _start_ordinates(plan: Plan, end: tuple, count: int, delta, mirrored: bool) -> list:
+def _power(delta, j: int, powers: dict):
+    """Δ^j as Python's ``delta ** j`` computes it (pow, not Δ·Δ: the last bit differs), once per call."""
+    if j not in powers:
+        powers[j] = np.float_power(delta, j)
+    return powers[j]
+
+
+def _start_ordinates(plan: Plan, end: tuple, count: int, delta, mirrored: bool, powers=None) -> list:
     r"""The first ``count`` ordinates an end fixes (Eqs. 5–10 Bézier, 12–15 B-spline), one array per ordinate.
 
     ``end`` is ``(y, angle, curvature, rate)`` of that end (columns); the end
@@ -285,6 +292,7 @@ def _start_ordinates(plan: Plan, end: tuple, count: int, delta, mirrored: bool) 
     """
     if count == 0:
         return []
+    powers = {} if powers is None else powers
     y, angle, kappa, rate = end
     if mirrored:
         angle, rate = -angle, -rate
@@ -297,10 +305,10 @@ def _start_ordinates(plan: Plan, end: tuple, count: int, delta, mirrored: bool) 
             out.append(y + delta / n * tan)  # Eq. 6
         if count > 2:
             c = np.cos(theta)
-            h = kappa * np.float_power(delta, 2) / (n * (n - 1) * np.float_power(c, 2))  # Eq. 7
+            h = kappa * _power(delta, 2, powers) / (n * (n - 1) * np.float_power(c, 2))  # Eq. 7
             out.append(y + 2 * delta / n * tan + h / c)
         if count > 3:
-            third = end_derivatives(y, angle, kappa, rate)[3] * np.float_power(delta, 3) / (n * (n - 1) * (n - 2))
+            third = end_derivatives(y, angle, kappa, rate)[3] * _power(delta, 3, powers) / (n * (n - 1) * (n - 2))
             out.append(3 * out[2] - 3 * out[1] + out[0] + third)  # Eqs. 8-10
         return out
     p = plan.degree
@@ -311,7 +319,7 @@ def _start_ordinates(plan: Plan, end: tuple, count: int, delta, mirrored: bool) 
     if count > 2:
         c = np.cos(theta)
         tn, tn1 = u[p + 1], u[p + 2]
-        h = tn * tn1 * kappa * np.float_power(delta, 2) / (p * (p - 1) * np.float_power(c, 2))  # Eq. 14
+        h = tn * tn1 * kappa * _power(delta, 2, powers) / (p * (p - 1) * np.float_power(c, 2))  # Eq. 14
         out.append(y + delta * g[2] * tan + h / c)
     if count > 3:
         out.append(y + delta * g[3] * tan)  # Eq. 15, r = 3 (κ = 0, smooth: the plan's condition)
@@ -356,8 +364,9 @@ def design_rows(plan: Plan, delta, ends: tuple, fail=raise_if, rtol=CONDITION_RT
     with np.errstate(all="ignore"):
         if plan.route == "closed":
             c0, c1 = plan.counts
-            values = _start_ordinates(plan, ends[0], c0, delta, False)
-            values += _start_ordinates(plan, ends[1], c1, delta, True)[::-1]
+            powers = {}
+            values = _start_ordinates(plan, ends[0], c0, delta, False, powers)
+            values += _start_ordinates(plan, ends[1], c1, delta, True, powers)[::-1]
             for k, v in enumerate(values):
                 y[k] = v
         else:
@@ -508,12 +517,22 @@ def end_errors(derivatives, want: dict, size, rtol=CONDITION_RTOL) -> dict:
                 got, reference = np.arctan(d1), np.maximum(np.abs(value), 1.0)
             elif name == "curvature":
                 got = analysis.curvature(d1, d2)
-                reference = np.where(value == 0, 1.0 / size, np.abs(value))
+                reference = _zero_or_value(value, 1.0 / size)
             else:
                 got = analysis.curvature_rate(d1, d2, d3)
-                reference = np.where(value == 0, size**-2.0, np.abs(value))
-            out[name] = (np.abs(got - value) / reference, rtol[name], got)
+                reference = _zero_or_value(value, size**-2.0)
+            error = np.subtract(got, value)  # |got - value| / reference, in place: the arrays are long
+            np.abs(error, out=error)
+            np.divide(error, reference, out=error)
+            out[name] = (error, rtol[name], got)
     return out
+
+
+def _zero_or_value(value: np.ndarray, natural: np.ndarray) -> np.ndarray:
+    """The scale of a condition: |value|, or the curve's natural scale where the value is 0."""
+    if value.ndim == 0:
+        return natural if value == 0 else np.abs(value)
+    return np.where(value == 0, natural, np.abs(value))
 
 
 def _end_rows(knots: np.ndarray, degree: int, orders, at: float) -> np.ndarray:
