@@ -101,12 +101,10 @@ def _map_point(name: str, value, field: str) -> np.ndarray:
 
 
 def _points(points) -> np.ndarray:
-    try:
-        p = np.asarray(points, dtype=float)
-    except (TypeError, ValueError):
-        raise EasementError(f"points = {points!r} must be (easting, northing) pairs in m") from None
-    if p.shape[-1:] != (2,) or not np.all(np.isfinite(p)):
-        raise EasementError(f"points must be finite (easting, northing) pairs of shape (2,) or (m, 2), got shape {p.shape}")
+    p = finite_column("points", points, "m")
+    if p.shape[-1:] != (2,):
+        raise EasementError(f"points must be finite (easting, northing) pairs of shape (2,) or (m, 2), got shape "
+                            f"{p.shape}", field="points", value=points)
     return p
 
 
