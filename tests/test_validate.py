@@ -284,6 +284,7 @@ def test_the_modules_use_the_one_rule():
         (lambda: Placement(0.0, 0.0, True), "place.bearing", True),
         (lambda: Line(["1", 2.0], 0.0, 10.0), "start[0]", "1"),
         (lambda: Line([0.0, 0.0], 0.0, True), "length", True),
+        (lambda: Line([0.0, 0.0], 0.0, 10.0).project([["1", 2.0]]), "points[0][0]", "1"),
         (lambda: DesignCriteria(speed=20.0, e_max=True, f_max=0.1), "e_max", True),
         (lambda: DesignCriteria(speed="20", e_max=0.07, f_max=0.1), "speed", "20"),
         (lambda: curve.z(10.0, "30"), "speed", "30"),
