@@ -57,6 +57,7 @@ export class AlignmentView {
     this.stashes = new WeakMap();  // per PI table: keys put aside when its type changed
     this.profileStash = null;
     this.uid = 0;            // ids of the form's controls that are no spec field
+    this.svgCharts = new Map();  // svg → its Chart (resized for each drawing)
     this.build();
     this.request = latestOnly(() => this.compute());
   }
@@ -368,11 +369,19 @@ export class AlignmentView {
     this.drawHighlight();
   }
 
-  /** A fresh Chart on an svg, as wide in the viewBox as on the screen (text at its CSS size). */
+  /** The Chart of an svg, as wide in the viewBox as on the screen (text at its CSS size). */
   chart(el, height, margin = MARGIN) {
     const width = Math.max(360, Math.round(el.getBoundingClientRect().width || this.lastWidth || 900));
     this.lastWidth = width;
-    return new Chart(el, { width, height, margin });
+    let chart = this.svgCharts.get(el);
+    if (!chart) {
+      chart = new Chart(el, { width, height, margin });
+      this.svgCharts.set(el, chart);
+    } else {
+      chart.margin = margin;
+      chart.resize(width, height);
+    }
+    return chart;
   }
 }
 
