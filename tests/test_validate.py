@@ -224,6 +224,10 @@ def test_fraction():
         assert same(info.value.value, value)
     with pytest.raises(EasementError, match=r"^tolerance = 0 must be a fraction in \(0, 1\)$"):
         validate.fraction("tolerance", 0, 0.0, 1.0)
+    with pytest.raises(EasementError, match=r"^f_max = an integer of 401 digits is too large; give a fraction in \(0, 1\)$") \
+            as info:
+        validate.fraction("f_max", 10**400, 0.0, 1.0)
+    assert info.value.field == "f_max" and info.value.value == 10**400
 
 
 def test_whole():

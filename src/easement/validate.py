@@ -292,9 +292,11 @@ def fraction(name: str, value, low: float, high: float, example: str | None = No
     field = name if field is None else field
     try:
         number = _as_float(value)
-    except (_NotANumber, _TooLarge):
+    except _NotANumber:
         raise error(f"{name} = {_plain(value)!r} is not a number; give a fraction{tail}", field=field,
                     value=_plain(value)) from None
+    except _TooLarge:  # far outside any interval of floats
+        raise _fail(error, rule.text, None, name, field, value, "too large", False) from None
     if not rule.test(np.float64(number)):
         raise _fail(error, rule.text, None, name, field, value, "rule", False)
     return number
