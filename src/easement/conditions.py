@@ -267,6 +267,9 @@ def end_derivatives(y, angle, curvature, rate):
     [0.0, 0.9999999999999999, 0.0, 0.0]
     """
     p = np.tan(np.multiply(angle, _RAD))
+    if np.ndim(curvature) == 0 and np.ndim(rate) == 0 and curvature == 0 and rate == 0:
+        zero = np.zeros(np.shape(p))  # one κ = 0 and smooth for every row (a case's): the same zeros, no powers
+        return y, p, zero, zero
     with np.errstate(invalid="ignore"):
         w = 1.0 + p * p
         q = np.where(curvature == 0, 0.0, curvature * w**1.5)
