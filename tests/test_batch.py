@@ -22,12 +22,12 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from easement import batch, engine
+from easement import batch
 from easement.conditions import Conditions, EndCondition, preset
 from easement.construct import design
 from easement.errors import ConditionError, DegreeError, DomainError, EasementError, KnotError
 from easement.io.spec import parse_spec
-from easement.kernels import fast
+from easement.kernels import arclength, fast
 from easement.reference import EXAMPLE_CASES, example_conditions
 
 from .kernels import naive
@@ -596,12 +596,12 @@ def test_how_many_gauss_legendre_nodes_give_1e12():
         slope = group._centred(0, 1, 1)[:, 1, :, : curve.degree]
         half = 0.5 * curve._widths[None, :]
         ref = _reference_length(curve)
-        error = {q: abs(engine._panel_integrals(slope, half, 1, q).sum() - ref) / ref for q in (12, 16, 20)}
+        error = {q: abs(arclength.panel_integrals(slope, half, 1, q).sum() - ref) / ref for q in (12, 16, 20)}
         if curve.degree == 7:
             assert error[12] > 1e-12 and error[16] > 1e-12 and error[20] <= 1e-13
         else:
             assert error[12] <= 1e-12
-        assert abs(engine._panel_integrals(slope, half, 2, 16).sum() - ref) / ref <= 1e-13
+        assert abs(arclength.panel_integrals(slope, half, 2, 16).sum() - ref) / ref <= 1e-13
 
 
 @pytest.mark.parametrize("curve", paper_curves(), ids=lambda c: f"{c.form}{c.degree}")

@@ -25,7 +25,7 @@ from numpy.polynomial import Polynomial
 from . import analysis, piecewise
 from .errors import DomainError, EasementError
 from .limits import LIMITS, check_magnitude
-from .kernels import bernstein, bspline, fast, geometry, quadrature
+from .kernels import arclength, bernstein, bspline, fast, geometry
 from .validate import speed as _speed  # a finite speed >= 0 in m/s (engine.py imports it from here)
 from .values import readonly
 
@@ -306,38 +306,40 @@ class TransitionCurve:
         return coef
 
     # --------------------------------------------------- length & stationing
-    def _speed_factor(self, x):
-        d1 = self._eval(np.asarray(x, dtype=float), 1)
-        return np.sqrt(1.0 + d1 * d1)
-
     @cached_property
-    def _lengths(self):
-        return quadrature.length_table(self._speed_factor, self._breaks)
+    def _arc(self):
+        """The arc-length table of the curve (:mod:`easement.kernels.arclength`), built once: one row of
+        the table a batch builds, so the curve and the batch give the same lengths and stations."""
+        coef = self._centred
+        p = self.degree
+        return arclength.table(coef[1, :, :p][None], coef[2, :, : max(p - 1, 1)][None], self._breaks[None])
 
     def length(self) -> float:
-        r"""Arc length :math:`\int_0^\Delta \sqrt{1+y'^2}\,dx` in metres (Gauss–Legendre per span).
+        r"""Arc length :math:`\int_0^\Delta \sqrt{1+y'^2}\,dx` in metres.
 
-        Each span is split into equal pieces until two successive estimates
-        agree to 1e-14 relative (:func:`~easement.kernels.quadrature.length_table`,
-        computed once: the curve is immutable).
+        Gauss–Legendre on equal panels of each span, doubled until the 8- and
+        16-node rules agree to 1e-14 relative on every panel
+        (:func:`easement.kernels.arclength.table`, computed once: the curve is immutable).
         """
-        return float(self._lengths.cumulative[-1])
+        return float(self._arc.lengths[0])
 
     def station(self, x):
         """Arc length from the start to abscissa ``x`` (m).
 
-        The tabulated length at the start of the quadrature piece that holds x
-        plus one Gauss–Legendre rule over the rest of it: O(1) per abscissa.
+        The tabulated length at the panel edge before x plus one Gauss–Legendre
+        rule over the rest of the panel: O(1) per abscissa
+        (:func:`easement.kernels.arclength.stations`).
         """
         x = self._domain(x)
-        return quadrature.length_at(self._speed_factor, self._breaks, self._lengths, x.reshape(-1)).reshape(x.shape)[()]
+        flat = x.reshape(-1)
+        return arclength.stations(self._arc, np.zeros(flat.size, dtype=np.intp), flat).reshape(x.shape)[()]
 
-    def x_at_station(self, station, xtol: float = 1e-11):
+    def x_at_station(self, station, xtol: float = arclength.XTOL):
         """Abscissa (m) at arc length ``station`` (m) from the start; inverse of :meth:`station`.
 
-        Every station is bracketed by a piece of the arc-length table and
-        found there by Newton's method safeguarded by bisection
-        (:func:`~easement.kernels.quadrature.invert_length`) to ``xtol``
+        Every station is bracketed by a panel of the arc-length table, started
+        by cubic Hermite interpolation and found by Newton's method safeguarded
+        by bisection (:func:`easement.kernels.arclength.invert`) to ``xtol``
         metres: O(1) work and memory per station, so a setting-out table of n
         rows costs O(n), however long the curve.
         """
@@ -347,7 +349,7 @@ class TransitionCurve:
         bad = ~np.isfinite(flat) | (flat < 0) | (flat > total)
         if bad.any():
             raise DomainError(f"station = {float(flat[bad][0])!r} m is outside the curve's length [0, {total!r}] m")
-        x = quadrature.invert_length(self._speed_factor, self._lengths, flat, xtol)
+        x = arclength.invert(self._arc, np.zeros(flat.size, dtype=np.intp), flat, xtol)
         return np.clip(x, 0.0, self.delta).reshape(s.shape)[()]
 
     def point_at_station(self, station) -> np.ndarray:

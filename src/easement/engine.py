@@ -15,7 +15,6 @@ import difflib
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -23,7 +22,7 @@ import numpy as np
 from . import piecewise
 from .curves import TransitionCurve, _speed
 from .errors import DomainError, EasementError
-from .kernels import bspline, compiled, fast, geometry
+from .kernels import arclength, bspline, compiled, fast, geometry
 
 __all__ = [
     "QUANTITIES",
@@ -652,200 +651,32 @@ def _per_row(values: np.ndarray, single: bool):
 # =====================================================================
 # Arc length and stationing
 # =====================================================================
-#: Gauss–Legendre nodes per panel for arc length (see docs/performance.md for the error).
-LENGTH_NODES = 16
+def _arc_table(batch: "CurveBatch", c0: int, c1: int, nodes: int, rtol: float = arclength.RTOL) -> arclength.Table:
+    """The arc-length table (:func:`easement.kernels.arclength.table`) of curves c0:c1 of a batch."""
+    p = batch.degree
+    coef = batch._centred(c0, c1, 2)
+    slope, second = coef[:, 1, :, :p], coef[:, 2, :, : max(p - 1, 1)]
+    return arclength.table(slope, second, batch._span_geometry(c0, c1)[0], nodes, rtol)
 
 
-@lru_cache(maxsize=256)
-def _panel_rule(panels: int, nodes: int, degree: int):
-    """Powers ``(degree + 1, panels * nodes)`` of the nodes (span-local v) and the weights of the
-    ``nodes``-point Gauss–Legendre rule on ``panels`` equal panels of [−1, 1] (cached, read-only)."""
-    g, w = fast.gauss_legendre_centred(nodes)
-    v = (-1.0 + (2.0 * np.arange(panels)[:, None] + 1.0 + g[None, :]) / panels).reshape(-1)
-    powers = fast.powers_into(v, np.empty((degree + 1, v.size)))
-    weights = np.tile(w, panels) / panels
-    return _freeze(powers), _freeze(weights)
-
-
-def _panel_integrals(slope: np.ndarray, half: np.ndarray, panels: int, nodes: int) -> np.ndarray:
-    r""":math:`\int \sqrt{1 + y'^2}\,dx` over each of ``panels`` equal panels of each span.
-
-    ``slope`` ``(n, S, p)`` holds the centred coefficients of y' per span,
-    ``half`` ``(n, S)`` the half-widths (m).  Returns ``(n, S, panels)`` metres.
-    """
-    n, s_count, p = slope.shape
-    powers, w = _panel_rule(panels, nodes, p - 1)
-    d1 = slope.reshape(n * s_count, p) @ powers
-    np.multiply(d1, d1, out=d1)
-    d1 += 1.0
-    np.sqrt(d1, out=d1)
-    d1 *= w
-    per_panel = d1.reshape(n, s_count, panels, nodes).sum(axis=-1)
-    return per_panel * half[:, :, None]
-
-
-def _converged_panels(slope, half, rtol: float, nodes: int, max_panels: int = 4096):
-    """Per-panel integrals ``(n, S, K)`` with K doubled until the rule on K and 2K panels agree to ``rtol``.
-
-    Every curve's total changes by at most ``rtol`` relative from K to 2K panels;
-    the finer integrals (2K panels) are returned.
-    """
-    panels = 1
-    coarse = _panel_integrals(slope, half, panels, nodes)
-    while True:
-        fine = _panel_integrals(slope, half, 2 * panels, nodes)
-        total = fine.sum(axis=(1, 2))
-        change = np.abs(total - coarse.sum(axis=(1, 2)))
-        if np.all(change <= rtol * total) or 2 * panels >= max_panels:
-            return fine
-        panels *= 2
-        coarse = fine
-
-
-def lengths(curves, rtol: float = 1e-14, nodes: int = LENGTH_NODES, chunk: int = DEFAULT_CHUNK):
+def lengths(curves, rtol: float = arclength.RTOL, nodes: int = arclength.NODES, chunk: int = DEFAULT_CHUNK):
     r"""Arc lengths :math:`\int_0^\Delta \sqrt{1 + y'^2}\,dx` in metres, shape ``(C,)`` (a float for one curve).
 
-    Gauss–Legendre with ``nodes`` nodes (cached) on equal panels of each span,
-    the panels doubled until two successive totals agree to ``rtol`` relative;
-    NaN for failed rows of a :class:`BatchDesign`.
+    The last station of each curve's arc-length table (:mod:`easement.kernels.arclength`:
+    Gauss–Legendre on panels on which ``nodes`` and ``2 * nodes`` nodes agree to
+    ``rtol``); NaN for failed rows of a :class:`BatchDesign`.  The same algorithm
+    as :meth:`TransitionCurve.length <easement.curves.TransitionCurve.length>`.
     """
     size, single, groups = _as_groups(curves)
     out = np.full(size, np.nan)
     for rows, batch in groups:
-        p = batch.degree
         step = max(1, chunk // max(1, batch.spans * nodes * 4))
         values = np.empty(len(batch))
         for c0 in range(0, len(batch), step):
             c1 = min(c0 + step, len(batch))
-            slope = batch._centred(c0, c1, 1)[:, 1, :, :p]
-            _, widths, _, _ = batch._span_geometry(c0, c1)
-            values[c0:c1] = _converged_panels(slope, 0.5 * widths, rtol, nodes).sum(axis=(1, 2))
+            values[c0:c1] = _arc_table(batch, c0, c1, nodes, rtol).lengths
         out[rows] = values
     return _per_row(out, single)
-
-
-class _Table(NamedTuple):
-    """Arc-length table of a block of curves: panel edges in x (m) and in s (m), per curve."""
-
-    x: np.ndarray  # (cb, E) panel edges, E = S * K + 1
-    s: np.ndarray  # (cb, E) arc length at the edges
-    f: np.ndarray  # (cb, E) ds/dx = sqrt(1 + y'^2) at the edges
-    panels: int  # K, panels per span
-    slope: np.ndarray  # (cb, S, p) centred coefficients of y'
-    mids: np.ndarray  # (cb, S)
-    inv: np.ndarray  # (cb, S) 2 / width
-    bound: np.ndarray  # (cb, S) upper bound of |y''| on each span
-
-
-def _table(batch: CurveBatch, c0: int, c1: int, nodes: int) -> _Table:
-    """Panels on which the ``nodes``-point rule meets 1e-14 relative, with cumulative lengths."""
-    p = batch.degree
-    coef = batch._centred(c0, c1, 2)
-    slope, second = coef[:, 1, :, :p], coef[:, 2, :, : max(p - 1, 1)]
-    xb, widths, mids, inv = batch._span_geometry(c0, c1)
-    half = 0.5 * widths
-    panels = 4
-    while True:
-        low = _panel_integrals(slope, half, panels, nodes)
-        high = _panel_integrals(slope, half, panels, 2 * nodes)
-        if np.all(np.abs(low - high) <= 1e-14 * high) or panels >= 1024:
-            break
-        panels *= 2
-    cb, s_count = half.shape
-    edges_v = -1.0 + 2.0 * np.arange(panels + 1) / panels
-    x = mids[:, :, None] + half[:, :, None] * edges_v[None, None, :]  # (cb, S, K + 1)
-    x[:, :, 0], x[:, :, -1] = xb[:, :-1], xb[:, 1:]
-    x_edges = np.concatenate([x[:, :, :-1].reshape(cb, -1), xb[:, -1:]], axis=1)
-    s_edges = np.concatenate([np.zeros((cb, 1)), np.cumsum(high.reshape(cb, -1), axis=1)], axis=1)
-    powers = fast.powers_into(edges_v, np.empty((p, edges_v.size)))
-    d1 = (slope.reshape(cb * s_count, p) @ powers).reshape(cb, s_count, panels + 1)
-    f = np.sqrt(1.0 + d1 * d1)
-    f_edges = np.concatenate([f[:, :, :-1].reshape(cb, -1), f[:, -1:, -1]], axis=1)
-    bound = np.abs(second).sum(axis=-1)
-    return _Table(x_edges, s_edges, f_edges, panels, slope, mids, inv, bound)
-
-
-def _slope_at(table: _Table, row, span, xs) -> np.ndarray:
-    """y' at abscissae ``xs`` ``(M, …)`` of curve rows ``row`` and spans ``span`` ``(M,)`` (Horner)."""
-    extra = (1,) * (xs.ndim - 1)
-    if table.slope.shape[0] == 1 and table.slope.shape[1] == 1:
-        coef = table.slope[0, 0].reshape((-1, 1) + extra)
-        v = (xs - table.mids[0, 0]) * table.inv[0, 0]
-    else:
-        coef = np.moveaxis(table.slope[row, span], -1, 0).reshape((table.slope.shape[-1], -1) + extra)
-        v = (xs - table.mids[row, span].reshape((-1,) + extra)) * table.inv[row, span].reshape((-1,) + extra)
-    return fast.horner_rows(coef, v, np.empty(v.shape))
-
-
-def _arc_from_edge(table: _Table, row, span, a, x, nodes: int) -> np.ndarray:
-    r""":math:`\int_a^x \sqrt{1 + y'^2}` for each point (``nodes``-point Gauss–Legendre on [a, x])."""
-    g, w = fast.gauss_legendre_centred(nodes)
-    half = 0.5 * (x - a)
-    xs = (a + half)[:, None] + half[:, None] * g[None, :]
-    d1 = _slope_at(table, row, span, xs)
-    np.multiply(d1, d1, out=d1)
-    d1 += 1.0
-    np.sqrt(d1, out=d1)
-    return half * (d1 @ w)
-
-
-def _locate(table: _Table, row, values, edges) -> np.ndarray:
-    """Panel index k (``edges[row, k] <= value < edges[row, k + 1]``) of each value, per row."""
-    count = edges.shape[1] - 1
-    if edges.shape[0] == 1:
-        k = np.searchsorted(edges[0], values, side="right") - 1
-        return np.clip(k, 0, count - 1)
-    scale = 2.0 * float(np.max(np.abs(edges[:, -1]))) + 1.0
-    flat = (edges + scale * np.arange(edges.shape[0])[:, None]).reshape(-1)
-    k = np.searchsorted(flat, values + scale * row, side="right") - 1 - row * (count + 1)
-    k = np.clip(k, 0, count - 1)
-    k -= (values < edges[row, k]) & (k > 0)  # the offsets round; fix with exact comparisons
-    k += (values >= edges[row, np.minimum(k + 1, count)]) & (k < count - 1)
-    return k
-
-
-def _stations_of(table: _Table, row, x, nodes: int) -> np.ndarray:
-    k = _locate(table, row, x, table.x)
-    a = table.x[row, k]
-    return table.s[row, k] + _arc_from_edge(table, row, k // table.panels, a, x, nodes)
-
-
-def _invert(table: _Table, row, targets, xtol: float, nodes: int, max_iter: int = 100) -> np.ndarray:
-    """Abscissae with arc length ``targets`` (per point row ``row``): bracketed Newton, to ``xtol`` m."""
-    k = _locate(table, row, targets, table.s)
-    span = k // table.panels
-    edge = table.x[row, k]
-    lo, hi = edge.copy(), table.x[row, k + 1]
-    s_lo, s_hi = table.s[row, k], table.s[row, k + 1]
-    f_lo, f_hi = table.f[row, k], table.f[row, k + 1]
-    # Cubic Hermite interpolation of the inverse x(s) on the panel: dx/ds = 1/f at both edges.
-    h = s_hi - s_lo
-    tau = np.divide(targets - s_lo, h, out=np.zeros_like(h), where=h > 0)
-    t2, t3 = tau * tau, tau * tau * tau
-    x = ((2 * t3 - 3 * t2 + 1) * lo + (t3 - 2 * t2 + tau) * h / f_lo
-         + (-2 * t3 + 3 * t2) * hi + (t3 - t2) * h / f_hi)
-    x = np.clip(x, lo, hi)
-    bound = table.bound[row, span]
-    active = np.arange(targets.size)
-    for _ in range(max_iter):
-        if active.size == 0:
-            break
-        xa, ra, sa = x[active], row[active] if np.ndim(row) else row, span[active]
-        g = s_lo[active] + _arc_from_edge(table, ra, sa, edge[active], xa, nodes) - targets[active]
-        d1 = _slope_at(table, ra, sa, xa)
-        step = g / np.sqrt(1.0 + d1 * d1)
-        below = g < 0
-        lo[active] = np.where(below, xa, lo[active])
-        hi[active] = np.where(below, hi[active], xa)
-        new = xa - step
-        outside = (new < lo[active]) | (new > hi[active])
-        new = np.where(outside, 0.5 * (lo[active] + hi[active]), new)
-        x[active] = new
-        # Newton's error after a step of size d is at most (max|f'| / 2 min f)(d + e)² <= 2 max|y''| d².
-        done = ((np.abs(step) <= xtol) & (2.0 * bound[active] * step * step <= xtol) & ~outside) | \
-               (hi[active] - lo[active] <= xtol)
-        active = active[~done]
-    return x
 
 
 def _station_groups(curves, values, name):
@@ -869,13 +700,13 @@ def _station_groups(curves, values, name):
     return size, single, groups, pts, shape
 
 
-def station(curves, x, nodes: int = 8, chunk: int = DEFAULT_CHUNK):
+def station(curves, x, nodes: int = arclength.NODES, chunk: int = DEFAULT_CHUNK):
     """Arc length (m) from the start to abscissae ``x`` (m); shapes as in :func:`evaluate` with ``x``."""
     size, single, groups, pts, shape = _station_groups(curves, x, "x")
     _check_domain(pts[0] if single else pts, False, groups, single, size)
     out = np.full(pts.shape, np.nan)
     for rows, batch in groups:
-        _by_blocks(batch, rows, pts, out, chunk, nodes, lambda table, r, v: _stations_of(table, r, v, nodes))
+        _by_blocks(batch, rows, pts, out, chunk, nodes, lambda table, r, v: arclength.stations(table, r, v, nodes))
     return out.reshape(shape)[()] if single else out
 
 
@@ -887,7 +718,7 @@ def _by_blocks(batch, rows, pts, out, chunk, nodes, work):
     target_rows = np.arange(out.shape[0])[rows]
     for c0 in range(0, len(batch), step):
         c1 = min(c0 + step, len(batch))
-        table = _table(batch, c0, c1, nodes)
+        table = _arc_table(batch, c0, c1, nodes)
         block = group[c0:c1]
         row = np.repeat(np.arange(c1 - c0), n_pts)
         flat = block.reshape(-1)
@@ -898,7 +729,8 @@ def _by_blocks(batch, rows, pts, out, chunk, nodes, work):
         out[target_rows[c0:c1]] = result.reshape(block.shape)
 
 
-def x_at_station(curves, stations, xtol: float = 1e-9, nodes: int = 8, chunk: int = DEFAULT_CHUNK):
+def x_at_station(curves, stations, xtol: float = arclength.XTOL, nodes: int = arclength.NODES,
+                 chunk: int = DEFAULT_CHUNK):
     r"""Abscissae (m) at arc lengths ``stations`` (m) from the start: the inverse of :func:`station`.
 
     Parameters
@@ -936,12 +768,13 @@ def x_at_station(curves, stations, xtol: float = 1e-9, nodes: int = 8, chunk: in
     out = np.full(pts.shape, np.nan)
     for rows, batch in groups:
         def work(table, row, values):
-            return _invert(table, row, np.minimum(values, table.s[row, -1]), xtol, nodes)
+            return arclength.invert(table, row, values, xtol, nodes)
         _by_blocks(batch, rows, pts, out, chunk, nodes, work)
     return out.reshape(shape)[()] if single else out
 
 
-def point_at_station(curves, stations, xtol: float = 1e-9, nodes: int = 8, chunk: int = DEFAULT_CHUNK):
+def point_at_station(curves, stations, xtol: float = arclength.XTOL, nodes: int = arclength.NODES,
+                     chunk: int = DEFAULT_CHUNK):
     """Points ``(…, 2)`` (x, y in metres) at arc lengths ``stations`` (m) from the start."""
     x = np.asarray(x_at_station(curves, stations, xtol, nodes, chunk))
     size, single, groups = _as_groups(curves)

@@ -16,6 +16,7 @@ __all__ = [
     "DomainError",
     "LayoutError",
     "FormatError",
+    "ConvergenceWarning",
 ]
 
 
@@ -96,4 +97,14 @@ class FormatError(EasementError):
 
     Raised by the readers (DXF, STEP, IGES, LandXML, design JSON); the message
     names the file, and the entity or element where the problem is.
+    """
+
+
+class ConvergenceWarning(UserWarning):
+    """An iteration stopped at its limit before meeting its tolerance; the best estimate is returned.
+
+    Raised as a warning (not an error) by the quadratures and inversions of
+    :mod:`easement.kernels`; for transition curves of easement's range of
+    numbers it does not happen.  ``warnings.simplefilter("error", ConvergenceWarning)``
+    turns it into an exception.
     """

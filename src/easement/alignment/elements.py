@@ -125,10 +125,12 @@ class Element:
         s = np.asarray(s, dtype=float)
         if not np.all(np.isfinite(s)):
             raise DomainError("s must be finite numbers in metres")
-        if s.size and (s.min() < 0.0 or s.max() > self.length):
+        # A few ulps beyond the end are the end (lengths are computed, and so are stations near them).
+        end = self.length + 4.0 * np.spacing(self.length)
+        if s.size and (s.min() < 0.0 or s.max() > end):
             bad = s.min() if s.min() < 0.0 else s.max()
             raise DomainError(f"s = {float(bad)!r} m is outside the {self.kind}'s length [0, {self.length!r}] m")
-        return s
+        return np.minimum(s, self.length)
 
     # ---------------------------------------------------- vectorized API
     def point(self, s) -> np.ndarray:
