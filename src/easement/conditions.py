@@ -108,9 +108,10 @@ def _pick(where, a, b):
     return a if where else b
 
 
-def _outside(value, lower: bool):
-    """Finite values neither 0 nor of a magnitude in LIMITS (:func:`easement.limits.check_magnitude`'s rule)."""
-    size = abs(value)
+def _outside(value, lower: bool, size=None):
+    """Finite values neither 0 nor of a magnitude in LIMITS (:func:`easement.limits.check_magnitude`'s rule);
+    ``size``: ``abs(value)``, if the caller has it."""
+    size = abs(value) if size is None else size
     out = (size > LIMITS.max_magnitude) & (size != math.inf)
     if lower:
         out = out | ((size < LIMITS.min_magnitude) & (size != 0))
@@ -130,9 +131,10 @@ def _value_rules(y, angle, curvature, rate, label, fail) -> None:
     """Each imposed value is finite, within easement's range (upper bound) and, for the angle, in (−90°, 90°)."""
     for name, value in zip(QUANTITIES, (y, angle, curvature, rate)):
         path = _path(label, name)
-        fail(abs(value) == math.inf, lambda path=path, value=value, name=name: ConditionError(
+        size = abs(value)
+        fail(size == math.inf, lambda path=path, value=value, name=name: ConditionError(
             f"{path} = {float(value)!r} must be a finite number in {UNITS[name]}", field=path, value=float(value)))
-        fail(_outside(value, False), lambda path=path, value=value: _magnitude_error(path, value, False))
+        fail(_outside(value, False, size), lambda path=path, value=value: _magnitude_error(path, value, False))
     path = _path(label, "angle")
     fail((angle <= -90.0) | (angle >= 90.0), lambda: ConditionError(
         f"{path} = {float(angle):g} degrees is not a tangent angle of a graph y(x); "
@@ -242,8 +244,10 @@ def _delta_rules(delta, fail, shown=None) -> None:
 
 def _whole_rules(start, end, fail) -> None:
     """At least one condition, and a position: ``start``/``end`` are the four values of each end."""
-    count = sum(_given(v) * 1 for v in (*start, *end))
-    fail(count == 0, lambda: ConditionError(
+    nothing = _free(start[0])
+    for value in (*start[1:], *end):
+        nothing = nothing & _free(value)
+    fail(nothing, lambda: ConditionError(
         "no conditions are given at either end; give at least one position y", field="start.y"))
     fail(_free(start[0]) & _free(end[0]), lambda: ConditionError(
         "no position is given: set start.y or end.y (the other conditions fix y only up to a constant)",
