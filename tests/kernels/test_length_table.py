@@ -1,4 +1,4 @@
-"""The tabulated arc length (length_table, length_at, invert_length) against closed forms.
+"""The tabulated arc length of a parametric curve (length_table, length_at) against closed forms.
 
 References: the arc length of the parabola y = x²/2,
 l(x) = (x√(1+x²) + asinh x)/2, and polynomial integrands that a Gauss–Legendre
@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from easement.errors import ConvergenceWarning
 from easement.kernels import quadrature as q
 
 
@@ -49,7 +50,8 @@ def test_each_span_refines_on_its_own():
 
 def test_pieces_are_bounded():
     # A kink the rule never resolves: the work stops at max_pieces.
-    table = q.length_table(lambda x: np.abs(x - 1.0 / math.pi) + 1.0, [0.0, 1.0], max_pieces=64)
+    with pytest.warns(ConvergenceWarning, match="at 64 pieces"):
+        table = q.length_table(lambda x: np.abs(x - 1.0 / math.pi) + 1.0, [0.0, 1.0], max_pieces=64)
     assert table.pieces.tolist() == [64]
     exact = 1.0 + 0.5 * ((1.0 / math.pi) ** 2 + (1.0 - 1.0 / math.pi) ** 2)
     assert table.cumulative[-1] == pytest.approx(exact, rel=1e-5)
@@ -69,29 +71,16 @@ def test_length_at_is_the_closed_form(parabola):
     assert got[x == 3.0][0] == table.cumulative[-1]  # the end is the table's total exactly
 
 
-def test_invert_length_is_the_inverse(parabola):
+def test_many_points_are_chunked_with_the_same_results(parabola, monkeypatch):
     breaks, table = parabola
-    x = np.linspace(0.0, 3.0, 2001)
-    s = parabola_length(x)
-    got = q.invert_length(parabola_speed, table, s, xtol=1e-13)
-    np.testing.assert_allclose(got, x, rtol=0, atol=1e-13)  # xtol
-    # Targets on piece ends and at the ends of the table.
-    np.testing.assert_array_equal(q.invert_length(parabola_speed, table, table.edge_lengths), table.edges)
-    assert q.invert_length(parabola_speed, table, np.empty(0)).shape == (0,)
+    x = np.linspace(0.0, 3.0, 5000)
+    stations = q.length_at(parabola_speed, breaks, table, x)
+    monkeypatch.setattr(q, "CHUNK_NODES", 7 * q.NODES)  # chunks of 7 points
+    np.testing.assert_array_equal(q.length_at(parabola_speed, breaks, table, x), stations)
 
 
-def test_many_targets_are_chunked_with_the_same_results(parabola, monkeypatch):
-    breaks, table = parabola
-    s = np.linspace(0.0, float(table.cumulative[-1]), 5000)
-    whole = q.invert_length(parabola_speed, table, s)
-    stations = q.length_at(parabola_speed, breaks, table, whole)
-    monkeypatch.setattr(q, "CHUNK_NODES", 7 * q.NODES)  # chunks of 7 targets
-    np.testing.assert_array_equal(q.invert_length(parabola_speed, table, s), whole)
-    np.testing.assert_array_equal(q.length_at(parabola_speed, breaks, table, whole), stations)
-
-
-def test_evaluations_grow_linearly_with_the_targets(parabola):
-    # O(1) integrand evaluations per target: a count, not a time.
+def test_evaluations_grow_linearly_with_the_points(parabola):
+    # One rule of NODES evaluations per point: a count, not a time.
     breaks, table = parabola
     seen = []
 
@@ -101,6 +90,5 @@ def test_evaluations_grow_linearly_with_the_targets(parabola):
 
     for n in (100, 1000):
         seen.clear()
-        q.invert_length(counted, table, np.linspace(0.1, 4.0, n))
-        per_target = sum(seen) / n
-        assert per_target <= 12 * (q.NODES + 1)  # at most a dozen Newton steps of one rule each
+        q.length_at(counted, breaks, table, np.linspace(0.1, 3.0, n))
+        assert sum(seen) == n * q.NODES

@@ -1,23 +1,26 @@
-r"""Gauss–Legendre quadrature and the inversion of monotone integrals.
+r"""Gauss–Legendre quadrature, and the arc length of a parametric curve.
 
-Used for arc length :math:`l(x) = \int_0^x \sqrt{1 + y'(s)^2}\, ds`: the integrand
-is smooth on each polynomial span, so Gauss–Legendre per span (split into equal
-pieces until two successive estimates agree) reaches round-off level quickly.
-:func:`length_table` keeps the length at every piece end, so that
-:func:`length_at` and :func:`invert_length` (stations and their inverse) cost
-one Gauss–Legendre rule per point, O(1) whatever the curve's length, and work
-in chunks of :data:`CHUNK_NODES` nodes (bounded memory for any number of points).
+Used for the arc length :math:`l(t) = \int |\mathbf r'(t)|\, dt` of a
+:class:`~easement.parametric.ParametricCurve` (a rational spline read from a
+file): the integrand is smooth on each span, so Gauss–Legendre per span (split
+into equal pieces until two successive estimates agree) reaches round-off level
+quickly.  :func:`length_table` keeps the length at every piece end, so that
+:func:`length_at` costs one Gauss–Legendre rule per point, O(1) whatever the
+curve's length, in chunks of :data:`CHUNK_NODES` nodes (bounded memory).  The
+graphs y(x) of easement's own transitions use :mod:`easement.kernels.arclength`.
 """
 
 from __future__ import annotations
 
+import warnings
 from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["gauss_legendre", "integrate", "integrate_adaptive", "LengthTable", "length_table", "length_at",
-           "invert_length", "invert_increasing", "NODES", "CHUNK_NODES"]
+from ..errors import ConvergenceWarning
+
+__all__ = ["gauss_legendre", "integrate", "LengthTable", "length_table", "length_at", "NODES", "CHUNK_NODES"]
 
 
 @lru_cache(maxsize=64)
@@ -59,25 +62,6 @@ def integrate(f, a, b, count: int = 20, pieces: int = 1) -> np.ndarray:
     width = b - a
     x = a[..., None] + width[..., None] * frac
     return width * (f(x) * w).sum(axis=-1)
-
-
-def integrate_adaptive(f, a, b, rtol: float = 1e-14, count: int = 20, max_pieces: int = 4096):
-    """Like :func:`integrate`, doubling the pieces until successive results agree.
-
-    Stops when every interval's estimate changes by at most ``rtol`` relative
-    (plus a tiny absolute floor for zero-width intervals).  Returns
-    ``(values, pieces)``.
-    """
-    pieces = 1
-    prev = integrate(f, a, b, count, pieces)
-    while pieces < max_pieces:
-        pieces *= 2
-        cur = integrate(f, a, b, count, pieces)
-        scale = np.maximum(np.abs(cur), 1e-300)
-        if np.all(np.abs(cur - prev) <= rtol * scale):
-            return cur, pieces
-        prev = cur
-    return prev, pieces
 
 
 class LengthTable(NamedTuple):
@@ -160,6 +144,9 @@ def length_table(speed, breaks, rtol: float = 1e-14, count: int = NODES, max_pie
         values[active], pieces[active] = total, level
         parts[level] = (active, cur)
         active = active[~done]
+    if active.size:
+        warnings.warn(f"arc length: {active.size} span(s) still change by more than rtol = {rtol:g} at "
+                      f"{max_pieces} pieces; the finer estimate is kept", ConvergenceWarning, stacklevel=2)
     # Keep each span's pieces at its final level.
     offsets = np.concatenate([[0], np.cumsum(pieces)])
     cumulative = np.concatenate([[0.0], np.cumsum(values)])
@@ -202,92 +189,3 @@ def length_at(speed, breaks, table: LengthTable, t, count: int = NODES) -> np.nd
         inside = lengths[k] + integrate(speed, edges[k], tp, count, 1)
         out[part] = np.where(tp >= edges[k + 1], lengths[k + 1], inside)  # the last end: the table's total
     return out
-
-
-def invert_length(speed, table: LengthTable, targets, xtol: float = 1e-12, count: int = NODES,
-                  max_iter: int = 100) -> np.ndarray:
-    """The parameters at which the arc length reaches ``targets`` (m): the inverse of :func:`length_at`.
-
-    Each target is bracketed by the piece of the table whose end lengths
-    enclose it; linear interpolation in the piece starts Newton's method on
-    :math:`l(x) - s = 0`, :math:`l' =` ``speed``, with bisection whenever a
-    step would leave the bracket (convergence guaranteed).  Every iteration
-    costs one ``count``-node rule per target still moving, so n targets cost
-    O(n) whatever the length of the curve; the work is chunked (bounded memory).
-
-    Parameters
-    ----------
-    speed : callable, vectorized
-        The integrand of the arc length (> 0).
-    table : LengthTable
-        From :func:`length_table`.
-    targets : array, shape ``(m,)``
-        Arc lengths in ``[0, table.cumulative[-1]]``, m (clipped to it).
-    xtol : float
-        Absolute tolerance on the parameter (never below 4 ulps of it).
-    """
-    targets = np.clip(np.asarray(targets, dtype=float), 0.0, table.cumulative[-1])
-    edges, lengths = table.edges, table.edge_lengths
-    out = np.empty(targets.shape)
-    for part in _chunks(targets.size, count):
-        s = targets[part]
-        k = np.clip(np.searchsorted(lengths, s, side="right") - 1, 0, edges.size - 2)
-        lo, hi = edges[k].copy(), edges[k + 1].copy()
-        s0, s1 = lengths[k], lengths[k + 1]
-        frac = np.divide(s - s0, s1 - s0, out=np.zeros_like(s), where=s1 > s0)
-        x = lo + (hi - lo) * np.clip(frac, 0.0, 1.0)
-        start = edges[k]
-        active = np.flatnonzero(s > s0)  # a target on a piece end is that end
-        x[s <= s0] = start[s <= s0]
-        for _ in range(max_iter):
-            if active.size == 0:
-                break
-            xa = x[active]
-            g = s0[active] + integrate(speed, start[active], xa, count, 1) - s[active]
-            below = g <= 0
-            lo[active] = np.where(below, xa, lo[active])
-            hi[active] = np.where(g >= 0, xa, hi[active])
-            new = xa - g / speed(xa)
-            outside = (new <= lo[active]) | (new >= hi[active])
-            new = np.where(outside, 0.5 * (lo[active] + hi[active]), new)
-            tol = np.maximum(xtol, 4.0 * np.spacing(np.abs(new)))
-            done = (np.abs(new - xa) <= tol) | (g == 0) | (hi[active] - lo[active] <= tol)
-            x[active] = np.where(g == 0, xa, new)
-            active = active[~done]
-        out[part] = x
-    return out
-
-
-def invert_increasing(F, dF, targets, lo: float, hi: float, xtol: float = 1e-12, max_iter: int = 100):
-    """Solve ``F(x) = target`` for many targets, ``F`` strictly increasing on ``[lo, hi]``.
-
-    Newton's method safeguarded by a bracket: a Newton step that leaves the
-    current bracket is replaced by bisection, so convergence is guaranteed.
-
-    Parameters
-    ----------
-    F, dF : callables, vectorized
-        The function and its (positive) derivative.
-    targets : array, shape ``(m,)``
-        Values in ``[F(lo), F(hi)]``.
-    xtol : float
-        Absolute tolerance on ``x``.
-    """
-    targets = np.asarray(targets, dtype=float)
-    a = np.full(targets.shape, float(lo))
-    b = np.full(targets.shape, float(hi))
-    span = F(np.array([lo, hi]))
-    x = np.clip(lo + (hi - lo) * (targets - span[0]) / (span[1] - span[0]), lo, hi)
-    for _ in range(max_iter):
-        g = F(x) - targets
-        a = np.where(g <= 0, x, a)
-        b = np.where(g >= 0, x, b)
-        step = g / dF(x)
-        new = x - step
-        outside = (new <= a) | (new >= b)
-        new = np.where(outside, 0.5 * (a + b), new)
-        done = np.abs(new - x) <= xtol
-        x = new
-        if np.all(done):
-            break
-    return x
