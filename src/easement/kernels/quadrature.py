@@ -120,7 +120,7 @@ def length_table(speed, breaks, rtol: float = 1e-14, count: int = NODES, max_pie
     its own, so a hard span does not refine the easy ones.
 
     Returns a :class:`LengthTable` (read-only arrays), from which
-    :func:`length_at` and :func:`invert_length` work piece by piece: one
+    :func:`length_at` works piece by piece: one
     ``count``-node rule per station, whatever the length of the span.
 
     >>> table = length_table(lambda x: 2.0 * x, [0.0, 1.0, 3.0])   # ∫ 2x dx = x²
