@@ -26,7 +26,7 @@ so "smooth curvature" is :math:`y''' = 0` only where :math:`y'' = 0` or
 tangent angle at the same end, and a curvature-rate condition needs both the
 tangent angle and the curvature there; otherwise the relations above are not
 linear in the ordinates, and easement says so instead of guessing.
-"
+
 Every rule on the values is written once, on arrays: :class:`ConditionsTable`
 applies it to whole columns (one row per transition, :mod:`easement.batch`),
 and :class:`EndCondition`, :meth:`EndCondition.make`, :class:`Conditions` and
@@ -52,7 +52,7 @@ from .limits import LIMITS, check_magnitude
 
 __all__ = [
     "EndCondition", "Conditions", "ConditionsTable", "CASES", "preset", "bspline_degree_for", "end_derivatives",
-    "read_columns", "COLUMNS",
+    "read_columns", "conditions_of_row", "COLUMNS", "raise_if", "Refusals",
 ]
 
 #: Field names of one end, in the order of the derivative they fix.

@@ -571,7 +571,9 @@ def closed_form_bezier(conditions: Conditions, degree: int) -> np.ndarray | None
     and at a horizontal end Eq. 10.  The end uses the mirror image.  (The
     formulas are those of :func:`design_rows`, for one row.)
     """
-    return _closed(conditions, "bezier", degree, bspline.clamped(degree) if degree >= 1 else None)
+    if degree < 1:
+        return None
+    return _closed(conditions, "bezier", degree, bspline.clamped(degree))
 
 
 def _closed(conditions: Conditions, form: str, degree: int, knots) -> np.ndarray | None:
