@@ -13,9 +13,9 @@
    easement serve [--host 127.0.0.1] [--port 8000] [--workers N]
    easement --version
 
-``design`` reads a spec file (see :mod:`easement.io.spec`), designs the curve
-and prints :func:`easement.report.format_summary` (or, with ``--json``, the
-:func:`easement.report.summarize` dict as JSON); ``--plot`` also writes the
+``design`` reads a spec file (see :mod:`easement.app.design_spec`), designs the curve
+and prints :func:`easement.app.design_report.format_summary` (or, with ``--json``, the
+:func:`easement.app.design_report.summarize` dict as JSON); ``--plot`` also writes the
 figure (``.svg``, ``.png`` or ``.pdf``, by suffix).  ``--export FILE`` (repeatable)
 writes the placed curve (the spec's ``[place]``) in the format of the file's
 suffix (:mod:`easement.io.export`): ``.dxf``, ``.step``/``.stp``,
@@ -35,11 +35,11 @@ parametric analysis (:mod:`easement.parametric`) with the reason; ``--json``
 prints the summary dict with ``kind``, ``source`` and ``frame`` (or
 ``reason``) added.  ``paper`` reproduces the paper's examples
 (:func:`easement.paper.run`) into a folder.  ``alignment`` reads an alignment
-spec (:mod:`easement.alignment.spec`), lays the route out from its PIs, runs
+spec (:mod:`easement.app.alignment_spec`), lays the route out from its PIs, runs
 the design checks (:mod:`easement.alignment.checks`) and prints the element
 table, the key points, the profile and the check report
-(:func:`easement.alignment.report.format_route_summary`; with ``--json``
-the :func:`~easement.alignment.report.route_summary` dict); ``--interval M``
+(:func:`easement.app.alignment_report.format_route_summary`; with ``--json``
+the :func:`~easement.app.alignment_report.route_summary` dict); ``--interval M``
 adds the setting-out table every M m plus the key points; ``--plot`` writes
 the figure (:func:`easement.alignment.plot.alignment_figure`); ``--export PATH``
 (repeatable) writes the route through
@@ -305,8 +305,8 @@ def _export_options(args) -> dict:
 
 
 def _design(args) -> int:
-    from .io.spec import load_spec
-    from .report import format_summary, summarize
+    from .app.design_spec import load_spec
+    from .app.design_report import format_summary, summarize
 
     plot = _check_plots(args.plot, args.spec)
     exports = options = None
@@ -351,7 +351,7 @@ def _analyze(args) -> int:
     from .io.read import read_spline
     from .parametric import ParametricCurve, format_parametric, summarize_parametric
     from .recognize import recognize
-    from .report import format_summary, summarize
+    from .app.design_report import format_summary, summarize
 
     speed = args.speed if args.speed is not None else (120.0 if args.speed_kmh is None else args.speed_kmh) / 3.6
     spline = read_spline(args.file, handle=args.handle, layer=args.layer, name=args.name)
@@ -388,8 +388,8 @@ def _paper(args) -> int:
 
 def _alignment(args) -> int:
     from .alignment.checks import check_alignment
-    from .alignment.report import format_route_summary, route_summary
-    from .alignment.spec import load_alignment_spec
+    from .app.alignment_report import format_route_summary, route_summary
+    from .app.alignment_spec import load_alignment_spec
 
     plot = _check_plots(args.plot, args.spec)
     check_exports = export = options = None

@@ -13,9 +13,12 @@
   and its profile together (what the checks, reports and exporters take);
 * :mod:`~easement.alignment.checks` — design checks for a design speed
   (:class:`DesignCriteria`, :func:`check_alignment`);
-* :mod:`~easement.alignment.spec` — alignment spec files (:func:`load_alignment_spec`);
-* :mod:`~easement.alignment.report` and :mod:`~easement.alignment.plot` — the
-  text/JSON report and the figure (matplotlib, imported only there).
+* :mod:`~easement.alignment.plot` — the figure (matplotlib, imported only there).
+
+Alignment spec files and the route's text/JSON report live a layer up, in
+:mod:`easement.app.alignment_spec` and :mod:`easement.app.alignment_report`
+(what the command line and the web share); their names stay importable from
+here (``easement.alignment.load_alignment_spec`` …), loaded on first use.
 
 >>> from easement.alignment import HorizontalAlignment, PI, TransitionArcTransitionSpec, TransitionSpec, format_station
 >>> spec = TransitionArcTransitionSpec(500.0, TransitionSpec(case="d", length=120.0))
@@ -43,8 +46,20 @@ from .stationing import SettingOutRow, StationedPath, format_station, parse_stat
 from .vertical import ParabolaSpec, PolynomialSpec, ProfileElement, ProfileKeyPoint, VerticalCurve, VerticalProfile, route_points
 from .route import KeyStation, Route
 from .checks import DesignCheckReport, DesignCriteria, Violation, check_alignment
-from .spec import AlignmentSpec, load_alignment_spec, parse_alignment_spec
-from .report import checks_to_dict, format_route_summary, route_summary
+
+#: Names that live in easement.app, kept importable from easement.alignment (loaded on first use, so that
+#: the core does not import the layer above it).
+_APP_NAMES = {"AlignmentSpec": "alignment_spec", "load_alignment_spec": "alignment_spec",
+              "parse_alignment_spec": "alignment_spec", "route_summary": "alignment_report",
+              "format_route_summary": "alignment_report", "checks_to_dict": "alignment_report"}
+
+
+def __getattr__(name: str):
+    if name in _APP_NAMES:
+        import importlib
+
+        return getattr(importlib.import_module(f"easement.app.{_APP_NAMES[name]}"), name)
+    raise AttributeError(f"module 'easement.alignment' has no attribute {name!r}")
 
 __all__ = [
     "Element",

@@ -31,7 +31,7 @@ UTF-8 JSON (RFC 8259), one object:
        "start_bearing": 71.565, "end_bearing": 90.0   # degrees clockwise from north, tangent direction
      },
      "spec": {...} or null,              # the design request (spec_to_dict), if known
-     "result": {...}                     # easement.report.summarize at the spec's speed and comfort limit
+     "result": {...}                     # easement.app.design_report.summarize at the spec's speed and comfort limit
    }
 
 Every float is written with Python's shortest round-trip representation
@@ -53,7 +53,7 @@ The ``json`` format of a route is its summary (:func:`write_route_json`,
 the ``easement alignment --json`` document), a report that is not read back.
 
 >>> import tempfile, pathlib
->>> from easement.io.spec import parse_spec
+>>> from easement.app.design_spec import parse_spec
 >>> spec = parse_spec({"delta": 100.0, "start": {"y": 0, "angle": 3}, "end": {"y": 1, "angle": 0},
 ...                    "place": {"easting": 5000.0, "northing": 7000.0, "bearing": 30.0}})
 >>> path = pathlib.Path(tempfile.mkdtemp()) / "t.json"
@@ -110,13 +110,14 @@ def _pairs(points) -> list:
 
 
 def _document(placed: PlacedCurve, spec) -> dict:
-    from ..report import summarize
-    from .spec import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH, spec_to_dict
+    from ..app.design_report import summarize
+    from ..app.design_spec import spec_to_dict
+    from ..units import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH, kmh_to_ms
 
     if not isinstance(placed, PlacedCurve):
         raise EasementError(f"placed is a {type(placed).__name__}, not a PlacedCurve")
     curve, p = placed.curve, placed.placement
-    speed = DEFAULT_SPEED_KMH / 3.6 if spec is None else spec.speed
+    speed = kmh_to_ms(DEFAULT_SPEED_KMH) if spec is None else spec.speed
     limit = DEFAULT_COMFORT_LIMIT if spec is None else spec.comfort_limit
     ends = placed.point([0.0, curve.delta])
     bearings = placed.bearing([0.0, curve.delta])
@@ -152,7 +153,7 @@ def write_design_json(path: str | os.PathLike, placed: PlacedCurve, spec=None) -
     placed : PlacedCurve
         The curve and its placement; ``placed.name`` is stored as ``name``.
     spec : DesignSpec, optional
-        Stored as ``spec`` (:func:`~easement.io.spec.spec_to_dict`); its speed and
+        Stored as ``spec`` (:func:`~easement.app.design_spec.spec_to_dict`); its speed and
         comfort limit are those of ``result``.  Without it ``spec`` is ``null``
         and ``result`` is computed at the spec defaults (120 km/h, 0.6 m/s³).
 
@@ -169,12 +170,12 @@ def write_design_json(path: str | os.PathLike, placed: PlacedCurve, spec=None) -
 def write_route_json(path: str | os.PathLike, route, *, checks=None, interval: float | None = None) -> None:
     """Write the ``easement alignment --json`` summary of ``route`` (and its ``checks``), atomically.
 
-    The summary is :func:`easement.alignment.report.route_summary` (``checks``
+    The summary is :func:`easement.app.alignment_report.route_summary` (``checks``
     a :class:`~easement.alignment.checks.DesignCheckReport` or ``None``;
     ``interval`` m, > 0, adds the setting-out rows), as strict JSON indented by
     two spaces.  Unlike the design file it is a report: nothing reads it back.
     """
-    from ..alignment.report import route_summary
+    from ..app.alignment_report import route_summary
 
     write_text(path, json.dumps(route_summary(route, checks, interval=interval), indent=2, allow_nan=False) + "\n")
 
@@ -238,7 +239,7 @@ def _check_count(value, field: str, bound: str, limits: Limits, name: str) -> No
 
 def _parse(doc: dict, name: str, limits: Limits = LIMITS):
     """A checked design document → (curve, placement, map points, spec, element name)."""
-    from .spec import parse_spec
+    from ..app.design_spec import parse_spec
 
     if "format" not in doc:
         raise FormatError(f"{name}: missing key 'format'; not an easement design file (format {FORMAT!r})")

@@ -195,10 +195,10 @@ class ExportFormat:
 
 
 def _spec_speed(spec) -> tuple[float, float]:
-    from .spec import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH
+    from ..units import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH, kmh_to_ms
 
     if spec is None:
-        return DEFAULT_SPEED_KMH / 3.6, DEFAULT_COMFORT_LIMIT
+        return kmh_to_ms(DEFAULT_SPEED_KMH), DEFAULT_COMFORT_LIMIT
     return spec.speed, spec.comfort_limit
 
 

@@ -1,7 +1,7 @@
 """Files of keys and values (TOML, JSON): reading them, and showing their values in messages.
 
 Shared by every file easement reads as a mapping — design specs
-(:mod:`easement.io.spec`), alignment specs (:mod:`easement.alignment.spec`),
+(:mod:`easement.app.design_spec`), alignment specs (:mod:`easement.app.alignment_spec`),
 design JSON (:mod:`easement.io.design_json`) — and by the web API, which
 receives the same text without a file.  A problem is the caller's error class
 with a one-line message that starts with the file's name.
@@ -73,9 +73,9 @@ def is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
-#: Top-level keys only an alignment spec has (:mod:`easement.alignment.spec`).
+#: Top-level keys only an alignment spec has (:mod:`easement.app.alignment_spec`).
 ALIGNMENT_KEYS = ("pi", "e_max", "f_max", "profile", "start_station", "g")
-#: Top-level keys only a design spec has (:mod:`easement.io.spec`).
+#: Top-level keys only a design spec has (:mod:`easement.app.design_spec`).
 DESIGN_KEYS = ("delta", "form", "case", "degree", "interior_knots", "place")
 
 

@@ -4,8 +4,8 @@ r"""The web application: one page and a JSON API over :mod:`easement.web.service
 runs with uvicorn.  The page (``/``) and everything it loads (``/static/…``)
 are served by easement itself, so it works with no internet access; so do the
 API docs at ``/docs`` and ``/redoc`` (fastapi-offline serves their scripts).  The API
-takes the command line's spec formats (:mod:`easement.io.spec`,
-:mod:`easement.alignment.spec`) as JSON objects and is documented at
+takes the command line's spec formats (:mod:`easement.app.design_spec`,
+:mod:`easement.app.alignment_spec`) as JSON objects and is documented at
 ``/docs``:
 
 ========================  ===============================================================
@@ -66,11 +66,11 @@ __all__ = ["create_app"]
 
 _STATIC = resources.files("easement.web").joinpath("static")
 
-_SPEC_DOC = ("A design spec: the keys of an `easement design` spec file (see easement.io.spec), as a JSON "
+_SPEC_DOC = ("A design spec: the keys of an `easement design` spec file (see easement.app.design_spec), as a JSON "
              "object: form, delta (m), case, degree, interior_knots, speed_kmh or speed (m/s), comfort_limit "
              "(m/s^3), start and end tables (y m, angle degrees, radius m or \"inf\", or curvature 1/m, smooth, "
              "curvature_rate 1/m^2) and place (easting, northing m, bearing degrees).")
-_ALIGNMENT_DOC = ("An alignment spec: the keys of an `easement alignment` spec file (see easement.alignment.spec), "
+_ALIGNMENT_DOC = ("An alignment spec: the keys of an `easement alignment` spec file (see easement.app.alignment_spec), "
                   "as a JSON object: name, start_station, speed_kmh, e_max, f_max, comfort_limit, start, end, pi "
                   "(a list of PI tables) and profile (with a vpi list).")
 _CASE_C = {"case": "c", "delta": 559.0, "start": {"angle": 18.43494882292201, "radius": -995.0},

@@ -1,11 +1,11 @@
 r"""What the web application computes, as plain functions: spec mappings in, JSON-ready dicts out.
 
 Every function here takes the same spec mappings as the command line
-(:mod:`easement.io.spec` for one transition, :mod:`easement.alignment.spec`
+(:mod:`easement.app.design_spec` for one transition, :mod:`easement.app.alignment_spec`
 for a route), checks the limits of :mod:`easement.limits` and returns dicts of
 Python floats, ints, strings and lists that :func:`json.dumps` writes with
 ``allow_nan=False`` (an infinite radius is the string ``"inf"``, as in
-:func:`easement.report.summarize`).  Bad input raises
+:func:`easement.app.design_report.summarize`).  Bad input raises
 :class:`~easement.errors.EasementError` (or a subclass) with the message the
 command line would print, without a file name in front (the web's specs are no
 files), and its ``field``: the spec or request field at fault
@@ -132,7 +132,7 @@ def _within(mapping, what: str, limits: Limits, lists) -> Mapping:
 
 def _design_spec(mapping, limits: Limits):
     """Parse a design spec mapping with the command line's rules, then apply the web limits."""
-    from ..io.spec import parse_spec
+    from ..app.design_spec import parse_spec
 
     mapping = _within(mapping, "a design spec", limits, [("interior_knots", limits.max_interior_knots, "knots")])
     degree = mapping.get("degree")
@@ -173,7 +173,7 @@ def _one_sided(curve, x, left, order: int):
 
 def _curve_view(spec, curve, samples: int) -> dict:
     """One designed transition as the page draws it: summary, samples, comb, handles and marks."""
-    from ..report import summarize
+    from ..app.design_report import summarize
 
     summary = summarize(curve, spec.speed, spec.comfort_limit)
     x, left = _span_samples(curve, samples)
@@ -230,7 +230,7 @@ def design_view(spec: Mapping, *, samples: int = 200, compare: bool = False, lim
     Parameters
     ----------
     spec : Mapping
-        A design spec (:mod:`easement.io.spec`).
+        A design spec (:mod:`easement.app.design_spec`).
     samples : int
         About how many points to sample along the curve (2 to ``limits.max_samples``);
         every knot is a sample, with both one-sided values of κ, dκ/dl and z.
@@ -242,15 +242,15 @@ def design_view(spec: Mapping, *, samples: int = 200, compare: bool = False, lim
     Returns
     -------
     dict
-        ``designs``: one or two dicts, each :func:`easement.report.summarize`
+        ``designs``: one or two dicts, each :func:`easement.app.design_report.summarize`
         plus ``samples`` (``x``, ``y``, ``station`` in m; ``curvature`` 1/m;
         ``curvature_rate`` 1/m²; ``z`` m/s³; ``comb`` tooth vectors per unit
         scale), ``ends`` (``x``, ``y`` m, ``angle`` degrees), ``marks``
         (inflections, curvature extrema, max |z|, with their ordinates) and
         ``breakpoints``; ``spec``: the spec as the server understood it
-        (:func:`easement.io.spec.spec_to_dict`); ``compare_error`` or None.
+        (:func:`easement.app.design_spec.spec_to_dict`); ``compare_error`` or None.
     """
-    from ..io.spec import spec_to_dict
+    from ..app.design_spec import spec_to_dict
 
     samples = _whole(samples, "samples", 2, limits.max_samples)
     parsed, curve = _design_spec(spec, limits)
@@ -273,9 +273,9 @@ def analysis_view(spec: Mapping, *, x=None, stations=None, limits: Limits = LIMI
     Returns ``x``, ``station``, ``y`` (m), ``slope`` (dy/dx), ``angle`` (degrees),
     ``curvature`` (1/m), ``radius`` (m or "inf"/"-inf"), ``curvature_rate`` (1/m²)
     and ``z`` (m/s³ at the spec's speed), one entry per point, plus the summary
-    of :func:`easement.report.summarize` under ``summary``.
+    of :func:`easement.app.design_report.summarize` under ``summary``.
     """
-    from ..report import summarize
+    from ..app.design_report import summarize
 
     if (x is None) == (stations is None):
         raise SpecError("give exactly one of x (abscissae, m) and stations (arc lengths, m)", field="x")
@@ -314,7 +314,7 @@ def analysis_view(spec: Mapping, *, x=None, stations=None, limits: Limits = LIMI
 
 
 def _alignment_spec(mapping, limits: Limits):
-    from ..alignment.spec import parse_alignment_spec
+    from ..app.alignment_spec import parse_alignment_spec
 
     mapping = _within(mapping, "an alignment spec", limits,
                       [("pi", limits.max_pis, "PIs"), ("profile.vpi", limits.max_vpis, "VPIs")])
@@ -349,7 +349,7 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
     Parameters
     ----------
     spec : Mapping
-        An alignment spec (:mod:`easement.alignment.spec`).
+        An alignment spec (:mod:`easement.app.alignment_spec`).
     samples : int
         Points per polynomial span of a transition (2 to 200); arcs get one per
         degree turned.
@@ -359,7 +359,7 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
     Returns
     -------
     dict
-        :func:`easement.alignment.report.route_summary` plus ``drawing``:
+        :func:`easement.app.alignment_report.route_summary` plus ``drawing``:
         per element its ``kind`` (``line``, ``arc``, ``transition``,
         ``general transition``), ``stations`` (m), ``points`` (easting,
         northing in m), ``curvature`` (1/m, + left) and ``z`` (m/s³); the PIs
@@ -367,7 +367,7 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
         ``profile`` samples (station, elevation in m).
     """
     from ..alignment.plot import element_samples
-    from ..alignment.report import route_summary
+    from ..app.alignment_report import route_summary
 
     samples = _whole(samples, "samples", 2, 200)
     parsed, route, checks = _route(spec, limits)
