@@ -294,3 +294,12 @@ def test_end_derivatives_over_columns_are_the_formulas_written_out():
                            curvature_rate=float(rate[i])).derivatives()
         assert one == {0: 1.5, 1: d1[i], 2: d2[i], 3: d3[i]}
     assert y == 1.5
+
+
+def test_a_table_is_read_only_and_checks_columns_it_did_not_read():
+    table, ok = ConditionsTable.from_columns({"delta": np.array([100.0, 200.0]), "start_y": 0.0, "end_y": [1.0, 2.0]})
+    assert ok.all()
+    for array in (table.delta, *table.ends[0], *table.ends[1], table.case, table.take([1]).delta):
+        assert not array.flags.writeable
+    with pytest.raises(ConditionError, match="unknown column 'bogus'"):
+        ConditionsTable.from_columns({"delta": np.array([1.0]), "bogus": np.array([1.0])})

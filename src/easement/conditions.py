@@ -630,7 +630,9 @@ def read_columns(conditions) -> tuple[dict, int]:
             f"conditions = {type(conditions).__name__} is not a table of columns; give a mapping of "
             f"column name -> array (columns: {', '.join(COLUMNS)}) or a sequence of Conditions", field="conditions"
         )
-    columns, size = {}, None
+    if isinstance(conditions, _Columns):
+        return conditions, max((v.size for v in conditions.values() if v.ndim == 1), default=1)
+    columns, size = _Columns(), None
     for key in conditions.keys():
         name = str(key)
         if name not in COLUMNS:
@@ -673,6 +675,17 @@ def read_columns(conditions) -> tuple[dict, int]:
         raise ConditionError("conditions: missing column 'delta' (the abscissa of the end point, m > 0)",
                              field="delta")
     return columns, 1 if size is None else size
+
+
+class _Columns(dict):
+    """What :func:`read_columns` returns: columns checked already (names, kinds, lengths; read-only arrays)."""
+
+
+def _readonly(value) -> np.ndarray:
+    value = np.asarray(value, dtype=float)
+    if value.flags.writeable:
+        value.setflags(write=False)
+    return value
 
 
 def _case_code(letter) -> int:
@@ -818,7 +831,7 @@ class ConditionsTable:
         (its values in the table are then meaningless); :func:`conditions_of_row`
         raises that row's error.
         """
-        if not (isinstance(columns, dict) and all(isinstance(v, np.ndarray) for v in columns.values())):
+        if not isinstance(columns, _Columns):
             columns, _ = read_columns(columns)
         size = max((v.size for v in columns.values() if v.ndim == 1), default=1)
         rows = slice(0, size) if rows is None else rows
@@ -835,9 +848,8 @@ class ConditionsTable:
         with np.errstate(all="ignore"):
             delta, ends = _table_rules(get, case, refused)
         delta = np.broadcast_to(np.asarray(delta, dtype=float), (size,))
-        table = cls(delta, tuple(tuple(np.asarray(v, dtype=float) for v in end[:4]) for end in ends),
-                    tuple(np.asarray(end[4], dtype=float) for end in ends),
-                    np.broadcast_to(np.asarray(case, dtype=np.int8), (size,)))
+        table = cls(delta, tuple(tuple(_readonly(v) for v in end[:4]) for end in ends),
+                    tuple(_readonly(end[4]) for end in ends), np.broadcast_to(np.asarray(case, dtype=np.int8), (size,)))
         return table, ~refused.bad
 
     @classmethod
@@ -848,7 +860,9 @@ class ConditionsTable:
                      if rows else (np.empty(0),) * 4 for label in ENDS)
         radius = tuple(np.array([_nan(getattr(c, label).given_radius) for c in rows], dtype=float) for label in ENDS)
         case = np.array([CASE_LETTERS.index(c.case) if c.case else -1 for c in rows], dtype=np.int8)
-        return cls(np.array([c.delta for c in rows], dtype=float), ends, radius, case)
+        case.setflags(write=False)
+        return cls(_readonly(np.array([c.delta for c in rows], dtype=float)),
+                   tuple(tuple(_readonly(v) for v in end) for end in ends), tuple(_readonly(v) for v in radius), case)
 
     def columns(self) -> dict[str, np.ndarray]:
         """The columns :func:`read_columns` reads (curvatures as ``*_curvature``), free quantities NaN;
@@ -872,9 +886,11 @@ class ConditionsTable:
 
     def take(self, rows) -> "ConditionsTable":
         """The rows ``rows`` (indices or a slice) as a table."""
+        case = self.case[rows]
+        case.setflags(write=False)
         return ConditionsTable(
-            self.delta[rows], tuple(tuple(_at(v, rows) for v in end) for end in self.ends),
-            tuple(_at(v, rows) for v in self.given_radius), self.case[rows])
+            _readonly(self.delta[rows]), tuple(tuple(_readonly(_at(v, rows)) for v in end) for end in self.ends),
+            tuple(_readonly(_at(v, rows)) for v in self.given_radius), case)
 
     def conditions(self, row: int) -> Conditions:
         """Row ``row`` as :class:`Conditions` (of a valid row: no rule runs again)."""
