@@ -10,4 +10,5 @@ collect_ignore = [
     "src/easement/alignment/spec.py",
     "src/easement/report.py",
     "src/easement/alignment/report.py",
+    "src/easement/alignment/plot.py",
 ]

@@ -41,7 +41,7 @@ table, the key points, the profile and the check report
 (:func:`easement.app.alignment_report.format_route_summary`; with ``--json``
 the :func:`~easement.app.alignment_report.route_summary` dict); ``--interval M``
 adds the setting-out table every M m plus the key points; ``--plot`` writes
-the figure (:func:`easement.alignment.plot.alignment_figure`); ``--export PATH``
+the figure (:func:`easement.alignment_figure.alignment_figure`); ``--export PATH``
 (repeatable) writes the route through
 :func:`easement.io.alignment_export.export_alignment` (``--interval`` is also
 the CSV setting-out interval; ``--dxf-max-degree``, ``--dxf-spline-tolerance``
@@ -419,7 +419,7 @@ def _alignment(args) -> int:
         written = export(args.export, route, options=options)
         _report_dxf(written, args.dxf_max_degree)
     if plot is not None:
-        from .alignment.plot import alignment_figure
+        from .alignment_figure import alignment_figure
 
         figure = alignment_figure(route, checks)
         for target in args.plot:

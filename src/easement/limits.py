@@ -35,7 +35,7 @@ from dataclasses import dataclass, fields
 
 from .errors import EasementError
 
-__all__ = ["Limits", "LIMITS", "check_magnitude", "check_magnitudes", "shown", "MAX_DEPTH"]
+__all__ = ["Limits", "LIMITS", "check_magnitude", "check_magnitudes", "shown", "over_limit", "MAX_DEPTH"]
 
 #: Deepest nesting of tables and lists in a spec or design file (a real spec nests 3 levels).
 MAX_DEPTH = 32
@@ -210,3 +210,14 @@ def check_magnitudes(value, limits: Limits = LIMITS, error: type[EasementError] 
                 stack.append((child, f"{where}[{i}]", depth + 1))
         else:
             check_magnitude(where or "value", item, limits, error, prefix=prefix)
+
+
+def over_limit(field: str, limits: Limits, unit: str = "") -> str:
+    """The end of a message that refuses a count: which limit, its value, how to raise it.
+
+    >>> over_limit("max_control_points", LIMITS)
+    'more than the limit max_control_points = 10000 (a reader reads more with limits=dataclasses.replace(easement.limits.LIMITS, max_control_points=...))'
+    """
+    value = getattr(limits, field)
+    return (f"more than the limit {field} = {value}{unit} (a reader reads more with "
+            f"limits=dataclasses.replace(easement.limits.LIMITS, {field}=...))")

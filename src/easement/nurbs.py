@@ -16,9 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import EasementError
-from .io.files import over_limit
 from .kernels import bspline
-from .limits import LIMITS, Limits
+from .limits import LIMITS, Limits, over_limit
 
 __all__ = ["SplineData"]
 

@@ -13,7 +13,8 @@
   and its profile together (what the checks, reports and exporters take);
 * :mod:`~easement.alignment.checks` — design checks for a design speed
   (:class:`DesignCriteria`, :func:`check_alignment`);
-* :mod:`~easement.alignment.plot` — the figure (matplotlib, imported only there).
+* :mod:`~easement.alignment.sampling` — samples of the elements for drawing; the figure
+  itself is :mod:`easement.alignment_figure` (matplotlib, imported only there).
 
 Alignment spec files and the route's text/JSON report live a layer up, in
 :mod:`easement.app.alignment_spec` and :mod:`easement.app.alignment_report`

@@ -2,7 +2,7 @@ r"""The figure formats (``.svg``, ``.png``, ``.pdf``, by suffix): one transition
 
 :func:`write_figure` saves :func:`easement.plot.transition_figure` of a placed
 curve; :func:`write_route_figure` saves
-:func:`easement.alignment.plot.alignment_figure` of a route with its design
+:func:`easement.alignment_figure.alignment_figure` of a route with its design
 checks.  Both need ``easement[plot]`` (matplotlib), imported only when they run.
 """
 
@@ -31,13 +31,13 @@ def write_figure(path, placed: PlacedCurve, *, speed: float, comfort_limit: floa
 
 
 def write_route_figure(path, route, *, checks) -> None:
-    """The figure of :func:`easement.alignment.plot.alignment_figure` for ``route`` and its ``checks``, by suffix.
+    """The figure of :func:`easement.alignment_figure.alignment_figure` for ``route`` and its ``checks``, by suffix.
 
     ``checks`` is the route's :class:`~easement.alignment.checks.DesignCheckReport`
     (:func:`~easement.alignment.checks.check_alignment`): the figure draws its
     speed, limits and violations.
     """
     from .. import plot
-    from ..alignment.plot import alignment_figure
+    from ..alignment_figure import alignment_figure
 
     plot.save(alignment_figure(route, checks), path)

@@ -42,7 +42,7 @@ import os
 import stat
 
 from ..errors import EasementError, FormatError
-from ..limits import LIMITS, Limits
+from ..limits import LIMITS, Limits, over_limit  # noqa: F401  (over_limit: the readers import it from here)
 from .atomic import file_path
 
 __all__ = ["read_bytes", "over_limit"]
@@ -53,17 +53,6 @@ _CHUNK = 1 << 20
 # Not blocking on a FIFO, not taking a terminal as the controlling one, binary on Windows.
 _FLAGS = (os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
           | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0))
-
-
-def over_limit(field: str, limits: Limits, unit: str = "") -> str:
-    """The end of a message that refuses a count: which limit, its value, how to raise it.
-
-    >>> over_limit("max_control_points", LIMITS)
-    'more than the limit max_control_points = 10000 (a reader reads more with limits=dataclasses.replace(easement.limits.LIMITS, max_control_points=...))'
-    """
-    value = getattr(limits, field)
-    return (f"more than the limit {field} = {value}{unit} (a reader reads more with "
-            f"limits=dataclasses.replace(easement.limits.LIMITS, {field}=...))")
 
 
 def _kind(mode: int) -> str | None:

@@ -366,7 +366,7 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
         with the start and end points (``pis``); and, with a profile,
         ``profile`` samples (station, elevation in m).
     """
-    from ..alignment.plot import element_samples
+    from ..alignment.sampling import element_samples
     from ..app.alignment_report import route_summary
 
     samples = _whole(samples, "samples", 2, 200)

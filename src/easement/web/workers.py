@@ -59,7 +59,7 @@ REQUEST_FIELDS = ("spec", "samples", "x", "stations", "interval", "options", "fo
 #: What the forkserver imports once, so that every worker starts with them loaded (an optional library
 #: that is not installed is skipped): a fresh worker answers its first request without seconds of imports.
 PRELOAD = ["easement.web.workers", "easement.app.design_spec", "easement.app.design_report",
-           "easement.app.alignment_spec", "easement.app.alignment_report", "easement.alignment.checks", "easement.alignment.plot",
+           "easement.app.alignment_spec", "easement.app.alignment_report", "easement.alignment.checks", "easement.alignment_figure",
            "easement.io.export", "easement.io.alignment_export", "matplotlib.figure", "matplotlib.backends.backend_agg",
            "matplotlib.backends.backend_svg", "ezdxf"]
 

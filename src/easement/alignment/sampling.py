@@ -1,0 +1,73 @@
+"""Samples of alignment elements along their stations, for drawing (the figure, the web page).
+
+:func:`element_samples` gives stations, map points, curvature and z of one
+element; no plotting library is involved (the figure,
+:func:`easement.alignment_figure.alignment_figure`, and the web's route view
+both draw from it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..validate import whole
+from .elements import CircularArc, Transition
+
+__all__ = ["element_samples"]
+
+
+def element_samples(element, start_station: float, speed: float, samples: int = 48):
+    """Stations, map points, curvature and z of one alignment element, for drawing.
+
+    Parameters
+    ----------
+    element : Line, CircularArc or Transition
+    start_station : float
+        Station of the element's start, m.
+    speed : float
+        v, m/s, for z = v³ dκ/dl.
+    samples : int
+        Points per polynomial span of a transition (≥ 2); an arc gets one point
+        per degree turned (at least 16).
+
+    Returns
+    -------
+    stations : ndarray, shape (m,)
+        Increasing, m.
+    points : ndarray, shape (m, 2)
+        (easting, northing), m.
+    curvature : ndarray, shape (m,)
+        Signed κ along the direction of travel, 1/m.
+    z : ndarray, shape (m,)
+        m/s³.  At an interior knot of a transition the span after it (in x) is
+        taken, and the span before it is sampled up to 1e-9 Δ short of the knot.
+    """
+    samples = whole("samples", samples, 2)
+    if isinstance(element, Transition):
+        curve = element.curve
+        breaks = curve.breakpoints
+        last = breaks.size - 2
+        pieces = []
+        for s in range(last + 1):
+            a, b = float(breaks[s]), float(breaks[s + 1])
+            end = b if s == last else b - 1e-9 * curve.delta
+            pieces.append(np.linspace(a, end, samples))
+        x = np.concatenate(pieces)
+        arc = np.asarray(curve.station(x), dtype=float)
+        s = element.length - arc if element.reverse else arc
+        k = np.asarray(curve.curvature(x), dtype=float)
+        k = -k if element.reverse else k
+        z = np.asarray(curve.z(x, speed), dtype=float)
+        points = element.placed.point(x)
+        order = np.argsort(s, kind="stable")
+        s = np.clip(s[order], 0.0, element.length)
+        return start_station + s, points[order], k[order], z[order]
+    if isinstance(element, CircularArc):
+        count = max(16, math.ceil(math.degrees(abs(element.curvature_per_m) * element.length)) + 1)
+    else:
+        count = 2
+    s = np.linspace(0.0, element.length, count)
+    return (start_station + s, element.point(s), np.asarray(element.curvature(s), dtype=float).reshape(s.shape),
+            np.zeros(s.shape))
