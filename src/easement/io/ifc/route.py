@@ -140,7 +140,21 @@ _SAME_CURVATURE = "CONTSAMEGRADIENTSAMECURVATURE"
 _SAME_GRADIENT = "CONTSAMEGRADIENT"
 
 
-class HorizontalLayoutSegment(NamedTuple):
+def _layout_segment(name: str, own: list[tuple[str, object]]):
+    """The fields of a layout's segment: ``element`` and ``kind``, the layout's ``own``, then what every segment has.
+
+    One shape for :class:`HorizontalLayoutSegment` and :class:`VerticalLayoutSegment`:
+    ``length`` (the ``IfcCurveSegment.SegmentLength``), ``coefficients`` (of
+    the ``IfcPolynomialCurve``, or None), ``transition`` (the joint's
+    ``IfcTransitionCode``), ``start_tag``, ``end_tag`` and ``description``.
+    """
+    return NamedTuple(name, [("element", int), ("kind", str), *own, ("length", float),
+                             ("coefficients", np.ndarray | None), ("transition", str), ("start_tag", str | None),
+                             ("end_tag", str | None), ("description", str)])
+
+
+class HorizontalLayoutSegment(_layout_segment("HorizontalLayoutSegment", [
+        ("start_point", np.ndarray), ("start_direction", float), ("start_radius", float), ("end_radius", float)])):
     """One ``IfcAlignmentHorizontalSegment`` and its ``IfcCurveSegment``.
 
     Attributes
@@ -167,21 +181,12 @@ class HorizontalLayoutSegment(NamedTuple):
     description : str
     """
 
-    element: int
-    kind: str
-    start_point: np.ndarray
-    start_direction: float
-    start_radius: float
-    end_radius: float
-    length: float
-    coefficients: np.ndarray | None
-    transition: str
-    start_tag: str | None
-    end_tag: str | None
-    description: str
+    __slots__ = ()
 
 
-class VerticalLayoutSegment(NamedTuple):
+class VerticalLayoutSegment(_layout_segment("VerticalLayoutSegment", [
+        ("start_dist_along", float), ("horizontal_length", float), ("start_height", float),
+        ("start_gradient", float), ("end_gradient", float), ("radius", float | None)])):
     """One ``IfcAlignmentVerticalSegment`` and its ``IfcCurveSegment`` (in the distance-along–height plane).
 
     Attributes
@@ -213,20 +218,7 @@ class VerticalLayoutSegment(NamedTuple):
     description : str
     """
 
-    element: int
-    kind: str
-    start_dist_along: float
-    horizontal_length: float
-    start_height: float
-    start_gradient: float
-    end_gradient: float
-    radius: float | None
-    length: float
-    coefficients: np.ndarray | None
-    transition: str
-    start_tag: str | None
-    end_tag: str | None
-    description: str
+    __slots__ = ()
 
     @property
     def start_direction(self) -> float:
