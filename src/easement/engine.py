@@ -417,26 +417,34 @@ _DERIVATIVE_NAMES = ("y", "dy", "d2y", "d3y")
 
 def _geometry(d, orders, quantities, v3, dests):
     """Fill ``dests[q]`` (each ``(nb, m)``) from the derivative block ``d`` (one row per entry of ``orders``),
-    by :mod:`easement.kernels.geometry`'s formulas (Eq. 16)."""
+    by :mod:`easement.kernels.geometry`'s formulas (Eq. 16), the slope factor and dκ/dl computed once."""
     at = {r: d[i] for i, r in enumerate(orders)}
+    w = rate = None
     for q in quantities:
         dest = dests[q]
         if q in _DERIVATIVE_NAMES:
             if dest is not at[_DERIVATIVE_NAMES.index(q)]:
                 np.copyto(dest, at[_DERIVATIVE_NAMES.index(q)])
-        elif q in ("theta", "angle"):
+            continue
+        if q in ("theta", "angle"):
             np.arctan(at[1], out=dest)
             if q == "angle":
                 np.degrees(dest, out=dest)
-        elif q == "curvature":
-            dest[...] = geometry.curvature(at[1], at[2])
+            continue
+        if w is None:
+            w = geometry.slope_factor(at[1])
+        if q == "curvature":
+            dest[...] = geometry.curvature_from(at[2], w)
         elif q == "radius":
             with np.errstate(divide="ignore"):
-                dest[...] = geometry.radius_formula(geometry.curvature(at[1], at[2]))
-        elif q == "curvature_rate":
-            dest[...] = geometry.curvature_rate(at[1], at[2], at[3])
+                dest[...] = geometry.radius_formula(geometry.curvature_from(at[2], w))
         else:
-            dest[...] = geometry.z(at[1], at[2], at[3], v3)
+            if rate is None:
+                rate = geometry.curvature_rate_from(geometry.rate_numerator_from(at[1], at[2], at[3], w), w)
+            if q == "curvature_rate":
+                dest[...] = rate
+            else:
+                np.multiply(rate, v3, out=dest)  # geometry.z: v³ dκ/dl
 
 
 def _evaluate_group(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, chunk):
