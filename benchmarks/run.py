@@ -251,7 +251,19 @@ def design_rows(count, repeats, loop_count=2_000):
 
 
 def web_rows(repeats):
-    """One transition designed and analysed at 200 points: what the web page does on every change."""
+    """What ``POST /api/design`` computes for one transition at 200 samples, in-process: the exact code path
+    (``easement.web.service.design_view``: spec parsing, design, summary, samples for the charts), for the
+    paper's cases c (B-spline) and e (septic Bézier); then the older, narrower figure (design + batch.analyze)."""
+    from easement.web import service
+
+    cases = service.case_specs()
+    rows = []
+    for case in ("c", "e"):
+        spec = cases[case]["spec"]
+        row = {"work": "web redesign (design_view, 200 samples)", "n": 1, "impl": "easement web design_view",
+               "case": f"case {case}", "unit": "transitions"}
+        row.update(measure(lambda spec=spec: service.design_view(spec, samples=200), repeats))
+        rows.append(row)
     conditions = example_conditions("e")
     t = np.linspace(0.0, 1.0, 200)
 
@@ -259,17 +271,10 @@ def web_rows(repeats):
         curve = construct.design(conditions)
         return batch.analyze(curve, t=t, speed=SPEED)
 
-    def methods():
-        curve = construct.design(conditions)
-        x = t * curve.delta
-        return (curve.y(x), curve.derivative(x, 1), curve.curvature(x), curve.z(x, SPEED), curve.length(),
-                curve.max_abs_z(SPEED), curve.max_abs_curvature())
-
-    rows = []
-    for name, fn in (("easement design + batch.analyze", fast), ("easement design + TransitionCurve methods", methods)):
-        row = {"work": "design + analyse at 200 points", "n": 1, "impl": name, "unit": "transitions"}
-        row.update(measure(fn, repeats))
-        rows.append(row)
+    row = {"work": "design + analyse at 200 points", "n": 1, "impl": "easement design + batch.analyze",
+           "unit": "transitions"}
+    row.update(measure(fast, repeats))
+    rows.append(row)
     return rows
 
 
@@ -361,10 +366,10 @@ def targets(rows):
                     + f" {impl} (target {'≥' if kind == 'faster' else '≤'} {want}×)"
                 out.append({"target": text, "ratio": ratio, "met": met})
         fast, c = med("curvature+z", n, "easement numba"), med("curvature+z", n, "C loop")
-        if fast and c:  # the optional compiled engine is welcome only within 2x of the C loop
+        if fast and c:  # the optional compiled engine: within 1.5x of the C loop (issue 11)
             ratio = fast / c
             out.append({"target": f"curvature+z N={n:,}: easement numba (optional) {ratio:.2f}× the time of C loop "
-                                  "(target ≤ 2×)", "ratio": ratio, "met": ratio <= 2})
+                                  "(target ≤ 1.5×)", "ratio": ratio, "met": ratio <= 1.5})
     for r in rows:
         if r["work"] == "stations -> points" and r["impl"] == "easement" and r.get("median_s"):
             occ = med("stations -> points", r["n"], "OpenCascade GCPnts_AbscissaPoint (per station)")
@@ -378,9 +383,10 @@ def targets(rows):
             out.append({"target": f"designs, {r['case']}: {per / 1e6:.1f} M designs/s"
                                   + (" (target ≥ 10 M/s)" if closed else " (general solver: no target)"),
                         "ratio": per, "met": per >= 1e7 if closed else None})
-        if r["work"] == "design + analyse at 200 points" and r["impl"] == "easement design + batch.analyze":
-            out.append({"target": f"one transition designed and analysed at 200 points: {r['median_s'] * 1e3:.3f} ms "
-                                  "median (target < 1 ms)", "ratio": r["median_s"], "met": r["median_s"] < 1e-3})
+        if r["work"] == "web redesign (design_view, 200 samples)" and r.get("median_s"):
+            out.append({"target": f"the web's redesign of one transition ({r['case']}, service.design_view at 200 "
+                                  f"samples): {r['median_s'] * 1e3:.3f} ms median (target < 1 ms)",
+                        "ratio": r["median_s"], "met": r["median_s"] < 1e-3})
     return out
 
 
