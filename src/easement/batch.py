@@ -58,31 +58,13 @@ from .conditions import (
 )
 from .curves import TransitionCurve
 from .errors import ConditionError, EasementError
+from . import engine
 from .engine import (  # noqa: F401  (re-exported: easement.batch is the public home of both halves)
     DEFAULT_CHUNK, ENGINES, QUANTITIES, Analysis, CurveBatch, _freeze, analyze, evaluate, lengths,
     max_abs_curvature, max_abs_z, min_abs_radius, point_at_station, station, x_at_station,
 )
 
-__all__ = [
-    "COLUMNS",
-    "QUANTITIES",
-    "DEFAULT_CHUNK",
-    "ENGINES",
-    "BatchDesign",
-    "CurveBatch",
-    "Analysis",
-    "table",
-    "design",
-    "evaluate",
-    "lengths",
-    "station",
-    "x_at_station",
-    "point_at_station",
-    "max_abs_z",
-    "max_abs_curvature",
-    "min_abs_radius",
-    "analyze",
-]
+__all__ = ["COLUMNS", "BatchDesign", "table", "design"] + list(engine.__all__)
 
 #: Rows of conditions designed per block in :func:`design` (the work arrays of a block stay in cache).
 DESIGN_BLOCK = 32768

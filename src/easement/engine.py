@@ -20,9 +20,12 @@ from typing import NamedTuple
 import numpy as np
 
 from . import piecewise
-from .curves import TransitionCurve, _speed
+from .curves import TransitionCurve
 from .errors import DomainError, EasementError
 from .kernels import arclength, bspline, compiled, fast, geometry
+from .validate import positive, positive_column
+from .validate import speed as _speed  # a finite speed >= 0 in m/s
+from .validate import whole as _whole_number  # "whole" names a local here
 
 __all__ = [
     "QUANTITIES",
@@ -84,7 +87,7 @@ class CurveBatch:
     ordinates: np.ndarray
 
     def __post_init__(self):
-        delta = np.array(self.delta, dtype=float).reshape(-1)
+        delta = positive_column("delta", self.delta, "m", unit_with_value=True).reshape(-1)
         ordinates = np.array(self.ordinates, dtype=float)
         if ordinates.ndim != 2 or ordinates.shape[0] != delta.size or delta.size == 0:
             raise EasementError(
@@ -92,10 +95,6 @@ class CurveBatch:
                 f"got shape {ordinates.shape}"
             )
         first = TransitionCurve(self.form, self.degree, float(delta[0]), self.knots, ordinates[0])
-        bad = ~(np.isfinite(delta) & (delta > 0))
-        if bad.any():
-            i = int(np.argmax(bad))
-            raise EasementError(f"delta[{i}] = {float(delta[i])!r} m must be a finite number > 0")
         bad = ~np.isfinite(ordinates).all(axis=1)
         if bad.any():
             i = int(np.argmax(bad))
@@ -174,14 +173,17 @@ class CurveBatch:
             self._cache["geometry"] = tuple(_freeze(a) for a in out)
         return out
 
+    def _segments_of(self, c0: int, c1: int) -> np.ndarray:
+        """Bézier ordinates ``(cb, S, p + 1)`` of each span of curves c0:c1 (knot insertion, or kept)."""
+        if self._segments is not None:
+            return self._segments[c0:c1]
+        if self._transfer is None:
+            return self.ordinates[c0:c1, None, :]
+        return np.einsum("skn,cn->csk", self._transfer, self.ordinates[c0:c1])
+
     def _pieces(self, c0: int, c1: int) -> piecewise.Pieces:
         """Curves c0:c1 as the piecewise store of :mod:`easement.piecewise` (Bézier coefficients per order)."""
-        if self._segments is not None:
-            segments = self._segments[c0:c1]
-        elif self._transfer is None:
-            segments = self.ordinates[c0:c1, None, :]
-        else:
-            segments = np.einsum("skn,cn->csk", self._transfer, self.ordinates[c0:c1])
+        segments = self._segments_of(c0, c1)
         xb, widths, _, _ = self._span_geometry(c0, c1)
         per_order = [segments]
         for j in range(1, self.degree + 1):
@@ -198,12 +200,7 @@ class CurveBatch:
             for order, coef in self._cache.items():
                 if isinstance(order, int) and order >= max_order:
                     return coef[:, : max_order + 1]
-        if self._segments is not None:
-            segments = self._segments[c0:c1]
-        elif self._transfer is None:
-            segments = self.ordinates[c0:c1, None, :]
-        else:
-            segments = np.einsum("skn,cn->csk", self._transfer, self.ordinates[c0:c1])
+        segments = self._segments_of(c0, c1)
         _, widths, _, _ = self._span_geometry(c0, c1)
         coef = fast.centred_derivatives(segments, widths, max(max_order, 3) if whole else max_order)
         if whole:
@@ -625,8 +622,7 @@ def evaluate(curves, x=None, *, t=None, quantities=("y",), speed: float | None =
     :math:`v = (x - x_m)/h` once per chunk, then one matrix product gives every
     derivative of every curve that shares the points.
     """
-    if int(chunk) != chunk or chunk < 1:
-        raise EasementError(f"chunk = {chunk!r} must be a whole number >= 1")
+    chunk = _whole_number("chunk", chunk, 1)
     if engine not in ENGINES:
         raise EasementError(f"engine = {engine!r} is not known; valid engines: {', '.join(map(repr, ENGINES))}")
     if engine == "numba" and not compiled.available():
@@ -643,7 +639,7 @@ def evaluate(curves, x=None, *, t=None, quantities=("y",), speed: float | None =
         if pts.shape[-1] and engine == "numba":
             _evaluate_compiled(batch, group_pts, is_t, quantities, v3, outs, rows, whole)
         elif pts.shape[-1]:
-            _evaluate_group(batch, group_pts, is_t, quantities, v3, outs, rows, int(chunk))
+            _evaluate_group(batch, group_pts, is_t, quantities, v3, outs, rows, chunk)
         covered[rows] = True
     if not covered.all():
         for q in quantities:
@@ -763,8 +759,7 @@ def x_at_station(curves, stations, xtol: float = arclength.XTOL, nodes: int = ar
     is below ``xtol`` and Newton's error bound :math:`2 \max|y''|\, d^2` for a
     step of size d is too.
     """
-    if not (np.isfinite(xtol) and xtol > 0):
-        raise EasementError(f"xtol = {xtol!r} m must be a finite number > 0")
+    xtol = positive("xtol", xtol, "m", unit_with_value=True)
     size, single, groups, pts, shape = _station_groups(curves, stations, "station")
     total = np.atleast_1d(lengths(curves))
     over = pts > total[:, None] * (1.0 + 4 * np.finfo(float).eps)

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, NamedTuple, Sequence
 
 import numpy as np
 
+from .alignment.sampling import span_abscissae
 from .curves import TransitionCurve
 from .errors import EasementError
 from .io.atomic import atomic_path
@@ -114,15 +115,8 @@ def _span_samples(curve: TransitionCurve, count: int) -> list[np.ndarray]:
     the left limit is sampled a relative 1e-9 of Δ before the knot; the two
     spans are drawn as separate lines and no false vertical join appears.
     """
-    breaks = curve.breakpoints
-    last = breaks.size - 2
-    out = []
-    for s in range(last + 1):
-        a, b = float(breaks[s]), float(breaks[s + 1])
-        end = b if s == last else b - 1e-9 * curve.delta
-        k = max(int(round(count * (b - a) / curve.delta)), 16)
-        out.append(np.linspace(a, end, k + 1))
-    return out
+    widths = np.diff(curve.breakpoints)
+    return span_abscissae(curve, [max(int(round(count * w / curve.delta)), 16) + 1 for w in widths])
 
 
 class _Labeler:

@@ -15,7 +15,24 @@ import numpy as np
 from ..validate import whole
 from .elements import CircularArc, Transition
 
-__all__ = ["element_samples"]
+__all__ = ["element_samples", "span_abscissae", "KNOT_GAP"]
+
+#: How far short of an interior knot (relative to Δ) the span before it is sampled: at the knot itself
+#: the curve's methods give the span after it, where z (and κ of a quadratic) jumps.
+KNOT_GAP = 1e-9
+
+
+def span_abscissae(curve, counts) -> list[np.ndarray]:
+    """Abscissae (m) on each knot span of a transition curve, ``counts[s]`` evenly spaced on span s;
+    each span but the last stops :data:`KNOT_GAP` · Δ short of its right end."""
+    breaks = curve.breakpoints
+    last = breaks.size - 2
+    out = []
+    for s in range(last + 1):
+        a, b = float(breaks[s]), float(breaks[s + 1])
+        end = b if s == last else b - KNOT_GAP * curve.delta
+        out.append(np.linspace(a, end, int(counts[s])))
+    return out
 
 
 def element_samples(element, start_station: float, speed: float, samples: int = 48):
@@ -47,14 +64,7 @@ def element_samples(element, start_station: float, speed: float, samples: int = 
     samples = whole("samples", samples, 2)
     if isinstance(element, Transition):
         curve = element.curve
-        breaks = curve.breakpoints
-        last = breaks.size - 2
-        pieces = []
-        for s in range(last + 1):
-            a, b = float(breaks[s]), float(breaks[s + 1])
-            end = b if s == last else b - 1e-9 * curve.delta
-            pieces.append(np.linspace(a, end, samples))
-        x = np.concatenate(pieces)
+        x = np.concatenate(span_abscissae(curve, [samples] * (curve.breakpoints.size - 1)))
         arc = np.asarray(curve.station(x), dtype=float)
         s = element.length - arc if element.reverse else arc
         k = np.asarray(curve.curvature(x), dtype=float)
