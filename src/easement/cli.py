@@ -349,7 +349,8 @@ def _report_dxf(paths, max_degree) -> None:
 
 def _analyze(args) -> int:
     from .io.read import read_spline
-    from .parametric import ParametricCurve, format_parametric, summarize_parametric
+    from .app.parametric_report import format_parametric, summarize_parametric
+    from .parametric import ParametricCurve
     from .recognize import recognize
     from .app.design_report import format_summary, summarize
 

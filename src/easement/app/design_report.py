@@ -65,6 +65,18 @@ def _radius(curvature: float):
     return radius if math.isfinite(radius) else "inf"
 
 
+def comfort_lines(summary: dict, where: str) -> list[str]:
+    """The comfort block of a summary's text: the speed, max |z| (found ``where``) and the limit's verdict."""
+    z = summary["max_abs_z"]
+    verdict = "EXCEEDS" if summary["exceeds_comfort_limit"] else "PASS"
+    return [
+        "",
+        f"Comfort at v = {summary['speed']:.4f} m/s ({summary['speed_kmh']:.1f} km/h)",
+        f"  max |z| (m/s^3)     {abs(z['z']):14.4f}  at {where}  (z = {z['z']:.4f})",
+        f"  limit (m/s^3)       {summary['comfort_limit']:14.4f}  {verdict}",
+    ]
+
+
 def _end(end) -> dict:
     out = {name: float(getattr(end, name)) for name in end.given}
     if "curvature" in out:
@@ -183,13 +195,8 @@ def format_summary(summary: dict) -> str:
     else:
         lines.append("  extrema of signed curvature: none inside (0, delta)")
 
-    z = s["max_abs_z"]
-    verdict = "EXCEEDS" if s["exceeds_comfort_limit"] else "PASS"
+    lines += comfort_lines(s, f"x = {s['max_abs_z']['x']:.4f} m")
     lines += [
-        "",
-        f"Comfort at v = {s['speed']:.4f} m/s ({s['speed_kmh']:.1f} km/h)",
-        f"  max |z| (m/s^3)     {abs(z['z']):14.4f}  at x = {z['x']:.4f} m  (z = {z['z']:.4f})",
-        f"  limit (m/s^3)       {s['comfort_limit']:14.4f}  {verdict}",
         "",
         "Power form (Kobryn), y = sum c_j x^j with x in m, c_j in m^(1-j)",
     ]
