@@ -421,8 +421,8 @@ def test_at_a_knot_the_span_to_the_right_is_used():
     curve = design(example_conditions("c"), "bspline")
     knot = curve.breakpoints[1]
     got = batch.evaluate(curve, np.array([knot, curve.delta]), quantities=("d3y",))["d3y"]
-    assert got[0] == pytest.approx(curve._eval(np.array([knot]), 3, "right")[0], rel=1e-12)
-    assert got[0] != pytest.approx(curve._eval(np.array([knot]), 3, "left")[0], rel=1e-6)
+    assert got[0] == pytest.approx(curve.derivative(knot, 3, side="right"), rel=1e-12)
+    assert got[0] != pytest.approx(curve.derivative(knot, 3, side="left"), rel=1e-6)
     assert got[1] == pytest.approx(curve.derivative(curve.delta, 3), rel=1e-12)
 
 

@@ -59,8 +59,9 @@ def test_a_batch_and_its_curves_agree_to_the_last_bit():
 
 def test_shape_of_a_batch_is_each_curves_shape():
     curves = [c for c in _paper_curves() if c.form == "bezier" and c.degree == 5]
-    pieces = piecewise.Pieces(5, np.stack([c.breakpoints for c in curves]), np.stack([np.diff(c.breakpoints) for c in curves]),
-                              tuple(np.stack([c._by_order[j] for c in curves]) for j in range(6)))
+    pieces = piecewise.Pieces(5, np.concatenate([c.pieces.breaks for c in curves]),
+                              np.concatenate([c.pieces.widths for c in curves]),
+                              tuple(np.concatenate([c.pieces.by_order[j] for c in curves]) for j in range(6)))
     found = piecewise.shape(pieces)
     for i, curve in enumerate(curves):
         assert found.inflections[0][found.inflections[1] == i].tolist() == curve.inflections().tolist()

@@ -152,6 +152,18 @@ class TransitionCurve:
         """Abscissae of the span ends in metres: 0, the interior knots · Δ, Δ."""
         return self._breaks
 
+    @property
+    def pieces(self) -> piecewise.Pieces:
+        """The curve as the one-row piecewise store (:class:`easement.piecewise.Pieces`): the Bézier
+        coefficients of d^j y/dx^j on each span, j = 0 … degree, that every analysis runs on."""
+        return self._pieces
+
+    @property
+    def arc_table(self) -> arclength.Table:
+        """The arc-length table (:class:`easement.kernels.arclength.Table`, built once) that
+        :meth:`length`, :meth:`station` and :meth:`x_at_station` read."""
+        return self._arc
+
     # ------------------------------------------------------------ evaluation
     def _domain(self, x, name: str = "x") -> np.ndarray:
         x = np.asarray(x, dtype=float)

@@ -62,17 +62,17 @@ def _steep():
 
 def test_each_span_refines_on_its_own():
     curve = _steep()
-    tab = curve._arc
+    tab = curve.arc_table
     assert tab.panels.tolist() == [64, 16384]  # the steep span alone is refined
     assert tab.offsets.tolist() == [0, 64, 64 + 16384]
 
 
 def test_a_table_or_an_inversion_that_stops_early_says_so():
     curve = _steep()
-    coef, p = curve._centred, curve.degree
+    tab = curve.arc_table
     with pytest.warns(ConvergenceWarning, match="4096 panels per span still differ"):
-        arclength.table(coef[1, :, :p][None], coef[2, :, : p - 1][None], curve.breakpoints[None], max_panels=4096)
-    tab = curve._arc
+        arclength.table(tab.slope, np.zeros(tab.slope.shape[:2] + (1,)), curve.breakpoints[None], max_panels=4096)
+    tab = curve.arc_table
     with pytest.warns(ConvergenceWarning, match="not within xtol"):
         arclength.invert(tab, np.zeros(3, dtype=np.intp), np.array([1e5, 1e6, 2e6]), 1e-11, max_iter=1)
     with warnings.catch_warnings():
