@@ -78,7 +78,6 @@ refused with a message that gives the range.
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -89,6 +88,7 @@ from ..construct import FORMS, design
 from ..curves import TransitionCurve
 from ..errors import EasementError, LayoutError
 from ..placement import PlacedCurve, Placement
+from ..validate import finite, positive
 from .elements import CircularArc, Element, Line, Transition, _refield
 from .stationing import SettingOutRow, StationedPath, format_station, merge_key_points, table_stations
 
@@ -124,19 +124,6 @@ _ORDER = {"a": 2, "d": 3, "e": 3, "arc": 1, "line": 3}
 
 
 # --------------------------------------------------------------- checking
-def _number(name: str, value, unit: str, positive: bool = True, field: str | None = None) -> float:
-    """A finite number (> 0 if ``positive``), else an error naming ``name``, with ``field`` (default ``name``)."""
-    field = name if field is None else field
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise EasementError(f"{name} = {value!r} is not a number; give a finite number in {unit}", field=field,
-                            value=value)
-    number = float(value)
-    if not math.isfinite(number) or (positive and number <= 0):
-        need = "a finite number > 0" if positive else "a finite number"
-        raise EasementError(f"{name} = {value!r} must be {need} in {unit}", field=field, value=value)
-    return number
-
-
 def _choice(name: str, value, valid, field: str | None = None) -> str:
     if value not in valid:
         raise EasementError(f"{name} = {value!r} is not known; valid: {', '.join(repr(v) for v in valid)}",
@@ -163,7 +150,7 @@ class ArcSpec:
     radius: float
 
     def __post_init__(self):
-        object.__setattr__(self, "radius", _number("radius", self.radius, "m"))
+        object.__setattr__(self, "radius", positive("radius", self.radius, "m"))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -193,10 +180,10 @@ class TransitionSpec:
     form: str = "bezier"
 
     def __post_init__(self):
-        object.__setattr__(self, "length", _number("transition length", self.length, "m", field="length"))
+        object.__setattr__(self, "length", positive("transition length", self.length, "m", field="length"))
         _choice("transition case", self.case, TRANSITION_CASES, "case")
         _choice("transition length_kind", self.length_kind, LENGTH_KINDS, "length_kind")
-        object.__setattr__(self, "shape", _number("transition shape", self.shape, "(dimensionless C)", field="shape"))
+        object.__setattr__(self, "shape", positive("transition shape", self.shape, "(dimensionless C)", field="shape"))
         _choice("transition form", self.form, FORMS, "form")
 
 
@@ -209,7 +196,7 @@ class TransitionArcTransitionSpec:
     exit: TransitionSpec | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "radius", _number("radius", self.radius, "m"))
+        object.__setattr__(self, "radius", positive("radius", self.radius, "m"))
         for name in ("entry", "exit"):
             value = getattr(self, name)
             if value is None and name == "exit":
@@ -244,7 +231,7 @@ class GeneralTransitionSpec:
                 f"got {', '.join(given) or 'none of them'}"
             )
         for name in given:
-            object.__setattr__(self, name, _number(name, getattr(self, name), "m"))
+            object.__setattr__(self, name, positive(name, getattr(self, name), "m"))
         _choice("general transition form", self.form, FORMS, "form")
 
 
@@ -379,7 +366,7 @@ def shape_range(case: str, form: str, delta_over_radius: float = 0.0) -> tuple[f
     """
     _choice("case", case, TRANSITION_CASES)
     _choice("form", form, FORMS)
-    lam = _number("delta_over_radius", delta_over_radius, "(dimensionless Δ/R)", positive=False)
+    lam = finite("delta_over_radius", delta_over_radius, "(dimensionless Δ/R)")
     if lam < 0:
         raise EasementError(f"delta_over_radius = {delta_over_radius!r} must be >= 0", field="delta_over_radius",
                             value=delta_over_radius)
@@ -459,10 +446,10 @@ def design_transition(spec: TransitionSpec, radius: float, turn: int = 1, *,
     """
     if not isinstance(spec, TransitionSpec):
         raise EasementError(f"spec is a {type(spec).__name__}, not a TransitionSpec", field="spec")
-    radius = _number("radius", radius, "m")
+    radius = positive("radius", radius, "m")
     if turn not in (1, -1):
         raise EasementError(f"turn = {turn!r} must be +1 (left) or -1 (right)", field="turn", value=turn)
-    tol = _number("shape_tolerance", shape_tolerance, "(dimensionless C)", positive=False)
+    tol = finite("shape_tolerance", shape_tolerance, "(dimensionless C)")
     c = spec.shape
     lo, _ = shape_range(spec.case, spec.form, 0.0)
     if c < lo - tol or (spec.case == "a" and c > shape_range(spec.case, spec.form)[1] + tol):
@@ -513,7 +500,7 @@ def transition_geometry(curve: TransitionCurve, radius: float) -> TransitionGeom
     >>> round(g.centre_abscissa, 6), round(g.shift, 6)
     (50.415218, 0.835386)
     """
-    radius = _number("radius", radius, "m")
+    radius = positive("radius", radius, "m")
     x0, y0 = (float(v) for v in curve.point(0.0))
     xe, ye = (float(v) for v in curve.point(curve.delta))
     ts = float(curve.theta(0.0))
@@ -702,8 +689,8 @@ def _as_pi(i: int, item) -> PI:
                 field=f"pi[{i}]"
             ) from None
         pi = PI(e, n, curve)
-    e = _number(f"pi[{i}].easting", pi.easting, "m", positive=False)
-    n = _number(f"pi[{i}].northing", pi.northing, "m", positive=False)
+    e = finite(f"pi[{i}].easting", pi.easting, "m")
+    n = finite(f"pi[{i}].northing", pi.northing, "m")
     if not isinstance(pi.curve, (ArcSpec, TransitionArcTransitionSpec, GeneralTransitionSpec)):
         raise EasementError(
             f"pi[{i}].curve is a {type(pi.curve).__name__}; give an ArcSpec, a TransitionArcTransitionSpec "
@@ -717,8 +704,8 @@ def _as_point(name: str, value) -> np.ndarray:
         e, n = value
     except (TypeError, ValueError):
         raise EasementError(f"{name} = {value!r} must be an (easting, northing) pair in m", field=name) from None
-    return np.array([_number(f"{name} easting", e, "m", positive=False, field=f"{name}.easting"),
-                     _number(f"{name} northing", n, "m", positive=False, field=f"{name}.northing")])
+    return np.array([finite(f"{name} easting", e, "m", field=f"{name}.easting"),
+                     finite(f"{name} northing", n, "m", field=f"{name}.northing")])
 
 
 def _largest(plan: _Plan, available: float, t: float) -> str:
@@ -813,9 +800,9 @@ class HorizontalAlignment(StationedPath):
         >>> [(k.label, format_station(k.station)) for k in a.key_points]
         [('POB', '0+000.000'), ('PC', '0+350.000'), ('PT', '0+628.189'), ('POE', '0+978.189')]
         """
-        tol = _number("tolerance", tolerance, "m")
-        atol = _number("angle_tolerance", angle_tolerance, "rad")
-        stol = _number("shape_tolerance", shape_tolerance, "(dimensionless C)", positive=False)
+        tol = positive("tolerance", tolerance, "m")
+        atol = positive("angle_tolerance", angle_tolerance, "rad")
+        stol = finite("shape_tolerance", shape_tolerance, "(dimensionless C)")
         p0 = _as_point("start", start)
         p1 = _as_point("end", end)
         try:
@@ -913,7 +900,7 @@ class HorizontalAlignment(StationedPath):
 
     @classmethod
     def _assemble(cls, pieces, p0, p1, pis, start_station) -> HorizontalAlignment:
-        start_station = _number("start_station", start_station, "m", positive=False)
+        start_station = finite("start_station", start_station, "m")
         geometry = tuple(piece.geometry for piece, _ in pieces)
         stations = start_station + np.concatenate([[0.0], np.cumsum([g.length for g in geometry])])
         n = len(pieces)
@@ -982,7 +969,7 @@ class HorizontalAlignment(StationedPath):
             their labels joined by ``/``, and a regular station on a key point
             takes the key point's row.
         """
-        offsets = np.array([_number(f"offsets[{i}]", o, "m", positive=False) for i, o in enumerate(offsets)])
+        offsets = np.array([finite(f"offsets[{i}]", o, "m") for i, o in enumerate(offsets)])
         stations, labels = self._table_stations(interval)
         points = self.point(stations)
         bearing = np.atleast_1d(self.bearing(stations))
@@ -1009,7 +996,7 @@ class HorizontalAlignment(StationedPath):
         An offset that reaches a centre of curvature on its side (|offset| ≥ the
         radius there) would make the line loop and is an error.
         """
-        offset = _number("offset", offset, "m", positive=False)
+        offset = finite("offset", offset, "m")
         for e in self.elements:
             kmin, kmax = e.geometry.curvature_range()
             if max(offset * kmin, offset * kmax) >= 1.0:

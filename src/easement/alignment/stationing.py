@@ -35,7 +35,6 @@ Station text is written ``km+mmm.mmm``: :func:`format_station` and
 from __future__ import annotations
 
 import math
-import numbers
 import re
 from dataclasses import dataclass
 from functools import cached_property
@@ -45,6 +44,7 @@ import numpy as np
 
 from ..errors import DomainError, EasementError
 from ..limits import LIMITS, Limits, shown
+from ..validate import finite, finite_column, positive, whole
 from ..values import readonly
 from .elements import Element, bearing_from_direction
 
@@ -76,14 +76,12 @@ def format_station(station: float, decimals: int = 3) -> str:
     >>> format_station(0.0), format_station(120.0, 0), format_station(-1234.5, 1)
     ('0+000.000', '0+120', '-1+234.5')
     """
-    if isinstance(station, bool) or not isinstance(station, numbers.Real) or not math.isfinite(float(station)):
-        raise EasementError(f"station = {station!r} must be a finite number in m")
-    if isinstance(decimals, bool) or not isinstance(decimals, numbers.Integral) or not 0 <= decimals <= 9:
-        raise EasementError(f"decimals = {decimals!r} must be a whole number from 0 to 9")
-    text = f"{abs(float(station)):.{int(decimals)}f}"
-    whole, _, fraction = text.partition(".")
-    km, metres = divmod(int(whole), 1000)
-    sign = "-" if float(station) < 0 and text.strip("0.") else ""
+    station = finite("station", station, "m")
+    decimals = whole("decimals", decimals, 0, 9)
+    text = f"{abs(station):.{decimals}f}"
+    integral, _, fraction = text.partition(".")
+    km, metres = divmod(int(integral), 1000)
+    sign = "-" if station < 0 and text.strip("0.") else ""
     return f"{sign}{km}+{metres:03d}" + (f".{fraction}" if decimals else "")
 
 
@@ -208,14 +206,6 @@ def table_stations(keys, regular: np.ndarray) -> tuple[np.ndarray, list[str], np
     return stations[order], [labels[i] for i in order.tolist()], order, regular
 
 
-def _finite(name: str, value, unit: str, positive: bool = False) -> float:
-    number = float(value) if isinstance(value, numbers.Real) and not isinstance(value, bool) else math.nan
-    if not math.isfinite(number) or (positive and number <= 0):
-        need = "a finite number > 0" if positive else "a finite number"
-        raise EasementError(f"{name} = {value!r} must be {need} in {unit}", field=name, value=value)
-    return number
-
-
 @dataclass(frozen=True, eq=False, repr=False)
 class StationedPath:
     """A chain of elements joined end to end, stationed by arc length from ``start_station``.
@@ -249,7 +239,7 @@ class StationedPath:
             if not isinstance(element, Element):
                 raise EasementError(f"geometry[{i}] is a {type(element).__name__}, not an alignment element")
         object.__setattr__(self, "geometry", geometry)
-        object.__setattr__(self, "start_station", _finite("start_station", self.start_station, "m"))
+        object.__setattr__(self, "start_station", finite("start_station", self.start_station, "m"))
 
     def __repr__(self) -> str:
         kinds = ", ".join(e.kind for e in self.geometry)
@@ -397,14 +387,10 @@ class StationedPath:
         within the curve's radius of curvature of it, which is what setting
         out needs; the tests check 1e-6 m round trips.
         """
-        try:
-            p = np.asarray(points, dtype=float)
-        except (TypeError, ValueError):
-            raise EasementError(f"points = {points!r} must be (easting, northing) pairs in m") from None
-        if p.shape[-1:] != (2,) or not np.all(np.isfinite(p)):
-            raise EasementError(
-                f"points must be finite (easting, northing) pairs of shape (2,) or (m, 2), got shape {p.shape}"
-            )
+        p = finite_column("points", points, "m")
+        if p.shape[-1:] != (2,):
+            raise EasementError(f"points must be finite (easting, northing) pairs of shape (2,) or (m, 2), got shape "
+                                f"{p.shape}", field="points", value=points)
         shape = p.shape[:-1]
         flat = p.reshape(-1, 2)
         best = np.full(len(flat), np.inf)
@@ -430,7 +416,7 @@ class StationedPath:
         ``limits.max_rows`` of them is an error, raised before anything is
         allocated.
         """
-        interval = _finite("interval", interval, "m", positive=True)
+        interval = positive("interval", interval, "m")
         estimate = self.length / interval
         ends = (self.start_station / interval, self.end_station / interval)
         if not all(math.isfinite(e) for e in ends):
