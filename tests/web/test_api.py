@@ -435,7 +435,7 @@ def test_design_limits():
         assert len(ok(small, "/api/design", {"spec": spec, "samples": 10})["designs"][0]["samples"]["x"]) == 10
         answer = error(small, "/api/design", {"spec": spec, "samples": 11})
         assert answer["field"] == "samples" and answer["detail"][0]["loc"] == ["body", "samples"]
-        assert answer["message"] == "samples = 11 is out of range: give a whole number from 2 to 10"
+        assert answer["message"] == "samples = 11 must be a whole number from 2 to 10"
         answer = error(small, "/api/design", {"spec": {**spec, "degree": 6}, "samples": 5})
         assert answer["field"] == "degree" and "above this server's limit; give a degree <= 5" in answer["message"]
         bspline = {**spec, "form": "bspline", "interior_knots": [0.25, 0.5]}

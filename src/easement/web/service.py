@@ -42,6 +42,8 @@ import numpy as np
 from .. import analysis
 from ..errors import EasementError, SpecError
 from ..limits import LIMITS, Limits, check_magnitudes
+from ..units import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH
+from ..validate import positive, whole
 
 __all__ = [
     "DESIGN_EXPORTS", "ALIGNMENT_EXPORTS", "design_view", "analysis_view",
@@ -94,15 +96,6 @@ def strict_json(value):
         return {key: strict_json(item) for key, item in value.items()}
     if isinstance(value, list):
         return [strict_json(item) for item in value]
-    return value
-
-
-def _whole(value, field: str, low: int, high: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise SpecError(f"{field} = {value!r} must be a whole number from {low} to {high}", field=field, value=value)
-    if not low <= value <= high:
-        raise SpecError(f"{field} = {value} is out of range: give a whole number from {low} to {high}", field=field,
-                        value=value)
     return value
 
 
@@ -252,7 +245,7 @@ def design_view(spec: Mapping, *, samples: int = 200, compare: bool = False, lim
     """
     from ..app.design_spec import spec_to_dict
 
-    samples = _whole(samples, "samples", 2, limits.max_samples)
+    samples = whole("samples", samples, 2, limits.max_samples, SpecError)
     parsed, curve = _design_spec(spec, limits)
     designs = [_curve_view(parsed, curve, samples)]
     error = None
@@ -332,15 +325,13 @@ def _route(mapping, limits: Limits):
 def _interval(interval, route, limits: Limits, field: str = "interval") -> float | None:
     if interval is None:
         return None
-    if isinstance(interval, bool) or not isinstance(interval, (int, float)) or not (
-            math.isfinite(interval) and interval > 0):
-        raise SpecError(f"{field} = {interval!r} must be a number of m > 0", field=field, value=interval)
+    interval = positive(field, interval, "m", SpecError)
     rows = route.length / interval
     if rows > limits.max_rows:
         raise SpecError(f"{field} = {interval:g} m gives {math.ceil(rows)} rows on {route.length:.1f} m, above "
                         f"this server's limit of {limits.max_rows}; give interval >= "
                         f"{route.length / limits.max_rows:.3f} m", field=field, value=interval)
-    return float(interval)
+    return interval
 
 
 def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: Limits = LIMITS) -> dict:
@@ -369,7 +360,7 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
     from ..alignment.sampling import element_samples
     from ..app.alignment_report import route_summary
 
-    samples = _whole(samples, "samples", 2, 200)
+    samples = whole("samples", samples, 2, 200, SpecError)
     parsed, route, checks = _route(spec, limits)
     summary = route_summary(route, checks, interval=_interval(interval, route, limits))
     speed = checks.criteria.speed
@@ -470,11 +461,7 @@ def export_design(spec: Mapping, fmt: str, *, name: str = "transition", options:
     parsed, curve = _design_spec(spec, limits)
     options = dict(options or {})
     if fmt == "csv" and "interval" in options:
-        interval = options["interval"]
-        if isinstance(interval, bool) or not isinstance(interval, (int, float)) or not (
-                math.isfinite(interval) and interval > 0):
-            raise SpecError(f"options.interval = {interval!r} must be a number of m > 0", field="options.interval",
-                            value=interval)
+        interval = positive("options.interval", options["interval"], "m", SpecError)
         if curve.length() / interval > limits.max_rows:
             raise SpecError(f"options.interval = {interval:g} m gives more than {limits.max_rows} rows; "
                             f"give interval >= {curve.length() / limits.max_rows:.3f} m", field="options.interval",
@@ -626,6 +613,7 @@ def case_specs() -> dict:
             spec[label] = table
         imposes = {label: {_FIELD_OF.get(name, name): _imposed(name, value) for name, value in table.items()}
                    for label, table in (("start", CASES[case][0]), ("end", CASES[case][1]))}
-        out[case] = {"title": title, "spec": {**spec, "speed_kmh": 120.0, "comfort_limit": 0.6},
+        out[case] = {"title": title,
+                     "spec": {**spec, "speed_kmh": DEFAULT_SPEED_KMH, "comfort_limit": DEFAULT_COMFORT_LIMIT},
                      "imposes": imposes}
     return out

@@ -47,6 +47,7 @@ from dataclasses import dataclass
 
 from ..errors import EasementError
 from ..limits import LIMITS, Limits
+from ..validate import whole
 from . import service
 
 __all__ = ["WorkerPool", "JOBS", "Answer", "problem", "error_answer", "json_answer"]
@@ -276,9 +277,7 @@ class WorkerPool:
     """
 
     def __init__(self, processes: int, limits: Limits = LIMITS, *, max_worker_bytes: int = 512 << 20):
-        if isinstance(processes, bool) or not isinstance(processes, int) or processes < 1:
-            raise EasementError(f"workers = {processes!r} must be a whole number >= 1")
-        self.processes = processes
+        self.processes = whole("workers", processes, 1)
         self.limits = limits
         self.max_worker_bytes = max_worker_bytes
         self._idle: asyncio.Queue | None = None
