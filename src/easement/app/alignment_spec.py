@@ -135,8 +135,8 @@ from ..construct import FORMS
 from ..errors import EasementError, SpecError
 from ..io.mapping import is_number, kind, named, read_mapping, show, under, wrong_kind
 from ..limits import LIMITS, check_magnitudes
-from ..units import kmh_to_ms
-from ..alignment.checks import DEFAULT_COMFORT_LIMIT, DEFAULT_GRAVITY, DesignCriteria
+from ..units import DEFAULT_COMFORT_LIMIT, G, kmh_to_ms
+from ..alignment.checks import DesignCriteria
 from ..alignment.horizontal import (
     DEFAULT_SHAPE,
     LENGTH_KINDS,
@@ -493,7 +493,7 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
             raise SpecError(f"missing key {key!r} ({what}; the minimum radius check needs it)", field=key)
         limits[key] = mapping[key]
     limits["comfort_limit"] = mapping.get("comfort_limit", DEFAULT_COMFORT_LIMIT)
-    limits["g"] = mapping.get("g", DEFAULT_GRAVITY)
+    limits["g"] = mapping.get("g", G)
     try:  # DesignCriteria checks the types and ranges of the limits (and names them: e_max, g, ...)
         criteria = DesignCriteria(speed=speed, **limits)
     except EasementError as error:

@@ -93,7 +93,7 @@ from ..curves import TransitionCurve
 from ..errors import DegreeError, EasementError, KnotError, SpecError
 from ..placement import PlacedCurve, Placement
 from ..limits import LIMITS, check_magnitudes
-from ..units import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH, kmh_to_ms, ms_to_kmh
+from ..units import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED, DEFAULT_SPEED_KMH, kmh_to_ms, ms_to_kmh
 from ..io.mapping import is_number, kind, named, read_mapping, show, under, wrong_kind
 
 __all__ = [
@@ -138,7 +138,7 @@ class DesignSpec:
     form: str = "bezier"
     degree: int | None = None
     interior_knots: tuple[float, ...] | None = None
-    speed: float = kmh_to_ms(DEFAULT_SPEED_KMH)
+    speed: float = DEFAULT_SPEED
     comfort_limit: float = DEFAULT_COMFORT_LIMIT
     placement: Placement = Placement()
 
