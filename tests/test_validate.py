@@ -300,3 +300,47 @@ def test_the_modules_use_the_one_rule():
         with pytest.raises(EasementError, match="is not a number") as info:
             make()
         assert (info.value.field, info.value.value) == (field, value)
+
+
+def test_stationing_the_batch_and_the_web_use_the_one_rule():
+    """format_station, station_offset, the batch's delta/chunk/xtol, the web's samples/interval and the workers."""
+    from easement import batch, design
+    from easement.alignment import HorizontalAlignment
+    from easement.alignment.stationing import format_station
+    from easement.errors import SpecError
+    from easement.limits import LIMITS
+    from easement.reference import example_conditions
+    from easement.web import service
+    from easement.web.workers import WorkerPool
+
+    curve = design(example_conditions("c"), "bezier")
+    route = HorizontalAlignment.from_pis((0.0, 0.0), [], (100.0, 0.0))
+    spec = service.case_specs()["c"]["spec"]
+    cases = [
+        (lambda: format_station("12.5"), EasementError, "station", "12.5",
+         "station = '12.5' is not a number; give a finite number in m"),
+        (lambda: format_station(1.0, 3.0), EasementError, "decimals", 3.0,
+         "decimals = 3.0 must be a whole number from 0 to 9"),
+        (lambda: route.station_offset([["1", 2.0]]), EasementError, "points[0][0]", "1",
+         "points[0][0] = '1' is not a number; give a finite number in m"),
+        (lambda: route.regular_stations(True), EasementError, "interval", True,
+         "interval = True is not a number; give a finite number > 0 in m"),
+        (lambda: batch.CurveBatch("bezier", 1, [0, 0, 1, 1], [-1.0, 2.0], [[0, 1], [0, 1]]), EasementError,
+         "delta[0]", -1.0, "delta[0] = -1.0 m must be a finite number > 0"),
+        (lambda: batch.evaluate(curve, [1.0], chunk=2.5), EasementError, "chunk", 2.5,
+         "chunk = 2.5 must be a whole number >= 1"),
+        (lambda: batch.x_at_station(curve, [1.0], xtol="1"), EasementError, "xtol", "1",
+         "xtol = '1' is not a number; give a finite number > 0 in m"),
+        (lambda: service.design_view(spec, samples=True), SpecError, "samples", True,
+         f"samples = True must be a whole number from 2 to {LIMITS.max_samples}"),
+        (lambda: service.export_design(spec, "csv", options={"interval": "5"}), SpecError, "options.interval", "5",
+         "options.interval = '5' is not a number; give a finite number > 0 in m"),
+        (lambda: WorkerPool(True), EasementError, "workers", True, "workers = True must be a whole number >= 1"),
+    ]
+    for make, error, field, value, message in cases:
+        with pytest.raises(error) as info:
+            make()
+        assert (str(info.value), info.value.field, info.value.value) == (message, field, value)
+    assert format_station(np.float64(1234.5), np.int64(1)) == "1+234.5"
+    pool = WorkerPool(np.int64(2))
+    assert pool.processes == 2 and type(pool.processes) is int
