@@ -87,7 +87,14 @@ def evaluate(pieces: Pieces, rows: np.ndarray, x: np.ndarray, order: int, side: 
     if order > pieces.degree:
         return np.zeros(x.shape)
     coef = pieces.by_order[order]
-    if pieces.spans == 1:  # a Bézier curve: no search
+    if pieces.size == 1:  # one curve (a TransitionCurve): a search in its breaks, no gathers by row
+        breaks, widths, coef = pieces.breaks[0], pieces.widths[0], coef[0]
+        if pieces.spans == 1:
+            return bernstein.evaluate_rows(np.repeat(coef, x.size, axis=0), (x - breaks[0]) / widths[0])
+        s = np.searchsorted(breaks, x, side=side) - 1
+        s = np.minimum(np.maximum(s, 0), pieces.spans - 1)
+        return bernstein.evaluate_rows(coef[s], (x - breaks[s]) / widths[s])
+    if pieces.spans == 1:  # Bézier curves: no search
         u = (x - pieces.breaks[rows, 0]) / pieces.widths[rows, 0]
         return bernstein.evaluate_rows(coef[rows, 0], u)
     interior = pieces.breaks[rows, 1:-1]
