@@ -66,6 +66,7 @@ import sys
 from pathlib import Path
 
 from .errors import EasementError
+from .units import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH, kmh_to_ms
 
 __all__ = ["main"]
 
@@ -173,9 +174,9 @@ def _parser() -> argparse.ArgumentParser:
                          help="LandXML and IFC: the alignment or route element ('element 3') to read "
                          "(default: the first curve in the file)")
     speed = analyze.add_mutually_exclusive_group()
-    speed.add_argument("--speed-kmh", type=_positive, metavar="V", help="design speed in km/h (default: 120)")
+    speed.add_argument("--speed-kmh", type=_positive, metavar="V", help=f"design speed in km/h (default: {DEFAULT_SPEED_KMH:g})")
     speed.add_argument("--speed", type=_positive, metavar="M/S", help="design speed in m/s")
-    analyze.add_argument("--comfort-limit", type=_positive, default=0.6, metavar="Z",
+    analyze.add_argument("--comfort-limit", type=_positive, default=DEFAULT_COMFORT_LIMIT, metavar="Z",
                          help="limit on |z| in m/s^3 (default: %(default)g)")
     analyze.add_argument("--tolerance", type=_positive, default=1e-9, metavar="TOL",
                          help="relative tolerance (times delta) of the nonparametric test (default: %(default)g)")
@@ -187,9 +188,9 @@ def _parser() -> argparse.ArgumentParser:
         description="Reproduce the worked examples of Sanchez-Reyes & Chacon (2018) into a folder.",
     )
     paper.add_argument("--out", metavar="DIR", default="easement-paper", help="output folder (default: %(default)s)")
-    paper.add_argument("--speed-kmh", type=_positive, default=120.0, metavar="V",
+    paper.add_argument("--speed-kmh", type=_positive, default=DEFAULT_SPEED_KMH, metavar="V",
                        help="design speed in km/h (default: %(default)g)")
-    paper.add_argument("--comfort-limit", type=_positive, default=0.6, metavar="Z",
+    paper.add_argument("--comfort-limit", type=_positive, default=DEFAULT_COMFORT_LIMIT, metavar="Z",
                        help="limit on |z| in m/s^3 (default: %(default)g)")
     paper.add_argument("--no-figures", action="store_true", help="write the tables only")
     paper.set_defaults(run=_paper)
@@ -354,7 +355,7 @@ def _analyze(args) -> int:
     from .recognize import recognize
     from .app.design_report import format_summary, summarize
 
-    speed = args.speed if args.speed is not None else (120.0 if args.speed_kmh is None else args.speed_kmh) / 3.6
+    speed = args.speed if args.speed is not None else kmh_to_ms(DEFAULT_SPEED_KMH if args.speed_kmh is None else args.speed_kmh)
     spline = read_spline(args.file, handle=args.handle, layer=args.layer, name=args.name)
     found = recognize(spline, tolerance=args.tolerance)
     source = spline.source or str(args.file)
