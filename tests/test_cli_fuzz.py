@@ -38,6 +38,8 @@ from scipy.interpolate import BSpline
 from easement.cli import main
 from easement.construct import CONDITION_RTOL
 from easement.io.mapping import parse_mapping
+from .spec_paths import DELETE, set_at
+
 
 EXAMPLES = int(os.environ.get("EASEMENT_FUZZ_EXAMPLES", "200"))
 FUZZ = settings(max_examples=EXAMPLES, deadline=None,
@@ -75,17 +77,6 @@ def _paths(value):
             stack.extend((path + (i,), child) for i, child in enumerate(item))
 
 
-def _set(spec, path, value):
-    target = spec
-    for key in path[:-1]:
-        target = target[key]
-    if value is _DROP:
-        del target[path[-1]]
-    else:
-        target[path[-1]] = value
-
-
-_DROP = object()
 
 
 @st.composite
@@ -100,16 +91,16 @@ def mutated(draw, bases):
         if how == "scale" and isinstance(old, (int, float)) and not isinstance(old, bool):
             value = draw(st.sampled_from(SCALES)) * (old if old else 1.0) if draw(st.booleans()) else \
                 draw(st.sampled_from(SCALES))
-            _set(spec, path, value)
+            set_at(spec, path, value)
         elif how == "odd":  # a copy: a later mutation must not change ODD's own [] or {}
-            _set(spec, path, copy.deepcopy(draw(st.sampled_from(ODD))))
+            set_at(spec, path, copy.deepcopy(draw(st.sampled_from(ODD))))
         elif how == "drop" and isinstance(path[-1], str):
-            _set(spec, path, _DROP)
+            set_at(spec, path, DELETE)
         elif how == "typo" and isinstance(path[-1], str):
-            _set(spec, path, _DROP)
-            _set(spec, path[:-1] + (path[-1][:-1] + "x",), old)
+            set_at(spec, path, DELETE)
+            set_at(spec, path[:-1] + (path[-1][:-1] + "x",), old)
         elif how == "nest":  # the last mutation, written as text by _write: deep lists would trip copy and repr
-            _set(spec, path, {NEST: draw(st.sampled_from([3, 40, 3000])), "value": old})
+            set_at(spec, path, {NEST: draw(st.sampled_from([3, 40, 3000])), "value": old})
             break
     return spec
 
@@ -234,7 +225,7 @@ def test_the_issues_specs_are_refused_naming_the_field(tmp_path, change, field):
     # The tracebacks and silently wrong curves of issue 10, each now one line naming what is wrong.
     spec = copy.deepcopy(CASE_C)
     path, value = change
-    _set(spec, tuple(path.split(".")), value)
+    set_at(spec, tuple(path.split(".")), value)
     code, out, err = _run("design", _write(tmp_path, spec))
     _assert_refused(code, out, err)
     assert field in err

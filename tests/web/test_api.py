@@ -51,6 +51,7 @@ from easement.web import service
 from easement.web.app import create_app
 from easement.limits import LIMITS, Limits
 from easement.web.service import ALIGNMENT_EXPORTS, DESIGN_EXPORTS
+from ..spec_paths import DELETE, set_at
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 ROAD_PATH = EXAMPLES / "road_100kmh.toml"
@@ -912,13 +913,7 @@ ALIGNMENT_ERRORS = [
 @pytest.mark.parametrize("path, value, field, loc, words", ALIGNMENT_ERRORS)
 def test_alignment_errors_name_their_field(client, path, value, field, loc, words):
     spec = copy.deepcopy(ROAD)
-    table = spec
-    for key in path[:-1]:
-        table = table[key]
-    if value is None:
-        del table[path[-1]]
-    else:
-        table[path[-1]] = value
+    set_at(spec, path, DELETE if value is None else value)
     for url, extra in (("/api/alignment", {}), ("/api/export/alignment", {"format": "csv"})):
         answer = error(client, url, {"spec": spec, **extra})
         assert answer["field"] == field and answer["detail"][0]["loc"] == loc
@@ -1051,7 +1046,6 @@ VALUES = st.recursive(
                                                                  inner, max_size=4),
     max_leaves=10,
 )
-DELETE = object()
 
 
 @st.composite

@@ -35,24 +35,16 @@ from easement.io.spec import load_spec, parse_spec
 from easement.web import service
 from easement.web.app import create_app
 from easement.web.workers import field_loc
+from ..spec_paths import DELETE, set_at
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 ROAD = tomllib.loads((EXAMPLES / "road_100kmh.toml").read_text("utf-8"))
 CASE_C = service.case_specs()["c"]["spec"]
-DELETE = object()
-
-
 def _set(*changes):
     """A mutation of a spec: each change is ``(path, value)``; ``path`` keys and list indices, DELETE removes."""
     def apply(spec):
         for path, value in changes:
-            table = spec
-            for key in path[:-1]:
-                table = table[key]
-            if value is DELETE:
-                del table[path[-1]]
-            else:
-                table[path[-1]] = value
+            set_at(spec, path, value)
     return apply
 
 
