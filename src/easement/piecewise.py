@@ -269,23 +269,28 @@ class Shape(NamedTuple):
     extrema: tuple
 
 
+def _extrema_of(pieces: Pieces, roots, before, where):
+    kappa = geometry.curvature(evaluate(pieces, where, roots, 1), evaluate(pieces, where, roots, 2))
+    return roots, kappa, before, where
+
+
 def shape(pieces: Pieces, curves=None) -> Shape:
     """The inflections and the curvature extrema of ``curves`` (default: all), in one root search (m, 1/m)."""
     roots, before, where, which = _whole_curve_roots(pieces, ("d2y", "rate"), _curves(pieces, curves))
     flex, ext = which == 0, which == 1
-    x, c = roots[ext], where[ext]
-    kappa = geometry.curvature(evaluate(pieces, c, x, 1), evaluate(pieces, c, x, 2))
-    return Shape((roots[flex], where[flex]), (x, kappa, before[ext], c))
+    return Shape((roots[flex], where[flex]), _extrema_of(pieces, roots[ext], before[ext], where[ext]))
 
 
 def inflections(pieces: Pieces, curves=None):
     """Inflection points: ``(x, curve)`` flat arrays (m, index); see :class:`Shape`."""
-    return shape(pieces, curves).inflections
+    roots, _, where, _ = _whole_curve_roots(pieces, ("d2y",), _curves(pieces, curves))
+    return roots, where
 
 
 def curvature_extrema(pieces: Pieces, curves=None):
     """Local extrema of the signed κ inside (0, Δ): ``(x, κ, before, curve)`` flat arrays; see :class:`Shape`."""
-    return shape(pieces, curves).extrema
+    roots, before, where, _ = _whole_curve_roots(pieces, ("rate",), _curves(pieces, curves))
+    return _extrema_of(pieces, roots, before, where)
 
 
 def _best(candidates_x: np.ndarray, candidates_c: np.ndarray, values: np.ndarray, size: int):
