@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import importlib.util
 import types
+from functools import lru_cache
 
 import numpy as np
 
@@ -91,10 +92,11 @@ def kernel_source(quantities, degree: int, one_span: bool) -> str:
     return "\n".join(lines) + "\n"
 
 
+@lru_cache(maxsize=1)
 def formulas(numba) -> dict:
     """:mod:`~easement.kernels.geometry`'s formulas compiled by ``numba`` (inlined into the loop), by name.
 
-    Each function is rebuilt from its own code object with the compiled
+    Built once per process (every generated kernel shares them; do not change the dict).  Each function is rebuilt from its own code object with the compiled
     formulas as its globals, so that a formula calling another (κ's rate calls
     the slope factor) calls the compiled one.
     """
