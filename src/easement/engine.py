@@ -224,6 +224,8 @@ def _as_groups(curves):
     if isinstance(curves, TransitionCurve):
         batch = CurveBatch._trusted(curves.form, curves.degree, curves.knots, [curves.delta],
                                     curves.ordinates[None, :], curves._by_order[0][None], curves._centred[None])
+        if "_arc" in curves.__dict__:  # the curve's own arc-length table, already built: the same one
+            batch._cache[("arc", arclength.NODES, arclength.RTOL)] = curves.arc_table
         return _Grouped(1, True, [(slice(0, 1), batch)])
     if isinstance(curves, CurveBatch):
         return _Grouped(len(curves), False, [(slice(0, len(curves)), curves)])
@@ -656,11 +658,22 @@ def _per_row(values: np.ndarray, single: bool):
 # Arc length and stationing
 # =====================================================================
 def _arc_table(batch: "CurveBatch", c0: int, c1: int, nodes: int, rtol: float = arclength.RTOL) -> arclength.Table:
-    """The arc-length table (:func:`easement.kernels.arclength.table`) of curves c0:c1 of a batch."""
+    """The arc-length table (:func:`easement.kernels.arclength.table`) of curves c0:c1 of a batch.
+
+    Kept for a small batch taken whole, as its centred coefficients are, so that the lengths and the
+    stations of one call (and a TransitionCurve's own table, see :func:`_as_groups`) are built once.
+    """
+    whole = c0 == 0 and c1 == len(batch) and len(batch) <= 4096
+    key = ("arc", nodes, rtol)
+    if whole and key in batch._cache:
+        return batch._cache[key]
     p = batch.degree
     coef = batch._centred(c0, c1, 2)
     slope, second = coef[:, 1, :, :p], coef[:, 2, :, : max(p - 1, 1)]
-    return arclength.table(slope, second, batch._span_geometry(c0, c1)[0], nodes, rtol)
+    table = arclength.table(slope, second, batch._span_geometry(c0, c1)[0], nodes, rtol)
+    if whole:
+        batch._cache[key] = table
+    return table
 
 
 def lengths(curves, rtol: float = arclength.RTOL, nodes: int = arclength.NODES, chunk: int = DEFAULT_CHUNK):
