@@ -311,8 +311,8 @@ class TransitionCurve:
     @cached_property
     def _centred(self) -> np.ndarray:
         """Centred monomial coefficients of d^r y/dx^r, r = 0..max(degree, 3), per span, shape
-        ``(R, S, degree + 1)`` (:func:`easement.kernels.fast.centred_derivatives`): kept for
-        :mod:`easement.batch`, which evaluates the same curve again and again."""
+        ``(R, S, degree + 1)`` (:func:`easement.kernels.fast.centred_derivatives`): the slope of the
+        arc-length table (:attr:`arc_table`), and the form the engine evaluates densely."""
         coef = fast.centred_derivatives(self._by_order[0], self._widths, max(self.degree, 3))
         coef.setflags(write=False)
         return coef
