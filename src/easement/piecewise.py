@@ -322,18 +322,19 @@ def max_abs_curvature(pieces: Pieces, curves=None, extrema=None):
 
 
 def _candidates(pieces: Pieces, curves: np.ndarray, xs: np.ndarray, cs: np.ndarray, knots: str):
-    """Candidate abscissae per curve, in the single curve's order: ends, ``xs``, knots (or every span end)."""
-    per_curve = []
-    for c in curves:
-        if knots == "interior":
-            parts = [[0.0, pieces.breaks[c, -1]], xs[cs == c], pieces.breaks[c, 1:-1]]
-        else:
-            parts = [pieces.breaks[c], xs[cs == c]]
-        per_curve.append(np.concatenate(parts))
-    x = np.concatenate(per_curve) if per_curve else np.zeros(0)
-    c = np.concatenate([np.full(p.size, k) for p, k in zip(per_curve, curves)]).astype(int) if per_curve else \
-        np.zeros(0, dtype=int)
-    return x, c
+    """Candidate abscissae per curve, in the single curve's order: ends, ``xs``, knots (or every span end, ``xs``)."""
+    b = pieces.breaks[curves]
+    if knots == "interior":
+        first, last = np.stack([np.zeros(curves.size), b[:, -1]], axis=1), b[:, 1:-1]
+    else:
+        first, last = b, b[:, :0]
+    x = np.concatenate([first.reshape(-1), xs, last.reshape(-1)])
+    c = np.concatenate([np.repeat(curves, first.shape[1]), cs, np.repeat(curves, last.shape[1])]).astype(int)
+    group = np.concatenate([np.zeros(first.size), np.ones(xs.size), np.full(last.size, 2.0)])
+    position = np.full(pieces.size, -1)
+    position[curves] = np.arange(curves.size)
+    order = np.lexsort((np.arange(x.size), group, position[c]))
+    return x[order], c[order]
 
 
 def max_abs_z(pieces: Pieces, speed: float, curves=None):
