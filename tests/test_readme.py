@@ -68,8 +68,9 @@ MODULES = {
     "fastapi-offline": "fastapi_offline",
     "uvicorn": "uvicorn",
     "tomli-w": "tomli_w",
+    "dask": "dask",
 }
-RUNTIME_EXTRAS = ("plot", "dxf", "ifc", "fast", "web", "all")
+RUNTIME_EXTRAS = ("plot", "dxf", "ifc", "fast", "web", "scale", "all")
 
 #: ``easement[NAME]`` or ``.[NAME]``, NAME a comma-separated list of extras.
 EXTRA_NAMED = re.compile(r"(?:\beasement|\.)\[([a-z][a-z0-9_-]*(?:\s*,\s*[a-z][a-z0-9_-]*)*)\]")
@@ -465,7 +466,7 @@ def test_the_extras_table_lists_what_each_extra_installs():
     """The README's table of extras: each runtime extra's 'adds' column names exactly its libraries."""
     rows = dict(re.findall(r"^\| `(\w+)` \| ([^|]+) \|", TEXT, flags=re.M))
     aliases = {"opencascade": "cadquery-ocp-novtk"}
-    for extra in ("plot", "dxf", "ifc", "fast", "web"):
+    for extra in ("plot", "dxf", "ifc", "fast", "web", "scale"):
         named = {aliases.get(n.strip().lower(), n.strip().lower()) for n in rows[extra].split(",")}
         assert named == installs({extra}), extra
     assert set(rows) >= {"plot", "dxf", "ifc", "fast", "web", "all", "test"}
@@ -479,7 +480,7 @@ def test_the_extras_table_lists_what_each_extra_installs():
 def test_every_optional_library_of_the_runtime_extras_is_known():
     """MODULES must know every library a runtime extra installs, or the blocking above would miss it."""
     assert installs(set(RUNTIME_EXTRAS)) == set(MODULES)
-    assert installs({"all"}) == installs({"plot", "dxf", "ifc", "fast", "web"})
+    assert installs({"all"}) == installs({"plot", "dxf", "ifc", "fast", "web", "scale"})
 
 
 def test_a_command_that_needs_an_unnamed_extra_fails(tmp_path, monkeypatch):
