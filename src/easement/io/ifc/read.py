@@ -122,8 +122,8 @@ from ...families import FAMILIES, Spiral
 from ...limits import LIMITS, Limits
 from ..files import read_bytes
 
-__all__ = ["IfcAlignmentReading", "read_alignments", "read_alignment", "alignment_mapping", "TOLERANCE",
-           "ANGLE_TOLERANCE", "SAMPLES", "SCHEMAS", "HORIZONTAL_FAMILIES"]
+__all__ = ["IfcAlignmentReading", "read_alignments", "read_alignment", "alignment_mapping", "alignment_mappings",
+           "TOLERANCE", "ANGLE_TOLERANCE", "SAMPLES", "SCHEMAS", "HORIZONTAL_FAMILIES"]
 
 #: m: a geometry point farther than this from the design parameters is reported (default).
 TOLERANCE = 1e-6
@@ -956,11 +956,21 @@ def _read_one(ifcopenshell, reader, alignment, tolerance, angle_tolerance, sampl
     return IfcAlignmentReading(label, f"#{alignment.id()}", spec, tuple(warnings), geometry)
 
 
+def alignment_mappings(path: str | os.PathLike, name: str | None = None,
+                       **options) -> tuple[tuple[dict, tuple[str, ...]], ...]:
+    """``(mapping, warnings)`` of every alignment of the file (:func:`read_alignments`), or of the one called ``name``.
+
+    The reader of ``easement alignment FILE.ifc`` (without ``--name``: all of
+    them; :func:`easement.app.alignment_spec.load_alignment_specs`).
+    """
+    return tuple((found.spec, found.warnings) for found in read_alignments(path, name, **options))
+
+
 def alignment_mapping(path: str | os.PathLike, name: str | None = None, **options) -> tuple[dict, tuple[str, ...]]:
     """The element-wise spec mapping and warnings of the one alignment (or the one called ``name``).
 
     The reader of :data:`easement.app.alignment_spec.FILE_READERS` for ``.ifc``
-    (``easement alignment FILE.ifc [--name NAME]``): :func:`read_alignment`
+    (``easement alignment FILE.ifc --name NAME``): :func:`read_alignment`
     with its keywords.
     """
     found = read_alignment(path, name, **options)

@@ -88,7 +88,8 @@ from ...errors import EasementError, FormatError
 from ...limits import LIMITS, Limits, over_limit
 from .document import MATCH_TOLERANCE, parse_file, q
 
-__all__ = ["SPIRAL_TYPES", "SPIRAL_KINDS", "ReadAlignment", "read_alignments", "alignment_mapping"]
+__all__ = ["SPIRAL_TYPES", "SPIRAL_KINDS", "ReadAlignment", "read_alignments", "alignment_mapping",
+           "alignment_mappings"]
 
 #: LandXML 1.2's ``spiralType`` enumeration, in the schema's order.
 SPIRAL_KINDS = ("biquadratic", "bloss", "clothoid", "cosine", "cubic", "sinusoid", "revBiquadratic", "revBloss",
@@ -576,11 +577,14 @@ def read_alignments(path: str | os.PathLike, *, limits: Limits | None = None) ->
     return tuple(_alignment(node, i, source, limits) for i, node in enumerate(nodes))
 
 
-def alignment_mapping(path: str | os.PathLike, name: str | None = None, *,
-                      limits: Limits | None = None) -> tuple[dict, tuple[str, ...]]:
-    """The element-wise spec mapping and notes of the ``Alignment`` called ``name`` (or the only one).
+def alignment_mappings(path: str | os.PathLike, name: str | None = None, *,
+                       limits: Limits | None = None) -> tuple[tuple[dict, tuple[str, ...]], ...]:
+    """``(mapping, notes)`` of every ``Alignment`` of the file, in file order, or of the one called ``name``.
 
-    A file with several alignments needs ``name``; the message lists them.
+    The reader of ``easement alignment FILE.xml`` (without ``--name``: all of
+    them; :func:`easement.app.alignment_spec.load_alignment_specs`).  A
+    ``name`` that no ``Alignment`` (or more than one) has is a
+    :class:`FormatError` (``field`` ``name``) listing the names.
     """
     found = read_alignments(path, limits=limits)
     if name is not None:
@@ -588,9 +592,20 @@ def alignment_mapping(path: str | os.PathLike, name: str | None = None, *,
         if len(chosen) != 1:
             names = ", ".join(repr(a.name) for a in found)
             what = "no" if not chosen else f"{len(chosen)}"
-            raise FormatError(f"{os.fspath(path)}: {what} Alignment named {name!r}; the file holds {names}")
+            raise FormatError(f"{os.fspath(path)}: {what} Alignment named {name!r}; the file holds {names}",
+                              field="name", value=name)
         found = tuple(chosen)
+    return tuple((a.spec, a.notes) for a in found)
+
+
+def alignment_mapping(path: str | os.PathLike, name: str | None = None, *,
+                      limits: Limits | None = None) -> tuple[dict, tuple[str, ...]]:
+    """The element-wise spec mapping and notes of the ``Alignment`` called ``name`` (or the only one).
+
+    A file with several alignments needs ``name``; the message lists them.
+    """
+    found = alignment_mappings(path, name, limits=limits)
     if len(found) > 1:
-        names = ", ".join(repr(a.name) for a in found)
-        raise FormatError(f"{os.fspath(path)}: {len(found)} alignments ({names}); give the name of one")
-    return found[0].spec, found[0].notes
+        names = ", ".join(repr(spec["name"]) for spec, _ in found)
+        raise FormatError(f"{os.fspath(path)}: {len(found)} alignments ({names}); give the name of one", field="name")
+    return found[0]
