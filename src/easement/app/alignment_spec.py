@@ -166,6 +166,7 @@ __all__ = [
     "AlignmentSpec",
     "parse_alignment_spec",
     "load_alignment_spec",
+    "load_alignment_specs",
     "TOP_KEYS",
     "POINT_KEYS",
     "PI_KEYS",
@@ -603,7 +604,9 @@ def parse_alignment_spec(mapping: Mapping, source: str | None = "alignment spec"
 
 
 #: Alignment files of other tools, read as element-wise specs: suffix -> (module, function), where
-#: ``function(path, name)`` returns ``(mapping, notes)``: the spec mapping and what it approximates.
+#: ``function(path, name)`` returns ``(mapping, notes)``: the spec mapping and what it approximates (one
+#: alignment: several without a name are an error); the module's ``alignment_mappings(path, name)``
+#: returns the pairs of every alignment (:func:`load_alignment_specs`).
 FILE_READERS = {".xml": ("easement.io.landxml.alignments", "alignment_mapping"),
                 ".ifc": ("easement.io.ifc.read", "alignment_mapping")}
 
@@ -627,5 +630,25 @@ def load_alignment_spec(path: str | os.PathLike, name: str | None = None) -> Ali
         mapping, source = read_mapping(path, what="alignment spec file")
         return parse_alignment_spec(mapping, source, Path(path).stem)
     mapping, notes = getattr(importlib.import_module(reader[0]), reader[1])(path, name)
+    return _file_spec(path, mapping, notes)
+
+
+def _file_spec(path, mapping, notes) -> AlignmentSpec:
     spec = parse_alignment_spec(mapping, os.fspath(path), Path(path).stem)
     return replace(spec, notes=tuple(notes))
+
+
+def load_alignment_specs(path: str | os.PathLike, name: str | None = None) -> tuple[AlignmentSpec, ...]:
+    """Every alignment of a file, in file order: one for a spec file, all of another tool's file.
+
+    ``easement alignment FILE`` without ``--name``.  A spec file (``.toml``,
+    ``.json``) gives its one spec (:func:`load_alignment_spec`).  A file of
+    :data:`FILE_READERS` gives every alignment it holds, or the one called
+    ``name``: its reader module's ``alignment_mappings(path, name)`` returns
+    the ``(mapping, notes)`` of each.
+    """
+    reader = FILE_READERS.get(Path(path).suffix.lower())
+    if reader is None:
+        return (load_alignment_spec(path, name),)
+    found = importlib.import_module(reader[0]).alignment_mappings(path, name)
+    return tuple(_file_spec(path, mapping, notes) for mapping, notes in found)
