@@ -40,6 +40,7 @@ import numpy as np
 from ..errors import EasementError
 from .horizontal import HorizontalAlignment
 from .stationing import COINCIDENT, format_station
+from .superelevation import SuperelevationLayout
 from .vertical import VerticalProfile, route_points
 
 __all__ = ["Route", "KeyStation"]
@@ -78,6 +79,10 @@ class Route:
     name : str
         A non-empty name, used in reports and by exporters (e.g. IFC's
         ``IfcAlignment.Name``).
+    superelevation : SuperelevationLayout or None
+        A road's cross slopes along the stations
+        (:mod:`~easement.alignment.superelevation`), keyword only; the design
+        checks then use its e in place of e_max.  It must cover the stations.
 
     Raises
     ------
@@ -90,6 +95,7 @@ class Route:
     horizontal: HorizontalAlignment
     profile: VerticalProfile | None = None
     name: str = "route"
+    superelevation: SuperelevationLayout | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip():
@@ -100,6 +106,7 @@ class Route:
                 f"{where}: horizontal is a {type(self.horizontal).__name__}; give a HorizontalAlignment "
                 "(HorizontalAlignment.from_pis)"
             )
+        self._check_superelevation(where)
         p = self.profile
         if p is None:
             return
@@ -129,6 +136,21 @@ class Route:
                 f"alignment (its last VPI at or after {format_station(hi)})",
                 field=f"profile.vpi[{len(p.vpis) - 1}].station", value=p.end
             )
+
+    def _check_superelevation(self, where: str) -> None:
+        layout = self.superelevation
+        if layout is None:
+            return
+        if not isinstance(layout, SuperelevationLayout):
+            raise EasementError(f"{where}: superelevation is a {type(layout).__name__}; give a "
+                                "SuperelevationLayout or None", field="superelevation")
+        lo, hi = self.horizontal.start_station, self.horizontal.end_station
+        if layout.start_station > lo + COINCIDENT or layout.end_station < hi - COINCIDENT:
+            raise EasementError(
+                f"{where}: the superelevation covers {format_station(layout.start_station)} to "
+                f"{format_station(layout.end_station)}; it must cover the whole horizontal alignment, "
+                f"{format_station(lo)} to {format_station(hi)}", field="superelevation.segments",
+                value=(layout.start_station, layout.end_station))
 
     def __repr__(self) -> str:
         profile = "no profile" if self.profile is None else f"{len(self.profile.curves)} vertical curves"
