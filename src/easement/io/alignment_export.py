@@ -70,6 +70,26 @@ def route_parts(route):
     return route.horizontal, route.profile, route.name
 
 
+def routes_of(route) -> tuple:
+    """``route`` as a tuple of routes: a :class:`~easement.alignment.route.Route` alone, or a non-empty
+    list or tuple of them (the writers of :data:`SEVERAL_ROUTES` put each in one file).
+
+    Anything else is an :class:`EasementError` whose ``field`` is ``route`` (``route[2]`` for a bad item).
+    """
+    from ..alignment.route import Route
+
+    if isinstance(route, Route):
+        return (route,)
+    if isinstance(route, (list, tuple)) and route:
+        for i, item in enumerate(route):
+            if not isinstance(item, Route):
+                raise EasementError(f"route[{i}] = {item!r} is a {type(item).__name__}, not a route; give "
+                                    "easement.alignment.route.Route objects", field=f"route[{i}]", value=item)
+        return tuple(route)
+    raise EasementError(f"route = {route!r} is a {type(route).__name__}, not a route; give an "
+                        "easement.alignment.route.Route or a non-empty list of them", field="route", value=route)
+
+
 def targets_of(path, fmt: ExportFormat, profile: bool, options: Mapping | None = None) -> tuple[Path, ...]:
     """The files one export produces: the target, and for DXF with a profile its ``<stem>_profile.dxf``."""
     target = Path(path)

@@ -608,10 +608,10 @@ class IfcBuilder:
         self.root("IfcRelDefinesByProperties", RelatedObjects=(product,), RelatingPropertyDefinition=pset)
         return pset
 
-    def finish(self, alignment) -> None:
-        """Project ⊃ {site, alignment} (``IfcRelAggregates``); the site references the alignment."""
-        self.root("IfcRelAggregates", RelatingObject=self.project, RelatedObjects=(self.site, alignment))
-        self.root("IfcRelReferencedInSpatialStructure", RelatingStructure=self.site, RelatedElements=(alignment,))
+    def finish(self, *alignments) -> None:
+        """Project ⊃ {site, alignments} (``IfcRelAggregates``); the site references the alignments."""
+        self.root("IfcRelAggregates", RelatingObject=self.project, RelatedObjects=(self.site, *alignments))
+        self.root("IfcRelReferencedInSpatialStructure", RelatingStructure=self.site, RelatedElements=alignments)
 
 
 def _model(ifcopenshell, placed, segments, project_name, alignment_name, crs_name, file_name, start_station):

@@ -164,6 +164,7 @@ from ...checks import positive
 from ...errors import EasementError
 from ...placement import PlacedCurve, Placement
 from ..alignment_export import route_parts as _route_parts
+from ..alignment_export import routes_of
 from .curve import IfcBuilder, horizontal_segments
 from .model import (CURVATURE_TOLERANCE, MAX_SEGMENT_LENGTH, PROJECT_NAME, check_tolerance, ifc_target, write_model,
                     writer_names, writer_doc)
@@ -742,17 +743,20 @@ def write_alignment_ifc(
     max_segment_length: float | None = MAX_SEGMENT_LENGTH,
     curvature_tolerance: float = CURVATURE_TOLERANCE,
 ) -> None:
-    """Write a route to an IFC 4.3 file: ``IfcAlignment`` with its horizontal and vertical layouts, exact.
+    """Write a route (or several) to an IFC 4.3 file: ``IfcAlignment`` with its horizontal and vertical layouts, exact.
 
     See the module documentation for what the file holds.
 
     Parameters
     ----------
     {path}
-    route : Route
+    route : Route or sequence of Route
         ``route.horizontal`` (a :class:`~easement.alignment.horizontal.HorizontalAlignment`),
         ``route.profile`` (a :class:`~easement.alignment.vertical.VerticalProfile` or
-        ``None``) and ``route.name``.
+        ``None``) and ``route.name``.  Several routes (a list or tuple) are
+        one ``IfcAlignment`` each, in that order, named by their
+        ``route.name``, in one project and site; ``alignment_name`` is then
+        refused (it would name them all alike).
     {writer options}
 
     Raises
@@ -761,16 +765,27 @@ def write_alignment_ifc(
         Bad arguments, ifcopenshell missing, or the file cannot be written;
         the target is then untouched.
     """
-    horizontal, profile, name = _route_parts(route)
+    routes = routes_of(route)
+    if len(routes) > 1 and alignment_name is not None:
+        raise EasementError(f"alignment_name = {alignment_name!r} names one alignment, and {len(routes)} routes are "
+                            "given: each IfcAlignment takes its route.name; leave alignment_name out",
+                            field="alignment_name", value=alignment_name)
     target = ifc_target(path)
-    project_name, alignment_name, crs_name = writer_names(project_name, alignment_name, crs_name,
-                                                          ("route.name", name))
-    plan = horizontal_layout(horizontal, max_segment_length, curvature_tolerance)
-    levels = vertical_layout(route, max_segment_length, curvature_tolerance)
-    cant_layout(horizontal)  # refuses what one cant layout cannot state, before the file is begun
-    write_model(path, target, lambda ifcopenshell: _model(ifcopenshell, horizontal, profile, plan, levels,
-                                                          project_name, alignment_name, crs_name, target.name,
-                                                          curvature_tolerance))
+    parts = []
+    for one in routes:
+        horizontal, profile, name = _route_parts(one)
+        project_name, named, crs_name = writer_names(project_name, alignment_name, crs_name, ("route.name", name))
+        plan = horizontal_layout(horizontal, max_segment_length, curvature_tolerance)
+        levels = vertical_layout(one, max_segment_length, curvature_tolerance)
+        cant_layout(horizontal)  # refuses what one cant layout cannot state, before the file is begun
+        parts.append((horizontal, profile, plan, levels, named))
+
+    def build(ifcopenshell):
+        b = IfcBuilder(ifcopenshell, target.name, project_name, crs_name)
+        b.finish(*(_alignment(b, *part, curvature_tolerance) for part in parts))
+        return b.file
+
+    write_model(path, target, build)
 
 
 def _family_curve_segment(b, piece: FamilyCurveSegment, transition: str):
@@ -787,10 +802,11 @@ def _family_curve_segment(b, piece: FamilyCurveSegment, transition: str):
                            transition)
 
 
-def _model(ifcopenshell, horizontal, profile, plan, levels, project_name, alignment_name, crs_name, file_name,
-           curvature_tolerance=CURVATURE_TOLERANCE):
-    """The IFC model (an ``ifcopenshell.file``) of the route's layouts ``plan`` and ``levels``."""
-    b = IfcBuilder(ifcopenshell, file_name, project_name, crs_name)
+def _alignment(b, horizontal, profile, plan, levels, alignment_name, curvature_tolerance=CURVATURE_TOLERANCE):
+    """Add the ``IfcAlignment`` of one route's layouts ``plan`` and ``levels`` to the builder's file; return it.
+
+    Everything but its aggregation to the project and the site (:meth:`IfcBuilder.finish`, once for all).
+    """
     f = b.file
     kinds = [e.kind for e in horizontal.elements]
     families = [e.geometry.family for e in horizontal.elements if isinstance(e.geometry, FamilyTransition)]
@@ -935,9 +951,8 @@ def _model(ifcopenshell, horizontal, profile, plan, levels, project_name, alignm
 
     # Relationships: project ⊃ {site, alignment}; alignment nests its layouts (horizontal first) and,
     # in a second nest, its referents; each layout nests its segments in order.
-    b.finish(alignment)
     b.root("IfcRelNests", RelatingObject=alignment, RelatedObjects=tuple(layouts))
     b.root("IfcRelNests", RelatingObject=alignment, RelatedObjects=(referent,))
     for layout, segments in nests:
         b.root("IfcRelNests", RelatingObject=layout, RelatedObjects=tuple(segments))
-    return f
+    return alignment

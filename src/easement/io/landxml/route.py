@@ -126,7 +126,7 @@ from ...curves import TransitionCurve
 from ...errors import EasementError, FormatError
 from ...placement import PlacedCurve, Placement
 from ...polyline import polyline_abscissae
-from ..alignment_export import route_parts
+from ..alignment_export import route_parts, routes_of
 from ..atomic import write_bytes
 from .alignments import SPIRAL_TYPES
 from .document import FEATURE_CODE, MATCH_TOLERANCE, landxml_root, ne, num, parse_file, q
@@ -301,38 +301,8 @@ def _profile(alignment: ET.Element, profile, name: str, chord_tolerance: float) 
         _feature(prof, "vertical curve", values)
 
 
-def write_alignment_landxml(path: str | os.PathLike, route, *, chord_tolerance: float = 0.001,
-                            timestamp: _dt.datetime | None = None) -> None:
-    """Write a route as a LandXML 1.2 alignment with its profile, atomically.
-
-    See the module documentation for what the file holds.
-
-    Parameters
-    ----------
-    path : path-like
-        Target file (``.xml`` by convention; replaced if it exists).
-    route : Route
-        ``route.horizontal``, ``route.profile`` (or ``None``: no ``Profile``)
-        and ``route.name`` (the ``Alignment``'s name).
-    chord_tolerance : float
-        Largest distance (m) between a transition and its ``IrregularLine``,
-        and between a polynomial vertical curve and its chord PVIs (in
-        elevation), > 0.
-    timestamp : datetime, optional
-        The file's ``date`` and ``time``; default now (local time).
-
-    Raises
-    ------
-    EasementError
-        Bad arguments or the file cannot be written (the target is then untouched).
-    """
-    horizontal, profile, name = route_parts(route)
-    chord_tolerance = positive("chord_tolerance", chord_tolerance, "m")
-    if timestamp is not None and not isinstance(timestamp, _dt.datetime):
-        raise EasementError(f"timestamp = {timestamp!r} must be a datetime or None")
-    when = timestamp if timestamp is not None else _dt.datetime.now()
-    root = landxml_root(when)
-    alignments = ET.SubElement(root, "Alignments", {"name": name})
+def _alignment(alignments: ET.Element, horizontal, profile, name: str, chord_tolerance: float) -> None:
+    """One route's ``Alignment`` (``CoordGeom``, ``Profile``, its easement Feature) in ``alignments``."""
     kinds = [e.kind for e in horizontal.elements]
     families = sum(isinstance(e.geometry, FamilyTransition) for e in horizontal.elements)
     spirals = f", {families} family transitions (Spiral)" if families else ""
@@ -349,6 +319,45 @@ def write_alignment_landxml(path: str | os.PathLike, route, *, chord_tolerance: 
     _feature(alignment, "alignment", {"format_version": str(FEATURE_VERSION),
                                       "start_station": num(horizontal.start_station),
                                       "elements": str(len(horizontal.elements))})
+
+
+def write_alignment_landxml(path: str | os.PathLike, route, *, chord_tolerance: float = 0.001,
+                            timestamp: _dt.datetime | None = None) -> None:
+    """Write a route (or several) as LandXML 1.2 alignments with their profiles, atomically.
+
+    See the module documentation for what the file holds.
+
+    Parameters
+    ----------
+    path : path-like
+        Target file (``.xml`` by convention; replaced if it exists).
+    route : Route or sequence of Route
+        ``route.horizontal``, ``route.profile`` (or ``None``: no ``Profile``)
+        and ``route.name`` (the ``Alignment``'s name).  Several routes (a list
+        or tuple) are one ``Alignment`` each, in that order, in one
+        ``Alignments`` (named after them, joined by ", ");
+        :func:`read_alignment_landxml` then reads one by its name.
+    chord_tolerance : float
+        Largest distance (m) between a transition and its ``IrregularLine``,
+        and between a polynomial vertical curve and its chord PVIs (in
+        elevation), > 0.
+    timestamp : datetime, optional
+        The file's ``date`` and ``time``; default now (local time).
+
+    Raises
+    ------
+    EasementError
+        Bad arguments or the file cannot be written (the target is then untouched).
+    """
+    parts = [route_parts(one) for one in routes_of(route)]
+    chord_tolerance = positive("chord_tolerance", chord_tolerance, "m")
+    if timestamp is not None and not isinstance(timestamp, _dt.datetime):
+        raise EasementError(f"timestamp = {timestamp!r} must be a datetime or None")
+    when = timestamp if timestamp is not None else _dt.datetime.now()
+    root = landxml_root(when)
+    alignments = ET.SubElement(root, "Alignments", {"name": ", ".join(name for _, _, name in parts)})
+    for horizontal, profile, name in parts:
+        _alignment(alignments, horizontal, profile, name, chord_tolerance)
     tree = ET.ElementTree(root)
     ET.indent(tree, space="  ")
     text = ET.tostring(root, encoding="unicode")
