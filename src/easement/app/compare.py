@@ -55,7 +55,7 @@ from ..validate import finite, nonnegative, positive
 
 __all__ = ["CompareSpec", "parse_compare_spec", "load_compare_spec", "comparison_summary", "format_comparison",
            "comparison_table", "TOP_KEYS", "is_alignment_input", "alignment_summary", "format_alignment_comparison",
-           "replaced_mapping", "write_spec", "run_alignment"]
+           "replaced_mapping", "write_spec", "run_alignment", "comparison_samples", "check_twin_choice"]
 
 #: The keys of a compare spec.
 TOP_KEYS = ("family", "length", "start_radius", "end_radius", "speed_kmh", "case", "form", "easting", "northing",
@@ -247,6 +247,33 @@ def comparison_summary(comparison: Comparison, tolerance: float | None = None) -
     out["end_distance"] = comparison.end_distance
     out["end_bearing_difference"] = comparison.end_bearing_difference
     return out
+
+
+def comparison_samples(comparison: Comparison, count: int = 401, start_station: float = 0.0) -> dict:
+    """``count`` equally spaced stations along ``comparison``'s spiral, for a chart of the two side by side.
+
+    Returns lists: ``station`` (m, ``start_station`` plus the arc length s from the
+    spiral's start), ``offset`` (m, the twin's offset from the spiral to the nearest
+    point, positive to the left: :func:`easement.twin.signed_offsets`),
+    ``curvature`` and ``twin_curvature`` (1/m, + left), ``z`` and ``twin_z``
+    (m/s³ at the comparison's speed). The figure of ``easement compare --plot``
+    (:func:`easement.compare_figure.comparison_figure`) draws the same.
+
+    >>> spec = parse_compare_spec({"family": "clothoid", "length": 100, "end_radius": 300})
+    >>> s = comparison_samples(spec.compare(), 3)
+    >>> s["station"], [round(k, 6) for k in s["curvature"]], round(s["offset"][-1], 4)
+    ([0.0, 50.0, 100.0], [0.0, 0.001667, 0.003333], -0.01)
+    """
+    import numpy as np
+
+    from ..twin import signed_offsets
+
+    spiral, twin, v = comparison.spiral, comparison.twin, comparison.speed
+    s = np.linspace(0.0, spiral.length, int(count))
+    rows = {"station": start_station + s, "offset": signed_offsets(spiral, twin, s),
+            "curvature": spiral.curvature(s), "twin_curvature": twin.curvature(s),
+            "z": spiral.z(s, v), "twin_z": twin.z(s, v)}
+    return {key: np.asarray(value, dtype=float).reshape(-1).tolist() for key, value in rows.items()}
 
 
 def _m(value, digits: int = 3) -> str:
@@ -450,14 +477,25 @@ def write_spec(path, mapping: Mapping) -> None:
         Path(tmp).write_text(text, encoding="utf-8")
 
 
+def check_twin_choice(case, form) -> None:
+    """Refuse a twins' ``case`` other than ``"a"``/``"d"`` or ``form`` other than ``"bezier"``/``"bspline"``
+    (:class:`~easement.errors.SpecError` naming ``case`` or ``form``)."""
+    _choice({"case": case}, "case", tuple(TWIN_CASES), "a", "a twin's case (a: G2, d: G3)")
+    _choice({"form": form}, "form", FORMS, "bezier", "a form")
+
+
 #: The suffixes ``--replace`` writes as an element-wise spec (the other ones go to the alignment exporters).
 SPEC_SUFFIXES = (".toml", ".json")
 
 
-def run_alignment(path, case: str = "a", form: str = "bezier", replace=(), name: str | None = None) -> dict:
+def run_alignment(path, case: str = "a", form: str = "bezier", replace=(), name: str | None = None,
+                  plot=()) -> dict:
     """Compare every family transition of the alignment at ``path`` with its twin; with ``replace``, write the
     alignment with those transitions replaced by their twins to each path (``.toml``/``.json``: the element-wise
     spec, the rest unchanged; ``.dxf``, ``.ifc``, ``.xml``, ``.csv``: the exporters'), all targets checked first.
+    With ``plot``, also write the figure of every transition beside its twin, one row each
+    (:func:`easement.compare_figure.alignment_comparison_figure`), to each path (``.svg``, ``.png``, ``.pdf``;
+    the caller checks these targets before).
 
     The design speed is the spec's (its ``speed_kmh``), else 100 km/h (another tool's file has none).
     Returns :func:`alignment_summary`, with ``replaced`` and ``kept`` (element indices) and ``written``
@@ -472,8 +510,7 @@ def run_alignment(path, case: str = "a", form: str = "bezier", replace=(), name:
     from ..twin import compare_alignment, twin_segments
     from .alignment_spec import FILE_READERS, load_alignment_spec
 
-    _choice({"case": case}, "case", tuple(TWIN_CASES), "a", "a twin's case (a: G2, d: G3)")
-    _choice({"form": form}, "form", FORMS, "bezier", "a form")
+    check_twin_choice(case, form)
     replace = [Path(p) for p in replace]
     specs = [p for p in replace if p.suffix.lower() in SPEC_SUFFIXES]
     exports = [p for p in replace if p.suffix.lower() not in SPEC_SUFFIXES]
@@ -488,8 +525,15 @@ def run_alignment(path, case: str = "a", form: str = "bezier", replace=(), name:
     route = spec.route()
     speed = spec.criteria.speed if getattr(spec, "criteria", None) is not None else kmh_to_ms(
         DEFAULT_COMPARE_SPEED_KMH)
-    summary = alignment_summary(route.name, compare_alignment(route.horizontal, speed, case, form), speed, case,
-                                form)
+    comparisons = compare_alignment(route.horizontal, speed, case, form)
+    summary = alignment_summary(route.name, comparisons, speed, case, form)
+    if plot:
+        from .. import plot as plotting
+        from ..compare_figure import alignment_comparison_figure
+
+        figure = alignment_comparison_figure(comparisons, route.name)
+        for target in plot:
+            plotting.save(figure, target)
     if not replace:
         return summary
     segments = route.horizontal.segments
