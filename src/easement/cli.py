@@ -253,7 +253,8 @@ def _add_compare(commands) -> None:
     compare.add_argument("spec", metavar="SPEC", help="compare spec or alignment file")
     compare.add_argument("--json", action="store_true", help="print the comparison as JSON")
     compare.add_argument("--plot", metavar="FILE", action="append", default=[],
-                         help="also write the figure (plan offset, curvature, z) to FILE (.svg, .png or .pdf)")
+                         help="also write the figure (plan offset, curvature, z; an alignment's: a row per "
+                         "transition) to FILE (.svg, .png or .pdf)")
     compare.add_argument("--case", choices=("a", "d"), help="alignment: the twins' case, a (G2, default) or d (G3)")
     compare.add_argument("--form", choices=("bezier", "bspline"), help="alignment: the twins' form (default bezier)")
     compare.add_argument("--name", metavar="NAME", help="alignment: which alignment of a LandXML or IFC file")
@@ -267,11 +268,9 @@ def _compare(args) -> int:
     from .app import compare
 
     if compare.is_alignment_input(args.spec):
-        if args.plot:
-            raise EasementError("--plot draws one transition beside its twin; give a compare spec (family, "
-                                "length, radii), not an alignment")
+        _check_plots(args.plot, args.spec)  # one figure, a row per transition (easement.compare_figure)
         summary = compare.run_alignment(args.spec, args.case or "a", args.form or "bezier", args.replace,
-                                        args.name)
+                                        args.name, args.plot)
         text = json.dumps(summary, indent=2, allow_nan=False) if args.json else \
             compare.format_alignment_comparison(summary)
         sys.stdout.write(text + "\n")
