@@ -30,12 +30,19 @@ the staging of :func:`easement.io.export.write_staged`: every file is written
 into a hidden folder beside its target, and only when all have succeeded
 are they renamed into place.  The profile drawing of a ``.dxf`` export is one
 of those files: it is checked, staged and renamed with its plan.
+
+Several routes (the alignments of another tool's file, ``easement alignment
+FILE.ifc`` without ``--name``) go into one IFC or LandXML file
+(:data:`SEVERAL_ROUTES`: their files hold several alignments) and into one
+file per route for the other formats, named by :func:`alignment_path`
+(``road.csv`` → ``road-<name>.csv``); :func:`alignment_targets` lists them.
 """
 
 from __future__ import annotations
 
 import inspect
 import os
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import MappingProxyType
@@ -44,14 +51,17 @@ from ..errors import EasementError
 from .export import check_options, check_target, claim_target, write_staged
 from .formats import ExportFormat, format_of, formats, suffixes
 
-__all__ = ["ALIGNMENT_FORMATS", "ALIGNMENT_FORMAT_NAMES", "check_alignment_exports", "export_alignment",
-           "route_parts", "targets_of"]
+__all__ = ["ALIGNMENT_FORMATS", "ALIGNMENT_FORMAT_NAMES", "SEVERAL_ROUTES", "alignment_path", "alignment_targets",
+           "check_alignment_exports", "export_alignment", "route_parts", "routes_of", "targets_of"]
 
 #: File suffix (lower case, with the dot) → its route :class:`~easement.io.formats.ExportFormat`, the
 #: exchange formats (read-only; :data:`easement.io.formats.FORMATS` is the registry, with the reports).
 ALIGNMENT_FORMATS = MappingProxyType(suffixes("route", reports=False))
 #: Exchange format names, the keys of ``options``.
 ALIGNMENT_FORMAT_NAMES = tuple(f.name for f in formats("route", reports=False))
+#: The formats whose one file holds several alignments (their writers take a list of routes); every
+#: other format gets one file per alignment (:func:`alignment_targets`).
+SEVERAL_ROUTES = ("ifc", "landxml")
 
 
 def route_parts(route):
@@ -154,8 +164,58 @@ def check_alignment_exports(paths: Sequence, options: Mapping | None = None, *, 
     return found
 
 
+def alignment_path(path, name: str, taken: set | None = None) -> Path:
+    """The file of one alignment of several: ``road.csv`` and ``Main road`` → ``road-Main_road.csv``.
+
+    The name's characters other than ASCII letters, digits, ``.``, ``_`` and
+    ``-`` become ``_`` (runs of them one ``_``), leading and trailing ``.`` and
+    ``_`` are dropped (an empty result is ``alignment``).  ``taken`` (the
+    lower-case names already given, updated) makes the names distinct:
+    ``-2``, ``-3``, … after the name.
+
+    >>> alignment_path("out/road.csv", "Main road / B-12").as_posix()
+    'out/road-Main_road_B-12.csv'
+    >>> taken = set(); [alignment_path("r.dxf", n, taken).name for n in ("A 1", "A:1", "")]
+    ['r-A_1.dxf', 'r-A_1-2.dxf', 'r-alignment.dxf']
+    """
+    target = Path(path)
+    stem = re.sub(r"[^A-Za-z0-9._-]+", "_", str(name)).strip("._") or "alignment"
+    candidate, n = stem, 1
+    while taken is not None and f"{target.stem}-{candidate}{target.suffix}".lower() in taken:
+        n += 1
+        candidate = f"{stem}-{n}"
+    file = target.with_name(f"{target.stem}-{candidate}{target.suffix}")
+    if taken is not None:
+        taken.add(file.name.lower())
+    return file
+
+
+def alignment_targets(paths: Sequence, names: Sequence[str], *, reports: bool = False) -> list[tuple]:
+    """What exporting several alignments to ``paths`` writes: ``(target, alignments)`` pairs, in order.
+
+    One alignment (``len(names) == 1``): every path as it is, ``alignments``
+    ``(0,)``.  Several: a format of :data:`SEVERAL_ROUTES` (IFC, LandXML,
+    whose files hold several alignments) is one file with all of them
+    (``alignments`` ``(0, 1, …)``); any other (DXF, CSV, the reports) is one
+    file per alignment, :func:`alignment_path` of its name (``road.csv`` →
+    ``road-<name>.csv``), ``alignments`` ``(i,)``.  A bad suffix is an
+    :class:`EasementError` naming the path (:func:`~easement.io.formats.format_of`).
+    """
+    if len(names) <= 1:
+        return [(Path(p), (0,)) for p in paths]
+    found = []
+    for path in paths:
+        fmt = format_of(Path(path), "route", reports=reports)
+        if fmt.name in SEVERAL_ROUTES:
+            found.append((Path(path), tuple(range(len(names)))))
+        else:
+            taken: set = set()
+            found.extend((alignment_path(path, name, taken), (i,)) for i, name in enumerate(names))
+    return found
+
+
 def export_alignment(paths: Sequence, route, *, options: Mapping | None = None, checks=None) -> list[Path]:
-    """Write a route to every path in the format of its suffix, all-or-nothing; return the files written.
+    """Write a route (or several) to every path in the format of its suffix, all-or-nothing; return the files written.
 
     All targets and options are checked first (:func:`check_alignment_exports`),
     then every file is written into a staging folder beside its target and
@@ -166,11 +226,15 @@ def export_alignment(paths: Sequence, route, *, options: Mapping | None = None, 
     Parameters
     ----------
     paths : sequence of path-like
-    route : Route
+    route : Route or sequence of Route
+        Several routes (a list or tuple, ``easement alignment FILE`` of a file
+        with several alignments): an IFC or LandXML path gets them all in one
+        file, any other path one file per route (:func:`alignment_targets`).
     options : mapping, optional
         Format name → keyword arguments of its writer.
-    checks : DesignCheckReport, optional
-        The route's design checks (:func:`~easement.alignment.checks.check_alignment`):
+    checks : DesignCheckReport or sequence of them, optional
+        The route's design checks (:func:`~easement.alignment.checks.check_alignment`),
+        one per route for several:
         with them, the reports are valid targets too — ``.json`` (the
         ``easement alignment --json`` summary) and the ``.svg``, ``.png``,
         ``.pdf`` figure — and are written from them.
@@ -179,22 +243,30 @@ def export_alignment(paths: Sequence, route, *, options: Mapping | None = None, 
     -------
     list of Path
         Every file written, in the order of ``paths`` (a ``.dxf`` target
-        followed by its profile drawing).
+        followed by its profile drawing; one alignment's files after another's).
     """
-    _, profile, _ = route_parts(route)
+    routes = routes_of(route)
+    parts = [route_parts(one) for one in routes]
     reports = checks is not None
+    if len(routes) == 1:
+        checks = (checks,)
+    elif reports and (not isinstance(checks, (list, tuple)) or len(checks) != len(routes)):
+        raise EasementError(f"checks must be a list of {len(routes)} design check reports, one per route",
+                            field="checks")
     options = check_options(options, _names(reports), "alignment format")
-    targets = [Path(p) for p in paths]
-    found = check_alignment_exports(targets, options, profile=profile is not None, reports=reports)
+    plan = alignment_targets(paths, [name for _, _, name in parts], reports=reports)
+    profiles = [any(parts[i][1] is not None for i in which) for _, which in plan]
+    found = check_alignment_exports([t for t, _ in plan], options, profile=any(profiles), reports=reports)
     jobs = []
-    for target, fmt in zip(targets, found):
+    for (target, which), fmt, profile in zip(plan, found, profiles):
         given = fmt.given(options)
         writer = fmt.writer()
         if "checks" in inspect.signature(writer).parameters:
-            given["checks"] = checks
+            given["checks"] = checks[which[0]]
+        thing = routes[which[0]] if len(which) == 1 else tuple(routes[i] for i in which)
 
-        def job(staged, writer=writer, given=given):
-            writer(staged[0], route, **given)
+        def job(staged, writer=writer, given=given, thing=thing):
+            writer(staged[0], thing, **given)
 
-        jobs.append((targets_of(target, fmt, profile is not None, given), job, fmt.label))
+        jobs.append((targets_of(target, fmt, profile, given), job, fmt.label))
     return write_staged(jobs)
