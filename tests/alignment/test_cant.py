@@ -91,3 +91,17 @@ def test_stations_outside_the_layout_are_a_domain_error():
         _layout().cant([0.0, 500.1])
     assert caught.value.field == "stations[1]"
     assert "curvature" in CANT_SHAPES and "constant" in CANT_SHAPES
+
+
+def test_a_route_carries_a_cant_layout_that_covers_it():
+    from easement.alignment import PI, ArcSpec, HorizontalAlignment, Route
+
+    h = HorizontalAlignment.from_pis((0.0, 0.0), [PI(500.0, 0.0, ArcSpec(300.0))], (800.0, 400.0))
+    whole = CantLayout((CantSegment(0.0, h.end_station, 0.0, 0.0),))
+    assert Route(h, cant=whole).cant is whole and Route(h).cant is None
+    with pytest.raises(EasementError) as caught:
+        Route(h, cant=CantLayout((CantSegment(0.0, 900.0, 0.0, 0.0),)))
+    assert caught.value.field == "cant.segments"
+    with pytest.raises(EasementError) as caught:
+        Route(h, cant="0.1")
+    assert caught.value.field == "cant"

@@ -38,6 +38,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import EasementError
+from .cant import CantLayout
 from .horizontal import HorizontalAlignment
 from .stationing import COINCIDENT, format_station
 from .superelevation import SuperelevationLayout
@@ -83,6 +84,10 @@ class Route:
         A road's cross slopes along the stations
         (:mod:`~easement.alignment.superelevation`), keyword only; the design
         checks then use its e in place of e_max.  It must cover the stations.
+    cant : CantLayout or None
+        A track's cant along the stations (:mod:`~easement.alignment.cant`,
+        docs/cant.md), keyword only; the cant checks and the rail-head lines
+        use it.  It must cover the stations.
 
     Raises
     ------
@@ -96,6 +101,7 @@ class Route:
     profile: VerticalProfile | None = None
     name: str = "route"
     superelevation: SuperelevationLayout | None = None
+    cant: CantLayout | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip():
@@ -106,7 +112,8 @@ class Route:
                 f"{where}: horizontal is a {type(self.horizontal).__name__}; give a HorizontalAlignment "
                 "(HorizontalAlignment.from_pis)"
             )
-        self._check_superelevation(where)
+        self._check_cover("superelevation", SuperelevationLayout, where)
+        self._check_cover("cant", CantLayout, where)
         p = self.profile
         if p is None:
             return
@@ -137,19 +144,20 @@ class Route:
                 field=f"profile.vpi[{len(p.vpis) - 1}].station", value=p.end
             )
 
-    def _check_superelevation(self, where: str) -> None:
-        layout = self.superelevation
+    def _check_cover(self, name: str, kind: type, where: str) -> None:
+        """A cross-section layer (superelevation, cant) is of its type and covers the stations."""
+        layout = getattr(self, name)
         if layout is None:
             return
-        if not isinstance(layout, SuperelevationLayout):
-            raise EasementError(f"{where}: superelevation is a {type(layout).__name__}; give a "
-                                "SuperelevationLayout or None", field="superelevation")
+        if not isinstance(layout, kind):
+            raise EasementError(f"{where}: {name} is a {type(layout).__name__}; give a "
+                                f"{kind.__name__} or None", field=name)
         lo, hi = self.horizontal.start_station, self.horizontal.end_station
         if layout.start_station > lo + COINCIDENT or layout.end_station < hi - COINCIDENT:
             raise EasementError(
-                f"{where}: the superelevation covers {format_station(layout.start_station)} to "
+                f"{where}: the {name} covers {format_station(layout.start_station)} to "
                 f"{format_station(layout.end_station)}; it must cover the whole horizontal alignment, "
-                f"{format_station(lo)} to {format_station(hi)}", field="superelevation.segments",
+                f"{format_station(lo)} to {format_station(hi)}", field=f"{name}.segments",
                 value=(layout.start_station, layout.end_station))
 
     def __repr__(self) -> str:
