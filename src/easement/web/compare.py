@@ -22,6 +22,10 @@ errors are the API's one shape, ``field`` the spec path (``length``,
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any, Literal
+
+from fastapi.responses import JSONResponse
+from pydantic import BaseModel, ConfigDict, Field
 
 from ..app.compare import (
     DEFAULT_COMPARE_SPEED_KMH,
@@ -39,7 +43,7 @@ from .limits import within
 from .views import strict_json
 
 __all__ = ["compare_view", "alignment_compare_view", "compare_job", "add_compare_routes", "REQUEST_FIELDS",
-           "DEFAULT_SAMPLES"]
+           "DEFAULT_SAMPLES", "CompareRequest", "AlignmentCompareRequest"]
 
 #: The request fields beside ``spec``: an error naming one of them is located at the body's top level.
 REQUEST_FIELDS = ("samples", "case", "form", "replace")
@@ -130,6 +134,28 @@ def compare_job(limits: Limits, spec, samples=DEFAULT_SAMPLES, alignment=False, 
         return problem(422, " ".join(str(error).split()), loc, field)
 
 
+class CompareRequest(BaseModel):
+    """One transition of a family beside its polynomial twin."""
+
+    model_config = ConfigDict(extra="forbid")
+    spec: dict[str, Any] = Field(description="A compare spec: the keys of an `easement compare` spec file "
+                                             "(family, length, start_radius, end_radius, speed_kmh, case, form, "
+                                             "easting, northing, bearing, tolerance, cant, rail_head_distance, "
+                                             "centre_of_gravity_height)",
+                                 examples=[{"family": "clothoid", "length": 100.0, "end_radius": 300.0}])
+    samples: int = Field(DEFAULT_SAMPLES, description="stations sampled along the transition for the chart")
+
+class AlignmentCompareRequest(BaseModel):
+    """Every family transition of a route beside its polynomial twin."""
+
+    model_config = ConfigDict(extra="forbid")
+    spec: dict[str, Any] = Field(description="An alignment spec, as POST /api/alignment takes it")
+    case: Literal["a", "d"] = Field("a", description="the twins' case: a (G2) or d (G3)")
+    form: Literal["bezier", "bspline"] = Field("bezier", description="the twins' form")
+    samples: int = Field(DEFAULT_SAMPLES, description="stations sampled along each transition for the chart")
+    replace: bool = Field(False, description="also the spec with the transitions replaced by their twins")
+
+
 def add_compare_routes(app, pool, respond, errors) -> None:
     """Register ``POST /api/compare`` and ``POST /api/compare/alignment`` on the FastAPI ``app``.
 
@@ -137,31 +163,6 @@ def add_compare_routes(app, pool, respond, errors) -> None:
     function that turns a worker's answer into a response, ``errors`` the
     documented error answers (:mod:`easement.web.app`).
     """
-    from typing import Any, Literal
-
-    from fastapi.responses import JSONResponse
-    from pydantic import BaseModel, ConfigDict, Field
-
-    class CompareRequest(BaseModel):
-        """One transition of a family beside its polynomial twin."""
-
-        model_config = ConfigDict(extra="forbid")
-        spec: dict[str, Any] = Field(description="A compare spec: the keys of an `easement compare` spec file "
-                                                 "(family, length, start_radius, end_radius, speed_kmh, case, form, "
-                                                 "easting, northing, bearing, tolerance, cant, rail_head_distance, "
-                                                 "centre_of_gravity_height)",
-                                     examples=[{"family": "clothoid", "length": 100.0, "end_radius": 300.0}])
-        samples: int = Field(DEFAULT_SAMPLES, description="stations sampled along the transition for the chart")
-
-    class AlignmentCompareRequest(BaseModel):
-        """Every family transition of a route beside its polynomial twin."""
-
-        model_config = ConfigDict(extra="forbid")
-        spec: dict[str, Any] = Field(description="An alignment spec, as POST /api/alignment takes it")
-        case: Literal["a", "d"] = Field("a", description="the twins' case: a (G2) or d (G3)")
-        form: Literal["bezier", "bspline"] = Field("bezier", description="the twins' form")
-        samples: int = Field(DEFAULT_SAMPLES, description="stations sampled along each transition for the chart")
-        replace: bool = Field(False, description="also the spec with the transitions replaced by their twins")
 
     @app.post("/api/compare", summary="One transition of a family beside its polynomial twin",
               response_class=JSONResponse, responses=errors)
