@@ -18,6 +18,8 @@ takes the command line's spec formats (:mod:`easement.app.design_spec`,
 ``POST /api/analysis``    evaluate it at abscissae or stations
 ``POST /api/alignment``   lay out, check and sample a route
 ``POST /api/alignment/file``  another tool's alignment file (IFC 4.3, LandXML) → an element-wise spec
+``POST /api/compare``     a transition of a family beside its polynomial twin (:mod:`easement.web.compare`)
+``POST /api/compare/alignment``  every family transition of a route beside its twin; the route with them replaced
 ``POST /api/export/design``      a file of one transition (DXF, STEP, IGES, IFC, …)
 ``POST /api/export/alignment``   a file of a route (DXF, IFC, LandXML, CSV, …)
 ``POST /api/spec/parse``  a spec file's text (TOML or JSON) → the spec object
@@ -64,6 +66,7 @@ from ..conditions import ANGLE_BOUND
 from ..errors import EasementError
 from ..limits import LIMITS, Limits, shown
 from . import service
+from .compare import add_compare_routes
 from .workers import Answer, WorkerPool, default_workers, error_answer, problem
 
 __all__ = ["create_app"]
@@ -509,6 +512,8 @@ def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAP
     @app.post("/api/spec/text", summary="A spec object as a spec file", response_class=Response, responses=_ERRORS)
     async def post_spec_text(request: SpecTextRequest):
         return _response(await pool.run("spec_text", spec=request.spec, syntax=request.syntax, name=request.name))
+
+    add_compare_routes(app, pool, _response, _ERRORS)  # POST /api/compare, /api/compare/alignment
 
     app.add_middleware(RequestGuard, limits=limits)
     return app
