@@ -193,6 +193,13 @@ def _alignment_file(limits: Limits, file_name, data, name) -> Answer:
         return problem(422, message, ["body", error.field or "data"], error.field or "data")
 
 
+def _compare(limits: Limits, **request) -> Answer:
+    """The polynomial twins of a transition or a route (:func:`easement.web.compare.compare_job`)."""
+    from .compare import compare_job
+
+    return compare_job(limits, **request)
+
+
 def _sleep(limits: Limits, seconds) -> Answer:
     """A job that only waits ``seconds`` (s) in a C call that ignores signals: the tests' stand-in for a stuck one."""
     import time
@@ -205,7 +212,7 @@ def _sleep(limits: Limits, seconds) -> Answer:
 JOBS = {
     "design": _design, "analysis": _analysis, "alignment": _alignment, "export_design": _export_design,
     "export_route": _export_route, "spec_parse": _spec_parse, "spec_text": _spec_text, "sleep": _sleep,
-    "alignment_file": _alignment_file,
+    "alignment_file": _alignment_file, "compare": _compare,
 }
 
 
