@@ -443,7 +443,7 @@ def _geometry(d, orders, quantities, v3, dests):
             if q == "curvature_rate":
                 dest[...] = rate
             else:
-                np.multiply(rate, v3, out=dest)  # geometry.z: v³ dκ/dl
+                dest[...] = geometry.z_from_rate(rate, v3)
 
 
 def _evaluate_group(batch: CurveBatch, pts, is_t, quantities, v3, outs, rows, chunk):

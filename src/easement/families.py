@@ -392,7 +392,7 @@ class Spiral:
     def z(self, s, speed) -> np.ndarray:
         """Lateral change of acceleration :math:`z = v^3\\, d\\kappa/ds` (m/s³) at ``s`` for ``speed`` v (m/s)."""
         v = validate.speed(speed)
-        return v * v * v * self.curvature_rate(s)
+        return geometry.z_from_rate(self.curvature_rate(s), v * v * v)
 
     # ------------------------------------------------------------- construction
     @property

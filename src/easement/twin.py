@@ -77,6 +77,7 @@ from .construct import FORMS, design
 from .curves import TransitionCurve
 from .errors import DomainError, EasementError
 from .families import GraphLaw, Spiral
+from .kernels import geometry
 from .kernels import spiral as spiral_kernels
 from .kernels.quadrature import gauss_legendre
 
@@ -173,7 +174,7 @@ class Twin:
     def z(self, s, speed) -> np.ndarray:
         """Lateral change of acceleration :math:`z = v^3\\,d\\kappa/ds` (m/s³) at ``s`` for ``speed`` (m/s)."""
         v = validate.speed(speed)
-        return v * v * v * self.curvature_rate(s)
+        return geometry.z_from_rate(self.curvature_rate(s), v * v * v)
 
     @property
     def end(self) -> np.ndarray:

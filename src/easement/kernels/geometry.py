@@ -50,6 +50,7 @@ __all__ = [
     "rate_numerator",
     "curvature_rate_from",
     "curvature_rate",
+    "z_from_rate",
     "z",
     "radius",
     "radius_formula",
@@ -61,7 +62,7 @@ __all__ = [
 
 #: The formulas, callees before callers: what :mod:`easement.kernels.compiled` compiles (numba) for its loop.
 FORMULAS = ("slope_factor", "curvature_from", "curvature", "rate_numerator_from", "rate_numerator",
-            "curvature_rate_from", "curvature_rate", "z", "radius_formula", "dz_numerator", "parametric_curvature",
+            "curvature_rate_from", "curvature_rate", "z_from_rate", "z", "radius_formula", "dz_numerator", "parametric_curvature",
             "parametric_rate")
 
 
@@ -101,9 +102,22 @@ def curvature_rate(d1, d2, d3):
     return curvature_rate_from(rate_numerator_from(d1, d2, d3, w), w)
 
 
+def z_from_rate(rate, v3):
+    """Lateral change of acceleration :math:`z = v^3\\, d\\kappa/dl` (m/s³) from the curvature rate
+    ``rate`` = dκ/dl (1/m², of any curve: a graph, a family's spiral) and ``v3`` = v³ (m³/s³), Eq. 16.
+
+    The one spelling of the formula: :func:`z`, the batch engine and the families' and the twin's
+    ``z(s, speed)`` call it.
+
+    >>> float(z_from_rate(1e-5, 27.0))
+    0.00027
+    """
+    return v3 * rate
+
+
 def z(d1, d2, d3, v3):
     """Lateral change of acceleration :math:`z = v^3\\, d\\kappa/dl` (m/s³), ``v3`` = v³ in m³/s³ (Eq. 16)."""
-    return v3 * curvature_rate(d1, d2, d3)
+    return z_from_rate(curvature_rate(d1, d2, d3), v3)
 
 
 def radius_formula(kappa):
