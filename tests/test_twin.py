@@ -402,7 +402,7 @@ def test_cli_compare_an_alignment_and_replace(tmp_path, capsys):
 
 @pytest.mark.parametrize("args,word", [
     (["--replace", "{tmp}/x.toml"], "replace"),  # a PI layout has no elements to replace
-    (["--plot", "{tmp}/x.png"], "--plot"),
+    (["--plot", "{tmp}/x.gif"], "gif"),  # an alignment's figure is drawn (tests/app/test_compare_plot.py); not as GIF
 ])
 def test_cli_compare_alignment_errors(tmp_path, capsys, args, word):
     spec = ROOT / "examples" / "tutorial.toml"
