@@ -46,7 +46,11 @@ the figure (:func:`easement.alignment_figure.alignment_figure`); ``--export PATH
 (repeatable) writes the route through
 :func:`easement.io.alignment_export.export_alignment` (``--interval`` is also
 the CSV setting-out interval; ``--dxf-max-degree``, ``--dxf-spline-tolerance``
-and ``--dxf-polyline-tolerance`` go to the DXF writer), every target checked before the layout starts.  Violations of the design checks are reported, not
+and ``--dxf-polyline-tolerance`` go to the DXF writer), every target checked before the layout starts.  A LandXML or IFC file of
+several alignments is read whole without ``--name`` (one summary each; ``--json``
+a list of them in file order; ``--export``/``--plot`` ``road.csv`` gives
+``road-<name>.csv`` per alignment, ``.ifc`` and ``.xml`` one file with all of
+them).  Violations of the design checks are reported, not
 errors: the status is 0, or 1 with ``--strict``.  ``serve`` runs the web designer
 (:func:`easement.web.app.create_app`) with uvicorn at http://HOST:PORT/ until
 interrupted; it needs ``easement[web]``, and a port in use is an error.
@@ -206,7 +210,9 @@ def _parser() -> argparse.ArgumentParser:
     )
     alignment.add_argument("spec", metavar="SPEC", help="alignment spec file, .toml or .json, or another tool's "
                            "alignment file: .xml (LandXML 1.2)")
-    alignment.add_argument("--name", metavar="NAME", help=".xml, .ifc: the alignment to read when the file holds several")
+    alignment.add_argument("--name", metavar="NAME", help=".xml, .ifc: the one alignment to read of a file that holds "
+                           "several (default: all of them, a summary each; --json a list; --export road.csv writes "
+                           "road-<name>.csv per alignment, .ifc and .xml one file with all)")
     alignment.add_argument("--json", action="store_true", help="print the summary as JSON")
     alignment.add_argument("--plot", metavar="FILE", action="append", default=[],
                            help="also write the figure to FILE (.svg, .png or .pdf); repeat for several files")
@@ -448,7 +454,7 @@ def _paper(args) -> int:
 def _alignment(args) -> int:
     from .alignment.checks import check_alignment
     from .app.alignment_report import format_route_summary, route_summary
-    from .app.alignment_spec import load_alignment_spec
+    from .app.alignment_spec import load_alignment_specs
 
     plot = _check_plots(args.plot, args.spec)
     check_exports = export = options = None
@@ -465,31 +471,45 @@ def _alignment(args) -> int:
             flag = "--dxf-" + next(iter(dxf)).replace("_", "-")
             raise EasementError(f"{flag} applies to .dxf exports only, and no such --export PATH is given")
         options = {**(options or {}), "dxf": dxf}
-    spec = load_alignment_spec(args.spec, args.name)  # reads and validates; writes nothing
-    for note in spec.notes:  # what a reader of another tool's file approximated: never silent
-        print(f"easement: warning: {note}", file=sys.stderr)
+    # Every alignment of another tool's file without --name (one of a spec file); reads and validates, writes nothing
+    specs = load_alignment_specs(args.spec, args.name)
+    for spec in specs:
+        for note in spec.notes:  # what a reader of another tool's file approximated: never silent
+            print(f"easement: warning: {note}", file=sys.stderr)
     if check_exports is not None:
-        # Before the layout, so that bad input leaves no file; the spec's profile decides whether a
-        # .dxf export also writes its profile drawing.
-        check_exports(args.export, options, protect=[args.spec], profile=spec.profile is not None)
-    route = spec.route()
-    if spec.criteria is None and (plot is not None or args.strict):  # an alignment by elements without design keys
+        # Before the layout, so that bad input leaves no file; the specs' profiles decide whether a
+        # .dxf export also writes its profile drawing.  Several alignments: road.csv -> road-<name>.csv.
+        targets = args.export
+        if len(specs) > 1:
+            from .io.alignment_export import alignment_targets
+
+            targets = [t for t, _ in alignment_targets(args.export, [s.name for s in specs])]
+        check_exports(targets, options, protect=[args.spec], profile=any(s.profile is not None for s in specs))
+    routes = [spec.route() for spec in specs]
+    if any(s.criteria is None for s in specs) and (plot is not None or args.strict):  # by elements, no design keys
         raise EasementError(f"{'--plot draws' if plot is not None else '--strict needs'} the design checks, and "
                             f"{args.spec} gives no design speed: add speed_kmh, e_max and f_max to the spec")
-    checks = None if spec.criteria is None else check_alignment(route, spec.criteria)
-    summary = route_summary(route, checks, interval=args.interval)
-    text = json.dumps(summary, indent=2, allow_nan=False) if args.json else format_route_summary(summary)
+    checks = [None if s.criteria is None else check_alignment(r, s.criteria) for s, r in zip(specs, routes)]
+    summaries = [route_summary(r, c, interval=args.interval) for r, c in zip(routes, checks)]
+    if len(specs) == 1:
+        text = json.dumps(summaries[0], indent=2, allow_nan=False) if args.json else format_route_summary(summaries[0])
+    else:  # several: a JSON list in file order (names may repeat), or the summaries one after another
+        text = (json.dumps(summaries, indent=2, allow_nan=False) if args.json
+                else "\n\n".join(format_route_summary(summary) for summary in summaries))
     if export is not None:
-        written = export(args.export, route, options=options)
+        written = export(args.export, routes[0] if len(routes) == 1 else routes, options=options)
         _report_dxf(written, args.dxf_max_degree)
     if plot is not None:
         from .alignment_figure import alignment_figure
+        from .io.alignment_export import alignment_path
 
-        figure = alignment_figure(route, checks)
-        for target in args.plot:
-            plot.save(figure, target)
+        taken = [set() for _ in args.plot]
+        for spec, route, check in zip(specs, routes, checks):
+            figure = alignment_figure(route, check)
+            for target, names in zip(args.plot, taken):
+                plot.save(figure, target if len(specs) == 1 else alignment_path(target, spec.name, names))
     sys.stdout.write(text + "\n")
-    return EXIT_VIOLATIONS if args.strict and not checks.passed else EXIT_OK
+    return EXIT_VIOLATIONS if args.strict and not all(c.passed for c in checks) else EXIT_OK
 
 
 def _is_loopback(host: str) -> bool:

@@ -623,8 +623,14 @@ def test_easement_alignment_reads_a_landxml_file(capsys):
     out = capsys.readouterr()
     warnings = [line for line in out.err.splitlines() if line.startswith("easement: warning: ")]
     assert len(warnings) == 3 and "<CircCurve>" in warnings[2] and "Alignment: Main road" in out.out
-    assert main(["alignment", str(FILE)]) == 2
-    assert "give the name of one" in capsys.readouterr().err
+    # Without --name: every alignment of the file, one summary after another (issue 12)
+    assert main(["alignment", str(FILE)]) == 0
+    out = capsys.readouterr()
+    assert out.out.count("Alignment: ") == 2 and out.out.index("Alignment: Main road") < out.out.index(
+        "Alignment: Ramp B")
+    assert len([line for line in out.err.splitlines() if line.startswith("easement: warning: ")]) == 3
+    assert main(["alignment", str(FILE), "--name", "Ramp C"]) == 2
+    assert "no Alignment named 'Ramp C'; the file holds 'Main road', 'Ramp B'" in capsys.readouterr().err
 
 
 def test_name_is_for_other_tools_files_only(capsys):
