@@ -92,7 +92,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .. import analysis
+from .. import analysis, piecewise
 from ..errors import EasementError
 from ..units import DEFAULT_COMFORT_LIMIT, G, kmh_to_ms, ms_to_kmh
 from ..validate import fraction, nonnegative, positive
@@ -357,6 +357,39 @@ class _Analyses:
         self.speed = speed
         self._memo: dict = {}
 
+    def prefill(self, curves) -> None:
+        """Find max|κ| and max|z| of every distinct curve in ``curves`` in one batched search per group.
+
+        The curves of one degree and span count are stacked into one
+        :class:`~easement.piecewise.Pieces` (``_CHUNK`` curves at a time) and
+        analysed by :func:`easement.piecewise.shape`,
+        :func:`~easement.piecewise.max_abs_curvature` and
+        :func:`~easement.piecewise.max_abs_z`: the functions a single
+        curve's methods call on its one-row store, vectorised over rows, so
+        every figure is bit for bit the curve's own
+        (``tests/alignment/test_route_scale.py``), at the cost of a few
+        searches instead of one per curve.
+        """
+        groups: dict = {}
+        for curve in curves:
+            if (id(curve), "z") not in self._memo:
+                groups.setdefault((curve.degree, curve.breakpoints.size), {})[id(curve)] = curve
+        for group in groups.values():
+            group = list(group.values())
+            for c0 in range(0, len(group), _CHUNK):
+                part = group[c0:c0 + _CHUNK]
+                pieces = _stacked(part)
+                xz, z = piecewise.max_abs_z(pieces, self.speed)
+                extrema = piecewise.shape(pieces).extrema
+                xk, k = piecewise.max_abs_curvature(pieces, extrema=extrema)
+                for i, curve in enumerate(part):
+                    self._memo[(id(curve), "z")] = (curve, (float(xz[i]), float(z[i])))
+                    self._memo[(id(curve), "kappa")] = (curve, (float(xk[i]), float(k[i])))
+
+    def station(self, curve, x: float) -> float:
+        """Arc length (m) from the start of ``curve`` to its abscissa ``x`` (m), once per curve and abscissa."""
+        return self._get(curve, ("station", x), lambda: float(curve.station(x)))
+
     def _get(self, curve, what, compute):
         key = (id(curve), what)
         if key not in self._memo:
@@ -378,6 +411,18 @@ class _Analyses:
             return _intervals(f, 0.0, curve.delta, hints, samples)
 
         return self._get(curve, what, compute)
+
+
+#: Curves analysed per batched search (:meth:`_Analyses.prefill`): bounds its memory on very long routes.
+_CHUNK = 2048
+
+
+def _stacked(curves) -> piecewise.Pieces:
+    """The one-row stores of ``curves`` (one degree and span count) as one :class:`~easement.piecewise.Pieces`."""
+    rows = [c.pieces for c in curves]
+    return piecewise.Pieces(rows[0].degree, np.concatenate([p.breaks for p in rows]),
+                            np.concatenate([p.widths for p in rows]),
+                            tuple(np.concatenate([p.by_order[j] for p in rows]) for j in range(len(rows[0].by_order))))
 
 
 def _element_name(e) -> str:
@@ -421,6 +466,12 @@ def _station_of(element, start: float, x) -> np.ndarray:
     return start + (element.length - arc if element.reverse else arc)
 
 
+def _station_at(element, start: float, arc: float) -> float:
+    """The station (m) of the point ``arc`` m along the curve of a transition element that starts at ``start``:
+    :func:`_station_of` of one abscissa whose arc length is known."""
+    return float(start + (element.length - arc if element.reverse else arc))
+
+
 def _transition_ranges(element, start: float, intervals) -> list[tuple[float, float]]:
     """Station ranges, in station order, of the abscissa ``intervals`` (m) of a transition element.
 
@@ -444,9 +495,9 @@ def _element_check(alignment: HorizontalAlignment, e, criteria: DesignCriteria, 
         curve = g.curve
         xk, k = analyses.max_abs_curvature(curve)  # never 0: a transition ends on an arc or turns between tangents
         radius = 1.0 / abs(k)
-        radius_station = float(_station_of(g, e.start_station, xk))
+        radius_station = _station_at(g, e.start_station, analyses.station(curve, xk))
         xz, z = analyses.max_abs_z(curve)
-        z_station = float(_station_of(g, e.start_station, xz))
+        z_station = _station_at(g, e.start_station, analyses.station(curve, xz))
         general = e.pi is not None and isinstance(alignment.pis[e.pi].curve, GeneralTransitionSpec)
         if general:
             # TS to the point of largest |κ| (E), and from there to ST.
@@ -662,6 +713,7 @@ def check_alignment(alignment, criteria: DesignCriteria, *, rtol: float = 1e-9, 
         nonnegative("z_tolerance", z_tolerance, "m/s^3"),
     )
     analyses = _Analyses(criteria.speed)
+    analyses.prefill(e.geometry.curve for e in horizontal.elements if isinstance(e.geometry, Transition))
     checks = tuple(_element_check(horizontal, e, criteria, analyses) for e in horizontal.elements)
     violations = _radius_violations(horizontal, checks, criteria, rtol, analyses)
     violations += _length_violations(checks, criteria, rtol)
