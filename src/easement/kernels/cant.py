@@ -29,7 +29,7 @@ the equilibrium cant and the uncompensated lateral acceleration in the track
 plane (the small-angle form the rail standards use: :math:`\cos\psi \approx 1`,
 :math:`\sin\psi \approx \psi`).  The **cant deficiency** is
 :math:`I = \sigma\,(D_{eq} - D)` with :math:`\sigma` the side the track turns
-to (the sign of κ, or of D where κ = 0): positive where the cant is too small
+to (the sign of κ, or of D where κ = 0; :func:`turn_side`): positive where the cant is too small
 for the speed (deficiency), negative where it is too large (its magnitude the
 **cant excess** E).  Rates in time along a speed profile :math:`v(s)`
 (:math:`d/dt = v\, d/ds`, :math:`v' = dv/ds`):
@@ -106,16 +106,20 @@ def equilibrium_cant(speed, curvature, rail_distance: float, gravity: float = GR
     return rail_distance * v * v * np.asarray(curvature, dtype=float) / gravity
 
 
-def turn_side(curvature, cant) -> np.ndarray:
-    """σ: +1 where the track turns (or, on a straight, is canted) to the left, −1 to the right, 0 on level straight."""
-    k = np.asarray(curvature, dtype=float)
-    return np.where(k != 0.0, np.sign(k), np.sign(np.asarray(cant, dtype=float)))
+def turn_side(curvature, cant, curvature_rate=0.0, cant_gradient=0.0) -> np.ndarray:
+    """σ: +1 where the track turns to the left, −1 to the right: the sign of the first nonzero of κ, D, dκ/ds and
+    dD/ds (so a straight's end where a curve begins takes that curve's side); 0 on a level straight."""
+    side = np.sign(np.asarray(cant_gradient, dtype=float))
+    for value in (curvature_rate, cant, curvature):
+        value = np.asarray(value, dtype=float)
+        side = np.where(value != 0.0, np.sign(value), side)
+    return side
 
 
 def cant_deficiency(speed, curvature, cant, rail_distance: float, gravity: float = GRAVITY) -> np.ndarray:
     r"""Cant deficiency :math:`I = \sigma (D_{eq} - D)` (m): positive a deficiency, negative an excess."""
     unbalanced = equilibrium_cant(speed, curvature, rail_distance, gravity) - np.asarray(cant, dtype=float)
-    return turn_side(curvature, cant) * unbalanced
+    return turn_side(curvature, cant) * unbalanced + 0.0  # + 0.0: no −0.0 where the track is level
 
 
 def lateral_acceleration(speed, curvature, cant, rail_distance: float, gravity: float = GRAVITY) -> np.ndarray:
@@ -143,4 +147,5 @@ def cant_deficiency_rate(speed, curvature, curvature_rate, cant, cant_gradient, 
     r"""Rate of change of cant deficiency in time, :math:`dI/dt = \sigma (b/g)\, da_q/dt` (m/s)."""
     rate = lateral_acceleration_rate(speed, curvature, curvature_rate, cant_gradient, rail_distance,
                                      speed_gradient, gravity)
-    return turn_side(curvature, cant) * rail_distance * rate / gravity
+    side = turn_side(curvature, cant, curvature_rate, cant_gradient)
+    return side * rail_distance * rate / gravity + 0.0
