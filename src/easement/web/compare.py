@@ -84,6 +84,7 @@ def alignment_compare_view(spec: Mapping, *, case: str = "a", form: str = "bezie
     as given) and the indices of the elements replaced and kept (arc to arc).
     A spec by PIs has no elements to write: ``replace`` is refused for it.
     """
+    from ..alignment.elements import FamilyTransition
     from ..app.alignment_spec import parse_alignment_spec
     from ..app.compare import check_twin_choice
     from ..twin import compare_alignment, twin_segments
@@ -102,11 +103,12 @@ def alignment_compare_view(spec: Mapping, *, case: str = "a", form: str = "bezie
                         field="replace", value=replace)
     criteria = getattr(parsed, "criteria", None)
     speed = criteria.speed if criteria is not None else kmh_to_ms(DEFAULT_COMPARE_SPEED_KMH)
+    count = sum(isinstance(e.geometry, FamilyTransition) for e in route.horizontal.elements)  # compare_alignment's
+    if count * samples > limits.max_drawing_points:  # refused before any twin is designed
+        raise SpecError(f"samples = {samples} gives {count * samples} points for this route's {count} transitions, "
+                        f"above this server's limit of {limits.max_drawing_points}; give fewer samples",
+                        field="samples", value=samples)
     comparisons = compare_alignment(route.horizontal, speed, case, form)
-    if len(comparisons) * samples > limits.max_drawing_points:
-        raise SpecError(f"samples = {samples} gives {len(comparisons) * samples} points for this route's "
-                        f"{len(comparisons)} transitions, above this server's limit of {limits.max_drawing_points}; "
-                        "give fewer samples", field="samples", value=samples)
     summary = alignment_summary(route.name, comparisons, speed, case, form)
     for row, c in zip(summary["transitions"], comparisons):
         row["samples"] = comparison_samples(c.comparison, samples, c.start_station)
