@@ -726,5 +726,9 @@ def check_alignment(alignment, criteria: DesignCriteria, *, rtol: float = 1e-9, 
             violations.append(violation)
     order = {name: i for i, name in enumerate(CHECKS)}
     violations.sort(key=lambda v: (v.start_station, order[v.check], v.end_station))
+    if isinstance(alignment, Route) and alignment.superelevation is not None:  # issue 13: e(s) in place of e_max
+        from .superelevation_checks import with_superelevation
+
+        violations = with_superelevation(alignment, criteria, rtol, violations)
     return DesignCheckReport(criteria, horizontal.start_station, horizontal.end_station, checks, tuple(joints),
                              tuple(violations))
