@@ -74,8 +74,11 @@ def landxml_root(when: _dt.datetime) -> ET.Element:
     return root
 
 
-def parse_file(path, limits=None) -> tuple[ET.Element, str]:
-    """The ``LandXML`` root of a LandXML 1.2 file in metres, and the file's name; :class:`FormatError` otherwise."""
+def parse_file(path, limits=None, *, any_units: bool = False) -> tuple[ET.Element, str]:
+    """The ``LandXML`` root of a LandXML 1.2 file in metres, and the file's name; :class:`FormatError` otherwise.
+
+    ``any_units``: any ``Units`` (the reader of other tools' alignments converts them itself).
+    """
     from ...limits import LIMITS
     from ..files import read_bytes
 
@@ -99,6 +102,8 @@ def parse_file(path, limits=None) -> tuple[ET.Element, str]:
     if version is not None and version.strip() != "1.2":
         raise FormatError(f"{name}: LandXML version = {version!r}; easement reads version '1.2'")
     metric = root.find(f"{q('Units')}/{q('Metric')}")
+    if any_units:
+        return root, name
     if metric is None or metric.get("linearUnit") != "meter":
         unit = None if metric is None else metric.get("linearUnit")
         raise FormatError(f"{name}: linear unit {unit!r} is not 'meter' (Units/Metric linearUnit); "
