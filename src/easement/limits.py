@@ -36,7 +36,7 @@ from dataclasses import dataclass, fields
 from .errors import EasementError
 
 __all__ = ["Limits", "LIMITS", "check_magnitude", "check_magnitudes", "shown", "over_limit", "MAX_DEPTH",
-           "MAX_TRANSITION_LENGTH", "MAX_TURNING"]
+           "MAX_TRANSITION_LENGTH", "MAX_TURNING", "MAX_CROSS_SLOPE_PERCENT", "MAX_HALF_WIDTH"]
 
 #: Deepest nesting of tables and lists in a spec or design file (a real spec nests 3 levels).
 MAX_DEPTH = 32
@@ -48,6 +48,11 @@ MAX_TRANSITION_LENGTH = 100_000.0
 #: edge of what the families are accurate for, is 20), it bounds the quadrature's panels, which are no wider than
 #: 1/max |κ|, at about 100 (the Viennese bend's cant term on a very short bend would otherwise ask for any number).
 MAX_TURNING = 100.0
+#: The steepest cross slope (superelevation, crown) a spec may give, percent: above the Green Book's largest
+#: e_max of 12 % with room, and far from the 100 % at which a slope is no road's (issue 13, [superelevation]).
+MAX_CROSS_SLOPE_PERCENT = 20.0
+#: The widest half carriageway of a spec's [superelevation] (centreline to edge), m: ten lanes of 5 m.
+MAX_HALF_WIDTH = 50.0
 
 
 @dataclass(frozen=True)
