@@ -161,6 +161,7 @@ from ..alignment.route import Route
 from ..alignment.specs import FamilyTransitionSpec
 from ..alignment.stationing import parse_station
 from ..alignment.vertical import ParabolaSpec, PolynomialSpec, VerticalProfile
+from .superelevation_spec import SuperelevationSpec, parse_superelevation
 
 __all__ = [
     "AlignmentSpec",
@@ -179,7 +180,7 @@ __all__ = [
 
 #: Keys allowed at the top level of an alignment spec.
 TOP_KEYS = ("name", "start_station", "speed_kmh", "speed", "comfort_limit", "e_max", "f_max", "g",
-            "start", "end", "pi", "profile", "element")
+            "start", "end", "pi", "profile", "element", "superelevation")
 #: The design keys (the criteria of the checks): required, but optional as a whole in an alignment by elements.
 CRITERIA_KEYS = ("speed_kmh", "speed", "comfort_limit", "e_max", "f_max", "g")
 #: Keys of ``[start]`` and ``[end]``.
@@ -491,12 +492,15 @@ class AlignmentSpec:
     profile: VerticalProfile | None = None
     source: str = "alignment spec"
     notes: tuple = ()
+    superelevation: SuperelevationSpec | None = None  # [superelevation] (app.superelevation_spec), keyword
 
     @cached_property
     def _route(self) -> Route:
         try:
             horizontal = HorizontalAlignment.from_pis(self.start, self.pis, self.end, self.start_station)
-            return Route(horizontal, self.profile, self.name)
+            se = None if self.superelevation is None else self.superelevation.layout(horizontal,
+                                                                                     self.criteria.speed_kmh)
+            return Route(horizontal, self.profile, self.name, superelevation=se)
         except EasementError as error:  # the layout names its PI or VPI (pi[2].radius, profile.vpi[1])
             raise named(error, self.source) from None
 
@@ -531,6 +535,9 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
         raise SpecError(f"name = {show(name)} must be a non-empty string", field="name", value=name)
     start_station = _station(mapping.get("start_station", 0.0), "start_station")
 
+    if "element" in mapping and "superelevation" in mapping:
+        raise SpecError("superelevation: a [superelevation] table is designed along [[pi]] curves; an alignment by "
+                        "[[element]] tables has none yet", field="superelevation")
     if "element" in mapping and not any(key in mapping for key in CRITERIA_KEYS):  # by elements, unchecked
         from .element_spec import parse_elements
 
@@ -570,7 +577,10 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
         raise SpecError(f"pi = {show(pis)} is {kind(pis)}; give [[pi]] tables (a list of PIs)", field="pi", value=pis)
     pis = tuple(_pi(i, table) for i, table in enumerate(pis))
     profile = _profile(mapping["profile"]) if "profile" in mapping else None
-    return AlignmentSpec(name.strip(), start, end, pis, criteria, start_station, profile, source or "")
+    se = (parse_superelevation(mapping["superelevation"], e_max=criteria.e_max, pis=len(pis))
+          if "superelevation" in mapping else None)
+    return AlignmentSpec(name.strip(), start, end, pis, criteria, start_station, profile, source or "",
+                         superelevation=se)
 
 
 def parse_alignment_spec(mapping: Mapping, source: str | None = "alignment spec", name: str = "route") -> AlignmentSpec:
