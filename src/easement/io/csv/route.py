@@ -23,6 +23,11 @@ Columns (units in the names):
 ``elevation_m``                 elevation on the profile, m (only with a profile)
 ``grade_percent``               grade, % (only with a profile; at a grade break,
                                 that of the grade starting there)
+``superelevation_percent``      e = (z_r - z_l)/(2w), %, positive raising the right edge
+                                (only with a superelevation layout; at a joint of
+                                its segments, the later one's)
+``left_slope_percent``,         each side's cross slope, %, the rise going outwards
+``right_slope_percent``         from the axis (normal crown: both -2); with a layout
 ``offset_left_3.5_easting_m``,  the point 3.5 m left of the alignment (one pair of
 ``offset_left_3.5_northing_m``  columns per offset, in the order given; ``right``
                                 for negative offsets, ``centre`` for 0)
@@ -47,12 +52,15 @@ from ...validate import finite_column, positive
 from ..alignment_export import route_parts
 from .table import point_columns, write_table
 
-__all__ = ["alignment_setting_out_rows", "write_alignment_csv", "offset_columns", "COLUMNS", "PROFILE_COLUMNS"]
+__all__ = ["alignment_setting_out_rows", "write_alignment_csv", "offset_columns", "COLUMNS", "PROFILE_COLUMNS",
+           "SUPERELEVATION_COLUMNS"]
 
 #: Columns of every table, in order.
 COLUMNS = ("station_m", "station", "label", "easting_m", "northing_m", "bearing_deg", "curvature_per_m", "radius_m")
 #: Columns added after them when the route has a profile.
 PROFILE_COLUMNS = ("elevation_m", "grade_percent")
+#: Columns added after those when the route has a superelevation layout (issue 13).
+SUPERELEVATION_COLUMNS = ("superelevation_percent", "left_slope_percent", "right_slope_percent")
 
 
 def _offsets(offsets) -> np.ndarray:
@@ -125,6 +133,10 @@ def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> 
     if profile is not None:
         elevation = np.atleast_1d(profile.elevation(stations))
         grade = np.atleast_1d(profile.grade_percent(stations))
+    layout = route.superelevation
+    if layout is not None:
+        slopes = dict(zip(SUPERELEVATION_COLUMNS, (100.0 * layout.e(stations), 100.0 * layout.left_slope(stations),
+                                                   100.0 * layout.right_slope(stations))))
     off = horizontal.offset_point(stations[:, None], offsets[None, :]) if offsets.size else None
     names = [offset_columns(o) for o in offsets]
     rows = []
@@ -134,6 +146,8 @@ def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> 
         if profile is not None:
             row["elevation_m"] = float(elevation[i])
             row["grade_percent"] = float(grade[i])
+        if layout is not None:
+            row.update((name, float(values[i])) for name, values in slopes.items())
         for j, (east, north) in enumerate(names):
             row[east] = float(off[i, j, 0])
             row[north] = float(off[i, j, 1])
@@ -146,7 +160,7 @@ def write_alignment_csv(path: str | os.PathLike, route, *, interval: float = 20.
 
     The parameters are those of :func:`alignment_setting_out_rows`; the
     columns are :data:`COLUMNS`, then :data:`PROFILE_COLUMNS` with a profile,
-    then the offset columns.
+    :data:`SUPERELEVATION_COLUMNS` with a superelevation layout, then the offset columns.
     """
     rows = alignment_setting_out_rows(route, interval=interval, offsets=offsets)
     write_table(path, list(rows[0]), rows)
