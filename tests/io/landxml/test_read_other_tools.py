@@ -497,11 +497,15 @@ def test_many_on_grade_pvis_are_left_out_in_one_pass(tmp_path):
 
 
 def test_station_equations_are_noted(tmp_path):
+    # No staInternal (the schema requires it): placed where the stations reach staBack, noted (issue 12)
     path = tmp_path / "t.xml"
     path.write_text(FILE.read_text(encoding="utf-8").replace(
         "<CoordGeom>", '<StaEquation staAhead="2000.0" staBack="1500.0"/><CoordGeom>', 1), encoding="utf-8")
     notes = read_alignments(path)[0].notes
-    assert any("1 StaEquation elements are not applied" in n for n in notes)
+    assert any("StaEquation 0: no staInternal; placed where the stations reach staBack = 1500.0 m, at 1500.0 m" in n
+               for n in notes)
+    assert any("1 station equations (1500.0 back = 2000.0 ahead at 1500.0 m): easement stations the alignment "
+               "continuously from staStart" in n for n in notes)
 
 
 def test_not_landxml_or_nothing_to_read(tmp_path):
@@ -512,7 +516,7 @@ def test_not_landxml_or_nothing_to_read(tmp_path):
         read_alignments(path)
     path.write_text(FILE.read_text(encoding="utf-8").replace('linearUnit="meter"', 'linearUnit="foot"'),
                     encoding="utf-8")
-    with pytest.raises(FormatError, match="linear unit 'foot' is not 'meter'"):
+    with pytest.raises(FormatError, match="Units/Metric linearUnit = 'foot' is not one of LandXML 1.2's metric"):
         read_alignments(path)
     with pytest.raises(FormatError, match="is a folder"):
         read_alignments(tmp_path)

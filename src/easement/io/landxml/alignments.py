@@ -88,8 +88,8 @@ from ...errors import EasementError, FormatError
 from ...limits import LIMITS, Limits, over_limit
 from .document import MATCH_TOLERANCE, parse_file, q
 
-__all__ = ["SPIRAL_TYPES", "SPIRAL_KINDS", "ReadAlignment", "read_alignments", "alignment_mapping",
-           "alignment_mappings"]
+__all__ = ["SPIRAL_TYPES", "SPIRAL_KINDS", "LINEAR_UNITS", "ANGULAR_UNITS", "DIRECTION_TOLERANCE", "ReadAlignment",
+           "read_alignments", "alignment_mapping", "alignment_mappings"]
 
 #: LandXML 1.2's ``spiralType`` enumeration, in the schema's order.
 SPIRAL_KINDS = ("biquadratic", "bloss", "clothoid", "cosine", "cubic", "sinusoid", "revBiquadratic", "revBloss",
@@ -121,6 +121,33 @@ _ELEMENTS = ("Line", "Curve", "Spiral")
 _VERTICAL = ("PVI", "ParaCurve", "UnsymParaCurve", "CircCurve")
 #: Stations at which an approximate vertical curve is compared with the file's curve.
 _SAMPLES = 2001
+
+#: LandXML 1.2's length units (``Units/Metric`` ``metLinear``, ``Units/Imperial`` ``impLinear``) in metres,
+#: by definition: the international foot is 0.3048 m exactly, the US survey foot 1200/3937 m, the inch
+#: 0.0254 m, the (international) mile 1609.344 m.
+LINEAR_UNITS = MappingProxyType({
+    "Metric": MappingProxyType({"millimeter": 0.001, "centimeter": 0.01, "meter": 1.0, "kilometer": 1000.0}),
+    "Imperial": MappingProxyType({"foot": 0.3048, "USSurveyFoot": 1200.0 / 3937.0, "inch": 0.0254,
+                                  "mile": 1609.344}),
+})
+#: LandXML 1.2's ``angularType`` (``angularUnit``, ``directionUnit``; the schema's default is radians).
+ANGULAR_UNITS = ("radians", "grads", "decimal degrees", "decimal dd.mm.ss")
+#: radians: a ``dir``, ``dirStart``, ``dirEnd`` or ``delta`` farther than this from the geometry is noted.
+DIRECTION_TOLERANCE = 1e-4
+
+#: The length attributes of the elements read (converted to metres with the points and the PVI texts).
+_LENGTHS = {
+    "Alignment": ("length", "staStart"), "Line": ("length", "staStart"),
+    "Curve": ("length", "radius", "staStart", "chord", "external", "midOrd", "tangent"),
+    "Spiral": ("length", "radiusStart", "radiusEnd", "staStart", "chord", "constant", "totalX", "totalY",
+               "tanLong", "tanShort"),
+    "StaEquation": ("staAhead", "staBack", "staInternal"), "Profile": ("staStart",),
+    "ParaCurve": ("length",), "UnsymParaCurve": ("lengthIn", "lengthOut"), "CircCurve": ("length", "radius"),
+}
+_POINTS = ("Start", "End", "Center", "PI", "PVI", "ParaCurve", "UnsymParaCurve", "CircCurve")
+#: Angle attributes: (attribute, which unit), converted to radians.
+_ANGLES = (("dir", "directionUnit"), ("dirStart", "directionUnit"), ("dirEnd", "directionUnit"),
+           ("delta", "angularUnit"), ("theta", "angularUnit"))
 
 
 class ReadAlignment(NamedTuple):
@@ -222,6 +249,114 @@ def _rot(node: ET.Element, where: str) -> float:
     return 1.0 if rot == "ccw" else -1.0
 
 
+# ------------------------------------------------------------------ units
+class _Units(NamedTuple):
+    system: str  # "Metric" or "Imperial"
+    linear: str
+    scale: float  # metres per file unit
+    angular: str
+    direction: str
+
+
+def _units(root: ET.Element, source: str) -> _Units:
+    """The file's ``Units``: one ``Metric`` or ``Imperial`` with a ``linearUnit`` of its system."""
+    found = [c for c in root.findall(q("Units")) for c in c if _tag(c) in LINEAR_UNITS]
+    if len(found) != 1:
+        raise FormatError(f"{source}: {len(found)} Units/Metric or Units/Imperial elements; one expected (the "
+                          "file's units)")
+    node = found[0]
+    system, linear = _tag(node), node.get("linearUnit")
+    if linear not in LINEAR_UNITS[system]:
+        raise FormatError(f"{source}: Units/{system} linearUnit = {linear!r} is not one of LandXML 1.2's "
+                          f"{system.lower()} units {', '.join(LINEAR_UNITS[system])}")
+    angles = []
+    for attribute in ("angularUnit", "directionUnit"):
+        value = node.get(attribute, "radians")
+        if value not in ANGULAR_UNITS:
+            raise FormatError(f"{source}: Units/{system} {attribute} = {value[:40]!r} is not one of LandXML 1.2's "
+                              f"{', '.join(repr(a) for a in ANGULAR_UNITS)}")
+        angles.append(value)
+    return _Units(system, linear, LINEAR_UNITS[system][linear], *angles)
+
+
+def _dms_degrees(text: str) -> float:
+    """Degrees of a LandXML ``decimal dd.mm.ss`` angle: ``45.3025`` is 45° 30′ 25″ (``ValueError`` if not one).
+
+    >>> _dms_degrees("45.3025"), _dms_degrees("-0.0030"), _dms_degrees("12.301512")
+    (45.50694444444444, -0.008333333333333333, 12.5042)
+    """
+    t = text.strip()
+    sign = -1.0 if t.startswith("-") else 1.0
+    whole, dot, frac = t.lstrip("+-").partition(".")
+    if not whole.isdigit() or (frac and not frac.isdigit()):
+        raise ValueError(text)
+    frac = frac.ljust(4, "0")
+    minutes, seconds = int(frac[:2]), float(f"{frac[2:4]}.{frac[4:] or '0'}")
+    if minutes >= 60 or seconds >= 60.0:
+        raise ValueError(text)
+    return sign * (int(whole) + minutes / 60.0 + seconds / 3600.0)
+
+
+def _radians(text: str, unit: str) -> float:
+    if unit == "decimal dd.mm.ss":
+        return math.radians(_dms_degrees(text))
+    value = float(text.strip())
+    return {"radians": value, "grads": value * math.pi / 200.0, "decimal degrees": math.radians(value)}[unit]
+
+
+def _to_metres(node: ET.Element, units: _Units) -> None:
+    """Rewrite, in place, the lengths of ``node`` and its descendants in metres and its angles in radians.
+
+    A text or attribute that is not a number is left as it is: the element's reader refuses it, naming it.
+    Every value is the file's number times :data:`LINEAR_UNITS`' factor (one rounding).
+    """
+    for element in node.iter():
+        tag = _tag(element)
+        if units.scale != 1.0:
+            for attribute in _LENGTHS.get(tag, ()):
+                text = element.get(attribute)
+                try:
+                    element.set(attribute, repr(float(text.strip()) * units.scale))
+                except (AttributeError, ValueError):
+                    pass
+            if tag in _POINTS and element.text and element.text.strip():
+                try:
+                    element.text = " ".join(repr(float(t) * units.scale) for t in element.text.split())
+                except ValueError:
+                    pass
+        for attribute, which in _ANGLES:
+            text = element.get(attribute)
+            if text is not None and tag in ("Line", "Curve", "Spiral"):
+                try:
+                    element.set(attribute, repr(_radians(text, getattr(units, which.removesuffix("Unit")))))
+                except ValueError:
+                    pass
+
+
+def _check_direction(node: ET.Element, attribute: str, bearing: float, where: str, notes: list) -> None:
+    """Note a ``dir``/``dirStart``/``dirEnd`` (radians, after :func:`_to_metres`) that is not ``bearing``.
+
+    Tools write LandXML directions either as azimuths (clockwise from north) or as angles counter-clockwise
+    from east; a value is in agreement if it is either within :data:`DIRECTION_TOLERANCE`.
+    """
+    text = node.get(attribute)
+    if text is None:
+        return
+    try:
+        value = float(text)
+    except ValueError:
+        raise FormatError(f"{where}: attribute {attribute} = {text[:40]!r} is not a number (an angle)") from None
+    if not math.isfinite(value):
+        raise FormatError(f"{where}: attribute {attribute} = {text[:40]!r} must be a finite angle")
+    azimuth = math.radians(bearing)
+    off = min(abs(math.remainder(value - azimuth, 2.0 * math.pi)),
+              abs(math.remainder(value - (math.pi / 2.0 - azimuth), 2.0 * math.pi)))
+    if off > DIRECTION_TOLERANCE:
+        notes.append(f"{where}: attribute {attribute} is {math.degrees(off):.6g}° from the direction its points "
+                     f"give (bearing {bearing:.8f}° clockwise from north; tolerance {DIRECTION_TOLERANCE:g} rad, "
+                     "as an azimuth or counter-clockwise from east); read as the points say")
+
+
 # ------------------------------------------------------------ plan elements
 def _line(node: ET.Element, where: str, notes: list) -> dict:
     start, end = _point(node, "Start", where), _point(node, "End", where)
@@ -231,6 +366,7 @@ def _line(node: ET.Element, where: str, notes: list) -> dict:
     if given is not None and abs(given - length) > MATCH_TOLERANCE:
         notes.append(f"{where}: attribute length = {given!r} m, but Start and End are {length!r} m apart; "
                      "read as the points say")
+    _check_direction(node, "dir", bearing, where, notes)
     return {"type": "line", "length": length, "start": _start(start, bearing)}
 
 
@@ -286,6 +422,17 @@ def _curve(node: ET.Element, where: str, notes: list) -> dict:
         length = radius * (swept if swept > 0.0 else 2.0 * math.pi)
     computed = _arc_end(start, bearing, curvature, length)
     _check_end(end, computed, where, notes)
+    _check_direction(node, "dirStart", bearing, where, notes)
+    _check_direction(node, "dirEnd", (bearing - math.degrees(curvature * length)) % 360.0, where, notes)
+    delta = node.get("delta")
+    if delta is not None:
+        try:
+            off = abs(abs(float(delta)) - length / radius)
+        except ValueError:
+            raise FormatError(f"{where}: attribute delta = {delta[:40]!r} is not a number (an angle)") from None
+        if not off <= DIRECTION_TOLERANCE:
+            notes.append(f"{where}: attribute delta is {math.degrees(off):.6g}° from the angle length / radius "
+                         f"sweeps ({math.degrees(length / radius):.8f}°); read with length and radius")
     return {"type": "arc", "radius": sign * radius, "length": length, "start": _start(start, bearing)}
 
 
@@ -334,10 +481,12 @@ def _spiral(node: ET.Element, where: str, notes: list) -> dict:
     if family == "cubic-parabola" and curvatures[0] != 0.0:
         return element  # a graph from a straight: the builder says how it takes one run from an arc
     try:
-        computed = Spiral(family, length, *curvatures, start=tuple(start), start_bearing=bearing).end
+        spiral = Spiral(family, length, *curvatures, start=tuple(start), start_bearing=bearing)
     except EasementError as error:
         raise FormatError(f"{where}: {error}") from None
-    _check_end(end, computed, where, notes)
+    _check_end(end, spiral.end, where, notes)
+    _check_direction(node, "dirStart", bearing, where, notes)
+    _check_direction(node, "dirEnd", float(spiral.bearing(length)), where, notes)
     return element
 
 
@@ -498,10 +647,60 @@ def _approximate(notes: list, where: str, vpi: tuple, g1: float, g2: float, leng
 
 
 # --------------------------------------------------------------- alignment
-def _alignment(node: ET.Element, index: int, source: str, limits: Limits) -> ReadAlignment:
+def _equations(node: ET.Element, where: str, start_station: float, length: float, notes: list) -> list:
+    """The ``StaEquation`` elements of an alignment, checked: ``[(internal, ahead), ...]`` in metres.
+
+    ``staInternal`` is the station without equations (``staStart`` + distance along, easement's
+    continuous station), ``staAhead`` the station from there on, ``staBack`` (optional) the station just
+    before it, which must be where the equations before it lead (else a note; without ``staInternal``,
+    which the schema requires, the equation is placed where they reach ``staBack``); ``staIncrement``
+    ``decreasing`` is refused (easement's stations increase).
+    """
+    found = []
+    end = start_station + length
+    for k, equation in enumerate(node.findall(q("StaEquation"))):
+        here = f"{where}: StaEquation {k}"
+        ahead = _number(equation, "staAhead", here)
+        back = _number(equation, "staBack", here, required=False)
+        internal = _number(equation, "staInternal", here, required=back is None)
+        if internal is None:  # required by the schema; some tools give only staBack: where the stations reach it
+            internal = back - (_displayed(found, found[-1][0]) - found[-1][0] if found else 0.0)
+            notes.append(f"{here}: no staInternal; placed where the stations reach staBack = {back!r} m, at "
+                         f"{internal!r} m without equations")
+        if equation.get("staIncrement", "increasing") != "increasing":
+            raise FormatError(f"{here}: attribute staIncrement = {equation.get('staIncrement')[:40]!r}; easement's "
+                              "stations increase along the alignment ('increasing', the default)")
+        if found and not internal > found[-1][0]:
+            raise FormatError(f"{here}: staInternal = {internal!r} m must be after the previous equation's "
+                              f"{found[-1][0]!r} m")
+        if not start_station - MATCH_TOLERANCE <= internal <= end + MATCH_TOLERANCE:
+            raise FormatError(f"{here}: staInternal = {internal!r} m is outside the alignment, stations "
+                              f"{start_station!r} to {end!r} m without equations")
+        expected = _displayed(found, internal)
+        if back is not None and abs(back - expected) > MATCH_TOLERANCE:
+            notes.append(f"{here}: staBack = {back!r} m, but the stations before it reach {expected!r} m there; "
+                         "read with staInternal and staAhead")
+        found.append((internal, ahead))
+    return found
+
+
+def _displayed(equations: list, station: float) -> float:
+    """The station with the equations applied (the ahead side at an equation) of a continuous station."""
+    shift = 0.0
+    for internal, ahead in equations:
+        if station >= internal:
+            shift = ahead - internal
+    return station + shift
+
+
+def _alignment(node: ET.Element, index: int, source: str, limits: Limits, units: _Units) -> ReadAlignment:
     name = node.get("name") or f"alignment {index}"
     where = f"{source}: Alignment {name!r}"
     notes: list[str] = []
+    if units.scale != 1.0:
+        notes.append(f"{where}: lengths in {units.linear} (Units/{units.system}) converted to metres, x "
+                     f"{units.scale!r} m each; angles in {units.angular}, directions in {units.direction}")
+    _to_metres(node, units)
     start_station = _number(node, "staStart", where, required=False)
     geometries = node.findall(q("CoordGeom"))
     if len(geometries) != 1:
@@ -511,7 +710,7 @@ def _alignment(node: ET.Element, index: int, source: str, limits: Limits) -> Rea
         raise FormatError(f"{where}: CoordGeom has {len(children)} elements, {over_limit('max_pis', limits)}")
     if not children:
         raise FormatError(f"{where}: CoordGeom has no Line, Curve or Spiral")
-    elements, station = [], start_station
+    elements, station, starts = [], start_station, []
     for i, child in enumerate(children):
         tag = _tag(child)
         label = f" name={child.get('name')!r}" if child.get("name") else ""
@@ -525,16 +724,23 @@ def _alignment(node: ET.Element, index: int, source: str, limits: Limits) -> Rea
         if station is None:
             station = given if given is not None else 0.0
             start_station = station
-        elif given is not None and abs(given - station) > MATCH_TOLERANCE:
-            notes.append(f"{here}: staStart = {given!r} m, but the elements before it end at station {station!r} m "
-                         "(a station equation, or a gap in the stationing); stationed continuously")
+        starts.append((here, given, station))
         station += element["length"]
         elements.append(element)
-    equations = node.findall(q("StaEquation"))
-    if equations:
-        notes.append(f"{where}: {len(equations)} StaEquation elements are not applied: the stations run on "
-                     "continuously from staStart")
     total = station - start_station
+    equations = _equations(node, where, start_station, total, notes)
+    for here, given, at in starts:  # an element's staStart: the continuous station, or with the equations applied
+        shown = _displayed(equations, at)
+        if given is not None and min(abs(given - at), abs(given - shown)) > MATCH_TOLERANCE:
+            also = f" ({shown!r} m with the station equations)" if equations else ""
+            notes.append(f"{here}: staStart = {given!r} m, but the elements before it end at station {at!r} m"
+                         f"{also} (a gap in the stationing); stationed continuously")
+    if equations:
+        listed = ", ".join(f"{_displayed(equations[:k], i)!r} back = {a!r} ahead at {i!r} m"
+                           for k, (i, a) in enumerate(equations))
+        notes.append(f"{where}: {len(equations)} station equations ({listed}): easement stations the alignment "
+                     "continuously from staStart, as LandXML's staInternal does, and reads the profile's stations "
+                     "so; the equations are not kept in its files")
     given_length = _number(node, "length", where, required=False)
     if given_length is not None and abs(given_length - total) > MATCH_TOLERANCE:
         notes.append(f"{where}: attribute length = {given_length!r} m, but its elements are {total!r} m long")
@@ -570,11 +776,12 @@ def read_alignments(path: str | os.PathLike, *, limits: Limits | None = None) ->
         message names the file, alignment, element and attribute.
     """
     limits = LIMITS if limits is None else limits
-    root, source = parse_file(path, limits)
+    root, source = parse_file(path, limits, any_units=True)
+    units = _units(root, source)
     nodes = root.findall(f"{q('Alignments')}/{q('Alignment')}")
     if not nodes:
         raise FormatError(f"{source}: no Alignments/Alignment element; nothing to read")
-    return tuple(_alignment(node, i, source, limits) for i, node in enumerate(nodes))
+    return tuple(_alignment(node, i, source, limits, units) for i, node in enumerate(nodes))
 
 
 def alignment_mappings(path: str | os.PathLike, name: str | None = None, *,
