@@ -72,6 +72,7 @@ __all__ = [
     "side_friction",
     "relative_gradient",
     "edge_lines",
+    "edge_stations",
 ]
 
 #: The axes of rotation: the line that stays at the profile's elevation.
@@ -689,3 +690,16 @@ def edge_lines(route, stations) -> tuple[np.ndarray, np.ndarray]:
     left = route.horizontal.offset_point(st, w)
     right = route.horizontal.offset_point(st, -w)
     return np.column_stack([left, z + hl]), np.column_stack([right, z + hr])
+
+
+def edge_stations(route, step: float = 1.0) -> np.ndarray:
+    """Stations for drawing the edge lines (m): at most ``step`` m apart, with every key station of the route and
+    every joint of its superelevation layout (where the slopes bend).  A chord of 1 m on a radius of 100 m is
+    1.25 mm from the arc."""
+    step = positive("step", step, "m")
+    lo, hi = route.start_station, route.end_station
+    count = max(int(np.ceil((hi - lo) / step)), 1)
+    keys = [k.station for k in route.key_stations()]
+    breaks = [] if route.superelevation is None else list(route.superelevation.breaks)
+    st = np.unique(np.clip(np.concatenate([np.linspace(lo, hi, count + 1), keys, breaks]), lo, hi))
+    return st[np.concatenate([[True], np.diff(st) > COINCIDENT])]

@@ -30,6 +30,9 @@ layer                      colour (ACI)  entities
 ``ALIGNMENT_STATIONS``     8 grey        station ticks and their ``TEXT`` labels (optional)
 ``ALIGNMENT_POLYLINE``     5 blue        one ``LWPOLYLINE`` of the whole alignment within ``polyline_tolerance`` (optional)
 ``ALIGNMENT_NOTE``         7 white       a ``TEXT`` stating the approximation (with ``max_degree``)
+``PAVEMENT_EDGE_LEFT``     2 yellow      a 3D ``POLYLINE`` of the left pavement edge (with a superelevation
+``PAVEMENT_EDGE_RIGHT``    2 yellow      layout and a profile: easting, northing, elevation at most 1 m apart,
+                                         :func:`easement.alignment.superelevation.edge_lines`); the right edge
 =========================  ============  ========================================================
 
 * An ``ARC`` runs counter-clockwise from its start angle to its end angle
@@ -125,6 +128,7 @@ import numpy as np
 
 from ...alignment.elements import CircularArc, FamilyTransition, Line, Transition
 from ...alignment.stationing import COINCIDENT, format_station
+from ...alignment.superelevation import edge_lines, edge_stations
 from ...approximation import approximate
 from ...checks import positive
 from ...errors import EasementError
@@ -158,6 +162,8 @@ PLAN_LAYERS = {
     "ALIGNMENT_STATIONS": 8,
     "ALIGNMENT_POLYLINE": 5,
     "ALIGNMENT_NOTE": 7,
+    "PAVEMENT_EDGE_LEFT": 2,
+    "PAVEMENT_EDGE_RIGHT": 2,
 }
 #: Profile layers and their AutoCAD Color Index.
 PROFILE_LAYERS = {
@@ -429,6 +435,10 @@ def plan_drawing(ezdxf, route, *, station_interval: float | None = None, tick_le
     if polyline_tolerance is not None:
         msp.add_lwpolyline(alignment_polyline(horizontal, polyline_tolerance).tolist(), format="xy",
                            dxfattribs=_layer(doc, "ALIGNMENT_POLYLINE", PLAN_LAYERS))
+    if route.superelevation is not None and route.profile is not None:  # issue 13: the pavement edges in 3D
+        edges = edge_lines(route, edge_stations(route))
+        for layer, points in zip(("PAVEMENT_EDGE_LEFT", "PAVEMENT_EDGE_RIGHT"), edges):
+            msp.add_polyline3d(points.tolist(), dxfattribs=_layer(doc, layer, PLAN_LAYERS))
     doc.header.custom_vars.append("easement_route", name)
     if families:
         deviation = max(a.deviation for a in families)
