@@ -422,12 +422,12 @@ def cant_layout(horizontal, curves, *, rail_distance: float = 1.5, axis: str = "
         ramps.append(_ramp(i, "exit", exit_, curve.exit_ramp, curve.shape, arc.end_station, arc.end_station, d, 0.0))
     lo, hi = horizontal.start_station, horizontal.end_station
     segments, at, level = [], lo, 0.0
-    for start, end, d0, d1, shape, follows, field in ramps:
+    for start, end, d0, d1, shape, follows, key in ramps:
         if start < at - COINCIDENT or end > hi + COINCIDENT:
             where = "leaves the alignment" if start < lo - COINCIDENT or end > hi + COINCIDENT else \
                 "overlaps the ramp or the arc before it"
-            raise EasementError(f"{field}: the cant ramp from {format_station(start)} to {format_station(end)} "
-                                f"{where} (free from {format_station(at)}); shorten it", field=field,
+            raise EasementError(f"{key}: the cant ramp from {format_station(start)} to {format_station(end)} "
+                                f"{where} (free from {format_station(at)}); shorten it", field=key,
                                 value=end - start)
         if start > at + COINCIDENT:
             segments.append(CantSegment(at, start - at, level, level))

@@ -1,0 +1,233 @@
+r"""The cant of a railway alignment spec: the ``[cant]`` table, its trains, and the cant keys of each ``[[pi]]``.
+
+.. code-block:: toml
+
+   [cant]                         # optional: a railway; the cant layout, its checks and the rail-head lines
+   rules = "en13803"              # the rule set of the checks' limits: "en13803" (default), "en13803-max",
+                                  # "fra-arema" (easement.alignment.cant_checks.RULE_SETS), or "none"
+   rail_distance = 1.5            # m, rail-centre distance (IFC RailHeadDistance); default 1.5
+   axis = "centreline"            # or "inner_rail": the line kept at the profile's elevation
+   # max_cant = 0.16              # any limit overrides its rule set's (m, m/m, m/s, m/s^2, m/s^3):
+   # max_cant_deficiency, max_cant_excess, max_cant_gradient, max_cant_rate, max_cant_deficiency_rate,
+   # max_lateral_acceleration, max_lateral_acceleration_rate, min_ramp_length
+   [[cant.train]]                 # optional: the trains of the speed diagram besides the design speed
+   name = "freight"
+   speed_kmh = 80                 # km/h, > 0: its speed (constant) ...
+   # speed_profile = [[0, 80], [1500, 60]]   # ... or a speed diagram: [station m, km/h] pairs, linear between
+
+   [[pi]]
+   # ... the PI's keys, and:
+   cant = 0.15                    # m on the arc, >= 0 and below rail_distance (banks the curve either way)
+   # cant_shape = "bloss"         # the ramps' shape; default: the transition's family ("curvature" under the
+                                  # paper's polynomial: D proportional to kappa)
+   # cant_ramp = 180.0            # m: the entry ramp (default: the entry transition's length)
+   # cant_exit_ramp = 180.0       # m: the exit ramp (default: cant_ramp, or the exit transition's length)
+
+The design speed (``speed_kmh``; ``easement alignment --speed-kmh`` overrides
+it) is always checked as the train ``"design"``.  A PI's ``cant`` also
+couples a ``viennese-bend`` transition there (with ``centre_of_gravity_height``)
+to its ramp: the bend takes the cant of the layout, so its own ``cant`` key
+is left out (or equal).  Every problem is a :class:`~easement.errors.SpecError`
+naming the field (``cant.train[1].speed_kmh``, ``pi[0].cant_ramp``).
+
+>>> spec = parse_cant({"rules": "fra-arema", "train": [{"name": "slow", "speed_kmh": 36}]},
+...                   [{"cant": 0.1}], 1)
+>>> spec.criteria.limits.rule_set, spec.criteria.trains[0].speed, spec.curves[0].cant
+('fra-arema', 10.0, 0.1)
+>>> parse_cant({"axis": "outer"}, [], 0)
+Traceback (most recent call last):
+...
+easement.errors.SpecError: cant.axis = "outer" is not known; valid: "centreline", "inner_rail"
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+
+from .. import validate
+from ..alignment.cant import AXES, CANT_SHAPES, CurveCant, Train, cant_layout
+from ..alignment.cant_checks import LIMIT_KEYS, RULE_SETS, CantCriteria, rule_set
+from ..alignment.specs import FamilyTransitionSpec, TransitionArcTransitionSpec
+from ..errors import EasementError, SpecError
+from ..io.mapping import is_number, kind, show
+from ..units import kmh_to_ms
+
+__all__ = ["CANT_KEYS", "TRAIN_KEYS", "PI_CANT_KEYS", "CantSpec", "parse_cant", "NO_RULES", "MAX_RAIL_DISTANCE"]
+
+#: Keys of ``[cant]``.
+CANT_KEYS = ("rules", "rail_distance", "axis", "train") + LIMIT_KEYS
+#: Keys of a ``[[cant.train]]`` table.
+TRAIN_KEYS = ("name", "speed_kmh", "speed_profile")
+#: The cant keys of a ``[[pi]]`` table.
+PI_CANT_KEYS = ("cant", "cant_shape", "cant_ramp", "cant_exit_ramp")
+#: The largest rail-centre distance a spec may give, m (the widest gauges are 1.676 m).
+MAX_RAIL_DISTANCE = 5.0
+#: ``rules = "none"``: no rule set, only the limits the table gives.
+NO_RULES = "none"
+_UNITS = {"max_cant_gradient": "m/m", "max_cant_rate": "m/s", "max_cant_deficiency_rate": "m/s",
+          "max_lateral_acceleration": "m/s^2", "max_lateral_acceleration_rate": "m/s^3"}
+
+
+def _keys(table: Mapping, known, path: str) -> None:
+    for key in table:
+        if key not in known:
+            close = difflib.get_close_matches(str(key), known, n=1)
+            hint = f"did you mean {close[0]!r}?" if close else f"valid keys: {', '.join(known)}"
+            raise SpecError(f"unknown key {str(key)!r} in [{path}]; {hint}", field=f"{path}.{key}", value=table[key])
+
+
+def _number(value, field: str, unit: str, *, positive: bool = False) -> float:
+    if not is_number(value):
+        raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a number in {unit}", field=field, value=value)
+    return (validate.positive if positive else validate.finite)(field, value, unit, SpecError, show=show)
+
+
+def _choice(value, field: str, valid) -> str:
+    options = ", ".join(json.dumps(v) for v in valid)
+    if not isinstance(value, str) or value not in valid:
+        what = "is not known" if isinstance(value, str) else f"is {kind(value)}"
+        raise SpecError(f"{field} = {show(value)} {what}; valid: {options}", field=field, value=value)
+    return value
+
+
+def _train(j: int, table) -> Train:
+    path = f"cant.train[{j}]"
+    if not isinstance(table, Mapping):
+        raise SpecError(f"{path} = {show(table)} is {kind(table)}; give a table (name, speed_kmh)", field=path,
+                        value=table)
+    _keys(table, TRAIN_KEYS, path)
+    name = table.get("name", f"train {j}")
+    if not isinstance(name, str) or not name.strip() or name.strip() == "design":
+        raise SpecError(f"{path}.name = {show(name)} must be a non-empty string other than \"design\" (the "
+                        "design speed's own train)", field=f"{path}.name", value=name)
+    if "speed_kmh" not in table:
+        raise SpecError(f"missing key 'speed_kmh' in [[cant.train]] {j} (the train's speed, km/h)",
+                        field=f"{path}.speed_kmh")
+    speed = kmh_to_ms(_number(table["speed_kmh"], f"{path}.speed_kmh", "km/h", positive=True))
+    points = table.get("speed_profile", [])
+    if not isinstance(points, list):
+        raise SpecError(f"{path}.speed_profile = {show(points)} is {kind(points)}; give [[station m, km/h], ...]",
+                        field=f"{path}.speed_profile", value=points)
+    profile = []
+    for i, pair in enumerate(points):
+        field = f"{path}.speed_profile[{i}]"
+        if not isinstance(pair, list) or len(pair) != 2:
+            raise SpecError(f"{field} = {show(pair)} must be a pair [station m, speed km/h]", field=field, value=pair)
+        profile.append((_number(pair[0], f"{field}[0]", "m"),
+                        kmh_to_ms(_number(pair[1], f"{field}[1]", "km/h", positive=True))))
+    try:
+        return Train(name.strip(), speed, tuple(profile))
+    except EasementError as error:  # stations not increasing: profile[i].station
+        index = (error.field or "").split("]")[0].split("[")[-1]
+        raise SpecError(f"{path}.speed_profile[{index}][0]: {error}", field=f"{path}.speed_profile[{index}][0]",
+                        value=error.value) from None
+
+
+def _curve(i: int, table: Mapping, rail_distance: float) -> CurveCant | None:
+    given = [k for k in PI_CANT_KEYS if k in table]
+    if not given:
+        return None
+    path = f"pi[{i}]"
+    if "cant" not in table:
+        raise SpecError(f"{path}.{given[0]} is given without {path}.cant (m on the arc)", field=f"{path}.{given[0]}",
+                        value=table[given[0]])
+    cant = _number(table["cant"], f"{path}.cant", "m")
+    if not 0.0 <= cant < rail_distance:
+        raise SpecError(f"{path}.cant = {show(table['cant'])} must be in [0, {rail_distance:g}) m: at least 0 (it "
+                        f"banks the curve whichever way it turns) and below the rail distance {rail_distance:g} m",
+                        field=f"{path}.cant", value=table["cant"])
+    shape = None
+    if "cant_shape" in table:
+        shape = _choice(table["cant_shape"], f"{path}.cant_shape", CANT_SHAPES[1:])
+    ramps = {key: _number(table[key], f"{path}.{key}", "m", positive=True)
+             for key in ("cant_ramp", "cant_exit_ramp") if key in table}
+    return CurveCant(cant, shape, ramps.get("cant_ramp"), ramps.get("cant_exit_ramp"))
+
+
+@dataclass(frozen=True)
+class CantSpec:
+    """A validated ``[cant]`` table with the cant of every PI.
+
+    ``curves`` has one :class:`~easement.alignment.cant.CurveCant` or ``None``
+    per PI; ``criteria`` the checks' limits and trains.
+    """
+
+    curves: tuple
+    criteria: CantCriteria
+    rail_distance: float = 1.5
+    axis: str = "centreline"
+
+    def layout(self, horizontal):
+        """The cant layout along ``horizontal`` (:func:`~easement.alignment.cant.cant_layout`)."""
+        return cant_layout(horizontal, self.curves, rail_distance=self.rail_distance, axis=self.axis)
+
+    def couple(self, pis: tuple) -> tuple:
+        """The PIs with every Viennese bend coupled to the cant (``centre_of_gravity_height`` > 0) given the
+        PI's cant and the rail distance: the bend takes the cant of the ramp under it."""
+        out = []
+        for i, pi in enumerate(pis):
+            curve, spec = self.curves[i] if i < len(self.curves) else None, pi.curve
+            if curve is None or not isinstance(spec, TransitionArcTransitionSpec):
+                out.append(pi)
+                continue
+            ends = {}
+            for which in ("entry", "exit"):
+                end = getattr(spec, which)
+                if isinstance(end, FamilyTransitionSpec) and end.centre_of_gravity_height > 0.0:
+                    for key, value, want in (("cant", end.cant, curve.cant),
+                                             ("rail_head_distance", end.rail_head_distance, self.rail_distance)):
+                        if value != want and not (key == "cant" and value == 0.0) and \
+                                not (key == "rail_head_distance" and value == 1.5):
+                            raise SpecError(
+                                f"pi[{i}].{which}.{key} = {value!r} m differs from the cant layout's {want!r} m "
+                                f"(pi[{i}].cant, cant.rail_distance): the Viennese bend takes its cant from the "
+                                "ramp under it; leave the key out", field=f"pi[{i}].{which}.{key}", value=value)
+                    ends[which] = replace(end, cant=curve.cant, rail_head_distance=self.rail_distance)
+            out.append(replace(pi, curve=replace(spec, **ends)) if ends else pi)
+        return tuple(out)
+
+
+def parse_cant(table, pi_tables, pis: int) -> CantSpec | None:
+    """Validate a ``[cant]`` table (``None``: none) and the cant keys of the ``[[pi]]`` tables (``pis`` of them).
+
+    ``None`` when neither a ``[cant]`` table nor any PI's cant key is given.
+    """
+    pi_tables = [t if isinstance(t, Mapping) else {} for t in (pi_tables if isinstance(pi_tables, list) else [])]
+    if table is None and not any(k in t for t in pi_tables for k in PI_CANT_KEYS):
+        return None
+    table = {} if table is None else table
+    if not isinstance(table, Mapping):
+        raise SpecError(f"cant = {show(table)} is {kind(table)}; give a table ([cant])", field="cant", value=table)
+    _keys(table, CANT_KEYS, "cant")
+    rules = _choice(table.get("rules", "en13803"), "cant.rules", tuple(RULE_SETS) + (NO_RULES,))
+    rail = _number(table.get("rail_distance", 1.5), "cant.rail_distance", "m", positive=True)
+    if rail > MAX_RAIL_DISTANCE:
+        raise SpecError(f"cant.rail_distance = {show(table['rail_distance'])} must be at most "
+                        f"{MAX_RAIL_DISTANCE:g} m (a rail-centre distance: 1.5 m for standard gauge)",
+                        field="cant.rail_distance", value=table["rail_distance"])
+    axis = _choice(table.get("axis", "centreline"), "cant.axis", AXES)
+    overrides = {}
+    for key in LIMIT_KEYS:
+        if key in table:
+            number = _number(table[key], f"cant.{key}", _UNITS.get(key, "m"))
+            if number < 0 or (number == 0 and key != "min_ramp_length"):
+                raise SpecError(f"cant.{key} = {show(table[key])} must be > 0 in {_UNITS.get(key, 'm')}",
+                                field=f"cant.{key}", value=table[key])
+            overrides[key] = number
+    limits = rule_set(None if rules == NO_RULES else rules, **overrides)
+    trains = table.get("train", [])
+    if not isinstance(trains, list):
+        raise SpecError(f"cant.train = {show(trains)} is {kind(trains)}; give [[cant.train]] tables",
+                        field="cant.train", value=trains)
+    trains = tuple(_train(j, t) for j, t in enumerate(trains))
+    names = [t.name for t in trains]
+    for j, name in enumerate(names):
+        if name in names[:j]:
+            raise SpecError(f"cant.train[{j}].name = {json.dumps(name)} is given twice; name each train once",
+                            field=f"cant.train[{j}].name", value=name)
+    curves = tuple(_curve(i, t, rail) for i, t in enumerate(pi_tables[:pis]))
+    return CantSpec(curves + (None,) * (pis - len(curves)), CantCriteria(limits, trains), rail, axis)
+
