@@ -60,6 +60,7 @@ objects).
    northing = 4581750.0
    type = "arc"                # a circular arc, no transitions
    radius = 900.0
+   # cant = 0.1                # a railway ([cant]): m on the arc; cant_shape, cant_ramp, cant_exit_ramp
 
    [profile]                   # optional: the vertical profile
    [[profile.vpi]]             # at least two VPIs, stations strictly increasing
@@ -98,6 +99,8 @@ Rules:
   curve.  The profile must cover the stations of the horizontal alignment
   (its last VPI at or after the end station).
 * Without ``[[pi]]`` the alignment is one straight line.
+* A railway's cant: a ``[cant]`` table and the ``cant`` keys of each
+  ``[[pi]]`` (:mod:`easement.app.cant_spec`).
 * Instead of ``[[pi]]`` (and ``[end]``), ``[[element]]`` tables with a start
   bearing list the alignment by elements: :mod:`easement.app.element_spec`.
 * Every number is 0 or of a magnitude from 1e-12 to 1e9, and there are at
@@ -161,6 +164,7 @@ from ..alignment.route import Route
 from ..alignment.specs import FamilyTransitionSpec
 from ..alignment.stationing import parse_station
 from ..alignment.vertical import ParabolaSpec, PolynomialSpec, VerticalProfile
+from .cant_spec import PI_CANT_KEYS, CantSpec, parse_cant
 from .superelevation_spec import SuperelevationSpec, parse_superelevation
 
 __all__ = [
@@ -180,7 +184,7 @@ __all__ = [
 
 #: Keys allowed at the top level of an alignment spec.
 TOP_KEYS = ("name", "start_station", "speed_kmh", "speed", "comfort_limit", "e_max", "f_max", "g",
-            "start", "end", "pi", "profile", "element", "superelevation")
+            "start", "end", "pi", "profile", "element", "superelevation", "cant")
 #: The design keys (the criteria of the checks): required, but optional as a whole in an alignment by elements.
 CRITERIA_KEYS = ("speed_kmh", "speed", "comfort_limit", "e_max", "f_max", "g")
 #: Keys of ``[start]`` and ``[end]``.
@@ -194,7 +198,8 @@ TYPE_KEYS = {
     "transition": ("t1", "t2", "min_radius", "form"),
 }
 #: Keys allowed in a ``[[pi]]`` table.
-PI_KEYS = ("easting", "northing", "type") + tuple(dict.fromkeys(k for keys in TYPE_KEYS.values() for k in keys))
+PI_KEYS = ("easting", "northing", "type") + tuple(dict.fromkeys(k for keys in TYPE_KEYS.values() for k in keys)) \
+    + PI_CANT_KEYS  # a railway's cant at the PI, of every type (app.cant_spec)
 #: Keys of ``[pi.entry]`` and ``[pi.exit]``.
 TRANSITION_KEYS = ("length", "family", "case", "length_kind", "shape", "form", "cant", "rail_head_distance",
                    "centre_of_gravity_height")
@@ -349,7 +354,7 @@ def _pi(i: int, table) -> PI:
     kind = _choice(_require(table, "type", field, field, f"one of {', '.join(map(json.dumps, PI_TYPES))}"),
                    f"{field}.type", PI_TYPES)
     for key in table:
-        if key in ("easting", "northing", "type") or key in TYPE_KEYS[kind]:
+        if key in ("easting", "northing", "type") or key in TYPE_KEYS[kind] or key in PI_CANT_KEYS:
             continue
         owners = " or ".join(json.dumps(t) for t, keys in TYPE_KEYS.items() if key in keys)
         raise SpecError(
@@ -493,6 +498,7 @@ class AlignmentSpec:
     source: str = "alignment spec"
     notes: tuple = ()
     superelevation: SuperelevationSpec | None = None  # [superelevation] (app.superelevation_spec), keyword
+    cant: CantSpec | None = None  # [cant] and the PIs' cant keys (app.cant_spec), keyword
 
     @cached_property
     def _route(self) -> Route:
@@ -500,7 +506,8 @@ class AlignmentSpec:
             horizontal = HorizontalAlignment.from_pis(self.start, self.pis, self.end, self.start_station)
             se = None if self.superelevation is None else self.superelevation.layout(horizontal,
                                                                                      self.criteria.speed_kmh)
-            return Route(horizontal, self.profile, self.name, superelevation=se)
+            cant = None if self.cant is None else self.cant.layout(horizontal)
+            return Route(horizontal, self.profile, self.name, superelevation=se, cant=cant)
         except EasementError as error:  # the layout names its PI or VPI (pi[2].radius, profile.vpi[1])
             raise named(error, self.source) from None
 
@@ -535,6 +542,9 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
         raise SpecError(f"name = {show(name)} must be a non-empty string", field="name", value=name)
     start_station = _station(mapping.get("start_station", 0.0), "start_station")
 
+    if "element" in mapping and "cant" in mapping:
+        raise SpecError("cant: a [cant] table is laid out along [[pi]] curves; an alignment by [[element]] tables "
+                        "has none yet", field="cant")
     if "element" in mapping and "superelevation" in mapping:
         raise SpecError("superelevation: a [superelevation] table is designed along [[pi]] curves; an alignment by "
                         "[[element]] tables has none yet", field="superelevation")
@@ -579,8 +589,11 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
     profile = _profile(mapping["profile"]) if "profile" in mapping else None
     se = (parse_superelevation(mapping["superelevation"], e_max=criteria.e_max, pis=len(pis))
           if "superelevation" in mapping else None)
+    cant = parse_cant(mapping.get("cant"), mapping.get("pi", []), len(pis))
+    if cant is not None:
+        pis = cant.couple(pis)
     return AlignmentSpec(name.strip(), start, end, pis, criteria, start_station, profile, source or "",
-                         superelevation=se)
+                         superelevation=se, cant=cant)
 
 
 def parse_alignment_spec(mapping: Mapping, source: str | None = "alignment spec", name: str = "route") -> AlignmentSpec:
