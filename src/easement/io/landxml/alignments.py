@@ -1,7 +1,9 @@
 r"""LandXML 1.2 alignments from other tools (Civil 3D-style files) as element-wise alignment specs.
 
 :func:`read_alignments` reads every ``Alignments/Alignment`` of a LandXML 1.2
-file in metres, whichever program wrote it, and turns each into the mapping of
+file, whichever program wrote it and in whichever of its units (``Metric`` or
+``Imperial``: every length converted to metres by :data:`LINEAR_UNITS`, angles
+and directions by ``angularUnit``/``directionUnit``, noted), and turns each into the mapping of
 an element-wise alignment spec (``notes/elements-spec.md``: ``name``,
 ``start_station``, ``start``, ``element``, and ``profile`` as in a PI spec),
 which :func:`easement.app.alignment_spec.parse_alignment_spec` builds.
@@ -14,9 +16,13 @@ What is read
 ------------
 Points are LandXML's "northing easting [elevation]" (the schema's ``Start``,
 ``End``, ``Center`` and ``PI``; the elevation is not used), turned into
-easting, northing.  Directions are computed from the points, never from
-``dir``/``dirStart`` (whose unit and origin vary between tools), as bearings
-clockwise from grid north:
+easting, northing.  Directions are computed from the points, as bearings
+clockwise from grid north; the file's ``dir``, ``dirStart``, ``dirEnd`` (an
+azimuth or an angle counter-clockwise from east: tools differ) and a
+``Curve``'s ``delta`` are checked against them (:data:`DIRECTION_TOLERANCE`),
+a disagreement noted.  ``StaEquation`` elements are read and checked; the
+stations stay continuous (``staStart`` + distance, LandXML's ``staInternal``),
+and an element's ``staStart`` may be either that or the equations' station:
 
 ``Line``
     ``Start`` and ``End``: the length is their distance (a ``length``
