@@ -22,7 +22,8 @@ azimuth or an angle counter-clockwise from east: tools differ) and a
 ``Curve``'s ``delta`` are checked against them (:data:`DIRECTION_TOLERANCE`),
 a disagreement noted.  ``StaEquation`` elements are read and checked; the
 stations stay continuous (``staStart`` + distance, LandXML's ``staInternal``),
-and an element's ``staStart`` may be either that or the equations' station:
+and an element's ``staStart`` may be either that or the equations' station.
+The elements:
 
 ``Line``
     ``Start`` and ``End``: the length is their distance (a ``length``
