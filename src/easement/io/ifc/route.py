@@ -166,6 +166,7 @@ from ...placement import PlacedCurve, Placement
 from ..alignment_export import route_parts as _route_parts
 from ..alignment_export import routes_of
 from .curve import IfcBuilder, horizontal_segments
+from .cant import CANT_GEOMETRY_NOTE, cant_layout_segments, geometry_refusal, reference_curve, write_cant
 from .model import (CURVATURE_TOLERANCE, MAX_SEGMENT_LENGTH, PROJECT_NAME, check_tolerance, ifc_target, write_model,
                     writer_names, writer_doc)
 
@@ -777,12 +778,14 @@ def write_alignment_ifc(
         project_name, named, crs_name = writer_names(project_name, alignment_name, crs_name, ("route.name", name))
         plan = horizontal_layout(horizontal, max_segment_length, curvature_tolerance)
         levels = vertical_layout(one, max_segment_length, curvature_tolerance)
-        cant_layout(horizontal)  # refuses what one cant layout cannot state, before the file is begun
-        parts.append((horizontal, profile, plan, levels, named))
+        cant = cant_layout_segments(one)  # the route's cant (io/ifc/cant.py), refused before the file is begun
+        if cant is None:
+            cant_layout(horizontal)  # refuses what one cant layout cannot state, before the file is begun
+        parts.append((horizontal, profile, plan, levels, named, cant))
 
     def build(ifcopenshell):
         b = IfcBuilder(ifcopenshell, target.name, project_name, crs_name)
-        b.finish(*(_alignment(b, *part, curvature_tolerance) for part in parts))
+        b.finish(*(_alignment(b, *part[:5], curvature_tolerance, cant=part[5]) for part in parts))
         return b.file
 
     write_model(path, target, build)
@@ -802,7 +805,8 @@ def _family_curve_segment(b, piece: FamilyCurveSegment, transition: str):
                            transition)
 
 
-def _alignment(b, horizontal, profile, plan, levels, alignment_name, curvature_tolerance=CURVATURE_TOLERANCE):
+def _alignment(b, horizontal, profile, plan, levels, alignment_name, curvature_tolerance=CURVATURE_TOLERANCE,
+               cant=None):
     """Add the ``IfcAlignment`` of one route's layouts ``plan`` and ``levels`` to the builder's file; return it.
 
     Everything but its aggregation to the project and the site (:meth:`IfcBuilder.finish`, once for all).
@@ -821,6 +825,10 @@ def _alignment(b, horizontal, profile, plan, levels, alignment_name, curvature_t
     )
     if profile is not None:
         description += f"; vertical profile of {len(profile.curves)} vertical curves in {len(levels)} segments"
+    refusal = None if cant is None else geometry_refusal(cant[1], cant[2], profile)  # io/ifc/cant.py
+    if cant is not None:
+        description += f"; cant layout of {len(cant[2])} segments" + (CANT_GEOMETRY_NOTE.format(why=refusal)
+                                                                       if refusal else "")
     alignment = b.root("IfcAlignment", Name=alignment_name, Description=description,
                        ObjectPlacement=b.absolute_placement())
 
@@ -918,7 +926,13 @@ def _alignment(b, horizontal, profile, plan, levels, alignment_name, curvature_t
         ]
         layouts.append(layout_v)
         nests.append((layout_v, vlogic))
-    rail, cants = cant_layout(horizontal)
+        if cant is not None and refusal is None:  # the cant's geometry on the gradient curve (io/ifc/cant.py)
+            representations[-1].Items = (reference_curve(b, gradient, cant[0], cant[2], horizontal.length),)
+    rail, cants = cant_layout(horizontal) if cant is None else (None, [])
+    if cant is not None:
+        layout_c, clogic = write_cant(b, alignment_name, cant[0], cant[2], horizontal.length)
+        layouts.append(layout_c)
+        nests.append((layout_c, clogic))
     if cants:
         layout_c = b.root("IfcAlignmentCant", Name=f"{alignment_name} cant", RailHeadDistance=rail,
                           Description="the cant of the Viennese bends (their curvature depends on it), constant "
