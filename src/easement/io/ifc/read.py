@@ -121,6 +121,7 @@ from ...errors import EasementError, FormatError
 from ...families import FAMILIES, Spiral
 from ...limits import LIMITS, Limits
 from ..files import read_bytes
+from .cant import cant_values, read_cant
 
 __all__ = ["IfcAlignmentReading", "read_alignments", "read_alignment", "alignment_mapping", "alignment_mappings",
            "TOLERANCE", "ANGLE_TOLERANCE", "SAMPLES", "SCHEMAS", "HORIZONTAL_FAMILIES"]
@@ -162,6 +163,8 @@ class IfcAlignmentReading:
         design parameters; each names the entity.
     geometry : bool
         Whether a geometry layer was found and compared.
+    cant : CantLayout or None
+        The ``IfcAlignmentCant``'s layout (:func:`easement.io.ifc.cant.read_cant`), or None without one.
     """
 
     name: str
@@ -169,6 +172,7 @@ class IfcAlignmentReading:
     spec: dict
     warnings: tuple
     geometry: bool
+    cant: object = None
 
 
 # ------------------------------------------------------------------ opening
@@ -291,6 +295,8 @@ def _curves(alignment):
     shape = getattr(alignment, "Representation", None)
     for rep in (shape.Representations if shape is not None else ()) or ():
         for item in rep.Items or ():
+            if item.is_a("IfcSegmentedReferenceCurve") and item.BaseCurve is not None:  # the cant's, on the gradient
+                item = item.BaseCurve
             if item.is_a("IfcGradientCurve"):
                 gradient = item
                 composite = composite or item.BaseCurve
@@ -347,19 +353,8 @@ def _cant_segments(reader: _Reader, alignment):
     if layout is None:
         return None, []
     rail = reader.number(layout, "RailHeadDistance", reader.length, optional=True, default=None)
-    out = []
-    for product in _nested(layout, ("IfcAlignmentSegment",)):
-        p = product.DesignParameters
-        if p is None or not p.is_a("IfcAlignmentCantSegment"):
-            continue
-        s0 = reader.number(p, "StartDistAlong", reader.length)
-        length = reader.number(p, "HorizontalLength", reader.length, nonnegative=True)
-        left0 = reader.number(p, "StartCantLeft", reader.length, optional=True, default=0.0)
-        right0 = reader.number(p, "StartCantRight", reader.length, optional=True, default=0.0)
-        left1 = reader.number(p, "EndCantLeft", reader.length, optional=True, default=left0)
-        right1 = reader.number(p, "EndCantRight", reader.length, optional=True, default=right0)
-        out.append((s0, length, right0 - left0, right1 - left1, p))
-    return rail, out
+    values = cant_values(reader, _nested(layout, ("IfcAlignmentSegment",)), [])  # io/ifc/cant.py: the convention
+    return rail, [(v.start_dist_along, v.length, *v.cants, v.entity) for v in values]
 
 
 def _design_parameters(reader: _Reader, products, entity: str):
@@ -953,7 +948,10 @@ def _read_one(ifcopenshell, reader, alignment, tolerance, angle_tolerance, sampl
         profile = _profile(levels, start_station, evaluated, tolerance, warnings)
         if profile is not None:
             spec["profile"] = profile
-    return IfcAlignmentReading(label, f"#{alignment.id()}", spec, tuple(warnings), geometry)
+    cant_layout = _layout(alignment, "IfcAlignmentCant")  # io/ifc/cant.py
+    cant = None if cant_layout is None else read_cant(
+        reader, cant_layout, _nested(cant_layout, ("IfcAlignmentSegment",)), start_station, tolerance, warnings)
+    return IfcAlignmentReading(label, f"#{alignment.id()}", spec, tuple(warnings), geometry, cant)
 
 
 def alignment_mappings(path: str | os.PathLike, name: str | None = None,
