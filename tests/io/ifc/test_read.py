@@ -57,8 +57,9 @@ def add_alignment(model, name, segments, *, start=(431000.0, 4581000.0), directi
         layout.RailHeadDistance = cant[0]
         for s0, length, d0, d1 in cant[1]:
             api.create_layout_segment(model, layout, model.createIfcAlignmentCantSegment(
-                StartDistAlong=s0, HorizontalLength=length, StartCantLeft=0.0, EndCantLeft=0.0, StartCantRight=d0,
-                EndCantRight=d1, PredefinedType="CONSTANTCANT" if d0 == d1 else "VIENNESEBEND"))
+                StartDistAlong=s0, HorizontalLength=length, StartCantLeft=max(-d0, 0.0), EndCantLeft=max(-d1, 0.0),
+                StartCantRight=max(d0, 0.0), EndCantRight=max(d1, 0.0),  # the inner rail at the profile
+                PredefinedType="CONSTANTCANT" if d0 == d1 else "VIENNESEBEND"))
     layout = api.get_horizontal_layout(alignment)
     (x, y), d = start, direction
     written = []
