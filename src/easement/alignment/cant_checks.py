@@ -68,7 +68,7 @@ from .cant import CantLayout, Train, cant_quantities
 from .stationing import COINCIDENT, format_station
 
 __all__ = ["CANT_CHECKS", "CantLimits", "RULE_SETS", "rule_set", "CantCriteria", "check_cant", "ramp_requirement",
-           "LIMIT_KEYS"]
+           "cant_figures", "LIMIT_KEYS"]
 
 #: The cant checks, in report order (after :data:`easement.alignment.checks.CHECKS`' own).
 CANT_CHECKS = ("cant", "cant_gradient", "ramp_length", "cant_deficiency", "cant_excess", "cant_rate",
@@ -371,4 +371,30 @@ def _ramp_violations(route, train, limits, gravity, rtol, violation) -> list:
             out.append(violation("ramp_length", seg.start_station, seg.end_station, seg.length, need, "m", pi,
                                  element, None, _message("ramp_length", seg.start_station, seg.end_station,
                                                          seg.length, need, train.name, v, limits.rule_set, pi)))
+    return out
+
+
+def cant_figures(route, criteria: CantCriteria, speed: float | None = None) -> dict:
+    """The largest figures of every check along the route (on the checks' samples), for the reports.
+
+    Returns ``{"max_cant": m, "max_cant_gradient": m/m, "trains": [{"name", "speed", "max_cant_deficiency",
+    "max_cant_excess", "max_cant_rate", "max_cant_deficiency_rate", "max_lateral_acceleration",
+    "max_lateral_acceleration_rate"}]}`` (SI units; a deficiency or excess that never occurs is 0; ``speed``
+    is a train's largest, m/s).
+    """
+    if not isinstance(getattr(route, "cant", None), CantLayout):
+        raise EasementError(f"route {getattr(route, 'name', route)!r} has no cant layout ([cant] in a spec)",
+                            field="cant")
+    stations = _samples(_pieces(route))
+    out, trains = {}, []
+    for n, train in enumerate(criteria.all_trains(speed)):
+        figures = _figures(cant_quantities(route, stations, train, criteria.gravity))
+        if not n:
+            out = {"max_cant": float(figures["cant"].max()), "max_cant_gradient": float(figures["cant_gradient"].max())}
+        row = {"name": train.name, "speed": float(np.max(train.speed_at(stations)))}
+        for check in CANT_CHECKS:
+            if check not in _TRAIN_FREE and check != "ramp_length":
+                row[_LIMIT_OF[check]] = max(float(figures[check].max()), 0.0) + 0.0  # never -0.0
+        trains.append(row)
+    out["trains"] = trains
     return out

@@ -32,6 +32,7 @@ Summary keys (units: m, 1/m, m/s, m/s², m/s³, degrees; stations in m):
                        grade_in_percent, grade_out_percent, k, radius}],
                        key_points: [{name, station, elevation, vpi}]}``
 ``checks``             :func:`checks_to_dict`, or ``null`` if no checks were run
+``cant``               only for a route with a cant layout: :func:`easement.app.cant_report.cant_summary`
 ``setting_out``        only with an ``interval``: ``[{station, label, easting, northing,
                        bearing, radius, elevation}]`` (``elevation`` ``null`` without a
                        profile)
@@ -51,6 +52,7 @@ from ..alignment.checks import DesignCheckReport
 from ..alignment.elements import FamilyTransition, Transition
 from ..alignment.route import Route
 from ..alignment.stationing import format_station
+from .cant_report import cant_summary, format_cant_summary
 
 __all__ = ["checks_to_dict", "route_summary", "format_route_summary"]
 
@@ -122,7 +124,8 @@ def _profile_dict(profile) -> dict:
     }
 
 
-def route_summary(route: Route, checks: DesignCheckReport | None = None, *, interval: float | None = None) -> dict:
+def route_summary(route: Route, checks: DesignCheckReport | None = None, *, interval: float | None = None,
+                  cant=None) -> dict:
     """The JSON-ready summary of a route (module docstring for the keys).
 
     Parameters
@@ -134,6 +137,9 @@ def route_summary(route: Route, checks: DesignCheckReport | None = None, *, inte
         m, > 0: also give the setting-out table every ``interval`` m plus the
         key points (:meth:`HorizontalAlignment.setting_out`), with elevations
         if the route has a profile.
+    cant : CantCriteria, optional
+        The cant checks' limits and trains (:class:`~easement.alignment.cant_checks.CantCriteria`) of a route
+        with a cant layout, whose ``cant`` summary gives each train's largest figures.
     """
     if not isinstance(route, Route):
         raise EasementError(f"route is a {type(route).__name__}; give a Route")
@@ -172,6 +178,8 @@ def route_summary(route: Route, checks: DesignCheckReport | None = None, *, inte
              "bearing_jump": -math.degrees(j.direction_jump), "curvature_jump": j.curvature_jump}
             for j in h.joints
         ]
+    if route.cant is not None:
+        summary["cant"] = cant_summary(route, cant, None if checks is None else checks.criteria.speed)
     if interval is not None:
         interval = positive("interval", interval, "m")
         rows = h.setting_out(interval)
@@ -345,6 +353,8 @@ def format_route_summary(summary: dict) -> str:
         lines += _profile(s["profile"])
     if s.get("checks"):
         lines += _checks(s["checks"])
+    if s.get("cant"):
+        lines += format_cant_summary(s["cant"])
     if "setting_out" in s:
         lines += _setting_out(s["setting_out"])
     return "\n".join(lines)
