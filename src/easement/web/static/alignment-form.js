@@ -15,10 +15,17 @@ export const CASES = [["a", "a (G²)"], ["d", "d (G³)"]];
 export const FORMS = [["bezier", "Bézier"], ["bspline", "B-spline"]];
 export const VPI_CURVES = [["", "none"], ["parabola", "parabola"], ["polynomial", "polynomial"]];
 export const ELEMENT_TYPES = [["line", "line"], ["arc", "arc"], ["transition", "transition"]];
+/** The cases of an element of the paper's polynomial (easement.app.element_spec): e is the general transition. */
+export const ELEMENT_CASES = [...CASES, ["e", "e (general, straight to straight)"]];
+/** The general transition's own keys (case e), and the keys the other cases have instead. */
+const GENERAL_KEYS = ["deflection", "min_radius", "t1", "t2"];
+const NOT_GENERAL_KEYS = ["shape", "start_radius", "end_radius"];
 /** Keys of a transition of the paper's polynomial only, and of a Viennese bend only (dropped when the family
  * changes: the parser refuses them on another family). */
-const POLYNOMIAL_KEYS = ["case", "form", "shape", "length_kind"];
+const POLYNOMIAL_KEYS = ["case", "form", "shape", "length_kind", ...GENERAL_KEYS];
 const VIENNESE_KEYS = ["cant", "start_cant", "end_cant", "rail_head_distance", "centre_of_gravity_height"];
+/** An element's own start point and bearing: [key, label, unit]. */
+const START_FIELDS = [["easting", "easting", "m"], ["northing", "northing", "m"], ["bearing", "bearing", "°"]];
 /** Keys an element of each type has (its own `start` is kept whatever the type). */
 const ELEMENT_KEYS = {
   line: ["length"], arc: ["radius", "length"],
@@ -233,8 +240,65 @@ export class FormPart {
     ]));
     return html("tbody", { class: "element-row", "data-element": i, "data-error-scope": p }, [
       html("tr", {}, cells),
+      html("tr", { class: "element-detail" }, [html("td", {}),
+        html("td", { colspan: 6 }, [this.elementParams(table, i, errors)])]),
       html("tr", { class: "error-row" }, [html("td", { colspan: 7 }, errors)]),
     ]);
+  }
+
+  /**
+   * The other keys of element i (easement.app.element_spec): a polynomial's case, form and shape C (case e: its
+   * deflection and smallest radius or tangent lengths), a Viennese bend's cant at start and end, rail head
+   * distance and centre-of-gravity height, and any element's own start point and bearing.  Their error slots
+   * join `errors`.
+   */
+  elementParams(table, i, errors) {
+    const p = `element[${i}]`;
+    const params = html("div", { class: "params element-params" });
+    const param = (label, [el, error], span = 1) => {
+      errors.push(error);
+      params.append(labelled(label, el, `param span-${span}`));
+    };
+    if (table.type === "transition" && table.family === "polynomial") {
+      param("case", this.select(`${p}.case`, `element ${i} case`, ELEMENT_CASES,
+        { structural: "element-case", fallback: "a" }), 2);
+      param("form", this.select(`${p}.form`, `element ${i} form`, FORMS, { fallback: "bezier" }));
+      if (table.case === "e") {
+        param("deflection (°)", this.input(`${p}.deflection`, `element ${i} deflection (degrees, + left)`));
+        param("min radius (m)", this.input(`${p}.min_radius`, `element ${i} smallest radius (m)`));
+        param("t1 (m)", this.input(`${p}.t1`, `element ${i} t1 (m)`));
+        param("t2 (m)", this.input(`${p}.t2`, `element ${i} t2 (m)`));
+      } else {
+        param("shape C", this.input(`${p}.shape`, `element ${i} shape C`, { placeholder: "0.5" }));
+      }
+    } else if (table.type === "transition" && table.family === "viennese-bend") {
+      param("start cant (m)", this.input(`${p}.start_cant`, `element ${i} cant at the start (m)`, { placeholder: "0" }));
+      param("end cant (m)", this.input(`${p}.end_cant`, `element ${i} cant at the end (m)`, { placeholder: "0" }));
+      param("rail heads (m)", this.input(`${p}.rail_head_distance`, `element ${i} rail head distance (m)`,
+        { placeholder: "1.5" }));
+      param("CG height (m)", this.input(`${p}.centre_of_gravity_height`,
+        `element ${i} centre of gravity height (m)`, { placeholder: "0" }));
+    }
+    const own = html("input", { type: "checkbox", "data-structural": "element-start", "data-index": i,
+      id: `al-control-${++this.uid}`, "aria-label": `element ${i} has its own start point and bearing` });
+    own.checked = isTable(table.start);
+    params.append(html("label", { class: "check inline param span-2" }, [own, "own start"]));
+    if (own.checked) {
+      for (const [key, label, unit] of START_FIELDS) {
+        param(`${label} (${unit})`, this.input(`${p}.start.${key}`, `element ${i} start ${label} (${unit})`));
+      }
+    }
+    return params;
+  }
+
+  /** Where element i started in the last layout: {easting, northing, bearing} (m, m, degrees), rounded, or null. */
+  elementStart(i) {
+    const e = this.result && this.result.drawing.elements[i];
+    if (!e || e.points.length < 2) return null;
+    const [[e0, n0], [e1, n1]] = e.points;
+    const round = (v, d) => Math.round(v * 10 ** d) / 10 ** d;
+    const bearing = ((Math.atan2(e1 - e0, n1 - n0) * 180) / Math.PI + 360) % 360;
+    return { easting: round(e0, 3), northing: round(n0, 3), bearing: round(bearing, 6) };
   }
 
   renderPis() {
@@ -387,6 +451,16 @@ export class FormPart {
     } else if (kind === "family") {
       const holder = getPath(spec, el.dataset.field.replace(/\.family$/, ""));
       if (isTable(holder)) this.switchFamily(holder, el.value, el.dataset.field.startsWith("pi["));
+    } else if (kind === "element-case") {
+      const element = spec.element[keys(el.dataset.field)[1]];
+      this.switchCase(element, el.value);
+    } else if (kind === "element-start") {
+      const element = spec.element[Number(el.dataset.index)];
+      const stash = this.stashes.get(element) || {};
+      if (el.checked) element.start = stash.start ?? this.elementStart(Number(el.dataset.index))
+        ?? { easting: 0, northing: 0, bearing: 90 };
+      else { stash.start = element.start; delete element.start; }
+      this.stashes.set(element, stash);
     } else if (kind === "element-type") {
       this.switchElementType(spec.element[keys(el.dataset.field)[1]], el.value);
     } else if (kind === "pi-type") {
@@ -444,6 +518,24 @@ export class FormPart {
     if (pi && family === "polynomial") delete table.family;
     else table.family = family;
     this.stashes.set(table, stash);
+  }
+
+  /**
+   * A polynomial element's case changed: to or from the general transition (case e, straight to straight: its
+   * deflection and smallest radius or tangent lengths, no radii and no shape), the keys the other refuses are
+   * put aside and come back when it is chosen again.
+   */
+  switchCase(element, value) {
+    const stash = this.stashes.get(element) || {};
+    const general = value === "e";
+    const [refused, wanted] = general ? [NOT_GENERAL_KEYS, GENERAL_KEYS] : [GENERAL_KEYS, NOT_GENERAL_KEYS];
+    for (const k of refused) if (element[k] !== undefined) { stash[k] = element[k]; delete element[k]; }
+    for (const k of wanted) if (stash[k] !== undefined && element[k] === undefined) { element[k] = stash[k]; delete stash[k]; }
+    if (general && element.deflection === undefined) element.deflection = 20;
+    if (general && element.min_radius === undefined && element.t1 === undefined) element.min_radius = 500;
+    if (!general && element.start_radius === undefined && element.end_radius === undefined) element.end_radius = 1000;
+    element.case = value;
+    this.stashes.set(element, stash);
   }
 
   /** An element's type changed: its keys for the new type, from what it had (or put aside) and its neighbours. */

@@ -10,8 +10,8 @@
 // AlignmentView is one object, its methods in one module per concern: this one (building the view, loading,
 // computing, errors), alignment-form.js (the form and its edits), alignment-plan.js (the plan, zoom and pan),
 // alignment-stations.js (the charts over the stations and the cursor), alignment-report.js (checks, violations
-// and tables); alignment-route.js and alignment-labels.js hold what they share.  Its test interface (data
-// attributes) is listed in main.js.
+// and tables), alignment-twins.js (each family transition beside its polynomial twin); alignment-route.js and
+// alignment-labels.js hold what they share.  Its test interface (data attributes) is listed in main.js.
 //
 // The plan zooms (wheel or pinch about the pointer, the +/− buttons, "+"/"-" keys about the centre) and pans
 // (drag, arrow keys); its view survives edits until "fit" (or 0, Home) or a new spec; choosing a violation
@@ -30,6 +30,7 @@ import { PlanPart } from "./alignment-plan.js";
 import { ReportPart } from "./alignment-report.js";
 import { clone, isTable, routeSeries, setPath, violationKey } from "./alignment-route.js";
 import { StationPart } from "./alignment-stations.js";
+import { TwinPart } from "./alignment-twins.js";
 
 const MARGIN = { top: 26, right: 18, bottom: 38, left: 78 };  // px round a station chart
 /** The design keys a route keeps when another tool's file (which has none) is opened in its place. */
@@ -179,7 +180,7 @@ export class AlignmentView {
       "(vertical scale exaggerated).");
     this.tables = html("div", { class: "numbers", id: "alignment-tables" });
     this.charts = html("div", { class: "al-charts" }, [this.planBox, this.kappaBox, this.zBox, this.profileBox]);
-    this.content = html("div", { class: "content" }, [this.report, this.charts, this.tables]);
+    this.content = html("div", { class: "content" }, [this.report, this.charts, this.tables, this.buildTwins()]);
     s.replaceChildren(this.form, this.content);
     this.errors = new ErrorBinder(this.form, this.general);
     this.exports = new ExportButtons(this.exportButtons, this.exportStatus, "route", (format) => this.exportRequest(format));
@@ -400,6 +401,7 @@ export class AlignmentView {
         this.selected = null;
       }
       this.draw();
+      this.layoutForTwins();  // the polynomial twins of this layout, if they are shown (alignment-twins.js)
     } catch (error) {
       if (!(error instanceof ApiError)) throw error;
       this.error = error;
@@ -470,7 +472,7 @@ export class AlignmentView {
 }
 
 // The methods of the other concerns (their modules' classes hold no state of their own).
-for (const part of [FormPart, PlanPart, StationPart, ReportPart]) {
+for (const part of [FormPart, PlanPart, StationPart, ReportPart, TwinPart]) {
   for (const name of Object.getOwnPropertyNames(part.prototype)) {
     if (name !== "constructor") Object.defineProperty(AlignmentView.prototype, name,
       Object.getOwnPropertyDescriptor(part.prototype, name));

@@ -24,6 +24,11 @@
 //   #alignment-file-input  the file box's file input (data-field "file.data": a refused file's error);
 //                   #alignment-file-choice the chooser of a file's alignments (data-field "file.name");
 //                   #alignment-file-warnings the reader's warnings; #alignment-element-fields the element table
+//   #alignment-twins the polynomial twins' card, data-state "off", "busy", "ready" or "invalid";
+//                   #alignment-twins-on its switch, #alignment-twin-case/-form, #alignment-twins-replace;
+//                   #alignment-twins-table tr.twin-row data-index (the element) and #alignment-twin-figures
+//                   (the charted one, #alignment-twin-choice): td data-key (the summary's key), data-role
+//                   ("spiral", "twin", "difference", "both"), data-value (the number unrounded)
 //   both forms      [data-field] = the spec path an input edits; [data-error-for] = its error slot;
 //                   [data-error-scope] = the PI or VPI row outlined (.row-invalid) for an error inside it;
 //                   export buttons [data-format] = the format's name in GET /api/formats
