@@ -622,17 +622,20 @@ def design_superelevation(horizontal, speed_kmh: float, *, e_max: float, normal_
                                 "crown) or at least the crown", field=f"{where}.e", value=e)
         curve = _curve_breakpoints(where, members, e, nc, data, width, gradient, on_tangent)
         if curve[0][0] < points[-1][0] - COINCIDENT:
+            runoff = curve[1][0] < points[-1][0] - COINCIDENT  # the runoff itself starts too early
             raise LayoutError(
                 f"superelevation at {where}: its tangent runout starts at {format_station(curve[0][0])}, before "
                 f"{'the start of the alignment' if previous is None else 'the runout of ' + previous + ' ends'} "
                 f"at {format_station(points[-1][0])}; give shorter runoff or runout lengths or a longer tangent",
-                field=f"{where}.runout_length", value=curve[0][0])
+                field=f"{where}.{'runoff_length' if runoff else 'runout_length'}", value=curve[0][0])
         points += curve
         previous = where
     if points[-1][0] > hi + COINCIDENT:
+        runoff = points[-2][0] > hi + COINCIDENT
         raise LayoutError(f"superelevation at {previous}: its tangent runout ends at {format_station(points[-1][0])}, "
                           f"after the end of the alignment at {format_station(hi)}; give shorter runoff or runout "
-                          "lengths or a longer tangent", field=f"{previous}.runout_length", value=points[-1][0])
+                          "lengths or a longer tangent",
+                          field=f"{previous}.{'runoff_length' if runoff else 'runout_length'}", value=points[-1][0])
     points.append((hi, -nc, -nc))
     segments = []
     for (s0, l0, r0), (s1, l1, r1) in zip(points, points[1:]):
