@@ -28,6 +28,10 @@ Columns (units in the names):
                                 its segments, the later one's)
 ``left_slope_percent``,         each side's cross slope, %, the rise going outwards
 ``right_slope_percent``         from the axis (normal crown: both -2); with a layout
+``cant_m``                      cant, m, signed: right rail minus left rail, + in a left
+                                turn (only with a cant layout, docs/cant.md)
+``cant_deficiency_m``           cant deficiency at ``speed``, m: + deficiency, − excess
+                                (only with a cant layout and a speed)
 ``offset_left_3.5_easting_m``,  the point 3.5 m left of the alignment (one pair of
 ``offset_left_3.5_northing_m``  columns per offset, in the order given; ``right``
                                 for negative offsets, ``centre`` for 0)
@@ -46,6 +50,7 @@ import os
 
 import numpy as np
 
+from ...alignment.cant import cant_quantities
 from ...alignment.stationing import format_station, table_stations
 from ...errors import EasementError
 from ...validate import finite_column, positive
@@ -53,10 +58,12 @@ from ..alignment_export import route_parts
 from .table import point_columns, write_table
 
 __all__ = ["alignment_setting_out_rows", "write_alignment_csv", "offset_columns", "COLUMNS", "PROFILE_COLUMNS",
-           "SUPERELEVATION_COLUMNS"]
+           "SUPERELEVATION_COLUMNS", "CANT_COLUMNS"]
 
 #: Columns of every table, in order.
 COLUMNS = ("station_m", "station", "label", "easting_m", "northing_m", "bearing_deg", "curvature_per_m", "radius_m")
+#: Columns added after the superelevation's with a cant layout (the deficiency only with a speed).
+CANT_COLUMNS = ("cant_m", "cant_deficiency_m")
 #: Columns added after them when the route has a profile.
 PROFILE_COLUMNS = ("elevation_m", "grade_percent")
 #: Columns added after those when the route has a superelevation layout (issue 13).
@@ -103,7 +110,8 @@ def _stations(route, interval: float) -> tuple[np.ndarray, list[str]]:
     return stations, labels
 
 
-def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> list[dict]:
+def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=(),
+                               speed: float | None = None) -> list[dict]:
     """The setting-out table of a route as a list of rows (dicts keyed by the column names).
 
     Parameters
@@ -116,6 +124,8 @@ def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> 
     offsets : sequence of float
         Offsets in m (left of the direction of travel +, right −), e.g. lane
         and shoulder edges: each adds a pair of columns (:func:`offset_columns`).
+    speed : float, optional
+        m/s, > 0: the design speed of ``cant_deficiency_m`` (a route with a cant layout).
 
     Returns
     -------
@@ -137,6 +147,7 @@ def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> 
     if layout is not None:
         slopes = dict(zip(SUPERELEVATION_COLUMNS, (100.0 * layout.e(stations), 100.0 * layout.left_slope(stations),
                                                    100.0 * layout.right_slope(stations))))
+    cant = _cant_columns(route, stations, speed)
     off = horizontal.offset_point(stations[:, None], offsets[None, :]) if offsets.size else None
     names = [offset_columns(o) for o in offsets]
     rows = []
@@ -148,6 +159,7 @@ def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> 
             row["grade_percent"] = float(grade[i])
         if layout is not None:
             row.update((name, float(values[i])) for name, values in slopes.items())
+        row.update((name, float(values[i])) for name, values in cant.items())
         for j, (east, north) in enumerate(names):
             row[east] = float(off[i, j, 0])
             row[north] = float(off[i, j, 1])
@@ -155,12 +167,26 @@ def alignment_setting_out_rows(route, *, interval: float = 20.0, offsets=()) -> 
     return rows
 
 
-def write_alignment_csv(path: str | os.PathLike, route, *, interval: float = 20.0, offsets=()) -> None:
+def _cant_columns(route, stations, speed) -> dict:
+    """``cant_m`` (and ``cant_deficiency_m`` with a speed) at the stations, for a route with a cant layout."""
+    if speed is not None:
+        speed = positive("speed", speed, "m/s")
+    if route.cant is None:
+        return {}
+    columns = {"cant_m": route.cant.cant(stations)}
+    if speed is not None:
+        columns["cant_deficiency_m"] = cant_quantities(route, stations, speed).cant_deficiency
+    return columns
+
+
+def write_alignment_csv(path: str | os.PathLike, route, *, interval: float = 20.0, offsets=(),
+                        speed: float | None = None) -> None:
     """Write the setting-out table of a route to a CSV file, atomically.
 
     The parameters are those of :func:`alignment_setting_out_rows`; the
     columns are :data:`COLUMNS`, then :data:`PROFILE_COLUMNS` with a profile,
-    :data:`SUPERELEVATION_COLUMNS` with a superelevation layout, then the offset columns.
+    :data:`SUPERELEVATION_COLUMNS` with a superelevation layout, :data:`CANT_COLUMNS` with a cant
+    layout, then the offset columns.
     """
-    rows = alignment_setting_out_rows(route, interval=interval, offsets=offsets)
+    rows = alignment_setting_out_rows(route, interval=interval, offsets=offsets, speed=speed)
     write_table(path, list(rows[0]), rows)
