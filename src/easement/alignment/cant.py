@@ -49,7 +49,7 @@ from ..validate import finite, finite_column, positive
 from .stationing import COINCIDENT, format_station
 
 __all__ = ["CANT_SHAPES", "AXES", "CantSegment", "CantLayout", "CurveCant", "default_shape", "cant_layout",
-           "Train", "CantQuantities", "cant_quantities", "rail_lines"]
+           "Train", "CantQuantities", "cant_quantities", "rail_lines", "rail_stations"]
 
 #: Every shape a :class:`CantSegment` may have: ``"constant"``, the curvature-law families, ``"curvature"``.
 CANT_SHAPES = kernel.RAMP_SHAPES + ("curvature",)
@@ -561,3 +561,14 @@ def rail_lines(route, stations) -> tuple[np.ndarray, np.ndarray]:
         plan = np.asarray(route.horizontal.offset_point(s, offset)).reshape(-1, 2)
         lines.append(np.column_stack([plan, z + height]))
     return lines[0], lines[1]
+
+
+def rail_stations(route, step: float = 1.0) -> np.ndarray:
+    """Stations for drawing the rail-head lines (m): at most ``step`` m apart, with every key station of the route
+    and every junction of its cant segments (where the ramps start and end), sorted and distinct."""
+    step = positive("step", step, "m")
+    lo, hi = route.start_station, route.end_station
+    regular = np.linspace(lo, hi, max(int(np.ceil((hi - lo) / step)), 1) + 1)
+    junctions = [] if route.cant is None else [s.start_station for s in route.cant.segments]
+    found = np.unique(np.clip(np.concatenate([regular, [k.station for k in route.key_stations()], junctions]), lo, hi))
+    return found[np.concatenate([[True], np.diff(found) > COINCIDENT])]

@@ -33,6 +33,9 @@ layer                      colour (ACI)  entities
 ``PAVEMENT_EDGE_LEFT``     2 yellow      a 3D ``POLYLINE`` of the left pavement edge (with a superelevation
 ``PAVEMENT_EDGE_RIGHT``    2 yellow      layout and a profile: easting, northing, elevation at most 1 m apart,
                                          :func:`easement.alignment.superelevation.edge_lines`); the right edge
+``RAIL_LEFT``              30 orange     a 3D ``POLYLINE`` of the left rail head (with a cant layout and a
+``RAIL_RIGHT``             30 orange     profile: at most 1 m apart, :func:`easement.alignment.cant.rail_lines`);
+                                         the right rail head
 =========================  ============  ========================================================
 
 * An ``ARC`` runs counter-clockwise from its start angle to its end angle
@@ -128,6 +131,7 @@ import numpy as np
 
 from ...alignment.elements import CircularArc, FamilyTransition, Line, Transition
 from ...alignment.stationing import COINCIDENT, format_station
+from ...alignment.cant import rail_lines, rail_stations
 from ...alignment.superelevation import edge_lines, edge_stations
 from ...approximation import approximate
 from ...checks import positive
@@ -164,6 +168,8 @@ PLAN_LAYERS = {
     "ALIGNMENT_NOTE": 7,
     "PAVEMENT_EDGE_LEFT": 2,
     "PAVEMENT_EDGE_RIGHT": 2,
+    "RAIL_LEFT": 30,
+    "RAIL_RIGHT": 30,
 }
 #: Profile layers and their AutoCAD Color Index.
 PROFILE_LAYERS = {
@@ -438,6 +444,9 @@ def plan_drawing(ezdxf, route, *, station_interval: float | None = None, tick_le
     if route.superelevation is not None and route.profile is not None:  # issue 13: the pavement edges in 3D
         edges = edge_lines(route, edge_stations(route))
         for layer, points in zip(("PAVEMENT_EDGE_LEFT", "PAVEMENT_EDGE_RIGHT"), edges):
+            msp.add_polyline3d(points.tolist(), dxfattribs=_layer(doc, layer, PLAN_LAYERS))
+    if route.cant is not None and route.profile is not None:  # issue 13: the rail heads in 3D
+        for layer, points in zip(("RAIL_LEFT", "RAIL_RIGHT"), rail_lines(route, rail_stations(route))):
             msp.add_polyline3d(points.tolist(), dxfattribs=_layer(doc, layer, PLAN_LAYERS))
     doc.header.custom_vars.append("easement_route", name)
     if families:
