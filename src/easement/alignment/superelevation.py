@@ -507,8 +507,8 @@ def _curve_breakpoints(where: str, members: list, e: float, nc: float, data: Cur
         raise LayoutError(
             f"superelevation at {where}: full e would start at {format_station(full_in)} and end at "
             f"{format_station(full_out)}, before it starts (the runoffs of {l_in:.6g} m and {l_out:.6g} m, "
-            f"{1.0 - on_tangent:.3g} of them on the curve, do not fit in it); give shorter runoff lengths or a "
-            "longer curve", field=f"{where}.runoff_length", value=l_in)
+            f"{1.0 - on_tangent:.3g} of them on the curve, do not fit in it); give a shorter runoff_length or "
+            "a longer curve", field=f"{where}.runoff_length", value=l_in)
     full_out = max(full_out, full_in)
 
     def ramp(full: float, length: float, sense: float) -> list[tuple[float, float, float]]:
@@ -618,7 +618,7 @@ def design_superelevation(horizontal, speed_kmh: float, *, e_max: float, normal_
         if e == 0.0:
             continue
         if e < nc:
-            raise EasementError(f"{where}: e = {e!r} is below the normal crown {nc!r}; give 0 (the curve keeps its "
+            raise EasementError(f"{where}: e = {e!r} (a fraction) is below the normal crown {nc!r}; give 0 (the curve keeps its "
                                 "crown) or at least the crown", field=f"{where}.e", value=e)
         curve = _curve_breakpoints(where, members, e, nc, data, width, gradient, on_tangent)
         if curve[0][0] < points[-1][0] - COINCIDENT:
@@ -626,15 +626,16 @@ def design_superelevation(horizontal, speed_kmh: float, *, e_max: float, normal_
             raise LayoutError(
                 f"superelevation at {where}: its tangent runout starts at {format_station(curve[0][0])}, before "
                 f"{'the start of the alignment' if previous is None else 'the runout of ' + previous + ' ends'} "
-                f"at {format_station(points[-1][0])}; give shorter runoff or runout lengths or a longer tangent",
-                field=f"{where}.{'runoff_length' if runoff else 'runout_length'}", value=curve[0][0])
+                f"at {format_station(points[-1][0])}; give a shorter {'runoff_length' if runoff else 'runout_length'} "
+                "or a longer tangent", field=f"{where}.{'runoff_length' if runoff else 'runout_length'}",
+                value=curve[0][0])
         points += curve
         previous = where
     if points[-1][0] > hi + COINCIDENT:
         runoff = points[-2][0] > hi + COINCIDENT
         raise LayoutError(f"superelevation at {previous}: its tangent runout ends at {format_station(points[-1][0])}, "
-                          f"after the end of the alignment at {format_station(hi)}; give shorter runoff or runout "
-                          "lengths or a longer tangent",
+                          f"after the end of the alignment at {format_station(hi)}; give a shorter "
+                          f"{'runoff_length' if runoff else 'runout_length'} or a longer tangent",
                           field=f"{previous}.{'runoff_length' if runoff else 'runout_length'}", value=points[-1][0])
     points.append((hi, -nc, -nc))
     segments = []
