@@ -848,7 +848,7 @@ def test_page_and_static_files(client):
 
 def test_docs_and_openapi_list_every_endpoint(client):
     documented = re.findall(r"``(GET|POST) (/\S+)``", web_app.__doc__)
-    assert len(documented) == 13  # GET /api/formats, GET /api/families and POST /api/alignment/file too
+    assert len(documented) == 15  # GET /api/formats, /api/families, POST /api/alignment/file, /api/compare(/alignment)
     paths = client.get("/openapi.json").json()["paths"]
     for method, path in documented:
         assert method.lower() in paths.get(path, {}), (method, path)
