@@ -1,0 +1,194 @@
+r"""Survey points → alignment: the steps of one fit, and its result.
+
+:func:`fit_chain` fits one stretch of ordered points (the whole of a short
+route, or one window of a long one, :mod:`easement.fitting.windows`): the
+curvature diagram (:mod:`~easement.fitting.curvature`), its segmentation
+(:mod:`~easement.fitting.segment`), the joint least squares, the splitting of
+transitions through κ = 0 and the pruning (:mod:`~easement.fitting.solve`); with ``family="best"`` once per family of
+:data:`~easement.fitting.model.FIT_FAMILIES`, keeping the one of least cost
+unless an earlier family of that tuple (the clothoid first) is within
+:data:`FAMILY_TOLERANCE` of it: the families have the same number of
+parameters, so the residual decides, and a near tie goes to the more common
+family.
+
+:class:`FitResult` holds the fitted alignment as element descriptions
+(:class:`~easement.alignment.chain.LineSegment`, ``ArcSegment``,
+``TransitionSegment``) from a start point and bearing — what
+:meth:`HorizontalAlignment.from_elements
+<easement.alignment.horizontal.HorizontalAlignment.from_elements>` takes —,
+each point's station and signed offset (+ left), and the residuals.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import EasementError
+from ..values import readonly
+from . import curvature
+from .model import ARC, FIT_FAMILIES, LINE, TRANSITION, element_curvatures, evaluate
+from .segment import classify
+from .solve import Chain, FitSettings, initial, prune, solve, split
+
+__all__ = ["FitResult", "FitError", "fit_chain", "result_of", "FAMILY_TOLERANCE", "FAMILY_CHOICES"]
+
+#: "best" keeps an earlier family unless a later one lowers the cost by more than this fraction.
+FAMILY_TOLERANCE = 0.02
+#: The ``family`` values a fit takes.
+FAMILY_CHOICES = FIT_FAMILIES + ("best",)
+
+
+class FitError(EasementError):
+    """A fit that cannot be made (too few points, no element in a window overlap, a bad option)."""
+
+
+@dataclass(frozen=True, eq=False)
+class FitResult:
+    """A fitted alignment and its residuals.
+
+    Attributes
+    ----------
+    start : (float, float)
+        Start point (easting, northing), m.
+    bearing : float
+        Start bearing, degrees clockwise from grid north.
+    segments : tuple
+        ``LineSegment``, ``ArcSegment``, ``TransitionSegment`` in order.
+    family : str
+        The transitions' family.
+    points : (n, 2) ndarray
+        The survey points in route order (repeats dropped).
+    station, offset : (n,) ndarray
+        Each point's station (m from the start) and signed offset (m, + left).
+    element : (n,) ndarray
+        The index of the element each point's foot lies on.
+    noise : float
+        The noise σ estimated from the points, m.
+    window : float
+        The smoothing window of the curvature diagram, m.
+    diagram_station, diagram_curvature : ndarray
+        The estimated curvature diagram (for the figure).
+    notes : tuple of str
+        What the fit did that a user should know (reordered points, repeats dropped, outliers).
+    """
+
+    start: tuple
+    bearing: float
+    segments: tuple
+    family: str
+    points: np.ndarray
+    station: np.ndarray
+    offset: np.ndarray
+    element: np.ndarray
+    noise: float
+    window: float
+    diagram_station: np.ndarray
+    diagram_curvature: np.ndarray
+    notes: tuple = ()
+
+    def alignment(self, start_station: float = 0.0):
+        """The fitted :class:`~easement.alignment.horizontal.HorizontalAlignment`."""
+        from ..alignment.horizontal import HorizontalAlignment
+
+        return HorizontalAlignment.from_elements(self.start, self.bearing, self.segments, start_station)
+
+    @property
+    def rms(self) -> float:
+        """The RMS of the offsets, m."""
+        return float(np.sqrt(np.mean(self.offset**2)))
+
+    @property
+    def max_offset(self) -> float:
+        """The largest |offset|, m."""
+        return float(np.max(np.abs(self.offset)))
+
+    def element_residuals(self) -> list[dict]:
+        """Per element: ``index``, ``points``, ``rms`` and ``max`` of the offsets of the points on it (m)."""
+        out = []
+        for i in range(len(self.segments)):
+            e = self.offset[self.element == i]
+            out.append({"index": i, "points": int(e.size), "rms": float(np.sqrt(np.mean(e**2))) if e.size else None,
+                        "max": float(np.max(np.abs(e))) if e.size else None})
+        return out
+
+    def outliers(self, sigmas: float = 6.0) -> np.ndarray:
+        """Points whose |offset| exceeds ``sigmas`` times the robust scale of the offsets (1.4826 MAD)."""
+        scale = 1.4826 * float(np.median(np.abs(self.offset - np.median(self.offset))))
+        return np.abs(self.offset) > sigmas * max(scale, 1e-4)
+
+
+def _pieces(diagram, settings: FitSettings):
+    pieces = classify(diagram.station, diagram.curvature, diagram.curvature_noise, diagram.window,
+                      penalty=settings.penalty)
+    if not pieces:
+        raise FitError("the curvature diagram gave no element", field="points")
+    from dataclasses import replace
+
+    pieces[0] = replace(pieces[0], start=0.0)
+    pieces[-1] = replace(pieces[-1], end=float(diagram.station[-1]))
+    return pieces
+
+
+def fit_chain(q: np.ndarray, settings: FitSettings = FitSettings(), *, diagram=None) -> Chain:
+    """The fitted chain of ordered points ``q`` (n, 2) (see the module's text)."""
+    diagram = curvature.estimate(q, window=settings.window) if diagram is None else diagram
+    pieces = _pieces(diagram, settings)
+    families = FIT_FAMILIES if settings.family == "best" else (settings.family,)
+    if not any(p.kind == TRANSITION for p in pieces):
+        families = families[:1]
+    best = None
+    for family in families:
+        layout, x0, base, normal = initial(pieces, family, diagram.point[0], float(diagram.heading[0]))
+        chain = solve(layout, x0, base, normal, q, diagram.point_station, diagram.noise, settings)
+        chain = prune(split(chain, q, diagram.noise, settings), q, diagram.noise, settings)
+        if best is None or chain.cost < best.cost * (1.0 - FAMILY_TOLERANCE):
+            best = chain
+    return best
+
+
+def _segments(chain: Chain):
+    from ..alignment.chain import ArcSegment, LineSegment, TransitionSegment
+
+    lengths = chain.layout.lengths(chain.x)
+    k0, k1 = element_curvatures(chain.layout, chain.x)
+    out = []
+    for i, kind in enumerate(chain.layout.kinds):
+        length = float(lengths[i])
+        if kind == LINE:
+            out.append(LineSegment(length))
+        elif kind == ARC:
+            out.append(ArcSegment(1.0 / float(k0[i]), length))
+        else:
+            radius = [math.inf if k == 0.0 else 1.0 / float(k) for k in (k0[i], k1[i])]
+            out.append(TransitionSegment(chain.layout.family, length, start_radius=radius[0], end_radius=radius[1]))
+    return tuple(out)
+
+
+def result_of(chain: Chain, q: np.ndarray, diagram, notes=()) -> FitResult:
+    """The :class:`FitResult` of a chain over its points (the start moved back to the first point's foot)."""
+    from ..units import bearing_from_direction
+
+    x = chain.x.copy()
+    station = chain.station.copy()
+    first = float(np.min(station))
+    if first < 0.0 and chain.layout.kinds[0] != TRANSITION:  # points before the start: begin at the first foot
+        point, direction, _, _ = evaluate(chain.layout, x, chain.base, chain.normal, np.array([first]))
+        x[2] -= first
+        base, x[0], x[1] = point[0], 0.0, float(direction[0])
+        station -= first
+    else:
+        base, x[0] = chain.base + x[0] * chain.normal, 0.0
+    from .model import Layout  # noqa: F401  (the layout is kept)
+
+    fitted = Chain(chain.layout, x, np.asarray(base), np.array([-math.sin(x[1]), math.cos(x[1])]), station,
+                   chain.offset, chain.cost, chain.scale)
+    if x[2] <= 0.0:
+        raise FitError("the fitted chain's first element has no length left", field="points")
+    s, e, _, _, where = fitted.project(q, station)
+    bearing = float(bearing_from_direction(x[1]))
+    return FitResult((float(base[0]), float(base[1])), bearing, _segments(fitted), chain.layout.family,
+                     readonly(q), readonly(s), readonly(e), readonly(where), float(diagram.noise),
+                     float(diagram.window), readonly(diagram.station), readonly(diagram.curvature), tuple(notes))

@@ -1,0 +1,86 @@
+r"""Running independent fits serially or on a Dask cluster: one function mapped over jobs.
+
+:func:`run_all` maps a picklable module-level function over jobs and returns
+the results in the jobs' order.  ``scheduler``:
+
+* ``"serial"``: in this process, one after the other;
+* ``None`` (the default): a ``dask.distributed.LocalCluster`` with one
+  single-threaded worker process per CPU of this machine, if Dask is installed
+  (the extra ``scale``) and there are at least two jobs; otherwise serially;
+* ``"tcp://HOST:PORT"`` (or any address ``dask.distributed.Client`` takes):
+  that running cluster; Dask must be installed.
+
+Each job is a pure function of its arguments, so the results do not depend
+on where they ran: the Dask path returns the serial path's numbers.
+``progress(done, total, what)`` is called as results arrive.
+"""
+
+from __future__ import annotations
+
+import os
+
+from ..errors import EasementError
+
+__all__ = ["run_all", "dask_available"]
+
+
+def dask_available() -> bool:
+    """Whether ``dask.distributed`` can be imported."""
+    try:
+        import dask.distributed  # noqa: F401
+    except ModuleNotFoundError:
+        return False
+    return True
+
+
+def _client(scheduler):
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ModuleNotFoundError:
+        raise EasementError(f"--scheduler {scheduler} needs dask.distributed, which is not installed: "
+                            "pip install 'easement[scale]'", field="scheduler", value=scheduler) from None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=max(os.cpu_count() or 1, 1), threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        return Client(cluster), cluster
+    try:
+        return Client(scheduler, timeout="20s"), None
+    except (OSError, TimeoutError, ValueError) as error:
+        raise EasementError(f"--scheduler {scheduler}: cannot reach a Dask scheduler there ({error})",
+                            field="scheduler", value=scheduler) from None
+
+
+def run_all(function, jobs, scheduler=None, progress=None, what: str = "fitting windows") -> list:
+    """``[function(job) for job in jobs]``, serially or on Dask (see the module's text)."""
+    jobs = list(jobs)
+    total = len(jobs)
+    serial = scheduler == "serial" or (scheduler is None and (total < 2 or not dask_available()))
+    if serial:
+        out = []
+        for k, job in enumerate(jobs):
+            if progress:
+                progress(k, total, what)
+            out.append(function(job))
+        if progress:
+            progress(total, total, what)
+        return out
+    from dask.distributed import as_completed
+
+    client, cluster = _client(scheduler)
+    try:
+        futures = client.map(function, jobs, pure=False)
+        index = {f.key: k for k, f in enumerate(futures)}
+        out = [None] * total
+        done = 0
+        if progress:
+            progress(0, total, what)
+        for future in as_completed(futures):
+            out[index[future.key]] = future.result()
+            done += 1
+            if progress:
+                progress(done, total, what)
+        return out
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

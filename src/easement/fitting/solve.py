@@ -1,0 +1,277 @@
+r"""The joint nonlinear least squares of a whole element chain over its survey points.
+
+From the pieces of the segmentation (:mod:`easement.fitting.segment`),
+:func:`initial` builds the :class:`~easement.fitting.model.Layout` and the
+starting parameters: the start point and direction from the smoothed path,
+each piece's length, the arcs' mean curvatures.  :func:`solve` then minimises
+
+    Σ_i ρ( e_i(x)² / f² ) f²,      e_i the signed offset of point i from the chain,
+
+with ``scipy.optimize.least_squares`` (trust-region reflective, the
+Jacobian of :func:`easement.fitting.model.jacobian`, ``x_scale="jac"``):
+ρ is the ``loss`` (default ``"soft_l1"``, robust: an outlier of 10 f weighs
+like one of about 4.5 f; ``"linear"`` is plain least squares) and ``f``
+(``f_scale``) is 3 σ, σ the noise estimated from the points.  The bounds hold
+every transition at least ``min_transition_length`` long, every line and arc
+at least ``min_element_length``, and every curvature level within
+±1/``min_radius``.  The last element's length is fitted too, and the chain
+is cut where the last point's foot is.
+
+:func:`prune` then tries to drop each element that sits on its length bound
+(an arc squeezed between two transitions, a transition where the route has a
+direct arc joint, a piece the segmentation split too finely): the smaller
+chain is refitted, and kept when its cost is at most the old one plus the
+price of the parameters it drops (``penalty`` · log n · f² a parameter; the
+same BIC-like rule as the segmentation).  :func:`split` does the reverse
+for a transition whose curvature runs through 0 (a reverse curve's S): two
+transitions meeting at a free curvature, kept when the cost falls by more
+than the price of the two parameters they add.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .model import ARC, LINE, TRANSITION, Layout, jacobian, project
+from .segment import Piece
+
+__all__ = ["Chain", "FitSettings", "initial", "solve", "prune", "split", "pieces_of", "DEFAULT_LOSS"]
+
+DEFAULT_LOSS = "soft_l1"
+
+
+@dataclass(frozen=True)
+class FitSettings:
+    """The options of a fit (the command line's flags; see docs/fitting.md).
+
+    ``family``: a key of :data:`easement.fitting.model.FIT_FAMILIES` or ``"best"``;
+    ``min_radius``, ``min_transition_length``, ``min_element_length``: bounds (m);
+    ``penalty``: the price of a piece or parameter (segmentation and pruning);
+    ``loss``: a ``least_squares`` loss; ``window``: the smoothing window (m, None: from the noise);
+    ``max_iterations``: function evaluations of one least-squares run.
+    """
+
+    family: str = "clothoid"
+    min_radius: float = 50.0
+    min_transition_length: float = 10.0
+    min_element_length: float = 1.0
+    penalty: float = 4.0
+    loss: str = DEFAULT_LOSS
+    window: float | None = None
+    max_iterations: int = 200
+
+
+@dataclass(frozen=True, eq=False)
+class Chain:
+    """A fitted chain: its layout, parameters, frame, and the points' feet and offsets."""
+
+    layout: Layout
+    x: np.ndarray
+    base: np.ndarray
+    normal: np.ndarray
+    station: np.ndarray  # each point's foot (chain station, m)
+    offset: np.ndarray  # each point's signed offset (m, + left)
+    cost: float  # the robust cost (m²)
+    scale: float  # f (m)
+
+    def project(self, q: np.ndarray, s: np.ndarray):
+        return project(self.layout, self.x, self.base, self.normal, q, s)
+
+
+def _levels(pieces: list[Piece]):
+    """start_level, end_level, level_kind and initial level values of the pieces."""
+    start, end, kinds, values = [], [], [], []
+    current = -1  # the level the next element starts with
+    for n, piece in enumerate(pieces):
+        if piece.kind == LINE:
+            start.append(-1), end.append(-1)
+            current = -1
+        elif piece.kind == ARC:
+            kinds.append(ARC), values.append(piece.start_curvature)
+            start.append(len(values) - 1), end.append(len(values) - 1)
+            current = len(values) - 1
+        else:
+            if n == 0:  # an open start: its own level
+                kinds.append("apex"), values.append(piece.start_curvature)
+                current = len(values) - 1
+            start.append(current)
+            after = pieces[n + 1] if n + 1 < len(pieces) else None
+            if after is None or after.kind == TRANSITION:
+                kinds.append("apex"), values.append(piece.end_curvature)
+                end.append(len(values) - 1)
+                current = len(values) - 1
+            elif after.kind == LINE:
+                end.append(-1)
+            else:
+                end.append(len(values))  # the arc after it, appended next
+    return tuple(start), tuple(end), tuple(kinds), values
+
+
+def initial(pieces: list[Piece], family: str, start_point: np.ndarray, start_direction: float):
+    """``(layout, x0, base, normal)`` of the chain of ``pieces`` starting at ``start_point`` (m) in ``start_direction``."""
+    start, end, kinds, values = _levels(pieces)
+    layout = Layout(tuple(p.kind for p in pieces), family, start, end, kinds)
+    lengths = [p.end - p.start for p in pieces]
+    x0 = np.concatenate([[0.0, start_direction], lengths, values])
+    normal = np.array([-math.sin(start_direction), math.cos(start_direction)])
+    return layout, x0, np.asarray(start_point, dtype=float), normal
+
+
+def _bounds(layout: Layout, settings: FitSettings, fixed: dict):
+    count = layout.parameter_count
+    lo, hi = np.full(count, -np.inf), np.full(count, np.inf)
+    for i, kind in enumerate(layout.kinds):
+        lo[2 + i] = settings.min_transition_length if kind == TRANSITION else settings.min_element_length
+    limit = 1.0 / settings.min_radius
+    base = 2 + layout.size
+    lo[base:], hi[base:] = -limit, limit
+    free = np.array([j not in fixed for j in range(count)])
+    return lo, hi, free
+
+
+def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, q: np.ndarray, s0: np.ndarray,
+          sigma: float, settings: FitSettings, fixed: dict | None = None) -> Chain:
+    """The least-squares chain (see the module's text); ``fixed`` maps parameter indices to values kept."""
+    from scipy.optimize import least_squares
+
+    fixed = dict(fixed or {})
+    lo, hi, free = _bounds(layout, settings, fixed)
+    x = np.array(x0, dtype=float)
+    for j, v in fixed.items():
+        x[j] = v
+    margin = 1e-9 * np.maximum(1.0, np.abs(np.where(np.isfinite(lo), lo, 0.0)))
+    x = np.where(free, np.minimum(np.maximum(x, lo + margin), hi - margin), x)
+    scale = 3.0 * max(sigma, 1e-4)
+    state = {"s": np.asarray(s0, dtype=float).copy()}
+
+    def full(z):
+        y = x.copy()
+        y[free] = z
+        return y
+
+    def residual(z):
+        y = full(z)
+        s, e, points, direction, where = project(layout, y, base, normal, q, state["s"])
+        state.update(s=s, at=z.copy(), points=points, direction=direction, where=where)
+        return e
+
+    def jac(z):
+        if "at" not in state or not np.array_equal(state["at"], z):
+            residual(z)
+        y = full(z)
+        return jacobian(layout, y, base, normal, state["s"], state["points"], state["direction"],
+                        state["where"])[:, free]
+
+    z0 = x[free]
+    result = least_squares(residual, z0, jac=jac, bounds=(lo[free], hi[free]), loss=settings.loss, f_scale=scale,
+                           x_scale="jac", max_nfev=settings.max_iterations, method="trf", ftol=1e-12, xtol=1e-10, gtol=1e-12)
+    y = full(result.x)
+    s, e, _, _, _ = project(layout, y, base, normal, q, state["s"])
+    # The chain ends at the last point's foot and starts at the first's: trim the end elements.
+    lengths = y[2:2 + layout.size]
+    end = float(np.max(s))
+    total = float(np.sum(lengths))
+    if layout.kinds[-1] != TRANSITION and end < total:
+        lengths[-1] = max(lengths[-1] - (total - end), settings.min_element_length)
+    return Chain(layout, y, base, normal, s, e, float(2.0 * result.cost), scale)
+
+
+def _drop(pieces: list[Piece], n: int) -> list[Piece] | None:
+    """The pieces without piece ``n``, its length given to its neighbours; None if that is no valid chain."""
+    if len(pieces) < 2:
+        return None
+    out = list(pieces)
+    gone = out.pop(n)
+    if n > 0 and n < len(out) + 0:
+        before, after = out[n - 1], out[n] if n < len(out) else None
+        half = 0.5 * (gone.end - gone.start)
+        out[n - 1] = replace(before, end=before.end + half)
+        if after is not None:
+            out[n] = replace(after, start=after.start - half)
+        else:
+            out[n - 1] = replace(before, end=gone.end)
+    elif n == 0:
+        out[0] = replace(out[0], start=gone.start)
+    else:
+        out[-1] = replace(out[-1], end=gone.end)
+    # merge neighbours that are now of one kind (two lines; two arcs of a similar level)
+    merged = []
+    for piece in out:
+        if merged and piece.kind == merged[-1].kind == LINE:
+            merged[-1] = replace(merged[-1], end=piece.end)
+        elif merged and piece.kind == merged[-1].kind == ARC and \
+                piece.start_curvature * merged[-1].start_curvature > 0:
+            last = merged[-1]
+            w0, w1 = last.end - last.start, piece.end - piece.start
+            level = (last.start_curvature * w0 + piece.start_curvature * w1) / (w0 + w1)
+            merged[-1] = Piece(ARC, last.start, piece.end, level, level)
+        else:
+            merged.append(piece)
+    return merged
+
+
+def pieces_of(chain: Chain) -> list[Piece]:
+    """The chain as pieces (kind, stations, curvatures): what :func:`initial` takes back."""
+    from .model import element_curvatures
+
+    lengths = chain.layout.lengths(chain.x)
+    starts = np.concatenate([[0.0], np.cumsum(lengths)])
+    k0, k1 = element_curvatures(chain.layout, chain.x)
+    return [Piece(kind, float(starts[i]), float(starts[i + 1]), float(k0[i]), float(k1[i]))
+            for i, kind in enumerate(chain.layout.kinds)]
+
+
+def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> Chain:
+    """Split each transition through κ = 0 in two meeting at a free curvature, where the cost pays for it."""
+    price = settings.penalty * math.log(max(len(q), 2)) * chain.scale**2 / 9.0
+    for _ in range(chain.layout.size):
+        pieces = pieces_of(chain)
+        best = None
+        for n, piece in enumerate(pieces):
+            if piece.kind != TRANSITION or piece.start_curvature * piece.end_curvature >= 0:
+                continue
+            at = piece.start + (piece.end - piece.start) * piece.start_curvature / (piece.start_curvature
+                                                                                    - piece.end_curvature)
+            if min(at - piece.start, piece.end - at) < settings.min_transition_length:
+                continue
+            trial_pieces = pieces[:n] + [replace(piece, end=at, end_curvature=0.0),
+                                         replace(piece, start=at, start_curvature=0.0)] + pieces[n + 1:]
+            start = chain.base + chain.x[0] * chain.normal
+            layout, x0, base, normal = initial(trial_pieces, chain.layout.family, start, float(chain.x[1]))
+            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
+            if trial.cost < chain.cost - 2 * price and (best is None or trial.cost < best.cost):
+                best = trial
+        if best is None:
+            return chain
+        chain = best
+    return chain
+
+
+def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, rounds: int = 6) -> Chain:
+    """Drop elements on their length bound while the cost allows (see the module's text)."""
+    price = settings.penalty * math.log(max(len(q), 2)) * chain.scale**2 / 9.0
+    for _ in range(rounds):
+        lengths = chain.layout.lengths(chain.x)
+        bound = [settings.min_transition_length if k == TRANSITION else settings.min_element_length
+                 for k in chain.layout.kinds]
+        candidates = [i for i in range(chain.layout.size) if lengths[i] <= bound[i] * 1.05 + 0.05]
+        if not candidates:
+            return chain
+        improved = None
+        for n in candidates:
+            pieces = _drop(pieces_of(chain), n)
+            if not pieces:
+                continue
+            start = chain.base + chain.x[0] * chain.normal
+            layout, x0, base, normal = initial(pieces, chain.layout.family, start, float(chain.x[1]))
+            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
+            dropped = chain.layout.parameter_count - layout.parameter_count
+            if trial.cost <= chain.cost + max(dropped, 1) * price and (improved is None or trial.cost < improved.cost):
+                improved = trial
+        if improved is None:
+            return chain
+        chain = improved
+    return chain

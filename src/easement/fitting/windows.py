@@ -1,0 +1,282 @@
+r"""Fitting a whole route: ordering, one stretch or overlapping windows fitted in parallel and joined.
+
+:func:`fit_points` orders the points (:mod:`~easement.fitting.order`), drops
+repeats, estimates the curvature diagram of the whole route once (O(n):
+:mod:`~easement.fitting.curvature`), and then
+
+* fits a route of at most 1.5 ``window_length`` m (chord length) as one
+  stretch (:func:`~easement.fitting.fit.fit_chain`);
+* splits a longer one into windows of ``window_length`` m (default
+  :data:`WINDOW_LENGTH`) that overlap by ``window_overlap`` m (default
+  :data:`WINDOW_OVERLAP`), and fits every window on its own — the
+  segmentation and the least squares, the costly part — serially or on Dask
+  (:mod:`~easement.fitting.parallel`).
+
+**Joining.** Window k − 1's chain is cut inside the overlap with window k, at
+the middle of the longest stretch of one line or arc there (an element both
+windows see whole).  Window k is then fitted again with its chain starting at
+that point of the chain before it, in its direction, on the same line or arc
+(the same curvature, fixed), from its own solution as the first guess (a few
+iterations: the two agree within the noise there).  The joined chain is one
+start point and bearing followed by every element, so the result is one
+valid alignment, G1 everywhere and G2 at every transition, with no gap.  The
+joins run one after the other on the caller's process; they cost a small
+part of the windows' fits.  This assumes that every overlap holds a line or
+an arc longer than ``window_overlap`` / 4; otherwise the fit names
+``window_overlap``.
+
+:func:`fit_routes` fits many routes (a network): every window of every route
+goes to one pool of jobs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..errors import EasementError
+from . import curvature
+from .fit import FAMILY_CHOICES, FitError, FitResult, fit_chain, result_of
+from .model import ARC, LINE, TRANSITION, element_curvatures, evaluate
+from .order import drop_repeats, route_order
+from .parallel import run_all
+from .points import SurveyPoints
+from .segment import Piece
+from .solve import Chain, FitSettings, initial, pieces_of, solve
+
+__all__ = ["fit_points", "fit_routes", "prepare", "WINDOW_LENGTH", "WINDOW_OVERLAP", "ORDERS"]
+
+#: Default window length and overlap, m.
+WINDOW_LENGTH = 3000.0
+WINDOW_OVERLAP = 600.0
+#: How points are ordered: ``auto`` (station column, else the file's order if it walks the route, else
+#: along the spanning tree), ``input`` (as given), ``station``, ``route`` (always the spanning tree).
+ORDERS = ("auto", "input", "station", "route")
+
+
+def _check(settings: FitSettings, order: str, window_length: float, window_overlap: float) -> None:
+    from ..validate import positive
+
+    if not isinstance(settings, FitSettings):
+        raise FitError(f"settings = {settings!r} must be a FitSettings", field="settings")
+    if settings.family not in FAMILY_CHOICES:
+        raise FitError(f"family = {settings.family!r} is not a family a fit takes; valid: "
+                       f"{', '.join(FAMILY_CHOICES)}", field="family", value=settings.family)
+    for name in ("min_radius", "min_transition_length", "min_element_length", "penalty"):
+        positive(name, getattr(settings, name), "")
+    if settings.window is not None:
+        positive("window", settings.window, "m")
+    if settings.loss not in ("linear", "soft_l1", "huber", "cauchy", "arctan"):
+        raise FitError(f"loss = {settings.loss!r}; valid: linear, soft_l1, huber, cauchy, arctan", field="loss",
+                       value=settings.loss)
+    if order not in ORDERS:
+        raise FitError(f"order = {order!r}; valid: {', '.join(ORDERS)}", field="order", value=order)
+    positive("window_length", window_length, "m")
+    positive("window_overlap", window_overlap, "m")
+    if window_overlap >= window_length / 2:
+        raise FitError(f"window_overlap = {window_overlap!r} m must be less than half of window_length = "
+                       f"{window_length!r} m", field="window_overlap", value=window_overlap)
+
+
+@dataclass(frozen=True, eq=False)
+class _Route:
+    q: np.ndarray
+    diagram: curvature.Diagram
+    windows: list  # (first, last) point indices
+    notes: tuple
+
+
+def prepare(points, settings: FitSettings, order: str = "auto", window_length: float = WINDOW_LENGTH,
+            window_overlap: float = WINDOW_OVERLAP) -> _Route:
+    """Order, clean, estimate the diagram and cut the windows of one route."""
+    survey = points if isinstance(points, SurveyPoints) else SurveyPoints(np.asarray(points, dtype=float))
+    xy, notes = np.asarray(survey.xy), []
+    if order == "station" and survey.station is None:
+        raise FitError(f"{survey.source}: order = 'station' but the points have no station column",
+                       field="order", value=order)
+    if order == "input":
+        index = np.arange(len(xy))
+    elif order == "route":
+        index = route_order(xy, force=True)
+    else:
+        index = route_order(xy, survey.station)
+    if not np.array_equal(index, np.arange(len(xy))):
+        how = "by their station column" if survey.station is not None else "along their spanning tree"
+        notes.append(f"points reordered {how} ({int(np.sum(index != np.arange(len(xy))))} moved)")
+    xy = xy[index]
+    keep = drop_repeats(xy)
+    if not keep.all():
+        notes.append(f"{int(np.sum(~keep))} repeated point(s) dropped")
+    q = xy[keep]
+    if len(q) < 8:
+        raise FitError(f"{survey.source}: {len(q)} distinct points; a fit needs at least 8", field="points",
+                       value=len(q))
+    diagram = curvature.estimate(q, window=settings.window)
+    if diagram.outliers.any():
+        notes.append(f"{int(diagram.outliers.sum())} outlier(s) left out of the curvature diagram")
+    s = diagram.point_station
+    total = float(s[-1])
+    if total <= 1.5 * window_length:
+        windows = [(0, len(q))]
+    else:
+        step = window_length - window_overlap
+        count = int(math.ceil((total - window_overlap) / step))
+        windows = []
+        for k in range(count):
+            lo, hi = k * step, min(k * step + window_length, total) if k < count - 1 else total
+            windows.append((int(np.searchsorted(s, lo)), int(np.searchsorted(s, hi, side="right"))))
+    return _Route(q, diagram, windows, tuple(notes))
+
+
+def _fit_window(job) -> Chain:
+    """One window's chain (a Dask task: a pure function of its arguments)."""
+    q, diagram, settings = job
+    return fit_chain(q, settings, diagram=diagram)
+
+
+def _cut(chain: Chain, lo: float, hi: float):
+    """``(element, station)``: the middle of the longest line or arc stretch of ``chain`` within [lo, hi]."""
+    pieces = pieces_of(chain)
+    best, where = 0.0, None
+    for i, piece in enumerate(pieces):
+        if piece.kind == TRANSITION:
+            continue
+        a, b = max(piece.start, lo), min(piece.end, hi)
+        if b - a > best:
+            best, where = b - a, (i, 0.5 * (a + b))
+    return best, where
+
+
+def _join(chains: list[Chain], route: _Route, settings: FitSettings, window_overlap: float):
+    """The pieces, start pose and per-point station guesses of the joined chain (see the module's text)."""
+    q, s = route.q, route.diagram.point_station
+    first, last = route.windows[0]
+    prev = chains[0]
+    prev_first = first
+    pieces_all: list[Piece] = []
+    origin = 0.0  # global station of prev's station 0
+    start_point = prev.base + prev.x[0] * prev.normal
+    start_theta = float(prev.x[1])
+    for k in range(1, len(chains)):
+        a, b = route.windows[k]
+        # The overlap in prev's stations: points a .. last-1 of the previous window.
+        s_prev_points = prev.station[a - prev_first:last - prev_first]
+        lo, hi = float(np.min(s_prev_points)), float(np.max(s_prev_points))
+        size, where = _cut(prev, lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo))
+        if where is None or size < window_overlap / 4:
+            raise FitError(f"window {k}: its overlap with window {k - 1} holds no line or arc longer than "
+                           f"window_overlap / 4 = {window_overlap / 4:g} m to join them on; raise window_overlap",
+                           field="window_overlap", value=window_overlap)
+        element, cut = where
+        pose_p, pose_d, _, _ = evaluate(prev.layout, prev.x, prev.base, prev.normal, np.array([cut]))
+        previous = pieces_of(prev)
+        kept = previous[:element] + [replace(previous[element], end=cut)]
+        # Window k from the cut on: its pieces after its own foot of the cut point.
+        nxt = chains[k]
+        cut_point = pose_p[0]
+        s_next, _, _, _, _ = nxt.project(cut_point[None, :], np.array([np.interp(cut, prev.station, s[prev_first:last])
+                                                                         - (s[a] - nxt.station[0])]))
+        s_next = float(s_next[0])
+        following = [p for p in pieces_of(nxt) if p.end > s_next]
+        head = following[0]
+        level = previous[element].start_curvature
+        following[0] = Piece(previous[element].kind, s_next, head.end if head.kind == previous[element].kind
+                             else max(head.end, s_next + settings.min_element_length), level, level)
+        if head.kind != previous[element].kind and len(following) > 1 and following[1].kind == TRANSITION:
+            following[1] = replace(following[1], start_curvature=level)
+        following = [replace(p, start=p.start - s_next, end=p.end - s_next) for p in following]
+        layout, x0, base, normal = initial(following, nxt.layout.family, cut_point, float(pose_d[0]))
+        fixed = {0: 0.0, 1: float(pose_d[0])}
+        if following[0].kind == ARC:
+            fixed[2 + layout.size + layout.start_level[0]] = level
+        # Window k's points from the cut on.
+        sel = slice(a, b)
+        guess = nxt.station - s_next
+        keep = guess >= 0.0
+        index = np.arange(a, b)[keep]
+        refit = solve(layout, x0, base, normal, q[index], guess[keep], route.diagram.noise, settings, fixed)
+        pieces_all.extend(kept)
+        origin += cut
+        prev, prev_first, last = refit, int(index[0]), b
+        # prev's stations are over points index[0] .. b-1: store them densely
+        dense = np.interp(np.arange(prev_first, b), index, refit.station)
+        prev = Chain(refit.layout, refit.x, refit.base, refit.normal, dense, np.zeros_like(dense), refit.cost,
+                     refit.scale)
+        del sel
+    pieces_all.extend(pieces_of(prev))
+    return pieces_all, start_point, start_theta
+
+
+def _merge_joints(pieces: list[Piece]) -> list[Piece]:
+    """Join the two halves of each cut element (same kind and curvature) back into one piece."""
+    out: list[Piece] = []
+    for piece in pieces:
+        if out and piece.kind == out[-1].kind and piece.kind != TRANSITION and \
+                piece.start_curvature == out[-1].start_curvature:
+            out[-1] = replace(out[-1], end=out[-1].end + (piece.end - piece.start))
+        else:
+            shift = out[-1].end - piece.start if out else -piece.start
+            out.append(replace(piece, start=piece.start + shift, end=piece.end + shift))
+    return out
+
+
+def _finish(route: _Route, chains: list[Chain], settings: FitSettings, window_overlap: float) -> FitResult:
+    if len(chains) == 1:
+        return result_of(chains[0], route.q, route.diagram, route.notes)
+    pieces, start, theta = _join(chains, route, settings, window_overlap)
+    pieces = _merge_joints(pieces)
+    family = chains[0].layout.family
+    layout, x, base, normal = initial(pieces, family, start, theta)
+    # Keep the exact levels (initial takes them from the pieces): the chain is the joined one.
+    guess = route.diagram.point_station - route.diagram.point_station[0]
+    s, e, _, _, _ = Chain(layout, x, base, normal, guess, guess, 0.0, 1.0).project(route.q, guess)
+    joined = Chain(layout, x, base, normal, s, e, float(np.sum(e**2)), chains[0].scale)
+    return result_of(joined, route.q, route.diagram, route.notes + (f"{len(chains)} windows fitted and joined",))
+
+
+def fit_routes(routes, settings: FitSettings = FitSettings(), *, order: str = "auto",
+               window_length: float = WINDOW_LENGTH, window_overlap: float = WINDOW_OVERLAP, scheduler=None,
+               progress=None) -> list[FitResult]:
+    """Fit several routes (each an (n, 2) array or :class:`SurveyPoints`); every window of all goes to one pool."""
+    _check(settings, order, window_length, window_overlap)
+    prepared = [prepare(r, settings, order, window_length, window_overlap) for r in routes]
+    jobs, owner = [], []
+    for n, route in enumerate(prepared):
+        for first, last in route.windows:
+            jobs.append((route.q[first:last], curvature.part(route.diagram, first, last), settings))
+            owner.append(n)
+    chains = run_all(_fit_window, jobs, scheduler, progress)
+    out = []
+    for n, route in enumerate(prepared):
+        mine = [c for c, o in zip(chains, owner) if o == n]
+        try:
+            out.append(_finish(route, mine, settings, window_overlap))
+        except EasementError:
+            raise
+    return out
+
+
+def fit_points(points, settings: FitSettings = FitSettings(), *, order: str = "auto",
+               window_length: float = WINDOW_LENGTH, window_overlap: float = WINDOW_OVERLAP, scheduler=None,
+               progress=None) -> FitResult:
+    """Fit one route's survey points: see the module's text and docs/fitting.md.
+
+    Parameters
+    ----------
+    points : SurveyPoints or (n, 2) array_like
+        Easting, northing in m.
+    settings : FitSettings
+        Family, bounds, penalty, loss, smoothing window.
+    order : str
+        One of :data:`ORDERS`.
+    window_length, window_overlap : float
+        m; a route longer than 1.5 ``window_length`` is fitted in windows.
+    scheduler : None, "serial" or str
+        Where the windows run (:func:`easement.fitting.parallel.run_all`).
+    progress : callable, optional
+        ``progress(done, total, what)``.
+    """
+    return fit_routes([points], settings, order=order, window_length=window_length, window_overlap=window_overlap,
+                      scheduler=scheduler, progress=progress)[0]
