@@ -49,10 +49,11 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..errors import DomainError, EasementError, LayoutError
+from ..errors import EasementError, LayoutError
 from ..kernels import cant as kernel
 from ..units import G
-from ..validate import finite, finite_column, positive
+from ..validate import finite, positive
+from . import segment_chain as chain
 from .stationing import COINCIDENT, format_station
 
 __all__ = [
@@ -278,10 +279,7 @@ class SuperelevationCriteria:
 
 
 def _axis(value) -> str:
-    if not isinstance(value, str) or value not in AXES:
-        raise EasementError(f"axis = {value!r} is not an axis of rotation; give one of "
-                            f"{', '.join(repr(a) for a in AXES)}", field="axis", value=value)
-    return value
+    return chain.choice(value, AXES)
 
 
 @dataclass(frozen=True, eq=False)
@@ -317,26 +315,12 @@ class SuperelevationLayout:
 
     def __post_init__(self):
         put = object.__setattr__
-        segments = tuple(self.segments) if isinstance(self.segments, (list, tuple)) else None
-        if not segments:
-            raise EasementError(f"segments = {self.segments!r} must be a non-empty sequence of "
-                                "SuperelevationSegment", field="segments", value=self.segments)
-        for i, seg in enumerate(segments):
-            if not isinstance(seg, SuperelevationSegment):
-                raise EasementError(f"segments[{i}] is a {type(seg).__name__}; give a SuperelevationSegment",
-                                    field=f"segments[{i}]", value=seg)
-            if i and abs(seg.start_station - segments[i - 1].end_station) > COINCIDENT:
-                raise EasementError(
-                    f"segments[{i}].start_station = {seg.start_station!r} m does not continue segments[{i - 1}], "
-                    f"which ends at {segments[i - 1].end_station!r} m; the segments are contiguous, in station order",
-                    field=f"segments[{i}].start_station", value=seg.start_station)
-        put(self, "segments", segments)
+        put(self, "segments", chain.contiguous(self.segments, SuperelevationSegment, "superelevation layout"))
         put(self, "axis", _axis(self.axis))
         put(self, "half_width", positive("half_width", self.half_width, "m"))
         if not isinstance(self.criteria, SuperelevationCriteria):
             raise EasementError(f"criteria is a {type(self.criteria).__name__}; give a SuperelevationCriteria",
                                 field="criteria", value=self.criteria)
-        put(self, "_starts", np.array([seg.start_station for seg in segments]))
 
     def __repr__(self) -> str:
         return (f"SuperelevationLayout({len(self.segments)} segments, {format_station(self.start_station)} to "
@@ -355,30 +339,12 @@ class SuperelevationLayout:
     @property
     def breaks(self) -> np.ndarray:
         """The stations where segments start, and the last end, m: where a slope's rate may jump."""
-        return np.append(self._starts, self.end_station)
+        return np.array([seg.start_station for seg in self.segments] + [self.end_station])
 
     # ------------------------------------------------------------- evaluation
-    def _stations(self, stations) -> np.ndarray:
-        st = finite_column("stations", stations, "m", DomainError)
-        outside = (st < self.start_station - COINCIDENT) | (st > self.end_station + COINCIDENT)
-        if np.any(outside):
-            i = int(np.argmax(outside.reshape(-1)))
-            bad = float(st.reshape(-1)[i])
-            raise DomainError(f"stations[{i}] = {bad!r} m lies outside the superelevation layout, "
-                              f"{format_station(self.start_station)} to {format_station(self.end_station)}",
-                              field=f"stations[{i}]", value=bad)
-        return st
-
     def _evaluate(self, stations, side: str, derivative: int = 0) -> np.ndarray:
-        st = self._stations(stations)
-        flat = st.reshape(-1)
-        index = np.clip(np.searchsorted(self._starts, flat, side="right") - 1, 0, len(self.segments) - 1)
-        out = np.empty_like(flat)
-        for i in np.unique(index):
-            seg = self.segments[i]
-            mask = index == i
-            out[mask] = seg._evaluate(np.clip(flat[mask] - seg.start_station, 0.0, seg.length), side, derivative)
-        return out.reshape(st.shape)
+        st = chain.inside(stations, self.segments, "superelevation layout")
+        return chain.evaluate(self.segments, st, lambda seg, local: seg._evaluate(local, side, derivative))
 
     def left_slope(self, stations) -> np.ndarray:
         """The left side's slope (rise per m going outwards to the left), a fraction, at stations (m)."""

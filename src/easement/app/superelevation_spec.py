@@ -34,8 +34,6 @@ easement.errors.SpecError: superelevation.axis = "middle" is not known; valid: "
 
 from __future__ import annotations
 
-import difflib
-import json
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -52,7 +50,7 @@ from ..alignment.superelevation import (
     design_superelevation,
 )
 from ..errors import EasementError, SpecError
-from ..io.mapping import is_number, kind, show, under
+from ..io.mapping import kind, show, under
 from ..limits import MAX_CROSS_SLOPE_PERCENT, MAX_HALF_WIDTH
 
 __all__ = ["SUPERELEVATION_KEYS", "CURVE_KEYS", "SuperelevationSpec", "parse_superelevation"]
@@ -67,18 +65,15 @@ _WHERE = "superelevation"
 
 
 def _keys(table: Mapping, known, path: str) -> None:
-    for key in table:
-        if key not in known:
-            close = difflib.get_close_matches(str(key), known, n=1)
-            hint = f"did you mean {close[0]!r}?" if close else f"valid keys: {', '.join(known)}"
-            raise SpecError(f"unknown key {str(key)!r} in [{path}]; {hint}", field=f"{path}.{key}", value=table[key])
+    from .alignment_spec import _check_keys  # one rule for unknown keys (imported here: it imports this module)
+
+    _check_keys(table, known, f"in [{path}]", path)
 
 
 def _number(value, field: str, unit: str | None) -> float:
-    if not is_number(value):
-        raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a number" + (f" in {unit}" if unit else ""),
-                        field=field, value=value)
-    return validate.finite(field, value, unit, SpecError, show=show)
+    from .alignment_spec import _number
+
+    return _number(value, field, unit or "(a fraction)")
 
 
 def _between(value, field: str, low: float, high: float, unit: str | None, *, open_low: bool = False) -> float:
@@ -91,12 +86,9 @@ def _between(value, field: str, low: float, high: float, unit: str | None, *, op
 
 
 def _choice(value, field: str, valid) -> str:
-    options = ", ".join(json.dumps(v) for v in valid)
-    if not isinstance(value, str):
-        raise SpecError(f"{field} = {show(value)} is {kind(value)}; valid: {options}", field=field, value=value)
-    if value not in valid:
-        raise SpecError(f"{field} = {show(value)} is not known; valid: {options}", field=field, value=value)
-    return value
+    from .alignment_spec import _choice
+
+    return _choice(value, field, valid)
 
 
 @dataclass(frozen=True)
