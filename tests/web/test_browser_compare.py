@@ -207,3 +207,43 @@ def test_replace_with_twins_edits_the_route_and_its_downloads(page, tmp_path, li
     download = json.loads(Path(info.value.path()).read_text(encoding="utf-8"))
     assert [e.get("family") for e in download["elements"]] == [e.get("family") for e in answer["elements"]]
     assert [e.get("family") for e in download["elements"] if e["kind"] == "transition"] == ["polynomial"] * 4
+
+
+def test_the_designer_sets_a_family_transition_beside_its_twin(page):
+    from easement.app.compare import parse_compare_spec
+
+    page.goto("/")
+    card = page.locator("#designer-twin")
+    expect(card).to_have_attribute("data-state", "off")
+    card.locator("summary").click()
+    expect(card).to_have_attribute("data-state", re.compile("^(ready|invalid)$"), timeout=30_000)
+    assert card.get_attribute("data-state") == "ready"
+    form = {"form": "#designer-twin-form", "general": "#designer-twin-error"}
+    field = lambda path: f'#designer-twin-form [data-field="{path}"]'  # noqa: E731
+    page.select_option(field("family"), "viennese-bend")
+    page.fill(field("end_radius"), "-450")
+    page.fill(field("cant[1]"), "0.1")
+    page.fill(field("centre_of_gravity_height"), "1.8")
+    page.select_option(field("case"), "d")
+    expect(page.locator("#designer-twin-figures caption")).to_contain_text("viennese-bend", timeout=30_000)
+    expect(card).to_have_attribute("data-state", "ready", timeout=30_000)
+    spec = {"family": "viennese-bend", "length": 100, "end_radius": -450, "speed_kmh": 100, "cant": [0, 0.1],
+            "centre_of_gravity_height": 1.8, "case": "d"}
+    c = parse_compare_spec(spec).compare()
+    expect(page.locator("#designer-twin-figures caption")).to_contain_text("case d")
+    for key, role, want, digits in [
+            ("distance", "both", c.distance, 4), ("end_distance", "both", c.end_distance, 4),
+            ("shift", "spiral", c.figures["spiral"]["shift"], 4), ("shift", "twin", c.figures["twin"]["shift"], 4),
+            ("max_abs_z", "spiral", c.figures["spiral"]["max_abs_z"], 4),
+            ("max_abs_z", "twin", c.figures["twin"]["max_abs_z"], 4),
+            ("z_squared_integral", "spiral", c.figures["spiral"]["z_squared_integral"], 3),
+            ("z_squared_integral", "twin", c.figures["twin"]["z_squared_integral"], 3),
+            ("min_radius", "spiral", c.figures["spiral"]["min_radius"], 2)]:
+        text, value = cell(page, "#designer-twin-figures", key, role)
+        assert value == pytest.approx(want, rel=1e-12), key
+        assert text == shown(want, digits), key
+    expect(page.locator('#designer-twin-z path.twin-twin[data-series="twin_z"]')).to_have_count(1)
+    # A value the compare spec refuses is shown under its field; the figures stay, dimmed.
+    page.fill(field("length"), "-5")
+    expect(card).to_have_attribute("data-state", "invalid", timeout=30_000)
+    assert_field_error(page, "length", re.compile("length = -5"), exact=False, **form)

@@ -10,11 +10,11 @@ import { say } from "./files.js";
 import { clone } from "./alignment-route.js";
 import { byElements } from "./alignment-form.js";
 
-const TWIN_CASES = [["a", "a (G², Bézier quartic)"], ["d", "d (G³)"]];
-const TWIN_FORMS = [["bezier", "Bézier"], ["bspline", "B-spline"]];
+export const TWIN_CASES = [["a", "a (G², Bézier quartic)"], ["d", "d (G³)"]];
+export const TWIN_FORMS = [["bezier", "Bézier"], ["bspline", "B-spline"]];
 /** Stations sampled along each transition for the chart. */
 const TWIN_SAMPLES = 101;
-const MARGIN = { top: 14, right: 18, bottom: 36, left: 78 };
+export const TWIN_MARGIN = { top: 14, right: 18, bottom: 36, left: 78 };
 
 /**
  * The figures of one comparison side by side: [label, unit, spiral value, twin value, key for the test interface,
@@ -42,6 +42,60 @@ function valueCell(value, digits, key = null, role = null) {
   const number = typeof value === "number";
   return html("td", { "data-key": key, "data-role": role, "data-value": number ? value : value ?? "" }, [],
     value === null || value === undefined ? "–" : fmt(value, digits));
+}
+
+/**
+ * Fill `table` with the figures of comparison `t` (a transition of POST /api/compare or /api/compare/alignment)
+ * side by side: family, twin, twin − family; its caption starts with `prefix`.
+ */
+export function figuresTable(table, t, prefix = "") {
+  const th = (text) => html("th", { scope: "col" }, [], text);
+  const body = figureRows(t).map(([label, unit, sp, tw, key, digits]) => {
+    const both = sp !== null || tw === null || ["shift", "centre_abscissa"].includes(key);
+    const diff = typeof sp === "number" && typeof tw === "number" && !key.endsWith("station") ? tw - sp : null;
+    return html("tr", { "data-key": key }, [
+      html("th", { scope: "row", class: "text" }, [], `${label} (${unit})`),
+      both ? valueCell(sp, digits, key, "spiral") : html("td", { class: "none" }, [], ""),
+      valueCell(tw, digits, key, both ? "twin" : "both"),
+      both ? valueCell(diff, digits, key, "difference") : html("td", { class: "none" }, [], ""),
+    ]);
+  });
+  const twinName = `twin: ${t.form === "bezier" ? "Bézier" : "B-spline"} of degree ${t.twin.degree}, case ${t.case}`
+    + (t.twin.shape === null ? "" : `, C = ${fmt(t.twin.shape, 4)}`);
+  table.replaceChildren(
+    html("caption", {}, [], `${prefix}${t.family}, L = ${fmt(t.length, 3)} m, ${twinName}`),
+    html("thead", {}, [html("tr", {}, [th(""), th(t.family), th("twin"), th("twin − family")])]),
+    html("tbody", {}, body));
+}
+
+/**
+ * Chart comparison `t` in the three svgs [offset, curvature, z] along its stations, both curves, each with its
+ * data table; `chartFor(el, height)` gives the Chart of an svg, `legendEl` gets the legend, `what` names it.
+ */
+export function twinCharts(chartFor, [offsetSvg, kappaSvg, zSvg], legendEl, t, what) {
+  const s = t.samples;
+  const x0 = s.station[0], x1 = s.station[s.station.length - 1];
+  const sfmt = (v) => fmtStation(v, 0);
+  legend(legendEl, [["twin-family", t.family], ["twin-twin", `twin (case ${t.case}, degree ${t.twin.degree})`]]);
+  const draw = (el, height, ylabel, series, unit, scale) => {
+    const chart = chartFor(el, height);
+    const values = series.flatMap(([, key]) => s[key].map((v) => v * scale));
+    const [lo, hi] = extent([...values, 0], 0.08);
+    chart.setDomain(x0, x1, lo, hi);
+    chart.reset({ xlabel: "station", ylabel, xfmt: sfmt, xticks: 6 });
+    chart.hline(0, { class: "grid zero" });
+    for (const [cls, key] of series) {
+      chart.line(s.station.map((u, i) => [u, s[key][i] * scale]), { class: cls, "data-series": key });
+    }
+    chart.describe({
+      summary: `${ylabel} at the ${s.station.length} stations of ${what}`,
+      columns: ["station (m)", ...series.map(([, key]) => `${key} (${unit})`)],
+      rows: s.station.map((u, i) => [u, ...series.map(([, key]) => s[key][i] * scale)]),
+    });
+  };
+  draw(offsetSvg, 170, "twin's offset (mm)", [["twin-twin", "offset"]], "mm", 1000);
+  draw(kappaSvg, 190, "κ (1/km)", [["twin-family", "curvature"], ["twin-twin", "twin_curvature"]], "1/km", 1000);
+  draw(zSvg, 190, "z (m/s³)", [["twin-family", "z"], ["twin-twin", "twin_z"]], "m/s³", 1);
 }
 
 /** The twins' methods of AlignmentView (alignment-view.js). */
@@ -191,51 +245,9 @@ export class TwinPart {
     const a = this.twinAnswer;
     const t = a && a.transitions.find((row) => String(row.index) === this.twinChoice.value);
     if (!t) return;
-    const th = (text) => html("th", { scope: "col" }, [], text);
-    const body = figureRows(t).map(([label, unit, sp, tw, key, digits]) => {
-      const both = sp !== null || tw === null || ["shift", "centre_abscissa"].includes(key);
-      const diff = typeof sp === "number" && typeof tw === "number" && !key.endsWith("station") ? tw - sp : null;
-      return html("tr", { "data-key": key }, [
-        html("th", { scope: "row", class: "text" }, [], `${label} (${unit})`),
-        both ? valueCell(sp, digits, key, "spiral") : html("td", { class: "none" }, [], ""),
-        valueCell(tw, digits, key, both ? "twin" : "both"),
-        both ? valueCell(diff, digits, key, "difference") : html("td", { class: "none" }, [], ""),
-      ]);
-    });
-    const twinName = `twin: ${t.form === "bezier" ? "Bézier" : "B-spline"} of degree ${t.twin.degree}, case ${t.case}`
-      + (t.twin.shape === null ? "" : `, C = ${fmt(t.twin.shape, 4)}`);
-    this.twinFigures.replaceChildren(
-      html("caption", {}, [], `element ${t.index}: ${t.family}, L = ${fmt(t.length, 3)} m, ${twinName}`),
-      html("thead", {}, [html("tr", {}, [th(""), th(t.family), th("twin"), th("twin − family")])]),
-      html("tbody", {}, body));
-    this.drawTwinCharts(t);
-  }
-
-  drawTwinCharts(t) {
-    const s = t.samples;
-    const x0 = s.station[0], x1 = s.station[s.station.length - 1];
-    const sfmt = (v) => fmtStation(v, 0);
-    legend(this.twinLegend, [["twin-family", t.family], ["twin-twin", `twin (case ${t.case}, degree ${t.twin.degree})`]]);
-    const draw = (el, height, ylabel, series, unit, scale) => {
-      const chart = this.chart(el, height, MARGIN);
-      const values = series.flatMap(([, key]) => s[key].map((v) => v * scale));
-      const [lo, hi] = extent([...values, 0], 0.08);
-      chart.setDomain(x0, x1, lo, hi);
-      chart.reset({ xlabel: "station", ylabel, xfmt: sfmt, xticks: 6 });
-      chart.hline(0, { class: "grid zero" });
-      for (const [cls, key] of series) {
-        chart.line(s.station.map((u, i) => [u, s[key][i] * scale]), { class: cls, "data-series": key });
-      }
-      chart.describe({
-        summary: `${ylabel} at the ${s.station.length} stations of element ${t.index}`,
-        columns: ["station (m)", ...series.map(([, key]) => `${key} (${unit})`)],
-        rows: s.station.map((u, i) => [u, ...series.map(([, key]) => s[key][i] * scale)]),
-      });
-    };
-    draw(this.twinOffsetSvg, 170, "twin's offset (mm)", [["twin-twin", "offset"]], "mm", 1000);
-    draw(this.twinKappaSvg, 190, "κ (1/km)", [["twin-family", "curvature"], ["twin-twin", "twin_curvature"]],
-      "1/km", 1000);
-    draw(this.twinZSvg, 190, "z (m/s³)", [["twin-family", "z"], ["twin-twin", "twin_z"]], "m/s³", 1);
+    figuresTable(this.twinFigures, t, `element ${t.index}: `);
+    twinCharts((el, height) => this.chart(el, height, TWIN_MARGIN),
+      [this.twinOffsetSvg, this.twinKappaSvg, this.twinZSvg], this.twinLegend, t, `element ${t.index}`);
   }
 
   /** Replace every family transition between a straight and an arc by its twin: the route edited becomes the one

@@ -10,6 +10,7 @@ import { Chart, Tooltip, legend as drawLegend } from "./charts.js";
 import { KMH_PER_MS, copyText, extent, fmt, fmtSig, hashValue, html, latestOnly, setHashValue, svg } from "./common.js";
 import { ErrorBinder, errorSlot, field, fieldText, labelled, parseNumber, readField } from "./fields.js";
 import { ExportButtons, openSpec, saveSpec, say } from "./files.js";
+import { initDesignerTwin } from "./designer-twin.js";
 
 const DEFAULT_CASE = "c";
 const HANDLE_ARM = 64;  // px: length of the tangent handles
@@ -659,5 +660,6 @@ export class DesignerView {
 export function initDesigner(section) {
   const view = new DesignerView(section);
   view.start();
+  initDesignerTwin(section.querySelector(".content"));  // another family beside its twin (designer-twin.js)
   return view;
 }
