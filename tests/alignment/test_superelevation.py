@@ -379,3 +379,21 @@ def test_the_example_file_says_what_the_docs_say():
     text = EXAMPLE.read_text(encoding="utf-8")
     for figure in ("436.97", "0.097310", "0.2625 %", "26.667", "47.7"):
         assert figure in text
+
+
+def test_the_summary_gives_the_layout_and_the_largest_figures(example):
+    from easement.app.alignment_report import format_route_summary, route_summary
+
+    route, (ts, sc, cs, st) = example
+    spec = load_alignment_spec(EXAMPLE)
+    summary = route_summary(route, check_alignment(route, spec.criteria))["superelevation"]
+    assert (summary["axis"], summary["half_width"], summary["rule_set"]) == ("centreline", 3.5, "AASHTO-2018")
+    assert summary["limits"] == {"f_max": 0.12, "max_relative_gradient_percent": pytest.approx(0.44)}
+    assert summary["max_e_percent"] == pytest.approx(6.0) and sc - 1e-9 <= summary["max_e_station"] <= cs
+    assert summary["max_side_friction"] == pytest.approx(V * V / (G * R) - E, rel=1e-12)
+    assert summary["max_relative_gradient_percent"] == pytest.approx(100 * W * E / L, rel=1e-12)
+    assert [s["start_right_percent"] for s in summary["segments"][:5]] == pytest.approx([-2, -2, 0, 2, 6])
+    text = format_route_summary(route_summary(route, check_alignment(route, spec.criteria)))
+    assert "Superelevation (axis centreline" in text and "max side friction f = 0.097310" in text
+    assert "superelevation" not in route_summary(Route(route.horizontal, route.profile, route.name))
+    assert route_summary(route)["superelevation"]["max_side_friction"] is None

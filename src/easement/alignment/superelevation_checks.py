@@ -43,13 +43,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import EasementError
+from ..units import G
 from ..validate import nonnegative, positive
 from .checks import CHECKS, DesignCriteria, Violation
 from .route import Route
 from .stationing import format_station
 from .superelevation import outer_bank, relative_gradient, side_friction
 
-__all__ = ["SUPERELEVATION_CHECKS", "check_superelevation", "with_superelevation"]
+__all__ = ["SUPERELEVATION_CHECKS", "check_superelevation", "with_superelevation", "superelevation_figures"]
 
 #: The checks of a superelevation layout beside ``minimum_radius``, in report order (after :data:`checks.CHECKS`).
 SUPERELEVATION_CHECKS = ("maximum_superelevation", "side_friction", "relative_gradient")
@@ -64,6 +65,40 @@ def _stations(route: Route, step: float) -> np.ndarray:
     joints = [e.start_station for e in h.elements] + [h.end_station]
     st = np.concatenate([np.linspace(lo, hi, count + 1), layout.breaks, joints])
     return np.unique(np.clip(st, lo, hi))
+
+
+def _demand(route: Route, speed: float, gravity: float):
+    """f(s) = v^2 |κ| / g - e_o at stations, -inf on straights (no demand to check there)."""
+    h, layout = route.horizontal, route.superelevation
+
+    def demand(s):
+        k = h.curvature(s)
+        return np.where(np.asarray(k) == 0.0, -np.inf, side_friction(speed, k, outer_bank(layout, k, s), gravity))
+    return demand
+
+
+def superelevation_figures(route: Route, speed: float | None = None, gravity: float = G, *,
+                           step: float = 1.0) -> dict:
+    """The largest figures of a route's superelevation, sampled as the checks sample (``step`` m, joints).
+
+    Returns ``{max_e, max_e_station, max_relative_gradient, max_relative_gradient_station,
+    max_side_friction, max_side_friction_station}`` (fractions, stations in m); the side friction needs
+    ``speed`` (m/s) and is ``None`` without it or on a route without curves.
+    """
+    layout = route.superelevation
+    stations = _stations(route, positive("step", step, "m"))
+    e = np.abs(layout.e(stations))
+    rate = relative_gradient(layout, stations)
+    out = {"max_e": float(e.max()), "max_e_station": float(stations[int(np.argmax(e))]),
+           "max_relative_gradient": float(rate.max()),
+           "max_relative_gradient_station": float(stations[int(np.argmax(rate))]),
+           "max_side_friction": None, "max_side_friction_station": None}
+    if speed is not None:
+        f = _demand(route, speed, gravity)(stations)
+        if np.any(np.isfinite(f)):
+            out["max_side_friction"] = float(f.max())
+            out["max_side_friction_station"] = float(stations[int(np.argmax(f))])
+    return out
 
 
 def _runs(stations: np.ndarray, excess, peak):
@@ -136,11 +171,7 @@ def check_superelevation(route: Route, criteria: DesignCriteria, *, rtol: float 
     f_rules = layout.criteria.side_friction_limit(kmh)
     gradient_limit = layout.criteria.relative_gradient_limit(kmh)
     stations = _stations(route, step)
-
-    def demand(s):
-        k = h.curvature(s)
-        return np.where(np.asarray(k) == 0.0, -np.inf, side_friction(v, k, outer_bank(layout, k, s), g))
-
+    demand = _demand(route, v, g)
     out = []
     for first, last, worst in _runs(stations, lambda s: demand(s) - criteria.f_max * (1.0 + rtol), demand):
         radius = float(abs(h.radius(worst)))

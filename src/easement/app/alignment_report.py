@@ -33,6 +33,8 @@ Summary keys (units: m, 1/m, m/s, m/s², m/s³, degrees; stations in m):
                        key_points: [{name, station, elevation, vpi}]}``
 ``checks``             :func:`checks_to_dict`, or ``null`` if no checks were run
 ``cant``               only for a route with a cant layout: :func:`easement.app.cant_report.cant_summary`
+``superelevation``     only for a route with a superelevation layout:
+                       :func:`easement.app.superelevation_report.superelevation_summary`
 ``setting_out``        only with an ``interval``: ``[{station, label, easting, northing,
                        bearing, radius, elevation}]`` (``elevation`` ``null`` without a
                        profile)
@@ -53,6 +55,7 @@ from ..alignment.elements import FamilyTransition, Transition
 from ..alignment.route import Route
 from ..alignment.stationing import format_station
 from .cant_report import cant_summary, format_cant_summary
+from .superelevation_report import format_superelevation_summary, superelevation_summary
 
 __all__ = ["checks_to_dict", "route_summary", "format_route_summary"]
 
@@ -180,6 +183,8 @@ def route_summary(route: Route, checks: DesignCheckReport | None = None, *, inte
         ]
     if route.cant is not None:
         summary["cant"] = cant_summary(route, cant, None if checks is None else checks.criteria.speed)
+    if route.superelevation is not None:
+        summary["superelevation"] = superelevation_summary(route, None if checks is None else checks.criteria)
     if interval is not None:
         interval = positive("interval", interval, "m")
         rows = h.setting_out(interval)
@@ -355,6 +360,8 @@ def format_route_summary(summary: dict) -> str:
         lines += _checks(s["checks"])
     if s.get("cant"):
         lines += format_cant_summary(s["cant"])
+    if s.get("superelevation"):
+        lines += format_superelevation_summary(s["superelevation"])
     if "setting_out" in s:
         lines += _setting_out(s["setting_out"])
     return "\n".join(lines)
