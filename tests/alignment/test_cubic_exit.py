@@ -85,12 +85,15 @@ def test_an_alignment_by_elements_takes_the_exit_cubic_parabola():
     assert max(j.gap for j in h.joints) <= 1e-9 and max(abs(j.direction_jump) for j in h.joints) <= 1e-12
 
 
-def test_the_ifc_export_refuses_the_exit_cubic_parabola_naming_it(tmp_path):
+def test_the_ifc_export_writes_the_exit_as_the_negative_branch_of_its_cubic():
+    # Was a refusal; the exit is the forward graph's own cubic for x in [-X, 0] (tests/io/ifc/test_route_families.py
+    # writes, validates and evaluates it with IfcOpenShell)
     from easement.io.ifc.route import family_segments
 
-    with pytest.raises(EasementError, match="from an arc to a straight.*IFC export cannot write") as caught:
-        family_segments(Spiral("cubic-parabola", 100.0, 1 / 300, 0.0))
-    assert caught.value.field == "spiral"
+    exit_ = Spiral("cubic-parabola", 100.0, 1 / 300, 0.0)
+    ((entry,), (seg,)) = family_segments(exit_.forward), family_segments(exit_)
+    assert seg.terms == entry.terms and (seg.segment_start, seg.length) == (-100.0, 100.0)
+    assert entry.terms["CoefficientsY"][3] < 0.0  # the forward graph turns right, the exit from the left arc left
 
 
 def _road():
@@ -101,13 +104,19 @@ def _road():
         TransitionSegment("cubic-parabola", 100.0, start_radius=-300.0), LineSegment(50.0)]), None, "road")
 
 
-def test_the_ifc_file_export_refuses_the_exit_naming_the_element(tmp_path):
+def test_the_ifc_file_export_writes_the_exit_and_reads_it_back(tmp_path):
+    from easement.app.alignment_spec import parse_alignment_spec
+    from easement.io.ifc.read import read_alignments
     from easement.io.ifc.route import write_alignment_ifc
 
-    with pytest.raises(EasementError, match=r"element\[3\] is a cubic-parabola from an arc to a straight") as caught:
-        write_alignment_ifc(tmp_path / "road.ifc", _road())
-    assert caught.value.field == "element[3]" and "IFC export" in str(caught.value)
-    assert not (tmp_path / "road.ifc").exists()
+    route = _road()
+    write_alignment_ifc(tmp_path / "road.ifc", route)
+    (found,) = read_alignments(tmp_path / "road.ifc")
+    assert found.warnings == () and found.geometry  # IfcOpenShell's geometry agrees with the design parameters
+    back = parse_alignment_spec(found.spec, "road.ifc").route().horizontal
+    s = np.linspace(route.horizontal.start_station, route.horizontal.end_station, 401)
+    assert np.abs(back.point(s) - route.horizontal.point(s)).max() <= 1e-9
+    assert back.geometry[3].spiral.reversed
 
 
 def test_landxml_writes_the_exit_and_reads_it_back(tmp_path):

@@ -55,12 +55,12 @@ def block(family: str, turn: int) -> list:
 
 def every_family() -> Route:
     """Every curvature law left and right, line-to-arc, arc-to-arc (reverse and compound) and arc-to-line, then
-    the two cubic parabolas (which start at a straight) to the left and to the right."""
+    the two cubic parabolas to the left and to the right, entry (from a straight) and exit (back onto one)."""
     segments = [s for family in LAWS for turn in (1, -1) for s in block(family, turn)]
     for family in ("cubic-parabola", "cubic-parabola-tangent"):
         for turn in (1, -1):
             segments += [LineSegment(50.0), TransitionSegment(family, 60.0, inf, 400.0 * turn),
-                         ArcSegment(400.0 * turn, 30.0)]
+                         ArcSegment(400.0 * turn, 30.0), TransitionSegment(family, 70.0, 400.0 * turn, inf)]
     segments.append(LineSegment(40.0))
     return Route(HorizontalAlignment.from_elements((431000.0, 4581000.0), 70.0, segments, 1000.0), None,
                  "every family")
@@ -111,6 +111,11 @@ def test_each_family_has_its_own_predefined_type(written):
         np.testing.assert_array_equal(p.StartPoint.Coordinates, sp.start)
         assert math.remainder(p.StartDirection - sp.start_direction, 2 * math.pi) == pytest.approx(0.0, abs=1e-15)
         # IFC's signed radii: positive turning left (counter-clockwise), 0 for a straight.
+        if sp.family == "cubic-parabola-tangent" and sp.reversed:  # the exit: its arc end is the start
+            assert p.StartRadiusOfCurvature == pytest.approx(
+                -sp.forward.end_radius * sp.forward.end_abscissa / sp.length, rel=1e-15)
+            assert p.EndRadiusOfCurvature == 0.0
+            continue
         assert p.StartRadiusOfCurvature == (0.0 if sp.start_curvature == 0.0 else 1.0 / sp.start_curvature)
         if sp.family == "cubic-parabola-tangent":  # the radius of IFC's CUBIC (L along the curve) with the same y(x)
             assert p.EndRadiusOfCurvature == pytest.approx(sp.end_radius * sp.end_abscissa / sp.length, rel=1e-15)
@@ -456,7 +461,11 @@ def test_round_trip_keeps_every_element(written, tmp_path):
     for i, e in enumerate(h.elements):  # the tangent-length cubic parabola comes back as IFC's CUBIC, same y(x)
         if isinstance(e.geometry, FamilyTransition) and e.geometry.family == "cubic-parabola-tangent":
             sp = e.geometry.spiral
-            want[i] = ("cubic-parabola", 0.0, sp.end_curvature * sp.length / sp.end_abscissa, *want[i][3:])
+            if sp.reversed:  # the exit: its arc end is the start
+                f = sp.forward
+                want[i] = ("cubic-parabola", -f.end_curvature * f.length / f.end_abscissa, 0.0, *want[i][3:])
+            else:
+                want[i] = ("cubic-parabola", 0.0, sp.end_curvature * sp.length / sp.end_abscissa, *want[i][3:])
     _same(_elements(back), want)
     s = np.linspace(h.start_station, h.end_station, 4001)
     assert back.start_station == h.start_station

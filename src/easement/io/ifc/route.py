@@ -60,8 +60,15 @@ with L along the curve (family ``cubic-parabola``); a
 ``cubic-parabola-tangent`` (L along the tangent) is written as the ``CUBIC``
 of the radius :math:`R X / L` (X its tangent length) that gives the same
 polynomial, and its ``Description`` says so: read back, it is a
-``cubic-parabola`` of that radius, the same curve.  A transition whose end
-curvatures are equal is refused (its leading term would be infinite).
+``cubic-parabola`` of that radius, the same curve.  An exit cubic parabola
+(from an arc back onto the straight, ``Spiral.reversed``) is the negative
+branch of its forward graph's own cubic: the same ``IfcPolynomialCurve``
+y = a x³ for x from −X to 0, ``SegmentStart`` = −L and ``SegmentLength`` = L
+(the point reflection (x, y) → (−x, −y) maps it onto the forward graph
+travelled backwards, so it is that curve turned by π, its curvature running
+from the arc's to 0); ``StartRadiusOfCurvature`` the arc's, ``EndRadiusOfCurvature``
+0.  A transition whose end curvatures are equal is refused (its leading term
+would be infinite).
 
 Cant
 ----
@@ -351,11 +358,6 @@ def _polynomial_terms(coefficients, length: float, leading: int) -> dict:
     return {name: terms.get(name) for name in _TERMS[:leading + 1]}
 
 
-#: Why an exit cubic parabola is not written (``what`` names it).
-_EXIT_CUBIC = ("{what} (the graph y = x^3/(6RL) travelled from its arc end back onto the straight), which the IFC "
-               "export cannot write yet: its CUBIC segment would need an IfcPolynomialCurve run backwards from "
-               "the arc, which easement does not write and has not checked against IfcOpenShell; export the "
-               "setting-out CSV, or give the exit another family (clothoid, bloss, ...) or \"polynomial\"")
 
 
 def family_segments(spiral, curvature_tolerance: float = CURVATURE_TOLERANCE) -> tuple[FamilyCurveSegment, ...]:
@@ -446,14 +448,15 @@ def family_segments(spiral, curvature_tolerance: float = CURVATURE_TOLERANCE) ->
     direction = _reduce(spiral.start_direction)
     family = spiral.family
     parent = FAMILY_PARENTS[family]
-    if spiral.reversed:
-        raise EasementError(_EXIT_CUBIC.format(what=f"a {family} from an arc to a straight"), field="spiral",
-                            value=family)
     if isinstance(spiral.law, GraphLaw):
-        x = spiral.end_abscissa if spiral.law.measured_along == "tangent" else length
-        a = cubic_parabola_coefficient(1.0 / k1, x)
+        # The exit (from the arc, reversed) is the negative branch of its forward graph's own cubic, x from -X to
+        # 0, travelled with increasing x: the point reflection (x, y) -> (-x, -y) maps it onto the forward graph
+        # travelled backwards, so it is the same curve turned by pi; SegmentStart -L, SegmentLength L.
+        forward = spiral.forward
+        x = forward.end_abscissa if spiral.law.measured_along == "tangent" else length
+        a = cubic_parabola_coefficient(1.0 / forward.end_curvature, x)
         return (FamilyCurveSegment(parent, {"CoefficientsX": (0.0, 1.0), "CoefficientsY": (0.0, 0.0, 0.0, a)},
-                                   start, direction, 0.0, length),)
+                                   start, direction, -length if spiral.reversed else 0.0, length),)
     if abs(dk) <= tolerance:
         raise EasementError(f"a {family} transition from curvature {k0!r} to {k1!r} 1/m changes its curvature by "
                             f"at most curvature_tolerance = {tolerance!r} 1/m: IFC's {parent} cannot state it "
@@ -561,9 +564,6 @@ def _family_layout(k: int, g: FamilyTransition, code: str, row, where: str, tole
 
     spiral = g.spiral
     law = FAMILIES[spiral.family]
-    if spiral.reversed:
-        raise EasementError(_EXIT_CUBIC.format(what=f"element[{k}] is a {spiral.family} from an arc to a straight"),
-                            field=f"element[{k}]", value=spiral.family)
 
     def radius(kappa: float) -> float:
         return 0.0 if abs(kappa) <= tolerance else 1.0 / kappa
@@ -574,12 +574,21 @@ def _family_layout(k: int, g: FamilyTransition, code: str, row, where: str, tole
     if isinstance(law, GraphLaw):
         (seg,) = family_segments(spiral, tolerance)
         coefficients = np.array(seg.terms["CoefficientsY"])
+        if spiral.reversed:
+            what += (", the exit from the arc: the negative branch x in [-X, 0] of the cubic (SegmentStart -L), "
+                     "the forward graph travelled back turned by pi")
         if law.measured_along == "tangent":
-            # IFC's CUBIC is y = x^3/(6 R L), L along the curve: the radius that gives the same polynomial.
-            r1 = 1.0 / (6.0 * coefficients[3] * spiral.length)
-            what += (f", nominal radius {1.0 / spiral.end_curvature!r} m over the tangent length "
-                     f"{spiral.end_abscissa!r} m; written as IFC's CUBIC (L along the curve) of radius {r1!r} m, "
-                     f"the same polynomial y = x^3/(6 R L)")
+            # IFC's CUBIC is y = x^3/(6 R L), L along the curve: the radius that gives the same polynomial
+            # (at the arc's end: the end of an entry, the start of an exit, whose sign is the opposite of a's).
+            nominal = spiral.forward.end_curvature
+            radius_cubic = 1.0 / (6.0 * coefficients[3] * spiral.length)
+            if spiral.reversed:
+                r0 = -radius_cubic
+            else:
+                r1 = radius_cubic
+            what += (f", nominal radius {abs(1.0 / nominal)!r} m over the tangent length "
+                     f"{spiral.forward.end_abscissa!r} m; written as IFC's CUBIC (L along the curve) of radius "
+                     f"{abs(radius_cubic)!r} m, the same polynomial y = x^3/(6 R L)")
     else:
         family_segments(spiral, tolerance)  # refuses what IFC cannot state, before the file is begun
     if spiral.family == "viennese-bend":
