@@ -87,17 +87,19 @@ def superelevation_figures(route: Route, speed: float | None = None, gravity: fl
     """
     layout = route.superelevation
     stations = _stations(route, positive("step", step, "m"))
-    e = np.abs(layout.e(stations))
-    rate = relative_gradient(layout, stations)
-    out = {"max_e": float(e.max()), "max_e_station": float(stations[int(np.argmax(e))]),
-           "max_relative_gradient": float(rate.max()),
-           "max_relative_gradient_station": float(stations[int(np.argmax(rate))]),
-           "max_side_friction": None, "max_side_friction_station": None}
+
+    def first_max(values):  # the first station within rounding (1e-12 relative) of the largest value
+        top = float(values.max())
+        return top, float(stations[int(np.argmax(values >= top - 1e-12 * abs(top)))])
+
+    e_max, e_at = first_max(np.abs(layout.e(stations)))
+    rate, rate_at = first_max(relative_gradient(layout, stations))
+    out = {"max_e": e_max, "max_e_station": e_at, "max_relative_gradient": rate,
+           "max_relative_gradient_station": rate_at, "max_side_friction": None, "max_side_friction_station": None}
     if speed is not None:
         f = _demand(route, speed, gravity)(stations)
         if np.any(np.isfinite(f)):
-            out["max_side_friction"] = float(f.max())
-            out["max_side_friction_station"] = float(stations[int(np.argmax(f))])
+            out["max_side_friction"], out["max_side_friction_station"] = first_max(f)
     return out
 
 
