@@ -129,6 +129,7 @@ from ...polyline import polyline_abscissae
 from ..alignment_export import route_parts, routes_of
 from ..atomic import write_bytes
 from .alignments import SPIRAL_TYPES
+from .cant import read_cant, write_cant
 from .document import FEATURE_CODE, MATCH_TOLERANCE, landxml_root, ne, num, parse_file, q
 
 __all__ = ["write_alignment_landxml", "read_alignment_landxml", "LandXMLAlignment", "FEATURE_CODE",
@@ -301,7 +302,7 @@ def _profile(alignment: ET.Element, profile, name: str, chord_tolerance: float) 
         _feature(prof, "vertical curve", values)
 
 
-def _alignment(alignments: ET.Element, horizontal, profile, name: str, chord_tolerance: float) -> None:
+def _alignment(alignments: ET.Element, horizontal, profile, name: str, chord_tolerance: float, cant=None) -> None:
     """One route's ``Alignment`` (``CoordGeom``, ``Profile``, its easement Feature) in ``alignments``."""
     kinds = [e.kind for e in horizontal.elements]
     families = sum(isinstance(e.geometry, FamilyTransition) for e in horizontal.elements)
@@ -316,6 +317,8 @@ def _alignment(alignments: ET.Element, horizontal, profile, name: str, chord_tol
         _element(geometry, row, row.start_station, chord_tolerance)
     if profile is not None:
         _profile(alignment, profile, name, chord_tolerance)
+    if cant is not None:  # the route's cant layout (io/landxml/cant.py)
+        write_cant(alignment, cant, name)
     _feature(alignment, "alignment", {"format_version": str(FEATURE_VERSION),
                                       "start_station": num(horizontal.start_station),
                                       "elements": str(len(horizontal.elements))})
@@ -356,8 +359,8 @@ def write_alignment_landxml(path: str | os.PathLike, route, *, chord_tolerance: 
     when = timestamp if timestamp is not None else _dt.datetime.now()
     root = landxml_root(when)
     alignments = ET.SubElement(root, "Alignments", {"name": ", ".join(name for _, _, name in parts)})
-    for horizontal, profile, name in parts:
-        _alignment(alignments, horizontal, profile, name, chord_tolerance)
+    for (horizontal, profile, name), one in zip(parts, routes_of(route)):
+        _alignment(alignments, horizontal, profile, name, chord_tolerance, getattr(one, "cant", None))
     tree = ET.ElementTree(root)
     ET.indent(tree, space="  ")
     text = ET.tostring(root, encoding="unicode")
@@ -380,12 +383,15 @@ class LandXMLAlignment(NamedTuple):
         ``station_offset``, … as on the original alignment.
     profile : VerticalProfile or None
         Rebuilt from the VPIs and the curves' specs.
+    cant : CantLayout or None
+        The ``Cant`` (:func:`easement.io.landxml.cant.read_cant`), exactly.
     """
 
     name: str
     start_station: float
     horizontal: StationedPath
     profile: VerticalProfile | None
+    cant: object = None
 
     def point3d(self, stations) -> np.ndarray:
         """(easting, northing, elevation) at stations (m): ``stations.shape + (3,)``; needs a profile."""
@@ -626,4 +632,5 @@ def read_alignment_landxml(path: str | os.PathLike, name: str | None = None) -> 
         horizontal = StationedPath(elements, start_station)
     except EasementError as error:
         raise FormatError(f"{where}: {error}") from None
-    return LandXMLAlignment(label, start_station, horizontal, _read_profile(alignment, where))
+    return LandXMLAlignment(label, start_station, horizontal, _read_profile(alignment, where),
+                            read_cant(alignment, where, []))
