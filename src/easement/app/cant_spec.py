@@ -186,7 +186,7 @@ class CantSpec:
                                 f"(pi[{i}].cant, cant.rail_distance): the Viennese bend takes its cant from the "
                                 "ramp under it; leave the key out", field=f"pi[{i}].{which}.{key}", value=value)
                     ends[which] = replace(end, cant=curve.cant, rail_head_distance=self.rail_distance)
-            out.append(replace(pi, curve=replace(spec, **ends)) if ends else pi)
+            out.append(pi._replace(curve=replace(spec, **ends)) if ends else pi)
         return tuple(out)
 
 
