@@ -604,7 +604,8 @@ def write_alignment_dxf(path, route, *, station_interval: float | None = None, t
     vertical_exaggeration = positive("vertical_exaggeration", vertical_exaggeration, "(dimensionless)")
     key_points = flag("key_points", key_points)
     profile = flag("profile", profile)
-    max_degree, spline_tolerance = approximation_options(max_degree, spline_tolerance)
+    families = any(isinstance(e.geometry, FamilyTransition) for e in _route_parts(route)[0].elements)
+    max_degree, spline_tolerance = approximation_options(max_degree, spline_tolerance, families=families)
     if polyline_tolerance is not None:
         polyline_tolerance = positive("polyline_tolerance", polyline_tolerance, "m")
     ezdxf = require_ezdxf()
