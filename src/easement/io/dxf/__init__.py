@@ -18,12 +18,12 @@ from __future__ import annotations
 from .curve import INSUNITS, LAYERS, read_dxf, write_dxf
 from .drawing import (DXF_VERSION, NOTE_PROPERTIES, XDATA_APPID, add_spline, approximation_note,
                       approximation_options, mark_approximation, new_drawing, require_ezdxf, save_drawing,
-                      state_approximations)
+                      spline_report, state_approximations)
 from .route import (EXAGGERATION_PROPERTY, PLAN_LAYERS, PROFILE_LAYERS, alignment_polyline, arc_angles,
                     plan_drawing, profile_drawing, profile_drawing_path, write_alignment_dxf)
 
 __all__ = ["write_dxf", "read_dxf", "write_alignment_dxf", "require_ezdxf", "new_drawing", "add_spline",
            "save_drawing", "DXF_VERSION", "LAYERS", "INSUNITS", "XDATA_APPID", "NOTE_PROPERTIES",
            "approximation_options", "mark_approximation", "state_approximations", "approximation_note",
-           "alignment_polyline", "arc_angles", "plan_drawing", "profile_drawing", "profile_drawing_path",
+           "spline_report", "alignment_polyline", "arc_angles", "plan_drawing", "profile_drawing", "profile_drawing_path",
            "PLAN_LAYERS", "PROFILE_LAYERS", "EXAGGERATION_PROPERTY"]

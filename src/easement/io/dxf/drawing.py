@@ -5,7 +5,8 @@ The package's internal API: the DXF version, a new drawing in metres
 with the opening view (:func:`save_drawing`), the approximation of curves of
 high degree for CAD programs limited to cubics (:func:`approximation_options`,
 :func:`mark_approximation`, :func:`state_approximations`,
-:func:`approximation_note`) and the checks of the writers' arguments.
+:func:`approximation_note`), the report of a drawing's approximating SPLINEs
+(:func:`spline_report`) and the checks of the writers' arguments.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from ..atomic import atomic_path, file_path
 
 __all__ = ["DXF_VERSION", "XDATA_APPID", "NOTE_PROPERTIES", "PARSE_ERRORS", "require_ezdxf", "flag",
            "approximation_options", "mark_approximation", "state_approximations", "approximation_note",
-           "new_drawing", "add_spline", "save_drawing", "xyz"]
+           "spline_report", "new_drawing", "add_spline", "save_drawing", "xyz"]
 
 #: The DXF version written: R2013 (``AC1027``).
 DXF_VERSION = "R2013"
@@ -57,17 +58,25 @@ def flag(name: str, value) -> bool:
     return bool(value)
 
 
-def approximation_options(max_degree, spline_tolerance) -> tuple[int | None, float | None]:
+def approximation_options(max_degree, spline_tolerance, *, families: bool = False) -> tuple[int | None, float | None]:
     """Checked ``max_degree`` and ``spline_tolerance`` of a DXF writer: ``(None, None)`` or ``(degree, m)``.
 
-    ``spline_tolerance`` defaults to :data:`~easement.approximation.DEFAULT_TOLERANCE`
-    and is an error without ``max_degree`` (it would do nothing).
+    ``spline_tolerance`` defaults to :data:`~easement.approximation.DEFAULT_TOLERANCE`.
+    It governs the curves written in place of those above ``max_degree`` and,
+    when the drawing has ``families`` (transitions of a non-polynomial family,
+    always written as certified B-splines), those B-splines: without
+    ``max_degree`` it is then ``(None, m)``; with neither it is an error (it
+    would do nothing).
     """
     if max_degree is None:
-        if spline_tolerance is not None:
+        if spline_tolerance is None:
+            return None, None
+        if not families:
             raise EasementError(f"spline_tolerance = {spline_tolerance!r} m applies only with max_degree "
-                                "(--dxf-max-degree), which is not given")
-        return None, None
+                                "(--dxf-max-degree), which is not given, or to the B-splines of family transitions "
+                                "(clothoid, bloss, ...), which the drawing has none of", field="spline_tolerance",
+                                value=spline_tolerance)
+        return None, check_tolerance(spline_tolerance, "spline_tolerance")
     degree = check_max_degree(max_degree, "max_degree")
     tolerance = DEFAULT_TOLERANCE if spline_tolerance is None else check_tolerance(spline_tolerance,
                                                                                    "spline_tolerance")
@@ -125,6 +134,46 @@ def approximation_note(path) -> str | None:
     except (ezdxf.DXFError, *PARSE_ERRORS) as err:
         raise FormatError(f"{name!r} is not a readable DXF file: {str(err).strip() or type(err).__name__}") from None
     return doc.header.custom_vars.get(NOTE_PROPERTIES[3])
+
+
+def spline_report(path) -> str | None:
+    """One line on the SPLINEs of a DXF file easement wrote that approximate the design, or ``None`` if none does.
+
+    Counted from each SPLINE's XDATA of :data:`XDATA_APPID`: ``approximation``
+    (a curve above ``max_degree``) and ``family`` (a family transition's
+    certified B-spline: every family but the cubic parabolas, which are
+    polynomials and written exactly); the largest certified deviation is the
+    largest of their XDATA.  ``easement alignment --export road.dxf`` prints it
+    for each drawing.
+    """
+    from ...approximation import metres
+    from ...families import FAMILIES, GraphLaw
+
+    ezdxf = require_ezdxf()
+    name = file_path(path)
+    try:
+        doc = ezdxf.readfile(name)
+    except (ezdxf.DXFError, *PARSE_ERRORS) as err:
+        raise FormatError(f"{name!r} is not a readable DXF file: {str(err).strip() or type(err).__name__}") from None
+    splines = list(doc.modelspace().query("SPLINE"))
+    found = {"approximation": [], "family": []}
+    for spline in splines:
+        if not spline.has_xdata(XDATA_APPID):
+            continue
+        tags = spline.get_xdata(XDATA_APPID)
+        kind = tags[0].value
+        if kind == "family" and isinstance(FAMILIES.get(tags[1].value), GraphLaw):
+            continue  # a cubic parabola: its polynomial, exactly
+        if kind in found:
+            found[kind].append((float(tags[2].value), float(tags[3].value)))  # (tolerance, deviation)
+    approximated = found["approximation"] + found["family"]
+    if not approximated:
+        return None
+    parts = [f"{len(v)} {what}" for v, what in ((found["family"], "family transitions (certified B-splines)"),
+                                                (found["approximation"], "above the maximum degree")) if v]
+    tolerance = max(t for t, _ in approximated)
+    return (f"{len(approximated)} of {len(splines)} SPLINEs are approximations ({', '.join(parts)}), certified max "
+            f"deviation {metres(max(d for _, d in approximated))} m (tolerance {tolerance:g} m)")
 
 
 def new_drawing(ezdxf):
