@@ -411,6 +411,19 @@ def _report_dxf(paths, max_degree) -> None:
             sys.stderr.write(f"{path}: {approximation_note(path)}\n")
 
 
+def _report_splines(paths) -> None:
+    """One line on stderr per .dxf written with SPLINEs in place of the design: how many, the certified max deviation."""
+    dxf = [path for path in paths if Path(path).suffix.lower() == ".dxf"]
+    if not dxf:
+        return
+    from .io.dxf import spline_report
+
+    for path in dxf:
+        report = spline_report(path)
+        if report is not None:
+            sys.stderr.write(f"{path}: {report}\n")
+
+
 def _analyze(args) -> int:
     from .io.read import read_spline
     from .app.parametric_report import format_parametric, summarize_parametric
@@ -498,7 +511,7 @@ def _alignment(args) -> int:
                 else "\n\n".join(format_route_summary(summary) for summary in summaries))
     if export is not None:
         written = export(args.export, routes[0] if len(routes) == 1 else routes, options=options)
-        _report_dxf(written, args.dxf_max_degree)
+        _report_splines(written)
     if plot is not None:
         from .alignment_figure import alignment_figure
         from .io.alignment_export import alignment_path
