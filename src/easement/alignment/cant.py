@@ -43,9 +43,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import DomainError, EasementError
+from ..errors import EasementError
 from ..kernels import cant as kernel
-from ..validate import finite, finite_column, positive
+from ..validate import finite, positive
+from . import segment_chain
 from .stationing import COINCIDENT, format_station
 
 __all__ = ["CANT_SHAPES", "AXES", "CantSegment", "CantLayout", "CurveCant", "default_shape", "cant_layout",
@@ -134,13 +135,6 @@ class CantSegment:
         return (self.end_cant - self.start_cant) * np.asarray(g.curvature_rate(s)) / (k1 - k0)
 
 
-def _axis(value) -> str:
-    if not isinstance(value, str) or value not in AXES:
-        raise EasementError(f"axis = {value!r} is not an axis of rotation; give one of "
-                            f"{', '.join(repr(a) for a in AXES)}", field="axis", value=value)
-    return value
-
-
 @dataclass(frozen=True, eq=False)
 class CantLayout:
     """The cant along the stations: contiguous :class:`CantSegment`\\ s, the rail distance and the axis.
@@ -170,23 +164,9 @@ class CantLayout:
 
     def __post_init__(self):
         put = object.__setattr__
-        segments = tuple(self.segments) if isinstance(self.segments, (list, tuple)) else None
-        if not segments:
-            raise EasementError(f"segments = {self.segments!r} must be a non-empty sequence of CantSegment",
-                                field="segments", value=self.segments)
-        for i, seg in enumerate(segments):
-            if not isinstance(seg, CantSegment):
-                raise EasementError(f"segments[{i}] is a {type(seg).__name__}; give a CantSegment",
-                                    field=f"segments[{i}]", value=seg)
-            if i and abs(seg.start_station - segments[i - 1].end_station) > COINCIDENT:
-                raise EasementError(
-                    f"segments[{i}].start_station = {seg.start_station!r} m does not continue segments[{i - 1}], "
-                    f"which ends at {segments[i - 1].end_station!r} m; the segments are contiguous, in station order",
-                    field=f"segments[{i}].start_station", value=seg.start_station)
-        put(self, "segments", segments)
+        put(self, "segments", segment_chain.contiguous(self.segments, CantSegment, "cant layout"))
         put(self, "rail_distance", positive("rail_distance", self.rail_distance, "m"))
-        put(self, "axis", _axis(self.axis))
-        put(self, "_starts", np.array([seg.start_station for seg in segments]))
+        put(self, "axis", segment_chain.choice(self.axis, AXES))
 
     @property
     def start_station(self) -> float:
@@ -202,29 +182,9 @@ class CantLayout:
         return (f"CantLayout({len(self.segments)} segments, {format_station(self.start_station)} to "
                 f"{format_station(self.end_station)}, rail_distance={self.rail_distance!r}, axis={self.axis!r})")
 
-    def _stations(self, stations) -> np.ndarray:
-        st = finite_column("stations", stations, "m", DomainError)
-        lo, hi = self.start_station - COINCIDENT, self.end_station + COINCIDENT
-        outside = (st < lo) | (st > hi)
-        if np.any(outside):
-            i = int(np.argmax(outside.reshape(-1)))
-            bad = float(st.reshape(-1)[i])
-            raise DomainError(f"stations[{i}] = {bad!r} m lies outside the cant layout, "
-                              f"{format_station(self.start_station)} to {format_station(self.end_station)}",
-                              field=f"stations[{i}]", value=bad)
-        return st
-
     def _evaluate(self, stations, derivative: int) -> np.ndarray:
-        st = self._stations(stations)
-        flat = st.reshape(-1)
-        index = np.clip(np.searchsorted(self._starts, flat, side="right") - 1, 0, len(self.segments) - 1)
-        out = np.empty_like(flat)
-        for i in np.unique(index):
-            seg = self.segments[i]
-            mask = index == i
-            local = np.clip(flat[mask] - seg.start_station, 0.0, seg.length)
-            out[mask] = seg._evaluate(local, derivative)
-        return out.reshape(st.shape)
+        st = segment_chain.inside(stations, self.segments, "cant layout")
+        return segment_chain.evaluate(self.segments, st, lambda seg, local: seg._evaluate(local, derivative))
 
     def cant(self, stations) -> np.ndarray:
         """Cant D (m, signed) at ``stations`` (m, any shape)."""
