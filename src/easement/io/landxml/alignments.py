@@ -93,6 +93,7 @@ import numpy as np
 
 from ...errors import EasementError, FormatError
 from ...limits import LIMITS, Limits, over_limit
+from .cant import read_cant
 from .document import MATCH_TOLERANCE, parse_file, q
 
 __all__ = ["SPIRAL_TYPES", "SPIRAL_KINDS", "LINEAR_UNITS", "ANGULAR_UNITS", "DIRECTION_TOLERANCE", "ReadAlignment",
@@ -174,11 +175,14 @@ class ReadAlignment(NamedTuple):
     notes : tuple of str
         What was approximated or does not agree within the file (one line each,
         naming the element): an empty tuple when the spec is exactly the file.
+    cant : CantLayout or None
+        The ``Cant`` (:func:`easement.io.landxml.cant.read_cant`), or None without one.
     """
 
     name: str
     spec: dict
     notes: tuple[str, ...]
+    cant: object = None
 
 
 # ------------------------------------------------------------------ values
@@ -755,7 +759,8 @@ def _alignment(node: ET.Element, index: int, source: str, limits: Limits, units:
     profile = _profile(node, where, notes, limits)
     if profile is not None:
         spec["profile"] = profile
-    return ReadAlignment(name, spec, tuple(notes))
+    cant = read_cant(node, where, notes, units.scale, 0.0254 if units.system == "Imperial" else 0.001)  # .cant
+    return ReadAlignment(name, spec, tuple(notes), cant)
 
 
 def read_alignments(path: str | os.PathLike, *, limits: Limits | None = None) -> tuple[ReadAlignment, ...]:
