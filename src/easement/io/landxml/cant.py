@@ -139,18 +139,18 @@ def _number(node: ET.Element, attribute: str, where: str, required: bool = True)
     return value
 
 
-def _stations(node: ET.Element, where: str) -> list[tuple[float, float, str | None, str]]:
+def _stations(node: ET.Element, where: str, scale: float, cant_unit: float) -> list[tuple]:
     """(station m, cant m, transitionType or None, where) of each ``CantStation``, in file order."""
     out = []
     for i, child in enumerate(node.findall(q("CantStation"))):
         at = f"{where}, CantStation {i}"
-        station = _number(child, "station", at)
+        station = _number(child, "station", at) * scale
         applied = _number(child, "appliedCant", at)
         side = child.get("curvature")
         if side not in ("cw", "ccw"):
             raise FormatError(f"{at}: attribute curvature = {side!r} must be 'cw' or 'ccw'", field="curvature",
                               value=side)
-        out.append((station, math.copysign(abs(applied) / _MM, -1.0 if side == "cw" else 1.0) + 0.0,
+        out.append((station, math.copysign(abs(applied) * cant_unit, -1.0 if side == "cw" else 1.0) + 0.0,
                     child.get("transitionType"), at))
     return out
 
@@ -178,8 +178,11 @@ def _from_stations(stations, where: str, notes: list) -> list[tuple[float, float
     return out
 
 
-def read_cant(alignment: ET.Element, where: str, notes: list):
+def read_cant(alignment: ET.Element, where: str, notes: list, scale: float = 1.0, cant_unit: float = 1.0 / _MM):
     """The ``Cant`` of ``alignment`` as a :class:`~easement.alignment.cant.CantLayout`, or ``None`` without one.
+
+    ``scale`` is the metres of the file's length unit (stations, ``gauge``), ``cant_unit`` those of its cant
+    unit (``appliedCant``: 0.001, millimetres, in a metric file; 0.0254, inches, in an imperial one).
 
     ``notes`` gets what is approximated (other tools' files).  A :class:`~easement.errors.FormatError` names the
     file, the alignment and the station where the cant cannot be read, or where easement's Feature and the
@@ -194,14 +197,14 @@ def read_cant(alignment: ET.Element, where: str, notes: list):
         notes.append(f"{where}: {len(nodes)} Cant elements; the first is read")
     node = nodes[0]
     where = f"{where}, Cant {node.get('name')!r}"
-    rail = _number(node, "gauge", where)
+    rail = _number(node, "gauge", where) * scale
     point = node.get("rotationPoint", "center")
     axis = _AXES.get(point)
     if axis is None:
         axis = "centreline"
         notes.append(f"{where}: rotationPoint {point!r} is no axis easement has (center, insideRail); read about the "
                      "centreline")
-    stations = _stations(node, where)
+    stations = _stations(node, where, scale, cant_unit)
     if len(stations) < 2:
         raise FormatError(f"{where}: {len(stations)} CantStation; at least two (a start and an end) are needed",
                           field="CantStation")
