@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from easement.alignment import PI, ArcSpec, HorizontalAlignment, Route, VerticalProfile, check_alignment
 from easement.alignment.checks import DesignCriteria
@@ -397,3 +399,33 @@ def test_the_summary_gives_the_layout_and_the_largest_figures(example):
     assert "Superelevation (axis centreline" in text and "max side friction f = 0.097310" in text
     assert "superelevation" not in route_summary(Route(route.horizontal, route.profile, route.name))
     assert route_summary(route)["superelevation"]["max_side_friction"] is None
+
+
+@pytest.mark.slow  # 40 layouts, each checked: about 1.3 s of CPU
+@settings(max_examples=40, deadline=None)
+@given(radius=st.floats(300.0, 5000.0), e=st.floats(0.02, 0.12), nc=st.floats(0.0, 0.02),
+       speed=st.sampled_from([40.0, 60.0, 80.0, 100.0, 120.0]), axis=st.sampled_from(["centreline", "left_edge",
+                                                                                       "right_edge"]),
+       right=st.booleans(), share=st.floats(0.5, 0.9))
+def test_a_simple_curve_ramps_continuously_within_the_gradient(radius, e, nc, speed, axis, right, share):
+    h = HorizontalAlignment.from_pis((0.0, 0.0), [PI(2000.0, 0.0, ArcSpec(radius))],
+                                     (3400.0, -500.0 if right else 500.0))
+    try:
+        layout = design_superelevation(h, speed, e_max=max(e, nc), normal_crown=nc, axis=axis,
+                                       runoff_on_tangent=share)
+    except LayoutError as error:  # the runoffs do not fit on a short arc: refused, naming the PI
+        assert error.field.startswith("pi[0].")
+        return
+    breaks = layout.breaks
+    assert np.all(np.diff(breaks) > 0) and breaks[0] == h.start_station and breaks[-1] == h.end_station
+    before, after = breaks[1:-1] - 1e-7, breaks[1:-1] + 1e-7  # no slope jumps at any joint
+    for side in (layout.left_slope, layout.right_slope):
+        assert side(before) == pytest.approx(side(after), abs=1e-6)
+    limit = RULE_SETS["AASHTO-2018"].relative_gradient_limit(speed)
+    s = np.linspace(h.start_station, h.end_station, 2001)
+    assert np.all(relative_gradient(layout, s) <= limit * (1 + 1e-12))
+    mid = 0.5 * (h.elements[1].start_station + h.elements[1].end_station)
+    assert layout.e(mid) == pytest.approx(-max(e, nc) if right else max(e, nc), abs=1e-15)
+    route = Route(h, superelevation=layout)
+    assert not [v for v in check_superelevation(route, DesignCriteria.from_kmh(speed, e_max=0.12, f_max=0.5))
+                if v.check in ("relative_gradient", "maximum_superelevation")]
