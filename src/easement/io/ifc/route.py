@@ -80,6 +80,9 @@ rail minus left rail, the lower rail at 0; elsewhere the cant the previous
 bend ended with, ``CONSTANTCANT``) and the zero-length closing segment.  The
 cant layout has no geometry of its own (no ``IfcSegmentedReferenceCurve``):
 the horizontal geometry already holds the cant's effect on the curvature.
+A route with a cant layout (``route.cant``) writes that layout instead, with
+its ``IfcSegmentedReferenceCurve`` (:mod:`easement.io.ifc.cant`); the
+Viennese bends' cant must then be the layout's.
 
 A transition is written in the direction of travel: an exit transition
 (travelled from its end back to its start) is first turned into the same
