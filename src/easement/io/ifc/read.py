@@ -59,7 +59,10 @@ A Viennese bend takes ``centre_of_gravity_height`` from
 ``GravityCenterLineHeight`` and ``start_cant``, ``end_cant`` (right rail minus
 left rail) and ``rail_head_distance`` from the ``IfcAlignmentCantSegment`` that
 starts at the same distance along (within ``tolerance``) in the
-``IfcAlignmentCant``; without one, the cant is 0 and a warning says so.
+``IfcAlignmentCant``; without one, the cant is 0 and a warning says so.  The
+whole ``IfcAlignmentCant`` is read as :attr:`IfcAlignmentReading.cant`
+(:func:`easement.io.ifc.cant.read_cant`; a ``CONSTANTCANT`` keeps its start
+cant, whatever its end attributes say, with a warning where they differ).
 
 easement's own files (:func:`~easement.io.ifc.write_alignment_ifc`) write a
 polynomial transition as ``CUBIC`` segments whose first carries the exact curve
