@@ -6,8 +6,7 @@ with its segments, and :func:`reference_curve` the
 ``IfcSegmentedReferenceCurve`` on the ``IfcGradientCurve``, to the model that
 :func:`easement.io.ifc.write_alignment_ifc` builds.  :func:`read_cant` turns the
 ``IfcAlignmentCant`` of any tool's file into a ``CantLayout`` (with
-:func:`cant_values`, which the reader of the Viennese bends' cant shares);
-:func:`cant_table` is that layout as a plain mapping (the spec's form).
+:func:`cant_values`, which the reader of the Viennese bends' cant shares).
 
 Business logic
 --------------
@@ -96,7 +95,7 @@ from typing import NamedTuple
 from ...errors import EasementError, FormatError
 
 __all__ = ["CANT_TYPES", "CANT_SHAPES", "CantLayoutSegment", "cant_layout_segments", "write_cant",
-           "reference_curve", "geometry_refusal", "cant_values", "read_cant", "cant_table", "CANT_GEOMETRY_NOTE"]
+           "reference_curve", "geometry_refusal", "cant_values", "read_cant", "CANT_GEOMETRY_NOTE"]
 
 #: ``IfcAlignmentCantSegmentTypeEnum`` of each cant shape.
 CANT_TYPES = {"constant": "CONSTANTCANT", "clothoid": "LINEARTRANSITION", "bloss": "BLOSSCURVE",
@@ -449,15 +448,3 @@ def read_cant(reader, layout, products, start_station: float, tolerance: float, 
         raise FormatError(f"{reader.source}: #{layout.id()} IfcAlignmentCant: {error}", field=f"#{layout.id()}",
                           value=error.value) from None
 
-
-def cant_table(layout) -> dict:
-    """A :class:`~easement.alignment.cant.CantLayout` as a plain mapping (TOML's form): ``rail_distance``, ``axis``,
-    and ``segment``, a list of tables with :class:`~easement.alignment.cant.CantSegment`'s field names.
-
-    >>> from easement.alignment.cant import CantLayout, CantSegment
-    >>> cant_table(CantLayout((CantSegment(0.0, 80.0, 0.0, 0.1, "clothoid"),)))["segment"][0]["shape"]
-    'clothoid'
-    """
-    return {"rail_distance": layout.rail_distance, "axis": layout.axis,
-            "segment": [{"start_station": s.start_station, "length": s.length, "start_cant": s.start_cant,
-                         "end_cant": s.end_cant, "shape": s.shape} for s in layout.segments]}
