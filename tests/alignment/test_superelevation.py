@@ -429,3 +429,22 @@ def test_a_simple_curve_ramps_continuously_within_the_gradient(radius, e, nc, sp
     route = Route(h, superelevation=layout)
     assert not [v for v in check_superelevation(route, DesignCriteria.from_kmh(speed, e_max=0.12, f_max=0.5))
                 if v.check in ("relative_gradient", "maximum_superelevation")]
+
+
+def test_the_papers_transitions_and_a_general_transition_carry_the_runoff():
+    import tomllib
+
+    mapping = tomllib.loads((ROOT / "examples" / "road_100kmh.toml").read_text(encoding="utf-8"))
+    mapping["superelevation"] = {}
+    route = parse_alignment_spec(mapping, None).route()
+    keys = {(k.pi, k.label): k.station for k in route.horizontal.key_points}
+    layout, e = route.superelevation, 0.07  # the spec's e_max
+    # pi[0] (right, the paper's polynomial transitions): outer (left) lane level at the TS, full e at SC and CS
+    assert layout.left_slope([keys[0, "TS"], keys[0, "SC"], keys[0, "CS"], keys[0, "ST"]]) == pytest.approx(
+        [0.0, e, e, 0.0], abs=1e-12)
+    # pi[1] (left, the paper's case e, TS to ST): full e only at E, the curvature's extremum
+    ts, peak, st = keys[1, "TS"], keys[1, "E"], keys[1, "ST"]
+    assert layout.right_slope([ts, peak, st]) == pytest.approx([0.0, e, 0.0], abs=1e-12)
+    assert layout.right_slope(0.5 * (ts + peak)) == pytest.approx(0.5 * e, abs=1e-12)
+    assert layout.breaks[list(np.round(layout.breaks, 6)).index(round(ts, 6)) - 1] == pytest.approx(
+        ts - NC / e * (peak - ts), abs=1e-9)

@@ -444,31 +444,33 @@ def _curves(horizontal) -> list[tuple[str, int, list]]:
 
 
 def _curve_breakpoints(where: str, members: list, e: float, nc: float, data: CurveSuperelevation, width: float,
-                       gradient: float, on_tangent: float) -> list[tuple[float, float, float]]:
+                       gradient: float, on_tangent: float, peaks=()) -> list[tuple[float, float, float]]:
     """(station, left, right) of one curve's transitions, in station order (mod notes and docs)."""
     first, last = members[0], members[-1]
     side = 1.0 if first.radius > 0 else -1.0  # +1 a left turn: the right side is outside
-    entry = first if first.kind == "transition" else None
-    exit_ = last if last.kind == "transition" else None
-    if entry is not None and exit_ is entry:  # one transition alone (a curve of elements): its end is the sharpest
-        exit_ = None
-
-    def runoff(transition) -> float:
-        if data.runoff_length is not None:
-            return data.runoff_length
-        if transition is not None:
-            return transition.length
-        return width * e / gradient
-
-    l_in, l_out = runoff(entry), runoff(exit_)
-    if entry is not None:
-        full_in = entry.end_station
+    given = data.runoff_length
+    if len(members) == 1 and first.kind == "transition":
+        # one transition from straight to straight (the paper's case e): full e only where |curvature| peaks
+        # (the layout's E key points: the curvature's extrema, located exactly; else the sampled largest)
+        s = np.concatenate([np.linspace(0.0, first.length, 2001), np.asarray(peaks, dtype=float) - first.start_station])
+        s = s[(s >= 0.0) & (s <= first.length)]
+        peak = first.start_station + float(s[int(np.argmax(np.abs(first.geometry.curvature(s))))])
+        full_in = full_out = peak
+        l_in = given if given is not None else peak - first.start_station
+        l_out = given if given is not None else first.end_station - peak
     else:
-        full_in = first.start_station + (1.0 - on_tangent) * l_in
-    if exit_ is not None:
-        full_out = exit_.start_station
-    else:
-        full_out = last.end_station - (1.0 - on_tangent) * l_out
+        if first.kind == "transition":  # full e at the SC, the runoff over the transition
+            l_in = given if given is not None else first.length
+            full_in = first.end_station
+        else:  # a simple curve: w e / Delta, (1 - on_tangent) of it on the curve
+            l_in = given if given is not None else width * e / gradient
+            full_in = first.start_station + (1.0 - on_tangent) * l_in
+        if last.kind == "transition":
+            l_out = given if given is not None else last.length
+            full_out = last.start_station
+        else:
+            l_out = given if given is not None else width * e / gradient
+            full_out = last.end_station - (1.0 - on_tangent) * l_out
     if full_out < full_in - COINCIDENT:
         raise LayoutError(
             f"superelevation at {where}: full e would start at {format_station(full_in)} and end at "
@@ -586,7 +588,8 @@ def design_superelevation(horizontal, speed_kmh: float, *, e_max: float, normal_
         if e < nc:
             raise EasementError(f"{where}: e = {e!r} (a fraction) is below the normal crown {nc!r}; give 0 (the curve keeps its "
                                 "crown) or at least the crown", field=f"{where}.e", value=e)
-        curve = _curve_breakpoints(where, members, e, nc, data, width, gradient, on_tangent)
+        peaks = [k.station for k in horizontal.key_points if k.label == "E" and k.pi == members[0].pi]
+        curve = _curve_breakpoints(where, members, e, nc, data, width, gradient, on_tangent, peaks)
         if curve[0][0] < points[-1][0] - COINCIDENT:
             runoff = curve[1][0] < points[-1][0] - COINCIDENT  # the runoff itself starts too early
             raise LayoutError(
