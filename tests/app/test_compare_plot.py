@@ -55,6 +55,7 @@ def test_alignment_plot_has_a_row_per_transition(tmp_path, capsys):
     assert text.count('id="axes_') == 3 * len(comparisons)
 
 
+@pytest.mark.slow  # about 1 s of CPU (matplotlib's first figure)
 def test_alignment_plot_without_family_transitions_says_so(tmp_path, capsys):
     pytest.importorskip("matplotlib")
     target = tmp_path / "none.svg"

@@ -98,6 +98,25 @@ export function twinCharts(chartFor, [offsetSvg, kappaSvg, zSvg], legendEl, t, w
   draw(zSvg, 190, "z (m/s³)", [["twin-family", "z"], ["twin-twin", "twin_z"]], "m/s³", 1);
 }
 
+/**
+ * The legend and the three figures of twinCharts (offset, curvature, z), ids `${prefix}-legend`,
+ * `${prefix}-offset`, `${prefix}-curvature`, `${prefix}-z`: {legend, boxes: [figure, ...], svgs: [svg, ...]}.
+ */
+export function twinChartBoxes(prefix) {
+  const boxes = [], svgs = [];
+  for (const [name, caption] of [
+    ["offset", "The twin's offset from the transition (mm, to the nearest point, + to the left) along the stations."],
+    ["curvature", "Curvature of the transition and of its twin (1/km, + turning left)."],
+    ["z", "z = v³ dκ/ds of both at the design speed (m/s³)."],
+  ]) {
+    const id = `${prefix}-${name}`;
+    const el = svg("svg", { id, role: "img", "aria-labelledby": `${id}-caption` });
+    boxes.push(html("figure", { class: "chart-box" }, [el, html("figcaption", { id: `${id}-caption` }, [], caption)]));
+    svgs.push(el);
+  }
+  return { legend: html("div", { class: "chart-legend", id: `${prefix}-legend` }), boxes, svgs };
+}
+
 /** The twins' methods of AlignmentView (alignment-view.js). */
 export class TwinPart {
   buildTwins() {
@@ -119,17 +138,9 @@ export class TwinPart {
     this.twinChoice = select("alignment-twin-choice", "the transition charted", []);
     this.twinFigures = html("table", { class: "al-table twin-figures", id: "alignment-twin-figures",
       "aria-label": "The chosen transition and its twin side by side" });
-    this.twinLegend = html("div", { class: "chart-legend", id: "alignment-twin-legend" });
-    const figure = (id, caption) => {
-      const el = svg("svg", { id, role: "img", "aria-labelledby": `${id}-caption` });
-      return [html("figure", { class: "chart-box" }, [el, html("figcaption", { id: `${id}-caption` }, [], caption)]), el];
-    };
     let offsetBox, kappaBox, zBox;
-    [offsetBox, this.twinOffsetSvg] = figure("alignment-twin-offset",
-      "The twin's offset from the transition (mm, to the nearest point, + to the left) along the stations.");
-    [kappaBox, this.twinKappaSvg] = figure("alignment-twin-curvature",
-      "Curvature of the transition and of its twin (1/km, + turning left).");
-    [zBox, this.twinZSvg] = figure("alignment-twin-z", "z = v³ dκ/ds of both at the design speed (m/s³).");
+    ({ legend: this.twinLegend, boxes: [offsetBox, kappaBox, zBox],
+      svgs: [this.twinOffsetSvg, this.twinKappaSvg, this.twinZSvg] } = twinChartBoxes("alignment-twin"));
     this.twinBody = html("div", { class: "twin-body", hidden: true }, [
       html("div", { class: "table-scroll" }, [this.twinTable]),
       html("div", { class: "twin-chosen" }, [

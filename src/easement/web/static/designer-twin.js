@@ -3,10 +3,10 @@
 // figures side by side and the chart of the twin's offset, the curvature and z of both, as the Alignment view
 // shows them for every transition of a route (alignment-twins.js).  Closed at first; opening it compares.
 import { ApiError, api } from "./api.js";
-import { html, latestOnly, svg } from "./common.js";
+import { html, latestOnly } from "./common.js";
 import { Chart } from "./charts.js";
 import { ErrorBinder, field, labelled, readField } from "./fields.js";
-import { TWIN_CASES, TWIN_FORMS, TWIN_MARGIN, figuresTable, twinCharts } from "./alignment-twins.js";
+import { TWIN_CASES, TWIN_FORMS, TWIN_MARGIN, figuresTable, twinChartBoxes, twinCharts } from "./alignment-twins.js";
 import { setPath } from "./alignment-route.js";
 
 /** The compare spec the card starts from: the standard case of docs/families.md. */
@@ -34,19 +34,11 @@ class DesignerTwin {
     this.status = html("p", { class: "status", role: "status", id: "designer-twin-status" });
     this.figures = html("table", { class: "al-table twin-figures", id: "designer-twin-figures",
       "aria-label": "The transition and its twin side by side" });
-    this.legend = html("div", { class: "chart-legend", id: "designer-twin-legend" });
-    const figure = (id, caption) => {
-      const el = svg("svg", { id, role: "img", "aria-labelledby": `${id}-caption` });
-      return [html("figure", { class: "chart-box" }, [el, html("figcaption", { id: `${id}-caption` }, [], caption)]), el];
-    };
-    const [offsetBox, offsetSvg] = figure("designer-twin-offset",
-      "The twin's offset from the transition (mm, to the nearest point, + to the left) along its stations.");
-    const [kappaBox, kappaSvg] = figure("designer-twin-curvature",
-      "Curvature of the transition and of its twin (1/km, + turning left).");
-    const [zBox, zSvg] = figure("designer-twin-z", "z = v³ dκ/ds of both at the design speed (m/s³).");
-    this.svgs = [offsetSvg, kappaSvg, zSvg];
+    const { legend, boxes, svgs } = twinChartBoxes("designer-twin");
+    this.legend = legend;
+    this.svgs = svgs;
     this.result = html("div", { class: "twin-body", hidden: true }, [
-      html("div", { class: "table-scroll" }, [this.figures]), this.legend, offsetBox, kappaBox, zBox]);
+      html("div", { class: "table-scroll" }, [this.figures]), legend, ...boxes]);
     this.box = html("details", { class: "card twins-card", id: "designer-twin", "data-state": "off" }, [
       html("summary", {}, [], "Another family beside its polynomial twin (easement compare)"),
       this.form, this.general, this.status, this.result,
