@@ -4,6 +4,7 @@
     python benchmarks/load.py --clients 50 --seconds 10 --workers 2
     python benchmarks/load.py --url http://127.0.0.1:8000   # a server already running
     python benchmarks/load.py --src /tmp/old/src            # another checkout's sources, for a comparison
+    python benchmarks/load.py --pool 500                    # requests drawn from 500 designs: the cache's share
 
 Starts ``easement serve`` (a subprocess, on a free port of 127.0.0.1) unless
 ``--url`` names one, waits until it answers, and runs ``--clients``
@@ -11,8 +12,11 @@ concurrent clients for ``--seconds`` (at most 600).  Each client keeps one
 HTTP/1.1 connection alive and posts ``POST /api/design`` requests one after
 the other, each a different spec: the paper's case c (G2 data at both ends)
 with random Δ, end angles and radii, as a Bézier curve or a cubic B-spline,
-200 samples (the page's default), drawn from a few thousand bodies made
-before the run, so that no cache can answer for the server.  The clients
+200 samples (the page's default), drawn from a seeded generator per client
+(every request a new design, so that the server's answer cache cannot
+answer for it), or with ``--pool N`` drawn at random from N such designs,
+which measures the cache (its hit rate is printed either way, from the
+answers' ``X-Easement-Cache`` header).  The clients
 are asyncio coroutines writing and reading raw HTTP/1.1 on sockets in this
 one process (no HTTP library), so that the load generator costs little CPU
 itself; its CPU time is printed beside the server's.
@@ -21,7 +25,7 @@ Prints the requests answered, their statuses, the throughput (requests/s)
 and the latency percentiles p50, p90, p99 and the maximum (ms, from writing
 a request to having read its whole answer), the CPU seconds of this process
 and of the server (with its worker processes), and the load average before
-the run, which says how busy the machine was.  ``--json FILE`` also writes
+the run, which says how busy the machine was, and the cache's hits.  ``--json FILE`` also writes
 them as JSON.  Asserts nothing: speed is measured here, never in the tests.
 Traffic goes to 127.0.0.1 only.
 """
@@ -47,20 +51,36 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
 
+def spec(rng: random.Random) -> dict:
+    """One design request: case c with random Δ (m), end angles (degrees) and radii (m), 200 samples by default."""
+    return {
+        "case": "c", "form": rng.choice(["bezier", "bspline"]),
+        "delta": round(rng.uniform(150.0, 900.0), 3),
+        "start": {"angle": round(rng.uniform(2.0, 25.0), 6), "radius": round(-rng.uniform(600.0, 3000.0), 3)},
+        "end": {"y": 0.0, "angle": round(rng.uniform(-3.0, 3.0), 6), "radius": round(rng.uniform(300.0, 3000.0), 3)},
+        "speed_kmh": rng.choice([80.0, 100.0, 120.0]), "comfort_limit": 0.6,
+    }
+
+
 def bodies(count: int, samples: int, seed: int = 2018) -> list[bytes]:
-    """``count`` different design requests: case c with random Δ (m), end angles (degrees) and radii (m)."""
+    """``count`` different design request bodies (:func:`spec`) of one seeded generator."""
     rng = random.Random(seed)
-    out = []
-    for _ in range(count):
-        spec = {
-            "case": "c", "form": rng.choice(["bezier", "bspline"]),
-            "delta": round(rng.uniform(150.0, 900.0), 3),
-            "start": {"angle": round(rng.uniform(2.0, 25.0), 6), "radius": round(-rng.uniform(600.0, 3000.0), 3)},
-            "end": {"y": 0.0, "angle": round(rng.uniform(-3.0, 3.0), 6), "radius": round(rng.uniform(300.0, 3000.0), 3)},
-            "speed_kmh": rng.choice([80.0, 100.0, 120.0]), "comfort_limit": 0.6,
-        }
-        out.append(json.dumps({"spec": spec, "samples": samples}).encode())
-    return out
+    return [json.dumps({"spec": spec(rng), "samples": samples}).encode() for _ in range(count)]
+
+
+class Requests:
+    """The requests of one client: each a new design of its own seeded generator, or one of ``pool`` at random."""
+
+    def __init__(self, host: str, port: int, samples: int, client: int, pool: list[bytes] | None):
+        self.head = f"POST /api/design HTTP/1.1\r\nHost: {host}:{port}\r\nContent-Type: application/json\r\n"
+        self.samples, self.pool = samples, pool
+        self.rng = random.Random(1_000_003 * (client + 1))
+
+    def next(self) -> bytes:
+        if self.pool:
+            return self.rng.choice(self.pool)
+        body = json.dumps({"spec": spec(self.rng), "samples": self.samples}).encode()
+        return (self.head + f"Content-Length: {len(body)}\r\n\r\n").encode() + body
 
 
 def _request(host: str, port: int, path: str, body: bytes) -> bytes:
@@ -68,33 +88,34 @@ def _request(host: str, port: int, path: str, body: bytes) -> bytes:
             f"Content-Length: {len(body)}\r\n\r\n").encode() + body
 
 
-async def _answer(reader: asyncio.StreamReader) -> int:
-    """Read one HTTP/1.1 answer (with Content-Length); its status."""
+async def _answer(reader: asyncio.StreamReader) -> tuple[int, str]:
+    """Read one HTTP/1.1 answer (with Content-Length); its status and its X-Easement-Cache header ("" if none)."""
     head = await reader.readuntil(b"\r\n\r\n")
     lines = head.decode("latin-1").split("\r\n")
     status = int(lines[0].split(" ", 2)[1])
-    length = 0
+    length, cache = 0, ""
     for line in lines[1:]:
         name, _, value = line.partition(":")
-        if name.strip().lower() == "content-length":
+        name = name.strip().lower()
+        if name == "content-length":
             length = int(value)
+        elif name == "x-easement-cache":
+            cache = value.strip()
     if length:
         await reader.readexactly(length)
-    return status
+    return status, cache
 
 
-async def _client(host, port, requests, stop_at, latencies, statuses, failures):
+async def _client(host, port, requests: Requests, stop_at, latencies, statuses, failures, caching):
     reader, writer = await asyncio.open_connection(host, port)
     loop = asyncio.get_running_loop()
     try:
-        i = 0
         while loop.time() < stop_at:
-            data = requests[i % len(requests)]
-            i += 1
+            data = requests.next()
             t0 = time.perf_counter()
             writer.write(data)
             try:
-                status = await _answer(reader)
+                status, cache = await _answer(reader)
             except (asyncio.IncompleteReadError, ConnectionError) as error:
                 failures.append(type(error).__name__)
                 writer.close()
@@ -102,6 +123,7 @@ async def _client(host, port, requests, stop_at, latencies, statuses, failures):
                 continue
             latencies.append(time.perf_counter() - t0)
             statuses[status] = statuses.get(status, 0) + 1
+            caching[cache] = caching.get(cache, 0) + 1
     finally:
         writer.close()
 
@@ -114,16 +136,17 @@ def _percentile(sorted_values: list[float], q: float) -> float:
     return sorted_values[rank - 1]
 
 
-async def _run(host, port, requests, clients, seconds):
+async def _run(host, port, samples, clients, seconds, pool=None):
     latencies: list[float] = []
     statuses: dict[int, int] = {}
+    caching: dict[str, int] = {}
     failures: list[str] = []
     loop = asyncio.get_running_loop()
     stop_at = loop.time() + seconds
     t0 = time.perf_counter()
-    await asyncio.gather(*(_client(host, port, requests[k::clients], stop_at, latencies, statuses, failures)
-                           for k in range(clients)))
-    return time.perf_counter() - t0, latencies, statuses, failures
+    await asyncio.gather(*(_client(host, port, Requests(host, port, samples, k, pool), stop_at, latencies,
+                                   statuses, failures, caching) for k in range(clients)))
+    return time.perf_counter() - t0, latencies, statuses, failures, caching
 
 
 def _wait(host: str, port: int, process, timeout: float = 60.0) -> None:
@@ -146,13 +169,14 @@ def main(argv=None) -> int:
     parser.add_argument("--seconds", type=float, default=30.0, help="length of the run, s (default 30, at most 600)")
     parser.add_argument("--workers", type=int, default=None, help="easement serve --workers (default: CPU count)")
     parser.add_argument("--samples", type=int, default=200, help="samples per design (default 200, the page's)")
-    parser.add_argument("--bodies", type=int, default=5000, help="different request bodies (default 5000)")
+    parser.add_argument("--pool", type=int, default=0, help="draw the requests from this many designs "
+                        "(default 0: every request a new design)")
     parser.add_argument("--url", help="a server already running on 127.0.0.1 (default: start one)")
     parser.add_argument("--src", help="serve another checkout's sources (its src/ folder), for a comparison")
     parser.add_argument("--json", help="also write the figures to this JSON file")
     args = parser.parse_args(argv)
-    if not (1 <= args.clients <= 1000 and 0 < args.seconds <= 600 and 1 <= args.bodies <= 100_000):
-        parser.error("give 1-1000 clients, 0-600 seconds and 1-100000 bodies")
+    if not (1 <= args.clients <= 1000 and 0 < args.seconds <= 600 and 0 <= args.pool <= 100_000):
+        parser.error("give 1-1000 clients, 0-600 seconds and a pool of 0-100000 designs")
     process = None
     if args.url:
         parsed = urllib.parse.urlsplit(args.url)
@@ -171,15 +195,16 @@ def main(argv=None) -> int:
         process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
     try:
         _wait(host, port, process)
-        requests = [_request(host, port, "/api/design", body) for body in bodies(args.bodies, args.samples)]
-        # Warm up: every worker designs once (first imports, first allocations), not counted.
-        asyncio.run(_run(host, port, requests[-50:], min(args.clients, 8), 2.0))
+        pool = [_request(host, port, "/api/design", body) for body in bodies(args.pool, args.samples)] or None
+        # Warm up: every worker designs (first imports, first allocations), not counted; designs of another seed.
+        asyncio.run(_run(host, port, args.samples, min(args.clients, 8), 2.0, [_request(
+            host, port, "/api/design", body) for body in bodies(50, args.samples, seed=1)]))
         load = os.getloadavg()
         server_cpu0 = tree_cpu(process.pid) if process else math.nan
         http_cpu0 = tree_cpu(process.pid, own=True) if process else math.nan
         own_cpu0 = time.process_time()
-        elapsed, latencies, statuses, failures = asyncio.run(
-            _run(host, port, requests, args.clients, args.seconds))
+        elapsed, latencies, statuses, failures, caching = asyncio.run(
+            _run(host, port, args.samples, args.clients, args.seconds, pool))
         own_cpu = time.process_time() - own_cpu0
         server_cpu = (tree_cpu(process.pid) - server_cpu0) if process else math.nan
         http_cpu = (tree_cpu(process.pid, own=True) - http_cpu0) if process else math.nan
@@ -198,17 +223,22 @@ def main(argv=None) -> int:
         "p50_ms": 1e3 * _percentile(latencies, 50), "p90_ms": 1e3 * _percentile(latencies, 90),
         "p99_ms": 1e3 * _percentile(latencies, 99), "max_ms": 1e3 * (latencies[-1] if latencies else math.nan),
         "client_cpu_s": own_cpu, "server_cpu_s": server_cpu,
-        "server_http_process_cpu_s": http_cpu, "load_average_before": load,
-        "cpus": os.cpu_count(),
+        "server_http_process_cpu_s": http_cpu, "server_cpu_ms_per_request": 1e3 * server_cpu / max(1, len(latencies)),
+        "load_average_before": load, "load_average_after": os.getloadavg(), "cpus": os.cpu_count(),
+        "pool": args.pool, "cache": caching,
+        "cache_hit_rate": caching.get("hit", 0) / max(1, len(latencies)),
     }
     print(f"{result['requests']} requests in {elapsed:.1f} s from {args.clients} clients "
           f"(server: {result['workers']} workers; statuses {statuses}; {len(failures)} connection errors)")
     print(f"throughput {result['throughput_per_s']:.1f} requests/s   latency p50 {result['p50_ms']:.1f} ms   "
           f"p90 {result['p90_ms']:.1f} ms   p99 {result['p99_ms']:.1f} ms   max {result['max_ms']:.1f} ms")
-    per = 1e3 * server_cpu / max(1, len(latencies))
-    print(f"CPU: server {server_cpu:.1f} s ({per:.1f} ms a request; its HTTP process {http_cpu:.1f} s), this load "
-          f"generator {own_cpu:.1f} s; load average before the run "
-          f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} CPUs")
+    per, http = result["server_cpu_ms_per_request"], 1e3 * http_cpu / max(1, len(latencies))
+    after = result["load_average_after"]
+    print(f"CPU: server {server_cpu:.1f} s ({per:.1f} ms a request, of which its HTTP process {http:.1f} ms), "
+          f"this load generator {own_cpu:.1f} s; load average before the run "
+          f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}, after {after[0]:.2f}, on {os.cpu_count()} CPUs")
+    print(f"cache: {caching.get('hit', 0)} hits of {len(latencies)} requests ({100 * result['cache_hit_rate']:.1f} %; "
+          + (f"drawn from {args.pool} designs)" if args.pool else "every request a new design)"))
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
     return 0

@@ -1122,3 +1122,14 @@ def test_random_design_specs_never_500(client, spec, samples, compare):
 @given(spec=ALIGNMENT_SPECS)
 def test_random_alignment_specs_never_500(client, spec):
     assert _status(client, "/api/alignment", {"spec": spec, "samples": 2}) in (200, 413, 422)
+
+
+def test_a_design_asked_again_is_the_same_answer_from_the_cache(client, case_c):
+    body = {"spec": {**case_c, "delta": 558.5}, "samples": 37}
+    first = client.post("/api/design", json=body)
+    again = client.post("/api/design", json=body)
+    assert first.status_code == again.status_code == 200 and first.content == again.content
+    assert (first.headers["x-easement-cache"], again.headers["x-easement-cache"]) == ("miss", "hit")
+    bad = client.post("/api/design", json={"spec": {**case_c, "delta": -1.0}})
+    assert bad.status_code == 422 and client.post("/api/design", json={"spec": {**case_c, "delta": -1.0}}).headers[
+        "x-easement-cache"] == "miss"

@@ -115,7 +115,8 @@ def test_a_worker_above_the_memory_bound_is_replaced_after_its_answer():
     async def go():
         pool = WorkerPool(1, max_worker_bytes=1)  # every worker is above 1 byte: each retires after one job
         try:
-            answers = [await pool.run("design", spec=CASE_C, samples=2, compare=False) for _ in range(3)]
+            # three different requests: the same one again would be answered by the cache, without a worker
+            answers = [await pool.run("design", spec=CASE_C, samples=n, compare=False) for n in (2, 3, 4)]
             await asyncio.sleep(0)  # let the last replacement be scheduled
             for _ in range(100):
                 if pool.replaced == 3:
@@ -203,3 +204,71 @@ def test_a_cancelled_request_lets_its_worker_finish_and_keeps_it():
 
     answer, replaced, same = run(go())
     assert answer.status == 200 and replaced == 0 and same
+
+
+# ------------------------------------------------------------------ the answer cache
+def test_a_request_asked_again_is_answered_from_the_cache_without_a_worker():
+    async def go():
+        pool = WorkerPool(1)
+        try:
+            first = await pool.run("design", spec=CASE_C, samples=20, compare=False)
+            computed = pool._compute
+
+            async def no_worker(job, kwargs):  # a second computation would be a defect of the cache
+                raise AssertionError(f"{job} computed again")
+
+            pool._compute = no_worker
+            again = await pool.run("design", compare=False, samples=20, spec=dict(reversed(list(CASE_C.items()))))
+            pool._compute = computed
+            other = await pool.run("design", spec=CASE_C, samples=21, compare=False)
+            return first, again, other, pool.cache.hits, pool.cache.misses
+        finally:
+            pool.close()
+
+    first, again, other, hits, misses = run(go())
+    assert first.body == again.body and first.status == again.status == 200
+    assert dict(first.headers)["x-easement-cache"] == "miss" and dict(again.headers)["x-easement-cache"] == "hit"
+    assert other.body != first.body and dict(other.headers)["x-easement-cache"] == "miss"
+    assert (hits, misses) == (1, 2)
+    # the answer is the one computed in this process
+    assert json.loads(again.body) == json.loads(run_job("design", dict(spec=CASE_C, samples=20, compare=False),
+                                                        LIMITS).body)
+
+
+def test_errors_and_jobs_that_are_not_deterministic_requests_are_not_kept():
+    async def go():
+        pool = WorkerPool(1)
+        try:
+            bad = [await pool.run("design", spec={"delta": -1.0}, samples=20, compare=False) for _ in range(2)]
+            parsed = await pool.run("spec_parse", text="delta = 1.0", syntax="toml")
+            return bad, parsed, pool.cache.hits, len(pool.cache._answers)
+        finally:
+            pool.close()
+
+    bad, parsed, hits, kept = run(go())
+    assert [a.status for a in bad] == [422, 422] and hits == 0 and kept == 0
+    assert parsed.status == 200 and "x-easement-cache" not in dict(parsed.headers)
+
+
+def test_the_cache_is_bounded_in_bytes_least_recently_used_first_out():
+    from easement.web.workers import AnswerCache, json_answer
+
+    cache = AnswerCache(4000)
+    keys = [cache.key("design", {"samples": n}) for n in range(10)]
+    for k in keys[:3]:
+        cache.put(k, json_answer(list(range(150))))  # 600 bytes each with its key
+    assert cache.get(keys[0]) is not None  # now the most recently used
+    for k in keys[3:8]:
+        cache.put(k, json_answer(list(range(150))))
+    assert cache.size_bytes <= 4000
+    assert cache.get(keys[1]) is None and cache.get(keys[0]) is not None and cache.get(keys[7]) is not None
+    cache.put(keys[9], json_answer(list(range(1000))))  # above a quarter of the bound: not kept
+    assert cache.get(keys[9]) is None
+    assert AnswerCache(0).key("design", {}) is None  # a cache of 0 bytes keeps nothing
+    assert cache.key("sleep", {"seconds": 1}) is None
+    deep = []
+    for _ in range(5000):
+        deep = [deep]
+    assert cache.key("design", {"spec": deep}) is None  # computed (and refused there), never walked here
+    with pytest.raises(EasementError, match="cache_bytes"):
+        AnswerCache(-1)

@@ -309,7 +309,7 @@ def _example_alignment() -> dict:
     return mapping
 
 
-def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAPI:
+def create_app(limits: Limits = LIMITS, *, workers: int | None = None, cache_bytes: int = 32 << 20) -> FastAPI:
     """The FastAPI application: the page at ``/``, its files at ``/static``, the API under ``/api``.
 
     Parameters
@@ -320,8 +320,11 @@ def create_app(limits: Limits = LIMITS, *, workers: int | None = None) -> FastAP
         Worker processes computing the answers (:class:`~easement.web.workers.WorkerPool`);
         default: the machine's CPU count.  They start with the application's
         lifespan (or with the first request that needs one) and stop at its end.
+    cache_bytes : int
+        Bytes of design, analysis and route answers kept for requests asked again
+        (:class:`~easement.web.workers.AnswerCache`, default 32 MiB); 0 keeps none.
     """
-    pool = WorkerPool(default_workers() if workers is None else workers, limits)
+    pool = WorkerPool(default_workers() if workers is None else workers, limits, cache_bytes=cache_bytes)
 
     @contextlib.asynccontextmanager
     async def lifespan(app):

@@ -22,6 +22,13 @@ answers, in one asyncio process, and every computation runs in a
 - a worker that dies (a crash, the kernel's out-of-memory killer) gives 503 and
   is replaced.
 
+The answers of the deterministic jobs (:data:`CACHED_JOBS`: a design, an
+analysis, a route) are kept in an :class:`AnswerCache` of the HTTP process,
+least recently used first out, keyed by the job and its canonical request
+(the request's JSON with sorted keys) and bounded in bytes: the same request
+again (a page reloaded, the compare box ticked and unticked) is answered
+without a worker.  Such answers carry ``X-Easement-Cache: hit`` or ``miss``.
+
 The workers are forked from a *forkserver* that has imported easement once
 (:mod:`multiprocessing`'s ``forkserver`` start method), so a replacement
 is ready in milliseconds and never inherits the HTTP process's threads.
@@ -42,6 +49,7 @@ import pickle
 import signal
 import threading
 import traceback
+from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -50,7 +58,7 @@ from ..limits import LIMITS, Limits
 from ..validate import whole
 from . import service
 
-__all__ = ["WorkerPool", "JOBS", "Answer", "problem", "error_answer", "json_answer"]
+__all__ = ["WorkerPool", "JOBS", "CACHED_JOBS", "AnswerCache", "Answer", "problem", "error_answer", "json_answer"]
 
 log = logging.getLogger("easement.web")
 
@@ -216,6 +224,72 @@ JOBS = {
 }
 
 
+#: The jobs whose answers depend only on their request (and the server's limits): kept by :class:`AnswerCache`.
+CACHED_JOBS = frozenset({"design", "analysis", "alignment"})
+
+
+class AnswerCache:
+    """The 200 answers of :data:`CACHED_JOBS`, least recently used first out, at most ``max_bytes`` of bodies.
+
+    Keyed by the job's name and its request as canonical JSON (sorted keys,
+    no spaces), so two requests that differ only in the order of their keys
+    share an answer.  An entry (key and body) counts its bytes; one larger than a
+    quarter of ``max_bytes`` is not kept; ``max_bytes`` = 0 keeps none.  ``hits`` and ``misses`` count the
+    look-ups (for the logs and the load benchmark).
+
+    >>> cache = AnswerCache(1000)
+    >>> key = cache.key("design", {"spec": {"delta": 100.0, "case": "c"}, "samples": 20})
+    >>> key == cache.key("design", {"samples": 20, "spec": {"case": "c", "delta": 100.0}})
+    True
+    >>> cache.get(key) is None, cache.put(key, json_answer([1.5, 2.5])), cache.get(key).body
+    (True, None, b'[1.5,2.5]')
+    >>> cache.hits, cache.misses, cache.size_bytes == len(key) + len(b"[1.5,2.5]")
+    (1, 1, True)
+    """
+
+    def __init__(self, max_bytes: int = 32 << 20):
+        self.max_bytes = whole("cache_bytes", max_bytes, 0)
+        self._answers: OrderedDict[bytes, Answer] = OrderedDict()
+        self.size_bytes = 0
+        self.hits = 0
+        self.misses = 0
+
+    def key(self, job: str, kwargs: Mapping) -> bytes | None:
+        """The cache key of ``job`` with ``kwargs``; None for a job not cached or a request that is not plain JSON."""
+        if job not in CACHED_JOBS or not self.max_bytes:
+            return None
+        try:
+            return job.encode() + b" " + json.dumps(kwargs, sort_keys=True, separators=(",", ":")).encode()
+        except (TypeError, ValueError, RecursionError):  # not JSON, or nested too deeply: computed, not kept
+            return None
+
+    def get(self, key: bytes) -> Answer | None:
+        """The answer kept for ``key`` (now the most recently used), or None."""
+        answer = self._answers.get(key)
+        if answer is None:
+            self.misses += 1
+            return None
+        self._answers.move_to_end(key)
+        self.hits += 1
+        return answer
+
+    def put(self, key: bytes, answer: Answer) -> None:
+        """Keep ``answer`` (a 200) for ``key``, dropping the least recently used ones beyond ``max_bytes``."""
+        size = len(answer.body) + len(key)
+        if answer.status != 200 or size > self.max_bytes // 4 or key in self._answers:
+            return
+        self._answers[key] = answer
+        self.size_bytes += size
+        while self.size_bytes > self.max_bytes:
+            old_key, old = self._answers.popitem(last=False)
+            self.size_bytes -= len(old.body) + len(old_key)
+
+
+def _marked(answer: Answer, state: str) -> Answer:
+    """``answer`` with the header ``X-Easement-Cache: state`` (``hit`` or ``miss``)."""
+    return Answer(answer.status, answer.media_type, answer.body, answer.headers + (("x-easement-cache", state),))
+
+
 def run_job(name: str, kwargs: Mapping, limits: Limits) -> Answer:
     """Run job ``name`` in this process and answer, errors included (what a worker does with each job)."""
     try:
@@ -295,12 +369,17 @@ class WorkerPool:
     max_worker_bytes : int
         A worker whose resident memory is above this after a job (bytes,
         default 512 MiB) is replaced by a fresh one.
+    cache_bytes : int
+        Bytes of answers the :class:`AnswerCache` keeps (default 32 MiB, about
+        800 designs of 200 samples); 0 keeps none.
     """
 
-    def __init__(self, processes: int, limits: Limits = LIMITS, *, max_worker_bytes: int = 512 << 20):
+    def __init__(self, processes: int, limits: Limits = LIMITS, *, max_worker_bytes: int = 512 << 20,
+                 cache_bytes: int = 32 << 20):
         self.processes = whole("workers", processes, 1)
         self.limits = limits
         self.max_worker_bytes = max_worker_bytes
+        self.cache = AnswerCache(cache_bytes)
         self._idle: asyncio.Queue | None = None
         self._starting: asyncio.Future | None = None
         self._closed = False
@@ -349,7 +428,21 @@ class WorkerPool:
             self._idle.put_nowait(await loop.run_in_executor(None, self._spawn))
 
     async def run(self, job: str, /, **kwargs) -> Answer:
-        """Answer ``job`` (a name of :data:`JOBS`) with ``kwargs`` in a worker: its answer, or 503 past the time limit."""
+        """Answer ``job`` (a name of :data:`JOBS`) with ``kwargs`` in a worker: its answer, or 503 past the time limit.
+
+        A job of :data:`CACHED_JOBS` asked before is answered from :attr:`cache`, without a worker.
+        """
+        key = self.cache.key(job, kwargs)
+        if key is not None:
+            kept = self.cache.get(key)
+            if kept is not None:
+                return _marked(kept, "hit")
+            answer = await self._compute(job, kwargs)
+            self.cache.put(key, answer)
+            return _marked(answer, "miss")
+        return await self._compute(job, kwargs)
+
+    async def _compute(self, job: str, kwargs: dict) -> Answer:
         if self._idle is None:
             await self.start()
         try:
