@@ -1,10 +1,7 @@
 """Fuzz the [superelevation] table through the command line, in-process: exit 0, or exit 2 with one line naming the
 field (hypothesis).  The spec is the worked example's (examples/road_superelevation.toml) with a random table."""
 
-import contextlib
-import io
 import json
-import re
 import tomllib
 from pathlib import Path
 
@@ -15,8 +12,8 @@ from hypothesis import strategies as st
 from easement.app.alignment_spec import load_alignment_spec
 from easement.app.superelevation_spec import CURVE_KEYS, SUPERELEVATION_KEYS
 from easement.alignment.checks import check_alignment
-from easement.cli import main
-from easement.errors import EasementError
+
+from ..spec_fuzz import check_exits_naming_the_field
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = tomllib.loads((ROOT / "examples" / "road_superelevation.toml").read_text(encoding="utf-8"))
@@ -45,29 +42,13 @@ _top = st.fixed_dictionaries({}, optional={"speed_kmh": st.sampled_from([30, 60,
                                            "radius": st.sampled_from([120.0, 400.0, 500.0, 3000.0])})
 
 
-def _run(path: Path) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main(["alignment", str(path)])
-    return code, out.getvalue(), err.getvalue()
+def _api(path: Path) -> None:
+    spec = load_alignment_spec(path)
+    check_alignment(spec.route(), spec.criteria)
 
 
 def _check(path: Path) -> None:
-    code, out, err = _run(path)
-    assert code in (0, 2), (code, err)
-    if code == 0:
-        assert err == "" or "warning" in err.lower()
-        return
-    assert out == "" and err.startswith("easement: error: ") and err.count("\n") == 1, err
-    try:  # the same error in-process carries the field the line names
-        spec = load_alignment_spec(path)
-        check_alignment(spec.route(), spec.criteria)
-    except EasementError as error:
-        assert error.field, err
-        leaf = re.sub(r"\[\d+\]$", "", error.field.split(".")[-1])
-        assert error.field in err or leaf in err, (error.field, err)
-    else:
-        pytest.fail(f"the CLI failed but the API did not: {err}")
+    check_exits_naming_the_field(path, _api)
 
 
 def _write(tmp_path: Path, table, top) -> Path:
