@@ -95,7 +95,7 @@ from typing import NamedTuple
 from ...errors import EasementError, FormatError
 
 __all__ = ["CANT_TYPES", "CANT_SHAPES", "CantLayoutSegment", "cant_layout_segments", "write_cant",
-           "reference_curve", "geometry_refusal", "cant_values", "read_cant", "CANT_GEOMETRY_NOTE"]
+           "reference_curve", "geometry_refusal", "ramp_law", "cant_values", "read_cant", "CANT_GEOMETRY_NOTE"]
 
 #: ``IfcAlignmentCantSegmentTypeEnum`` of each cant shape.
 CANT_TYPES = {"constant": "CONSTANTCANT", "clothoid": "LINEARTRANSITION", "bloss": "BLOSSCURVE",
@@ -150,18 +150,30 @@ class CantLayoutSegment(NamedTuple):
         return 0.5 * (self.start_left + self.start_right), 0.5 * (self.end_left + self.end_right)
 
 
-def _shape(k: int, seg) -> str:
-    """The IFC law of ``cant.segments[k]``: its shape, a ``"curvature"`` ramp's family, or refused."""
+def ramp_law(seg) -> tuple[str | None, str]:
+    """The law of a :class:`~easement.alignment.cant.CantSegment`'s cant, for the formats that name laws.
+
+    Returns ``(law, what)``: its shape; for a ``"curvature"`` ramp under a family transition of a law of
+    :data:`CANT_TYPES` (no cant term, not run backwards) that family, exactly (:math:`(\\kappa - \\kappa_0)/
+    (\\kappa_1 - \\kappa_0)` is its law :math:`f(\\xi)`); under anything else ``None``, with ``what`` naming the
+    transition for the caller's refusal.  The one rule of the IFC and the LandXML writers.
+    """
     if seg.shape != "curvature":
-        return seg.shape
+        return seg.shape, ""
     from ...alignment.elements import FamilyTransition
 
-    g = seg.follows
-    g = getattr(g, "geometry", g)
+    g = getattr(seg.follows, "geometry", seg.follows)
     spiral = g.spiral if isinstance(g, FamilyTransition) else None
     if spiral is not None and spiral.family in CANT_TYPES and spiral.cant_term == 0.0 and not spiral.reversed:
-        return spiral.family  # (κ − κ0)/(κ1 − κ0) is the family's law f(ξ), exactly
-    what = f"the {spiral.family} transition" if spiral is not None else "a polynomial transition"
+        return spiral.family, ""
+    return None, f"the {spiral.family} transition" if spiral is not None else "a polynomial transition"
+
+
+def _shape(k: int, seg) -> str:
+    """The IFC law of ``cant.segments[k]``: its shape, a ``"curvature"`` ramp's family, or refused."""
+    law, what = ramp_law(seg)
+    if law is not None:
+        return law
     raise EasementError(
         f"cant.segments[{k}] ramps with shape 'curvature' under {what} (its cant follows the curvature, which no "
         f"IFC 4.3 cant law is: IfcAlignmentCantSegmentTypeEnum has {', '.join(CANT_TYPES.values())}); give the "

@@ -67,15 +67,11 @@ _MM = 1000.0
 
 def _law(k: int, seg) -> str:
     """The cant law of ``cant.segments[k]``: its shape, a family's for a ``"curvature"`` ramp, or refused."""
-    if seg.shape != "curvature":
-        return seg.shape
-    from ...alignment.elements import FamilyTransition
+    from ..ifc.cant import ramp_law  # the one rule (IFC and LandXML name the same laws)
 
-    g = getattr(seg.follows, "geometry", seg.follows)
-    spiral = g.spiral if isinstance(g, FamilyTransition) else None
-    if spiral is not None and spiral.family in TRANSITION_TYPES and spiral.cant_term == 0.0 and not spiral.reversed:
-        return spiral.family
-    what = f"the {spiral.family} transition" if spiral is not None else "a polynomial transition"
+    law, what = ramp_law(seg)
+    if law is not None:
+        return law
     raise EasementError(f"cant.segments[{k}] ramps with shape 'curvature' under {what} (its cant follows the "
                         "curvature), which no LandXML 1.2 spiralType states; give the segment one of the shapes "
                         f"{', '.join(TRANSITION_TYPES)}, or export the setting-out CSV",
