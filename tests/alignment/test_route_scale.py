@@ -27,6 +27,7 @@ from easement.alignment import (
     TransitionSpec,
     check_alignment,
 )
+from easement.alignment import checks as checks_module
 from easement.alignment.report import route_summary
 from easement.curves import TransitionCurve
 from easement.errors import EasementError
@@ -195,8 +196,19 @@ def test_each_transition_is_designed_and_analysed_once(walk, monkeypatch):
     distinct = {(pi.curve.entry, pi.curve.radius) for pi in pis[:200] if not isinstance(pi.curve, ArcSpec)}
     assert len(curves) <= 2 * 2 * len(distinct) < transitions  # (entry, exit) x (left, right turns)
     calls.update(max_abs_z=0, max_abs_curvature=0)
+    # The checks analyse every distinct curve in one batched search per group (transition.analyse_curves): each
+    # curve once, and none of them again one by one.
+    batched = []
+
+    def counted_batch(curves, speed=None, _original=checks_module.analyse_curves):
+        curves = list(curves)
+        batched.extend(id(c) for c in curves)
+        return _original(curves, speed)
+
+    monkeypatch.setattr(checks_module, "analyse_curves", counted_batch)
     check_alignment(h, CRITERIA)
-    assert calls["max_abs_z"] == len(curves) and calls["max_abs_curvature"] == len(curves)
+    assert sorted(batched) == sorted(curves)
+    assert calls["max_abs_z"] == 0 and calls["max_abs_curvature"] == 0
 
 
 def test_setting_out_stations_of_a_long_route_in_bounded_memory(route):

@@ -92,7 +92,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .. import analysis, piecewise
+from .. import analysis
 from ..errors import EasementError
 from ..units import DEFAULT_COMFORT_LIMIT, G, kmh_to_ms, ms_to_kmh
 from ..validate import fraction, nonnegative, positive
@@ -100,6 +100,7 @@ from .elements import CircularArc, FamilyTransition, Transition
 from .horizontal import GeneralTransitionSpec, HorizontalAlignment
 from .route import Route
 from .stationing import format_station
+from .transition import analyse_curves
 
 __all__ = [
     "DesignCriteria",
@@ -358,33 +359,12 @@ class _Analyses:
         self._memo: dict = {}
 
     def prefill(self, curves) -> None:
-        """Find max|κ| and max|z| of every distinct curve in ``curves`` in one batched search per group.
-
-        The curves of one degree and span count are stacked into one
-        :class:`~easement.piecewise.Pieces` (``_CHUNK`` curves at a time) and
-        analysed by :func:`easement.piecewise.shape`,
-        :func:`~easement.piecewise.max_abs_curvature` and
-        :func:`~easement.piecewise.max_abs_z`: the functions a single
-        curve's methods call on its one-row store, vectorised over rows, so
-        every figure is bit for bit the curve's own
-        (``tests/alignment/test_route_scale.py``), at the cost of a few
-        searches instead of one per curve.
-        """
-        groups: dict = {}
-        for curve in curves:
-            if (id(curve), "z") not in self._memo:
-                groups.setdefault((curve.degree, curve.breakpoints.size), {})[id(curve)] = curve
-        for group in groups.values():
-            group = list(group.values())
-            for c0 in range(0, len(group), _CHUNK):
-                part = group[c0:c0 + _CHUNK]
-                pieces = _stacked(part)
-                xz, z = piecewise.max_abs_z(pieces, self.speed)
-                extrema = piecewise.shape(pieces).extrema
-                xk, k = piecewise.max_abs_curvature(pieces, extrema=extrema)
-                for i, curve in enumerate(part):
-                    self._memo[(id(curve), "z")] = (curve, (float(xz[i]), float(z[i])))
-                    self._memo[(id(curve), "kappa")] = (curve, (float(xk[i]), float(k[i])))
+        """max|κ| and max|z| of every distinct curve in ``curves``, in one batched search per degree and span
+        count (:func:`~easement.alignment.transition.analyse_curves`: bit for bit each curve's own)."""
+        distinct = list({id(c): c for c in curves if (id(c), "z") not in self._memo}.values())
+        for curve, found in zip(distinct, analyse_curves(distinct, self.speed)):
+            self._memo[(id(curve), "z")] = (curve, found.max_abs_z)
+            self._memo[(id(curve), "kappa")] = (curve, found.max_abs_curvature)
 
     def station(self, curve, x: float) -> float:
         """Arc length (m) from the start of ``curve`` to its abscissa ``x`` (m), once per curve and abscissa."""
@@ -411,18 +391,6 @@ class _Analyses:
             return _intervals(f, 0.0, curve.delta, hints, samples)
 
         return self._get(curve, what, compute)
-
-
-#: Curves analysed per batched search (:meth:`_Analyses.prefill`): bounds its memory on very long routes.
-_CHUNK = 2048
-
-
-def _stacked(curves) -> piecewise.Pieces:
-    """The one-row stores of ``curves`` (one degree and span count) as one :class:`~easement.piecewise.Pieces`."""
-    rows = [c.pieces for c in curves]
-    return piecewise.Pieces(rows[0].degree, np.concatenate([p.breaks for p in rows]),
-                            np.concatenate([p.widths for p in rows]),
-                            tuple(np.concatenate([p.by_order[j] for p in rows]) for j in range(len(rows[0].by_order))))
 
 
 def _element_name(e) -> str:

@@ -57,11 +57,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from .. import analysis
+from .. import analysis, piecewise
 from ..conditions import Conditions, EndCondition
 from ..curves import TransitionCurve
 from ..errors import DomainError, EasementError
@@ -410,6 +410,87 @@ def reversed_curve(curve: TransitionCurve) -> TransitionCurve:
     )
 
 
+class _LocalEnds(NamedTuple):
+    """The ends of a transition element (start, end in the order of travel) in its curve's local frame.
+
+    ``points`` ``(2, 2)`` (m), ``derivatives`` ``(d1, d2, d3)`` (each ``(2,)``,
+    d^j y/dx^j), ``theta`` the local tangent angles (rad), ``curvature`` the
+    signed curvatures in the direction of travel (1/m) and ``curvature_rate``
+    dκ/ds (1/m²): everything about an end but the placement.
+    """
+
+    points: np.ndarray
+    derivatives: tuple
+    theta: tuple
+    curvature: tuple
+    curvature_rate: tuple
+
+    @classmethod
+    def of(cls, curve: TransitionCurve, reverse: bool) -> "_LocalEnds":
+        x = _end_abscissae(curve, reverse)
+        return cls._from(x, *(np.asarray(curve.derivative(x, j), dtype=float) for j in (0, 1, 2, 3)), reverse)
+
+    @classmethod
+    def many(cls, pairs) -> list:
+        """:meth:`of` every ``(curve, reverse)`` in ``pairs``: one evaluation per derivative order and group of
+        curves of one degree and span count (:func:`easement.piecewise.evaluate` on their stacked stores, bit for
+        bit each curve's own :meth:`~easement.curves.TransitionCurve.derivative`)."""
+        pairs = list(pairs)
+        out: list = [None] * len(pairs)
+        groups: dict = {}
+        for i, (curve, _) in enumerate(pairs):
+            groups.setdefault((curve.degree, curve.breakpoints.size), []).append(i)
+        for members in groups.values():
+            pieces = _stacked([pairs[i][0] for i in members])
+            x = np.concatenate([_end_abscissae(*pairs[i]) for i in members])
+            rows = np.repeat(np.arange(len(members)), 2)
+            d = [piecewise.evaluate(pieces, rows, x, j).reshape(-1, 2) for j in (0, 1, 2, 3)]
+            for row, i in enumerate(members):
+                out[i] = cls._from(x[2 * row:2 * row + 2], *(v[row].copy() for v in d), pairs[i][1])
+        return out
+
+    @classmethod
+    def _from(cls, x, y, d1, d2, d3, reverse: bool) -> "_LocalEnds":
+        d = (readonly(d1), readonly(d2), readonly(d3))
+        theta = (np.arctan(d1[:1])[0], np.arctan(d1[1:])[0])
+        kappa = [float(analysis.curvature(d1[i:i + 1], d2[i:i + 1])[0]) for i in (0, 1)]
+        rate = tuple(float(analysis.curvature_rate(*(v[i:i + 1] for v in d))[0]) for i in (0, 1))
+        return cls(readonly(np.stack([x, y], axis=-1)), d, theta, tuple(-k if reverse else k for k in kappa), rate)
+
+
+def _end_abscissae(curve: TransitionCurve, reverse: bool) -> np.ndarray:
+    """x at the start and the end of a transition element, in the order of travel."""
+    return np.array([curve.delta, 0.0]) if reverse else np.array([0.0, curve.delta])
+
+
+def _stacked(curves) -> piecewise.Pieces:
+    """The one-row stores of ``curves`` (one degree and span count) as one :class:`~easement.piecewise.Pieces`."""
+    rows = [c.pieces for c in curves]
+    return piecewise.Pieces(rows[0].degree, np.concatenate([p.breaks for p in rows]),
+                            np.concatenate([p.widths for p in rows]),
+                            tuple(np.concatenate([p.by_order[j] for p in rows]) for j in range(len(rows[0].by_order))))
+
+
+def _share_ends(memo: dict, pairs) -> None:
+    """Put the :class:`_LocalEnds` of every ``(curve, reverse)`` of ``pairs`` not yet in ``memo`` there, found
+    together (:meth:`_LocalEnds.many`), for :func:`_sharing_ends`."""
+    todo = list({(id(c), r): (c, r) for c, r in pairs if (id(c), r) not in memo}.values())
+    for (curve, reverse), local in zip(todo, _LocalEnds.many(todo)):
+        memo[(id(curve), reverse)] = (curve, local)
+
+
+def _sharing_ends(element: "Transition", memo: dict) -> "Transition":
+    """``element``, its :attr:`Transition._local_ends` taken from (or put in) ``memo``, one entry per curve and
+    direction: a route's layout places each designed transition many times, and computes its ends once
+    (:func:`_share_ends` finds those of many curves at once)."""
+    key = (id(element.curve), element.reverse)
+    if key not in memo:
+        memo[key] = (element.curve, element._local_ends)  # the curve kept alive, so that its id is not reused
+    else:
+        element.__dict__["_local_ends"] = memo[key][1]  # where cached_property keeps its value
+    return element
+
+
 @dataclass(frozen=True, eq=False)
 class Transition(Element):
     r"""A placed polynomial transition (the paper's curve) as an alignment element.
@@ -460,12 +541,17 @@ class Transition(Element):
         return math.atan2(ax[1], ax[0])
 
     @cached_property
+    def _local_ends(self) -> _LocalEnds:
+        """What the ends of the element are in the curve's local frame (:class:`_LocalEnds`): the same for every
+        element of this curve and direction, so that a layout computes it once (:func:`_sharing_ends`)."""
+        return _LocalEnds.of(self.curve, self.reverse)
+
+    @cached_property
     def _ends(self) -> tuple:
         """``(points, d1, d2, d3)`` at the element's start and end (in the order of travel), from one
         evaluation per derivative order of the curve at x = 0 and x = Δ (a joint needs all of them)."""
-        curve = self.curve
-        x = np.array([curve.delta, 0.0]) if self.reverse else np.array([0.0, curve.delta])
-        return (self.placed.point(x),) + tuple(np.asarray(curve.derivative(x, j), dtype=float) for j in (1, 2, 3))
+        local = self._local_ends
+        return (self.placed.placement.to_map(local.points),) + local.derivatives
 
     @cached_property
     def start_point(self) -> np.ndarray:
@@ -480,36 +566,32 @@ class Transition(Element):
     @cached_property
     def start_direction(self) -> float:
         """Direction at s = 0, radians counter-clockwise from east."""
-        return float(self._frame_direction + np.arctan(self._ends[1][:1])[0])
+        return float(self._frame_direction + self._local_ends.theta[0])
 
     @cached_property
     def end_direction(self) -> float:
         """Direction at s = L, radians counter-clockwise from east (continuous from :attr:`start_direction`)."""
-        return float(self._frame_direction + np.arctan(self._ends[1][1:])[0])
-
-    def _end_curvature(self, i: int) -> float:
-        k = float(analysis.curvature(self._ends[1][i:i + 1], self._ends[2][i:i + 1])[0])
-        return -k if self.reverse else k
+        return float(self._frame_direction + self._local_ends.theta[1])
 
     @cached_property
     def start_curvature(self) -> float:
         """Signed curvature at s = 0, 1/m."""
-        return self._end_curvature(0)
+        return self._local_ends.curvature[0]
 
     @cached_property
     def end_curvature(self) -> float:
         """Signed curvature at s = L, 1/m."""
-        return self._end_curvature(1)
+        return self._local_ends.curvature[1]
 
     @cached_property
     def start_curvature_rate(self) -> float:
         """dκ/ds at s = 0, 1/m² (the end spans of the curve: no knot at its ends)."""
-        return float(analysis.curvature_rate(*(d[:1] for d in self._ends[1:]))[0])
+        return self._local_ends.curvature_rate[0]
 
     @cached_property
     def end_curvature_rate(self) -> float:
         """dκ/ds at s = L, 1/m²."""
-        return float(analysis.curvature_rate(*(d[1:] for d in self._ends[1:]))[0])
+        return self._local_ends.curvature_rate[1]
 
     def _abscissa(self, s: np.ndarray) -> np.ndarray:
         curve = self.curve

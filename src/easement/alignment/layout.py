@@ -51,12 +51,15 @@ from ..errors import EasementError, LayoutError
 from ..placement import PlacedCurve, Placement
 from ..validate import finite, positive
 from ..values import readonly
-from .elements import CircularArc, Element, FamilyTransition, Line, Transition
+from .elements import CircularArc, Element, FamilyTransition, Line, Transition, _share_ends, _sharing_ends
 from .specs import PI, ArcSpec, FamilyTransitionSpec, GeneralTransitionSpec, TransitionArcTransitionSpec, TransitionSpec
-from .transition import design_transition, family_geometry, family_transition, preset_curve, transition_geometry
+from .transition import (analyse_curves, design_transition, family_geometry, family_transition, preset_curve,
+                         preset_curves, transition_geometry)
 
 __all__ = ["AlignmentElement", "KeyPoint", "Joint", "lay_out"]
 
+#: The key, in a layout's ``designs``, of the memo of the transitions' ends in their frames (elements._sharing_ends).
+_ENDS = "transition ends"
 #: Geometric continuity (order) each kind of curve end promises to its neighbour.
 _ORDER = {"a": 2, "d": 3, "e": 3, "arc": 1, "line": 3}
 
@@ -169,6 +172,7 @@ class _Plan(NamedTuple):
     hint: str  # what to change if the tangents do not fit
     scalable: str | None  # name of the parameter T is proportional to (for the largest value that fits)
     scale_value: float
+    ends: tuple = ()  # ((curve, reverse), …): the polynomial transitions that build() places
 
 
 def _where(i: int, pi: PI) -> str:
@@ -198,6 +202,14 @@ def _designed(designs: dict, spec: TransitionSpec, radius: float, turn: int, sha
     if key not in designs:
         curve = design_transition(spec, radius, turn, shape_tolerance=shape_tolerance, where=where)
         designs[key] = (curve, transition_geometry(curve, radius))
+    return designs[key]
+
+
+def _start_angle(designs: dict, curve: TransitionCurve) -> float:
+    """The tangent angle (degrees) at x = 0 of a designed transition, once per layout and curve."""
+    key = ("start angle", id(curve))
+    if key not in designs:
+        designs[key] = math.degrees(float(curve.theta(0.0)))
     return designs[key]
 
 
@@ -283,14 +295,15 @@ def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn
     def build():
         ts = pi_xy - t1 * u_in
         st = pi_xy + t2 * u_out
+        ends = designs.setdefault(_ENDS, {})
         if isinstance(spec.entry, TransitionSpec):
-            p_in = Placement(float(ts[0]), float(ts[1]), _bearing(u_in) + math.degrees(float(entry.theta(0.0))))
-            first = Transition(PlacedCurve(entry, p_in, "entry transition"), False)
+            p_in = Placement(float(ts[0]), float(ts[1]), _bearing(u_in) + _start_angle(designs, entry))
+            first = _sharing_ends(Transition(PlacedCurve(entry, p_in, "entry transition"), False), ends)
         else:
             first = _placed_entry(entry, ts, u_in)
         if isinstance(spec.exit, TransitionSpec):
-            p_out = Placement(float(st[0]), float(st[1]), _bearing(-u_out) + math.degrees(float(exit_.theta(0.0))))
-            last = Transition(PlacedCurve(exit_, p_out, "exit transition"), True)
+            p_out = Placement(float(st[0]), float(st[1]), _bearing(-u_out) + _start_angle(designs, exit_))
+            last = _sharing_ends(Transition(PlacedCurve(exit_, p_out, "exit transition"), True), ends)
         else:
             last = _placed_exit(exit_, st, u_out)
         arc = CircularArc(first.end_point, first.end_direction, turn / r, r * arc_angle)
@@ -301,19 +314,44 @@ def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn
             _Piece(last, "transition", turn * r, "CS", "ST", (o2, o3), ()),
         ]
 
-    return _Plan(t1, t2, build, f"use a smaller radius than {r:g} m or shorter transitions", None, 0.0)
+    ends = ((entry, False),) * isinstance(spec.entry, TransitionSpec) + ((exit_, True),) * isinstance(spec.exit,
+                                                                                                     TransitionSpec)
+    return _Plan(t1, t2, build, f"use a smaller radius than {r:g} m or shorter transitions", None, 0.0, ends)
+
+
+def _general_conditions(theta0: float, theta_n: float) -> tuple[dict, dict]:
+    """The :class:`~easement.conditions.EndCondition` keywords of a general transition's ends (case e, chord frame)."""
+    return {"angle": math.degrees(theta0)}, {"y": 0.0, "angle": math.degrees(theta_n)}
 
 
 def _general_curve(form: str, delta: float, theta0: float, theta_n: float) -> TransitionCurve:
-    return preset_curve("e", form, delta, {"angle": math.degrees(theta0)}, {"y": 0.0, "angle": math.degrees(theta_n)})
+    return preset_curve("e", form, delta, *_general_conditions(theta0, theta_n))
 
 
-def _plan_general(spec: GeneralTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection) -> _Plan:
+def _unit_angles(turn: int, deflection: float) -> tuple[float, float]:
+    """θ0, θn of the symmetric general transition in its chord frame: −σI/2, σI/2."""
+    return -turn * 0.5 * deflection, turn * 0.5 * deflection
+
+
+def _unit_peak(spec: GeneralTransitionSpec, turn: int, deflection: float) -> float:
+    """max|κ| (1/m) of the symmetric general transition of ``spec`` over a chord of Δ = 1 m."""
+    unit = _general_curve(spec.form, 1.0, *_unit_angles(turn, deflection))
+    return abs(unit.max_abs_curvature()[1])
+
+
+class _General(NamedTuple):
+    """A general transition's curve and its analysis, found before the plans (:func:`_general_prefill`)."""
+
+    peak: float  # max|κ| of the unit curve (1/m), for a min_radius spec; else 0
+    curve: TransitionCurve
+    analysis: object  # transition.CurveAnalysis of ``curve``
+
+
+def _general_frame(spec: GeneralTransitionSpec, where, u_in, u_out, turn, deflection, peak):
+    """``(t1, t2, hint, scalable, value, chord, θ0, θn, Δ)`` of a general transition; ``peak``: :func:`_unit_peak`."""
     if spec.min_radius is not None:
         # Symmetric: in the chord frame θ0 = −σI/2, θn = σI/2, and the curve is homothetic in Δ
         # (every ordinate is proportional to Δ), so its curvature is κ̂/Δ with κ̂ that of Δ = 1 m.
-        unit = _general_curve(spec.form, 1.0, -turn * 0.5 * deflection, turn * 0.5 * deflection)
-        peak = abs(unit.max_abs_curvature()[1])
         delta = spec.min_radius * peak
         t1 = t2 = delta / (2.0 * math.cos(0.5 * deflection))
         hint, scalable, value = f"use a smaller min_radius than {spec.min_radius:g} m", "min_radius", spec.min_radius
@@ -332,19 +370,91 @@ def _plan_general(spec: GeneralTransitionSpec, where, pi_xy, u_in, u_out, turn, 
                 f"needs both angles below 90 degrees: make t1 and t2 more alike"
             )
     delta = math.hypot(chord[0], chord[1])
-    curve = _general_curve(spec.form, delta, theta0, theta_n)
+    return t1, t2, hint, scalable, value, chord, theta0, theta_n, delta
+
+
+def _plan_general(spec: GeneralTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection,
+                  designs: dict | None = None, pre: _General | None = None) -> _Plan:
+    """The plan of a general transition; ``designs``: the layout's memo; ``pre``: from :func:`_general_prefill`."""
+    designs = {} if designs is None else designs
+    if pre is not None:
+        peak = pre.peak
+    else:
+        peak = _unit_peak(spec, turn, deflection) if spec.min_radius is not None else 0.0
+    t1, t2, hint, scalable, value, chord, theta0, theta_n, delta = _general_frame(spec, where, u_in, u_out, turn,
+                                                                                  deflection, peak)
+    curve = pre.curve if pre is not None else _general_curve(spec.form, delta, theta0, theta_n)
 
     def build():
         ts = pi_xy - t1 * u_in
         placed = PlacedCurve(curve, Placement(float(ts[0]), float(ts[1]), _bearing(chord)), "general transition")
-        element = Transition(placed, False)
-        extra = [("E", float(curve.station(e.x))) for e in curve.curvature_extrema()]
-        extra += [("I", float(curve.station(x))) for x in curve.inflections()]
+        element = _sharing_ends(Transition(placed, False), designs.setdefault(_ENDS, {}))
+        if pre is not None:
+            extrema, inflections, (_, peak) = pre.analysis.extrema, pre.analysis.inflections, \
+                pre.analysis.max_abs_curvature
+        else:
+            extrema, inflections = [e.x for e in curve.curvature_extrema()], curve.inflections()
+            peak = curve.max_abs_curvature()[1]
+        extra = [("E", float(curve.station(x))) for x in extrema]
+        extra += [("I", float(curve.station(x))) for x in inflections]
         extra.sort(key=lambda item: item[1])
-        peak = curve.max_abs_curvature()[1]
         return [_Piece(element, "transition", 1.0 / peak, "TS", "ST", (_ORDER["e"], _ORDER["e"]), tuple(extra))]
 
-    return _Plan(t1, t2, build, hint, scalable, value)
+    return _Plan(t1, t2, build, hint, scalable, value, ((curve, False),))
+
+
+def _general_prefill(pis, legs, atol: float) -> dict:
+    """``{i: _General}`` for every PI ``i`` with a general transition: designed and analysed in batches.
+
+    The unit curves of the ``min_radius`` specs, then every curve, are
+    designed by :func:`~easement.alignment.transition.preset_curves` and
+    analysed by :func:`~easement.alignment.transition.analyse_curves`, per
+    form, bit for bit the curves and figures that :func:`_plan_general`
+    finds PI by PI.  Anything the plans would refuse (a deflection of 0 or
+    180 degrees, a tangent angle past 90 degrees, a refused design) gives
+    ``{}``: the plans, PI by PI, then raise the first error, in PI order.
+    """
+    general = [(i, pi.curve) for i, pi in enumerate(pis) if isinstance(pi.curve, GeneralTransitionSpec)]
+    if not general:
+        return {}
+    turns = {}
+    for i, _ in general:
+        signed = _signed_deflection(legs[i], legs[i + 1])
+        if not atol < abs(signed) < math.pi - atol:
+            return {}
+        turns[i] = (1 if signed > 0 else -1, abs(signed))
+    peaks = {i: 0.0 for i, _ in general}
+    units = _by_form([(i, spec.form, (1.0, *_general_conditions(*_unit_angles(*turns[i])))) for i, spec in general
+                      if spec.min_radius is not None])
+    if units is None:
+        return {}
+    for i, curve, found in units:
+        peaks[i] = abs(found.max_abs_curvature[1])
+    rows = []
+    for i, spec in general:
+        try:
+            _, _, _, _, _, _, theta0, theta_n, delta = _general_frame(spec, "", legs[i], legs[i + 1], *turns[i],
+                                                                      peaks[i])
+        except EasementError:
+            return {}
+        rows.append((i, spec.form, (delta, *_general_conditions(theta0, theta_n))))
+    curves = _by_form(rows)
+    if curves is None:
+        return {}
+    return {i: _General(peaks[i], curve, found) for i, curve, found in curves}
+
+
+def _by_form(rows) -> list | None:
+    """``[(i, curve, analysis)]`` of the case e curves of ``rows`` = ``[(i, form, (Δ, start, end))]``, or ``None``
+    if a design is refused (:func:`~easement.alignment.transition.preset_curves` per form)."""
+    out = []
+    for form in sorted({form for _, form, _ in rows}):
+        mine = [(i, row) for i, f, row in rows if f == form]
+        curves = preset_curves("e", form, [row for _, row in mine])
+        if curves is None:
+            return None
+        out += [(i, curve, found) for (i, _), curve, found in zip(mine, curves, analyse_curves(curves))]
+    return out
 
 
 def _as_pi(i: int, item) -> PI:
@@ -410,10 +520,13 @@ def lay_out(start, pis, end, start_station: float = 0.0, *, tolerance: float = 1
 
     legs, lengths = _legs(points, names, fields, tol)
     plans, designs = [], {}
+    general = _general_prefill(pis, legs, atol)
     for i, pi in enumerate(pis):
         plans.append(_plan(pi.curve, names[i + 1], fields[i + 1], points[i + 1], legs[i], legs[i + 1], atol, stol,
-                           designs))
+                           designs, general.get(i)))
     runs = _runs(lengths, plans, pis, names, fields, tol)
+    # The ends of every polynomial transition in its frame, in one evaluation per group of curves.
+    _share_ends(designs.setdefault(_ENDS, {}), [pair for plan in plans for pair in plan[0].ends])
 
     # Assemble the pieces in the direction of travel.
     pieces: list[tuple[_Piece, int | None]] = []
@@ -443,11 +556,20 @@ def _legs(points, names, fields, tol: float) -> tuple[list, list]:
     return legs, lengths
 
 
-def _plan(spec, where: str, field: str, xy, u_in, u_out, atol: float, stol: float, designs: dict):
-    """``(plan, turn, deflection)`` of the curve ``spec`` at the PI ``xy`` between the tangents ``u_in``, ``u_out``."""
+def _signed_deflection(u_in, u_out) -> float:
+    """The angle (rad, in (−π, π], positive turning left) from the tangent ``u_in`` to ``u_out``."""
     cross = u_in[0] * u_out[1] - u_in[1] * u_out[0]
     dot = u_in[0] * u_out[0] + u_in[1] * u_out[1]
-    signed = math.atan2(cross, dot)
+    return math.atan2(cross, dot)
+
+
+def _plan(spec, where: str, field: str, xy, u_in, u_out, atol: float, stol: float, designs: dict,
+          general: _General | None = None):
+    """``(plan, turn, deflection)`` of the curve ``spec`` at the PI ``xy`` between the tangents ``u_in``, ``u_out``.
+
+    ``general``: the curve of a general transition and its analysis, if :func:`_general_prefill` found them.
+    """
+    signed = _signed_deflection(u_in, u_out)
     deflection = abs(signed)
     if deflection <= atol:
         raise LayoutError(
@@ -466,7 +588,7 @@ def _plan(spec, where: str, field: str, xy, u_in, u_out, atol: float, stol: floa
         elif isinstance(spec, TransitionArcTransitionSpec):
             plan = _plan_tat(spec, where, xy, u_in, u_out, turn, deflection, stol, designs)
         else:
-            plan = _plan_general(spec, where, xy, u_in, u_out, turn, deflection)
+            plan = _plan_general(spec, where, xy, u_in, u_out, turn, deflection, designs, general)
     except EasementError as error:
         raise error.at(field) from None
     return plan, turn, deflection

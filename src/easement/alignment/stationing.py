@@ -77,8 +77,11 @@ def format_station(station: float, decimals: int = 3) -> str:
     >>> format_station(0.0), format_station(120.0, 0), format_station(-1234.5, 1)
     ('0+000.000', '0+120', '-1+234.5')
     """
-    station = finite("station", station, "m")
-    decimals = whole("decimals", decimals, 0, 9)
+    # A finite float and a whole number of decimals in range (every call of a route's report) skip the checks.
+    if not (type(station) is float and -math.inf < station < math.inf and type(decimals) is int
+            and 0 <= decimals <= 9):
+        station = finite("station", station, "m")
+        decimals = whole("decimals", decimals, 0, 9)
     text = f"{abs(station):.{decimals}f}"
     integral, _, fraction = text.partition(".")
     km, metres = divmod(int(integral), 1000)

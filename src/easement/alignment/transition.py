@@ -55,16 +55,19 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numpy as np
+
+from .. import piecewise
 from ..conditions import EndCondition, preset
 from ..construct import FORMS, design
 from ..curves import TransitionCurve
 from ..errors import EasementError, LayoutError
 from ..validate import finite, positive
-from .elements import _refield
+from .elements import _refield, _stacked
 from .specs import TRANSITION_CASES, FamilyTransitionSpec, TransitionSpec, one_of
 
 __all__ = ["TransitionGeometry", "shape_range", "design_transition", "transition_geometry", "preset_curve",
-           "family_transition", "family_geometry"]
+           "family_transition", "family_geometry", "CurveAnalysis", "analyse_curves", "preset_curves"]
 
 
 class TransitionGeometry(NamedTuple):
@@ -104,6 +107,94 @@ def preset_curve(case: str, form: str, delta: float, start: dict, end: dict) -> 
         return design(preset(case, delta, EndCondition(**start), EndCondition(**end)), form)
     except EasementError as error:
         raise _refield(error) from None
+
+
+def preset_curves(case: str, form: str, rows) -> list[TransitionCurve] | None:
+    """:func:`preset_curve` of every ``(delta, start, end)`` in ``rows``, designed in one batch, or ``None``.
+
+    :func:`easement.batch.design` designs the rows of each pattern at once,
+    row i bit for bit :func:`preset_curve` of row i (the same code, vectorised
+    over rows).  ``None`` if any row is refused: the caller then designs row
+    by row, so that the first refused row raises its own error, with its key.
+    """
+    from .. import batch
+
+    try:
+        conditions = [preset(case, delta, EndCondition(**start), EndCondition(**end)) for delta, start, end in rows]
+        designed = batch.design(conditions, form)
+    except EasementError:
+        return None
+    if designed.failed.any():
+        return None
+    return designed.curves()
+
+
+class CurveAnalysis(NamedTuple):
+    """What :func:`analyse_curves` finds on one transition curve (abscissae in m, local frame).
+
+    ``inflections`` and ``extrema`` are the abscissae of
+    :meth:`~easement.curves.TransitionCurve.inflections` and of
+    :meth:`~easement.curves.TransitionCurve.curvature_extrema`, in their
+    order; ``max_abs_curvature`` is ``(x, κ)`` and ``max_abs_z`` ``(x, z)``
+    (``None`` without a speed), the curve's methods' results.
+    """
+
+    inflections: tuple
+    extrema: tuple
+    max_abs_curvature: tuple
+    max_abs_z: tuple | None
+
+
+#: Curves analysed per batched search (:func:`analyse_curves`): bounds its memory on very long routes.
+ANALYSIS_CHUNK = 2048
+
+
+def analyse_curves(curves, speed: float | None = None) -> list[CurveAnalysis]:
+    """The shape analysis of many transition curves: one batched search per degree and span count.
+
+    The curves of one degree and span count are stacked into one
+    :class:`~easement.piecewise.Pieces` (:data:`ANALYSIS_CHUNK` at a time) and
+    analysed by :func:`easement.piecewise.shape`,
+    :func:`~easement.piecewise.max_abs_curvature` and (with a ``speed``, m/s)
+    :func:`~easement.piecewise.max_abs_z`: the functions each curve's own
+    methods call on its one-row store, vectorised over rows, so every figure
+    is bit for bit the curve's own (``tests/alignment/test_route_scale.py``),
+    for a few searches instead of one per curve.  A route's layout and its
+    checks analyse thousands of curves this way.
+
+    >>> from easement.alignment import TransitionSpec
+    >>> curves = [design_transition(TransitionSpec(length=80.0), r) for r in (400.0, 600.0)]
+    >>> [a.max_abs_curvature == c.max_abs_curvature() for a, c in zip(analyse_curves(curves), curves)]
+    [True, True]
+    """
+    curves = list(curves)
+    out: list = [None] * len(curves)
+    groups: dict = {}
+    for i, curve in enumerate(curves):
+        groups.setdefault((curve.degree, curve.breakpoints.size), []).append(i)
+    for members in groups.values():
+        for c0 in range(0, len(members), ANALYSIS_CHUNK):
+            part = members[c0:c0 + ANALYSIS_CHUNK]
+            pieces = _stacked([curves[i] for i in part])
+            shape = piecewise.shape(pieces)
+            xk, k = piecewise.max_abs_curvature(pieces, extrema=shape.extrema)
+            xz, z = piecewise.max_abs_z(pieces, speed) if speed is not None else (None, None)
+            flex_x, flex_c = shape.inflections
+            ext_x, ext_c = shape.extrema[0], shape.extrema[3]
+            flex = _split(flex_x, flex_c, len(part))
+            ext = _split(ext_x, ext_c, len(part))
+            for row, i in enumerate(part):
+                out[i] = CurveAnalysis(flex[row], ext[row], (float(xk[row]), float(k[row])),
+                                       None if xz is None else (float(xz[row]), float(z[row])))
+    return out
+
+
+def _split(x: np.ndarray, rows: np.ndarray, count: int) -> list[tuple]:
+    """The entries ``x`` of each row 0 … count − 1 (``rows[k]`` the row of ``x[k]``), in their order."""
+    order = np.argsort(rows, kind="stable")
+    bounds = np.searchsorted(rows[order], np.arange(count + 1))
+    xs = x[order].tolist()
+    return [tuple(xs[bounds[r]:bounds[r + 1]]) for r in range(count)]
 
 
 def shape_range(case: str, form: str, delta_over_radius: float = 0.0) -> tuple[float, float]:
