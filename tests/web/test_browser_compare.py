@@ -167,6 +167,19 @@ def test_every_element_key_is_edited_with_its_errors_shown(page, tmp_path, live_
     assert_field_error(page, "element[1].shape", re.compile(r"shape"), exact=False, **FORM)
     page.fill(field("element[1].shape"), "0.5")
     assert ready(page) == "ready"
+    # Case e, the general transition: its deflection and smallest radius in place of the radii and the shape,
+    # which come back with case a.
+    page.select_option(field("element[1].case"), "e")
+    ready(page)
+    element = hash_spec(page)["element"][1]
+    assert element["case"] == "e" and not {"shape", "start_radius", "end_radius"} & set(element)
+    expect(page.locator(field("element[1].deflection"))).to_be_visible()
+    expect(page.locator(field("element[1].min_radius"))).to_be_visible()
+    expect(page.locator(field("element[1].shape"))).to_have_count(0)
+    page.select_option(field("element[1].case"), "a")
+    assert ready(page) == "ready"
+    element = hash_spec(page)["element"][1]
+    assert element["shape"] == 0.5 and element["end_radius"] == -650.0 and "deflection" not in element
     # An element's own start point and bearing (off: it starts where its predecessor ends).
     own = page.locator('#alignment-form [data-structural="element-start"][data-index="2"]')
     assert own.is_checked()  # LandXML gives every element its start
