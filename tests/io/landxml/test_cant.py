@@ -158,3 +158,40 @@ def test_bad_cant_attributes_are_format_errors(tmp_path, attribute, value):
         assert error.field
         return
     assert isinstance(reading.cant, CantLayout)
+
+
+SHAPES = ("constant", "clothoid", "bloss", "helmert", "cosine", "sine", "viennese-bend")
+
+
+@pytest.mark.slow
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(cuts=st.lists(st.floats(5.0, 200.0), min_size=1, max_size=6),
+       cants=st.lists(st.floats(-0.2, 0.2), min_size=7, max_size=7),
+       shapes=st.lists(st.sampled_from(SHAPES), min_size=6, max_size=6),
+       axis=st.sampled_from(["centreline", "inner_rail"]), start=st.floats(-50.0, 0.0), jump=st.booleans())
+def test_any_layout_is_written_exactly_or_refused_naming_a_field(tmp_path, cuts, cants, shapes, axis, start, jump):
+    """Random layouts over the railway's stations: LandXML keeps them exactly; IFC keeps them or refuses naming
+    ``cant.segments[i]``; never another error."""
+    from easement.io.ifc.cant import cant_layout_segments
+
+    route = railway()
+    lo, hi = route.start_station, route.end_station
+    stations = [lo + start] + [lo + start + sum(cuts[:i + 1]) for i in range(len(cuts))]
+    stations[-1] = max(stations[-1], hi)
+    segments = []
+    for i, (a, b) in enumerate(zip(stations, stations[1:])):
+        d0 = cants[i] if (jump or not segments) else segments[-1].end_cant
+        shape = shapes[i]
+        segments.append(CantSegment(a, b - a, d0, d0 if shape == "constant" else cants[i + 1], shape))
+    layout = CantLayout(tuple(segments), 1.5, axis)
+    routed = Route(route.horizontal, route.profile, "fuzz", cant=layout)
+    path = tmp_path / "f.xml"
+    write_alignment_landxml(path, routed, timestamp=WHEN)
+    assert read_alignment_landxml(path).cant.segments == layout.segments
+    try:
+        written = cant_layout_segments(routed)
+    except EasementError as error:
+        assert error.field.startswith("cant.segments[")
+        return
+    assert all(c.cants[1] - c.cants[0] == pytest.approx(0.0, abs=1e-12) or c.kind != "CONSTANTCANT"
+               for c in written[2])
