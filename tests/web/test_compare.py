@@ -117,6 +117,7 @@ def test_compare_alignment_of_a_pi_layout_and_of_a_file_without_design_keys(clie
     ("/api/compare", {"spec": SPEC, "samples": 1}, "samples", ["body", "samples"]),
     ("/api/compare", {"spec": SPEC, "samples": 10**6}, "samples", ["body", "samples"]),
     ("/api/compare", {"spec": {**SPEC, "length": 1e300}}, "length", ["body", "spec", "length"]),
+    ("/api/compare", {"spec": {**SPEC, "case": "e"}}, "case", ["body", "spec", "case"]),  # the spec's own case
     ("/api/compare", {"spec": SPEC, "case": "a"}, "case", None),  # a compare spec gives its own case
     ("/api/compare/alignment", {"spec": {"start": {"easting": 0, "northing": 0, "bearing": 90},
                                          "element": [{"type": "arc", "radius": 0, "length": 5}]}},

@@ -45,7 +45,8 @@ from .views import strict_json
 __all__ = ["compare_view", "alignment_compare_view", "compare_job", "add_compare_routes", "REQUEST_FIELDS",
            "DEFAULT_SAMPLES", "CompareRequest", "AlignmentCompareRequest"]
 
-#: The request fields beside ``spec``: an error naming one of them is located at the body's top level.
+#: The request fields beside ``spec``: an error naming one of them is located at the body's top level (a compare
+#: spec has its own ``case`` and ``form``: under ``POST /api/compare`` only ``samples`` is the request's).
 REQUEST_FIELDS = ("samples", "case", "form", "replace")
 #: Stations sampled along each transition for the chart, by default.
 DEFAULT_SAMPLES = 101
@@ -132,7 +133,8 @@ def compare_job(limits: Limits, spec, samples=DEFAULT_SAMPLES, alignment=False, 
         return json_answer(compare_view(spec, samples=samples, limits=limits))
     except EasementError as error:
         field = error.field
-        loc = ["body", field] if field in REQUEST_FIELDS else field_loc(field)
+        ours = REQUEST_FIELDS if alignment else REQUEST_FIELDS[:1]
+        loc = ["body", field] if field in ours else field_loc(field)
         return problem(422, " ".join(str(error).split()), loc, field)
 
 
