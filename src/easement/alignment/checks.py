@@ -92,11 +92,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .. import analysis
+from .. import analysis, piecewise
+from ..kernels import roots as roots_kernel
 from ..errors import EasementError
 from ..units import DEFAULT_COMFORT_LIMIT, G, kmh_to_ms, ms_to_kmh
 from ..validate import fraction, nonnegative, positive
-from .elements import CircularArc, FamilyTransition, Transition
+from .elements import CircularArc, FamilyTransition, Transition, _stacked
 from .horizontal import GeneralTransitionSpec, HorizontalAlignment
 from .route import Route
 from .stationing import format_station
@@ -382,6 +383,28 @@ class _Analyses:
     def max_abs_z(self, curve) -> tuple[float, float]:
         return self._get(curve, "z", lambda: curve.max_abs_z(self.speed))
 
+    def prefill_intervals(self, requests) -> None:
+        """:meth:`intervals` of every ``(curve, what, peak)`` in ``requests``, ``what`` = ``("kappa", 1/R_min)``
+        (where |κ| > 1/R_min) or ``("z", limit)`` (where |z| > limit), in one sign-change search per group of
+        curves of one degree and span count.
+
+        The same samples, hints and refinement as :meth:`intervals` curve by curve
+        (:func:`easement.kernels.roots.sign_change_roots` takes many intervals at once, each on its own), on the
+        stacked stores of the curves (:func:`easement.piecewise.evaluate`): bit for bit the same intervals.
+        """
+        todo = list({(id(c), what): (c, what, peak) for c, what, peak in requests
+                     if (id(c), what) not in self._memo}.values())
+        groups: dict = {}
+        for item in todo:
+            groups.setdefault((item[0].degree, item[0].breakpoints.size, item[1][0]), []).append(item)
+        for (degree, size, kind), items in groups.items():
+            for c0 in range(0, len(items), _CHUNK):
+                part = items[c0:c0 + _CHUNK]
+                found = _batched_intervals(_stacked([c for c, _, _ in part]), kind, self.speed, part,
+                                           32 * max(degree, 1) * (size - 1))
+                for (curve, what, _), intervals in zip(part, found):
+                    self._memo[(id(curve), what)] = (curve, intervals)
+
     def intervals(self, curve, what, f, peak: float) -> list[tuple[float, float]]:
         """Abscissa intervals (m) of ``curve`` where ``f(x) > 0`` (``what`` names f for the memo)."""
         def compute():
@@ -391,6 +414,41 @@ class _Analyses:
             return _intervals(f, 0.0, curve.delta, hints, samples)
 
         return self._get(curve, what, compute)
+
+
+#: Curves searched per batched search (:meth:`_Analyses.prefill_intervals`): bounds its memory on long routes.
+_CHUNK = 2048
+
+
+def _batched_intervals(pieces, kind: str, speed: float, items, samples: int) -> list:
+    """:func:`_intervals` of ``f`` = |κ| − limit (``kind`` ``'kappa'``) or |z| − limit (``'z'``) on every curve
+    (row) of ``pieces``, with the hints of :meth:`_Analyses.intervals`; ``items`` = ``[(curve, (kind, limit),
+    peak)]`` in row order."""
+    count = len(items)
+    deltas = np.array([c.delta for c, _, _ in items])
+    limits = np.array([what[1] for _, what, _ in items])
+    hints, hint_ids = [], []
+    for k, (curve, _, peak) in enumerate(items):
+        before = 1e-12 * curve.delta
+        h = np.concatenate([curve.breakpoints, curve.breakpoints - before, [peak, peak - before]])
+        hints.append(h)
+        hint_ids.append(np.full(h.size, k))
+
+    def f(ids, x):
+        if kind == "kappa":
+            value = analysis.curvature(*(piecewise.evaluate(pieces, ids, x, j) for j in (1, 2)))
+        else:
+            value = analysis.z(*(piecewise.evaluate(pieces, ids, x, j) for j in (1, 2, 3)), speed)
+        return np.abs(value) - limits[ids]
+
+    roots, _, ids = roots_kernel.sign_change_roots(f, np.zeros(count), deltas, np.concatenate(hints),
+                                                   np.concatenate(hint_ids), samples, _MARGIN)
+    bounds = np.searchsorted(ids, np.arange(count + 1))
+    cuts = [np.concatenate([[0.0], roots[bounds[k]:bounds[k + 1]], [deltas[k]]]) for k in range(count)]
+    mids = [0.5 * (c[:-1] + c[1:]) for c in cuts]
+    over = np.asarray(f(np.repeat(np.arange(count), [m.size for m in mids]), np.concatenate(mids))) > 0
+    offsets = np.cumsum([0] + [m.size for m in mids])
+    return [_merged(cuts[k], over[offsets[k]:offsets[k + 1]]) for k in range(count)]
 
 
 def _element_name(e) -> str:
@@ -414,10 +472,18 @@ def _family_ranges(element, start: float, f) -> list[tuple[float, float]]:
 
 def _intervals(f, a: float, b: float, hints, samples: int) -> list[tuple[float, float]]:
     """Maximal sub-intervals of [a, b] where the vectorized ``f`` is > 0 (sign changes to double precision)."""
-    roots, _ = analysis.sign_change_roots(f, a, b, hints, samples)
+    roots, _ = analysis.sign_change_roots(f, a, b, hints, samples, _MARGIN)
     cuts = np.concatenate([[a], roots, [b]])
     mids = 0.5 * (cuts[:-1] + cuts[1:])
-    over = np.asarray(f(mids)) > 0
+    return _merged(cuts, np.asarray(f(mids)) > 0)
+
+
+#: The sign-change searches of the ranges sample from this fraction of the interval off each end.
+_MARGIN = 1e-7
+
+
+def _merged(cuts: np.ndarray, over: np.ndarray) -> list[tuple[float, float]]:
+    """The maximal runs of the pieces ``[cuts[i], cuts[i + 1]]`` where ``over[i]``, as ``(lo, hi)`` pairs (m)."""
     out: list[list[float]] = []
     for i in np.flatnonzero(over):
         lo, hi = float(cuts[i]), float(cuts[i + 1])
@@ -513,12 +579,14 @@ def _radius_violations(alignment, checks, criteria, rtol, analyses: _Analyses) -
             run += 1
         else:
             by_pi.setdefault((math.inf, run), []).append((e, c))
-    for key in sorted(by_pi):
+    violating = [key for key in sorted(by_pi) if min(c.min_radius for _, c in by_pi[key]) < limit * (1.0 - rtol)]
+    analyses.prefill_intervals((e.geometry.curve, ("kappa", kappa_limit),
+                                analyses.max_abs_curvature(e.geometry.curve)[0])
+                               for key in violating for e, _ in by_pi[key] if isinstance(e.geometry, Transition))
+    for key in violating:
         pi = None if key[0] == math.inf else key[0]
         members = by_pi[key]
         smallest = min(c.min_radius for _, c in members)
-        if not smallest < limit * (1.0 - rtol):
-            continue
         # The element holding the smallest radius: the arc, where a transition ends on it with the same radius.
         owner, sharpest = min(members, key=lambda m: (m[1].min_radius, m[0].kind != "arc"))
         # The sharpest point is past the limit by definition; the rest of the range around it:
@@ -572,9 +640,10 @@ def _length_violations(checks, criteria, rtol) -> list[Violation]:
 def _comfort_violations(alignment, checks, criteria, rtol, analyses: _Analyses) -> list[Violation]:
     out = []
     v, limit = criteria.speed, criteria.comfort_limit
-    for e, c in zip(alignment.elements, checks):
-        if not abs(c.max_z) > limit * (1.0 + rtol):
-            continue
+    violating = [(e, c) for e, c in zip(alignment.elements, checks) if abs(c.max_z) > limit * (1.0 + rtol)]
+    analyses.prefill_intervals((e.geometry.curve, ("z", limit), analyses.max_abs_z(e.geometry.curve)[0])
+                               for e, _ in violating if isinstance(e.geometry, Transition))
+    for e, c in violating:
         # The peak is past the limit by definition; the rest of the range around it:
         ranges = [(c.max_z_station, c.max_z_station)]
         g = e.geometry
