@@ -74,13 +74,24 @@ def _span_samples(curve, samples: int):
     return np.concatenate(xs), np.concatenate(sides)
 
 
-def _one_sided(curve, x, left, order: int):
-    """d^order y/dx^order at ``x`` (m): the left limit where ``left`` is True, the right one elsewhere."""
-    values = np.asarray(curve.derivative(x, order, "right"), dtype=float)
+def _derivatives(curve, x, left):
+    """y and its first three derivatives at ``x`` (m), in one de Casteljau pass per side.
+
+    :func:`easement.piecewise.evaluate_orders` is bit for bit
+    :meth:`~easement.curves.TransitionCurve.derivative` order by order; y is
+    taken from the right, the derivatives from the left where ``left`` is True
+    (a span's end) and from the right elsewhere.
+    """
+    from ..piecewise import evaluate_orders
+
+    rows = np.zeros(x.size, dtype=np.intp)
+    d = evaluate_orders(curve.pieces, rows, x, (0, 1, 2, 3), "right")
     if np.any(left):
-        values = values.copy()
-        values[left] = curve.derivative(x[left], order, "left")
-    return values
+        at = evaluate_orders(curve.pieces, rows[: np.count_nonzero(left)], x[left], (1, 2, 3), "left")
+        for order in (1, 2, 3):
+            d[order] = d[order].copy()
+            d[order][left] = at[order]
+    return d[0], d[1], d[2], d[3]
 
 
 def _curve_view(spec, curve, samples: int) -> dict:
@@ -91,24 +102,28 @@ def _curve_view(spec, curve, samples: int) -> dict:
     x, left = _span_samples(curve, samples)
     # y and its first three derivatives once, each with its one-sided limit at the knots; κ, dκ/dl and z
     # from them with the formulas the curve's own methods use (easement.analysis, Eq. 16).
-    y = np.asarray(curve.derivative(x, 0), dtype=float)
-    d1, d2, d3 = (_one_sided(curve, x, left, order) for order in (1, 2, 3))
+    y, d1, d2, d3 = _derivatives(curve, x, left)
     kappa = analysis.curvature(d1, d2)
     rate = analysis.curvature_rate(d1, d2, d3)
     z = analysis.z(d1, d2, d3, spec.speed)
     points = np.column_stack([x, y])
     # Comb teeth per unit scale, from the one-sided κ (a tooth is scale · |κ| m long, on the convex side).
     comb = analysis.comb_tips(points, d1, kappa, 1.0) - points
-    end_x = np.array([0.0, curve.delta])
-    end_y = np.asarray(curve.y(end_x), dtype=float)
-    end_angle = np.asarray(curve.angle(end_x), dtype=float)
     z_x = summary["max_abs_z"]["x"]
+    # Every other ordinate and station in one evaluation each: the ends, the marks, the largest |z|.
+    flex = summary["inflections"]
+    extrema = summary["curvature_extrema"]
+    marked = np.array([0.0, curve.delta, *flex, *(e["x"] for e in extrema), z_x], dtype=float)
+    marked_y = np.asarray(curve.y(marked), dtype=float).tolist()
+    end_angle = np.asarray(curve.angle(marked[:2]), dtype=float)
+    stations = np.asarray(curve.station(np.append(x, z_x)), dtype=float)
+    extrema_y = marked_y[2 + len(flex):-1]
     return {
         **summary,
         "samples": {
             "x": _floats(x),
             "y": _floats(y),
-            "station": _floats(curve.station(x)),
+            "station": _floats(stations[:-1]),
             "curvature": _floats(kappa),
             "curvature_rate": _floats(rate),
             "z": _floats(z),
@@ -116,12 +131,12 @@ def _curve_view(spec, curve, samples: int) -> dict:
             "comb": _pairs(comb),
         },
         "ends": [
-            {"x": float(end_x[i]), "y": float(end_y[i]), "angle": float(end_angle[i])} for i in range(2)
+            {"x": float(marked[i]), "y": marked_y[i], "angle": float(end_angle[i])} for i in range(2)
         ],
         "marks": {
-            "inflections": [{"x": v, "y": float(curve.y(v))} for v in summary["inflections"]],
-            "curvature_extrema": [{**e, "y": float(curve.y(e["x"]))} for e in summary["curvature_extrema"]],
-            "max_abs_z": {"x": z_x, "y": float(curve.y(z_x)), "station": float(curve.station(z_x)),
+            "inflections": [{"x": v, "y": marked_y[2 + i]} for i, v in enumerate(flex)],
+            "curvature_extrema": [{**e, "y": extrema_y[i]} for i, e in enumerate(extrema)],
+            "max_abs_z": {"x": z_x, "y": marked_y[-1], "station": float(stations[-1]),
                           "z": summary["max_abs_z"]["z"]},
         },
         "breakpoints": _floats(curve.breakpoints),
