@@ -328,3 +328,18 @@ def test_bad_cant_attributes_are_format_errors_naming_the_entity(tmp_path, attri
         assert error.field
         return
     assert reading.cant is None or isinstance(reading.cant, CantLayout)
+
+
+def test_the_reader_compares_the_cant_geometry(tmp_path):
+    path = tmp_path / "r.ifc"
+    write_alignment_ifc(path, railway("bloss", "sine"))
+    model = ifcopenshell.open(str(path))
+    (curve,) = model.by_type("IfcSegmentedReferenceCurve")
+    location = curve.Segments[2].Placement.Location  # the arc's constant cant, its midway height 0.06 m
+    location.Coordinates = (location.Coordinates[0], 0.0625, 0.0)
+    model.write(str(tmp_path / "edited.ifc"))
+    reading = read_alignment(tmp_path / "edited.ifc")
+    note = reading.warnings[0]  # (IfcOpenShell starts the next segment, too, where the edited one ends)
+    assert "(CONSTANTCANT): the geometry's height midway between the rails is 0.0025 m from the design" in note
+    assert all("the geometry's height midway between the rails is 0.0025 m" in w for w in reading.warnings)
+    assert reading.cant.segments == railway("bloss", "sine").cant.segments  # the semantic layer stands

@@ -95,7 +95,7 @@ from typing import NamedTuple
 from ...errors import EasementError, FormatError
 
 __all__ = ["CANT_TYPES", "CANT_SHAPES", "CantLayoutSegment", "cant_layout_segments", "write_cant",
-           "reference_curve", "geometry_refusal", "ramp_law", "cant_values", "read_cant", "CANT_GEOMETRY_NOTE"]
+           "reference_curve", "geometry_refusal", "ramp_law", "cant_values", "compare_geometry", "read_cant", "CANT_GEOMETRY_NOTE"]
 
 #: ``IfcAlignmentCantSegmentTypeEnum`` of each cant shape.
 CANT_TYPES = {"constant": "CONSTANTCANT", "clothoid": "LINEARTRANSITION", "bloss": "BLOSSCURVE",
@@ -420,17 +420,81 @@ def _axis(values: list[CantValues], warnings: list) -> str:
     return "centreline"
 
 
-def read_cant(reader, layout, products, start_station: float, tolerance: float, warnings: list):
+def _reference_curve(alignment):
+    shape = getattr(alignment, "Representation", None)
+    for rep in (shape.Representations if shape is not None else ()) or ():
+        for item in rep.Items or ():
+            if item.is_a("IfcSegmentedReferenceCurve") and item.BaseCurve is not None \
+                    and item.BaseCurve.is_a("IfcGradientCurve"):
+                return item
+    return None
+
+
+def compare_geometry(alignment, values: list[CantValues], tolerance: float, samples: int, warnings: list) -> bool:
+    """Compare the alignment's ``IfcSegmentedReferenceCurve`` (IfcOpenShell's evaluation) with the cant segments.
+
+    At ``samples`` points of each segment, the height of the reference curve above its ``IfcGradientCurve`` is
+    the height midway between the rail heads that the segment's design parameters give (each rail following the
+    law between its end values); a difference beyond ``tolerance`` m is a warning naming the segment.  Returns
+    whether a geometry was compared.  Segments past the end of the ``IfcGradientCurve`` (a file whose vertical
+    layout is empty) are not compared: the reference curve has nothing to stand on there.
+    """
+    import numpy as np
+
+    from ...kernels import cant as law
+
+    reference = _reference_curve(alignment)
+    if reference is None:
+        return False
+    try:
+        import ifcopenshell.geom
+        from ifcopenshell import ifcopenshell_wrapper
+
+        settings = ifcopenshell.geom.settings()
+        functions = [ifcopenshell_wrapper.map_shape(settings, c) for c in (reference, reference.BaseCurve)]
+        evaluate = [ifcopenshell_wrapper.function_item_evaluator(settings, f) for f in functions]
+        reach = float(functions[1].length())
+    except Exception as err:  # noqa: BLE001 - ifcopenshell's own errors: reported, the semantic layer stands
+        warnings.append(f"the cant geometry #{reference.id()} IfcSegmentedReferenceCurve could not be evaluated by "
+                        f"IfcOpenShell ({' '.join(str(err).split()) or type(err).__name__}); not compared")
+        return False
+    for v in values:
+        if v.start_dist_along + v.length > reach + tolerance:
+            continue  # past the gradient curve (a file without a vertical layout): nothing to stand on
+        u = np.linspace(0.0, v.length, samples)
+        u[0], u[-1] = v.length * 1e-12, v.length * (1.0 - 1e-12)  # inside: at a joint IfcOpenShell gives either
+        h0, h1 = 0.5 * (v.left[0] + v.right[0]), 0.5 * (v.left[1] + v.right[1])
+        shape = CANT_SHAPES[v.kind]
+        want = np.full_like(u, h0) if shape == "constant" else law.ramp(shape, u, v.length, h0, h1)
+        try:
+            got = np.array([float(np.asarray(evaluate[0].evaluate(float(v.start_dist_along + x)))[2, 3])
+                            - float(np.asarray(evaluate[1].evaluate(float(v.start_dist_along + x)))[2, 3]) for x in u])
+        except Exception:  # noqa: BLE001 - past the end of IfcOpenShell's curve: not compared
+            continue
+        gaps = np.abs(got - want)
+        k = int(np.argmax(gaps))
+        if gaps[k] > tolerance:
+            warnings.append(f"cant segment #{v.entity.id()} IfcAlignmentCantSegment ({v.kind}): the geometry's height "
+                            f"midway between the rails is {gaps[k]:.3g} m from the design parameters' at "
+                            f"{u[k]:.6g} m along it (largest of {samples} points; tolerance {tolerance:g} m)")
+    return True
+
+
+def read_cant(reader, layout, products, start_station: float, tolerance: float, warnings: list, *,
+              alignment=None, samples: int = 5):
     """The ``IfcAlignmentCant`` ``layout`` (its nested ``products``) as a :class:`~easement.alignment.cant.CantLayout`.
 
     Returns ``None`` when it has no segment with a length.  A :class:`~easement.errors.FormatError` names the
-    entity where the segments do not make a layout (a gap or an overlap beyond ``tolerance`` m).
+    entity where the segments do not make a layout (a gap or an overlap beyond ``tolerance`` m).  With the
+    ``alignment``, its ``IfcSegmentedReferenceCurve`` is compared with the segments (:func:`compare_geometry`).
     """
     from ...alignment.cant import CantLayout, CantSegment
 
     values = cant_values(reader, products, warnings)
     if not values:
         return None
+    if alignment is not None:
+        compare_geometry(alignment, values, tolerance, samples, warnings)
     rail = reader.number(layout, "RailHeadDistance", reader.length, optional=True, default=None)
     if rail is None or rail <= 0.0:
         warnings.append(f"#{layout.id()} IfcAlignmentCant: RailHeadDistance = {rail!r}; 1.5 m taken")
