@@ -953,7 +953,8 @@ def _read_one(ifcopenshell, reader, alignment, tolerance, angle_tolerance, sampl
             spec["profile"] = profile
     cant_layout = _layout(alignment, "IfcAlignmentCant")  # io/ifc/cant.py
     cant = None if cant_layout is None else read_cant(
-        reader, cant_layout, _nested(cant_layout, ("IfcAlignmentSegment",)), start_station, tolerance, warnings)
+        reader, cant_layout, _nested(cant_layout, ("IfcAlignmentSegment",)), start_station, tolerance, warnings,
+        alignment=alignment, samples=samples)
     return IfcAlignmentReading(label, f"#{alignment.id()}", spec, tuple(warnings), geometry, cant)
 
 
