@@ -343,3 +343,16 @@ def test_the_reader_compares_the_cant_geometry(tmp_path):
     assert "(CONSTANTCANT): the geometry's height midway between the rails is 0.0025 m from the design" in note
     assert all("the geometry's height midway between the rails is 0.0025 m" in w for w in reading.warnings)
     assert reading.cant.segments == railway("bloss", "sine").cant.segments  # the semantic layer stands
+
+
+@pytest.mark.parametrize("kind", ["HELMERTCURVE", "VIENNESEBEND"])
+def test_another_tools_cant_through_easement_and_back(tmp_path, kind):
+    # IFC (IfcOpenShell's API) -> easement (the spec's route and the cant read with it) -> IFC -> easement
+    from easement.app.alignment_spec import parse_alignment_spec
+
+    reading = read_alignment(write(other_tool(kind), tmp_path / "o.ifc"))
+    route = parse_alignment_spec(reading.spec, "ifc").route()
+    route = Route(route.horizontal, route.profile, "again", cant=reading.cant)
+    write_alignment_ifc(tmp_path / "again.ifc", route)
+    again = read_alignment(tmp_path / "again.ifc")
+    assert again.cant.segments == reading.cant.segments and again.warnings == ()
