@@ -10,7 +10,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from easement.app.alignment_spec import load_alignment_spec
-from easement.app.superelevation_spec import CURVE_KEYS, SUPERELEVATION_KEYS
 from easement.alignment.checks import check_alignment
 
 from ..spec_fuzz import check_exits_naming_the_field
@@ -24,19 +23,28 @@ _numbers = st.one_of(
 )
 _junk = st.one_of(st.booleans(), st.text(max_size=6), st.lists(st.integers(0, 3), max_size=2),
                   st.just({"x": 1}))
-_values = {
-    "rules": st.one_of(st.sampled_from(["AASHTO-2018", "aashto", ""]), _junk),
-    "axis": st.one_of(st.sampled_from(["centreline", "left_edge", "right_edge", "centre"]), _junk),
-    "runoff_on_tangent": st.one_of(st.floats(-0.5, 1.5), _junk),
-    "f_max": st.one_of(st.floats(-0.5, 1.5), _junk),
+
+
+def _mostly(valid):
+    """Mostly (9 in 10) a value a road has, else any number or not a number at all."""
+    return st.integers(0, 19).flatmap(lambda i: _numbers if i == 18 else _junk if i == 19 else valid)
+
+
+_VALID = {
+    "rules": st.just("AASHTO-2018"), "e_max_percent": st.floats(2.0, 12.0), "normal_crown_percent": st.floats(0, 3),
+    "lane_width": st.floats(2.5, 5.0),
+    "axis": st.sampled_from(["centreline", "left_edge", "right_edge"]), "runoff_on_tangent": st.floats(0.5, 0.9),
+    "f_max": st.floats(0.05, 0.3), "max_relative_gradient_percent": st.floats(0.2, 1.0),
 }
-_curve = st.dictionaries(
-    st.sampled_from(CURVE_KEYS + ("e", "length")),
-    st.one_of(_numbers, _junk, st.integers(0, 2)), max_size=4,
-)
+_curve = st.fixed_dictionaries({"pi": _mostly(st.just(0))}, optional={
+    "e_percent": _mostly(st.floats(0.0, 12.0)), "runoff_length": _mostly(st.floats(10.0, 200.0)),
+    "runout_length": _mostly(st.floats(0.0, 100.0)), "length": _numbers})
 _table = st.fixed_dictionaries({}, optional={
-    key: _values.get(key, st.one_of(_numbers, _numbers, _junk)) for key in SUPERELEVATION_KEYS if key != "curve"
-} | {"curve": st.one_of(st.lists(_curve, max_size=3), _junk), "lane": _numbers})
+    **{key: _mostly(valid) for key, valid in _VALID.items()},
+    "curve": _mostly(st.lists(_curve, max_size=2)),
+}).flatmap(lambda table: st.integers(0, 9).flatmap(
+    lambda i: _numbers.map(lambda n: {**table, "lane": n}) if i == 9 else
+    st.just({**table, "half_width": 3.0}) if i == 8 else st.just(table)))
 _top = st.fixed_dictionaries({}, optional={"speed_kmh": st.sampled_from([30, 60, 100, 125, 140]),
                                            "e_max": st.sampled_from([0.02, 0.06, 0.1, 0.5]),
                                            "radius": st.sampled_from([120.0, 400.0, 500.0, 3000.0])})
