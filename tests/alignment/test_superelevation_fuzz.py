@@ -72,7 +72,7 @@ def _write(tmp_path: Path, table, top) -> Path:
     return path
 
 
-@pytest.mark.slow  # 60 runs of the command line: about 10 s of CPU
+@pytest.mark.slow  # 60 runs of the command line, half of them laid out and checked: about 13 s of CPU
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(table=_table, top=_top)
 def test_the_cli_exits_0_or_2_naming_the_field(tmp_path, table, top):
