@@ -124,6 +124,15 @@ def test_an_ifc_file_s_transitions_beside_their_twins_follow_the_family_chosen(p
     comparisons = python_twins(page, "d")
     assert_figures_are_the_twin_module_s(page, comparisons)
     assert comparisons[0].comparison.distance < comparisons[1].comparison.distance
+    # A spec with an error has no comparison: the card says so until the route is valid again.
+    page.fill('#alignment-form [data-field="element[2].radius"]', "0")
+    assert ready(page) == "invalid"
+    expect(page.locator("#alignment-twins")).to_have_attribute("data-state", "invalid")
+    expect(page.locator("#alignment-twins-status")).to_contain_text("The spec has an error")
+    page.fill('#alignment-form [data-field="element[2].radius"]', "300")
+    assert ready(page) == "ready"
+    assert twins_ready(page) == "ready"
+    expect(page.locator("#alignment-twins-status")).to_contain_text("case d (G3)")
 
 
 def test_every_element_key_is_edited_with_its_errors_shown(page, tmp_path, live_server):

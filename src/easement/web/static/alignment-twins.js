@@ -192,6 +192,14 @@ export class TwinPart {
     }
   }
 
+  /** The route has an error: the twins shown (if any) are the last valid layout's, dimmed. */
+  layoutFailedForTwins() {
+    if (!this.twinToggle || !this.twinToggle.checked) return;
+    this.twinCard.dataset.state = "invalid";
+    this.twinBody.classList.add("stale");
+    say(this.twinStatus, "The spec has an error (see the form): no comparison of it.", true);
+  }
+
   twinBodyRequest(replace = false) {
     return { spec: clone(this.spec), case: this.twinCase.value, form: this.twinForm.value, samples: TWIN_SAMPLES,
       replace };
@@ -204,6 +212,7 @@ export class TwinPart {
       const answer = await api("/api/compare/alignment", this.twinBodyRequest());
       if (asked !== JSON.stringify(this.twinBodyRequest()) || !this.twinToggle.checked) return;  // a newer one comes
       this.twinAnswer = answer;
+      this.twinBody.classList.remove("stale");
       this.drawTwins();
       this.twinCard.dataset.state = "ready";
     } catch (error) {

@@ -405,6 +405,7 @@ export class AlignmentView {
     } catch (error) {
       if (!(error instanceof ApiError)) throw error;
       this.error = error;
+      this.layoutFailedForTwins();
     }
     this.showError();
     if (asked === this.requested) this.section.dataset.state = this.error ? "invalid" : "ready";
