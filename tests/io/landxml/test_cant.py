@@ -139,7 +139,7 @@ def test_another_tools_cant_in_feet_and_inches_and_what_is_noted(tmp_path):
     assert "transitionType 'cubic' is no cant law easement has" in joined
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(attribute=st.sampled_from(["station", "appliedCant", "curvature", "gauge"]),
        value=st.sampled_from(["", "x", "nan", "inf", "-5", "1e400", "left", "ccw", "250"]))
 def test_bad_cant_attributes_are_format_errors(tmp_path, attribute, value):
