@@ -3,7 +3,8 @@
 //
 // Modules: api.js (the JSON API and its errors), common.js (element builders, formatting, URL state),
 // fields.js (reading typed values, the one field renderer, the error binder), files.js (open, save, export
-// buttons from GET /api/formats), charts.js (Chart, legend, tooltip), designer.js (the Transition tab) and
+// buttons from GET /api/formats), charts.js (Chart, legend, tooltip), designer.js (the Transition tab, with
+// designer-twin.js: another family beside its polynomial twin) and
 // alignment-*.js (the Alignment tab: alignment-view.js and one module per concern).
 //
 // ---------------------------------------------------------------- test interface
@@ -29,6 +30,8 @@
 //                   #alignment-twins-table tr.twin-row data-index (the element) and #alignment-twin-figures
 //                   (the charted one, #alignment-twin-choice): td data-key (the summary's key), data-role
 //                   ("spiral", "twin", "difference", "both"), data-value (the number unrounded)
+//   #designer-twin  the Transition tab's family-and-twin card, data-state as #alignment-twins; its form
+//                   #designer-twin-form ([data-field] = the compare spec's key), #designer-twin-figures as above
 //   both forms      [data-field] = the spec path an input edits; [data-error-for] = its error slot;
 //                   [data-error-scope] = the PI or VPI row outlined (.row-invalid) for an error inside it;
 //                   export buttons [data-format] = the format's name in GET /api/formats
