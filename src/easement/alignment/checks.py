@@ -99,6 +99,7 @@ from ..units import DEFAULT_COMFORT_LIMIT, G, kmh_to_ms, ms_to_kmh
 from ..validate import fraction, nonnegative, positive
 from .elements import CircularArc, FamilyTransition, Transition, _stacked
 from .horizontal import GeneralTransitionSpec, HorizontalAlignment
+from .cant_checks import CANT_CHECKS, CantCriteria, check_cant
 from .route import Route
 from .stationing import format_station
 from .transition import analyse_curves
@@ -112,12 +113,15 @@ __all__ = [
     "Violation",
     "check_alignment",
     "CHECKS",
+    "ALL_CHECKS",
     "DEFAULT_COMFORT_LIMIT",
     "DEFAULT_GRAVITY",
 ]
 
 #: The checks that can be violated, in report order.
 CHECKS = ("minimum_radius", "transition_length", "comfort", "continuity")
+#: Every check a report may hold, in report order: :data:`CHECKS`, then a railway's (:mod:`.cant_checks`).
+ALL_CHECKS = CHECKS + CANT_CHECKS
 # DEFAULT_COMFORT_LIMIT (limit on |z| by default, 0.6 m/s³) is easement.units.DEFAULT_COMFORT_LIMIT.
 #: Acceleration due to gravity by default, m/s²: :data:`easement.units.G` (9.81).
 DEFAULT_GRAVITY = G
@@ -331,9 +335,9 @@ class DesignCheckReport:
         return max(abs(e.max_z) for e in self.elements)
 
     def by_check(self, check: str) -> tuple:
-        """The violations of one check (one of :data:`CHECKS`)."""
-        if check not in CHECKS:
-            raise EasementError(f"check = {check!r} is not known; valid: {', '.join(map(repr, CHECKS))}")
+        """The violations of one check (one of :data:`ALL_CHECKS`)."""
+        if check not in ALL_CHECKS:
+            raise EasementError(f"check = {check!r} is not known; valid: {', '.join(map(repr, ALL_CHECKS))}")
         return tuple(v for v in self.violations if v.check == check)
 
 
@@ -714,7 +718,7 @@ def _joint_check(alignment: HorizontalAlignment, joint, criteria, tolerances) ->
 
 def check_alignment(alignment, criteria: DesignCriteria, *, rtol: float = 1e-9, gap_tolerance: float = 1e-6,
                     angle_tolerance: float = 1e-9, acceleration_tolerance: float = 1e-6,
-                    z_tolerance: float = 1e-6) -> DesignCheckReport:
+                    z_tolerance: float = 1e-6, cant: CantCriteria | None = None) -> DesignCheckReport:
     """Run the design checks (module notes) along a whole alignment.
 
     Parameters
@@ -728,6 +732,9 @@ def check_alignment(alignment, criteria: DesignCriteria, *, rtol: float = 1e-9, 
     gap_tolerance, angle_tolerance, acceleration_tolerance, z_tolerance : float
         Jumps at a joint no larger than these count as none: m, rad,
         m/s² (of v²Δκ) and m/s³ (of v³Δ(dκ/ds)).
+    cant : CantCriteria, optional
+        For a Route with a cant layout: also run the cant checks
+        (:func:`~easement.alignment.cant_checks.check_cant`, docs/cant.md) at the design speed and for its trains.
 
     Returns
     -------
@@ -767,5 +774,9 @@ def check_alignment(alignment, criteria: DesignCriteria, *, rtol: float = 1e-9, 
         from .superelevation_checks import with_superelevation
 
         violations = with_superelevation(alignment, criteria, rtol, violations)
+    if cant is not None and isinstance(alignment, Route) and alignment.cant is not None:  # issue 13: the cant
+        order = {name: i for i, name in enumerate(ALL_CHECKS)}
+        violations = sorted([*violations, *check_cant(alignment, cant, criteria.speed, rtol=rtol)],
+                            key=lambda v: (v.start_station, order[v.check], v.end_station))
     return DesignCheckReport(criteria, horizontal.start_station, horizontal.end_station, checks, tuple(joints),
                              tuple(violations))
