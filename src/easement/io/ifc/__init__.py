@@ -11,6 +11,8 @@ r"""IFC 4.3, the one home of the format: a placed transition, a route, and trans
   tool's IFC 4.3 file as an element-wise alignment spec, with warnings where
   it approximates or the geometry disagrees), the reader of ``easement
   alignment FILE.ifc``;
+* :mod:`.cant`: a route's cant as ``IfcAlignmentCant`` and its
+  ``IfcSegmentedReferenceCurve``, and read back (:func:`~.cant.read_cant`);
 * :mod:`.model`: what both writers share (their arguments' checks and the
   build-and-write tail).
 

@@ -5,6 +5,8 @@ r"""LandXML 1.2, the one home of the format: a placed transition, a route, and b
   the module documentation says what the file holds;
 * :mod:`.route`: :func:`write_alignment_landxml` (a route's ``Alignment`` with
   ``CoordGeom`` and ``Profile``) and :func:`read_alignment_landxml`;
+* :mod:`.cant`: a route's cant as ``Cant`` with ``CantStation``\ s, written and read
+  (:func:`~.cant.write_cant`, :func:`~.cant.read_cant`);
 * :mod:`.document`: what both share (namespace, units, the root element, the
   checked parse of a file, numbers as text).
 
