@@ -10,7 +10,7 @@ import { say } from "./files.js";
 import { clone } from "./alignment-route.js";
 import { byElements } from "./alignment-form.js";
 
-export const TWIN_CASES = [["a", "a (G², Bézier quartic)"], ["d", "d (G³)"]];
+export const TWIN_CASES = [["a", "a (G²)"], ["d", "d (G³)"]];
 export const TWIN_FORMS = [["bezier", "Bézier"], ["bspline", "B-spline"]];
 /** Stations sampled along each transition for the chart. */
 const TWIN_SAMPLES = 101;
