@@ -16,12 +16,14 @@ import time
 from dataclasses import replace
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from easement.errors import EasementError, SpecError
 from easement.io.spec import parse_spec
 from easement.limits import LIMITS
 from easement.web import service
-from easement.web.workers import JOBS, WorkerPool, error_answer, run_job
+from easement.web.workers import JOBS, WorkerPool, error_answer, json_answer, run_job
 
 CASE_C = service.case_specs()["c"]["spec"]
 
@@ -251,7 +253,7 @@ def test_errors_and_jobs_that_are_not_deterministic_requests_are_not_kept():
 
 
 def test_the_cache_is_bounded_in_bytes_least_recently_used_first_out():
-    from easement.web.workers import AnswerCache, json_answer
+    from easement.web.workers import AnswerCache
 
     cache = AnswerCache(4000)
     keys = [cache.key("design", {"samples": n}) for n in range(10)]
@@ -272,3 +274,26 @@ def test_the_cache_is_bounded_in_bytes_least_recently_used_first_out():
     assert cache.key("design", {"spec": deep}) is None  # computed (and refused there), never walked here
     with pytest.raises(EasementError, match="cache_bytes"):
         AnswerCache(-1)
+
+
+_JSON = st.recursive(st.none() | st.booleans() | st.integers() | st.floats(allow_nan=True) | st.text(max_size=5),
+                     lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=4), inner, max_size=4),
+                     max_leaves=10)
+
+
+@settings(max_examples=60, deadline=None)
+@given(request=st.dictionaries(st.sampled_from(["spec", "samples", "x", "stations", "compare"]), _JSON),
+       bound=st.integers(-3, 10_000) | st.floats(allow_nan=False) | st.text(max_size=3))
+def test_any_request_gives_a_key_or_none_and_a_bad_bound_names_cache_bytes(request, bound):
+    from easement.web.workers import AnswerCache
+
+    try:
+        cache = AnswerCache(bound)
+    except EasementError as error:
+        assert error.field == "cache_bytes" or "cache_bytes" in str(error)
+        return
+    key = cache.key("design", request)
+    assert key is None or (isinstance(key, bytes) and key == cache.key("design", dict(reversed(request.items()))))
+    if key is not None:
+        cache.put(key, json_answer({"n": 1}))
+        assert cache.size_bytes <= cache.max_bytes
