@@ -506,9 +506,11 @@ def test_cli_alignment_cubic_dxf_reports_each_drawing(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert code == 0 and out
     profile = tmp_path / "r_profile.dxf"
-    assert err == (f"{target}: {dxf.approximation_note(target)}\n"
-                   f"{profile}: {dxf.approximation_note(profile)}\n")
-    assert "transitions as cubic approximations, max deviation" in err
+    # one line per drawing (issue 12): how many SPLINEs approximate the design, the certified max deviation
+    assert err == f"{target}: {dxf.spline_report(target)}\n{profile}: {dxf.spline_report(profile)}\n"
+    assert "4 of 4 SPLINEs are approximations (4 above the maximum degree), certified max deviation" in err
+    assert "r_profile.dxf: 1 of 2 SPLINEs are approximations (1 above the maximum degree)" in err
+    assert "transitions as cubic approximations, max deviation" in dxf.approximation_note(target)
     for path in (target, profile):
         doc = ezdxf.readfile(path)
         assert max(e.dxf.degree for e in doc.modelspace().query("SPLINE")) == 3
@@ -528,7 +530,7 @@ def test_cli_alignment_cubic_dxf_reports_each_drawing(tmp_path, capsys):
      "easement: error: --dxf-polyline-tolerance applies to .dxf exports only, and no such --export PATH is given\n"),
     (["--export", "{tmp}/r.dxf", "--dxf-spline-tolerance", "0.001"],
      "easement: error: spline_tolerance = 0.001 m applies only with max_degree (--dxf-max-degree), which is not "
-     "given\n"),
+     "given, or to the B-splines of family transitions (clothoid, bloss, ...), which the drawing has none of\n"),
 ])
 def test_cli_alignment_bad_dxf_options(tmp_path, capsys, argv, message):
     from easement.cli import main

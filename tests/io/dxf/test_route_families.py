@@ -43,7 +43,7 @@ def splines(doc):
     return [e for e in doc.modelspace() if e.dxftype() == "SPLINE"]
 
 
-@pytest.mark.parametrize("max_degree, tolerance", [(None, None), (3, 1e-5), (5, 1e-4)])
+@pytest.mark.parametrize("max_degree, tolerance", [(None, None), (None, 1e-3), (3, 1e-5), (5, 1e-4)])
 @pytest.mark.slow  # about 1 s of CPU or more (the inner loop leaves it out)
 def test_family_transitions_as_certified_splines(tmp_path, max_degree, tolerance):
     r = route()
@@ -98,3 +98,38 @@ def test_the_polyline_follows_the_family_transitions(tmp_path):
         t = np.clip(((points[:, None, :] - a) * d).sum(-1) / (d * d).sum(-1), 0.0, 1.0)
         gap = np.linalg.norm(points[:, None, :] - (a + t[..., None] * d), axis=-1).min(axis=1)
         assert gap.max() <= 0.01
+
+
+@pytest.mark.slow  # about 1 s of CPU or more (the inner loop leaves it out)
+def test_the_command_reports_each_drawing_and_its_spline_tolerance(tmp_path, capsys):
+    # --dxf-spline-tolerance governs the family transitions' B-splines without --dxf-max-degree (issue 12); one
+    # stderr line per drawing: how many SPLINEs approximate the design, the certified max deviation
+    from easement.cli import main
+    from easement.io.dxf import spline_report
+
+    example = __import__("pathlib").Path(__file__).parents[3] / "examples" / "elements_clothoid.toml"
+    counts = {}
+    for tolerance in ("0.001", "0.00001"):
+        target = tmp_path / f"c{tolerance}.dxf"
+        assert main(["alignment", str(example), "--export", str(target), "--dxf-spline-tolerance", tolerance]) == 0
+        err = capsys.readouterr().err
+        assert err == f"{target}: {spline_report(target)}\n"
+        found = [e for e in splines(ezdxf.readfile(target)) if e.has_xdata(XDATA_APPID)]
+        assert found and all(e.get_xdata(XDATA_APPID)[2].value == float(tolerance) for e in found)
+        worst = max(e.get_xdata(XDATA_APPID)[3].value for e in found)
+        assert worst <= float(tolerance)
+        assert (f"{len(found)} of {len(splines(ezdxf.readfile(target)))} SPLINEs are approximations ({len(found)} "
+                "family transitions (certified B-splines)), certified max deviation") in err
+        assert f"(tolerance {float(tolerance):g} m)" in err
+        counts[tolerance] = sum(len(e.control_points) for e in found)
+    assert counts["0.001"] < counts["0.00001"]  # a looser tolerance, fewer control points
+
+
+def test_spline_report_of_a_drawing_without_approximations(tmp_path):
+    from easement.io.dxf import spline_report
+
+    segments = [LineSegment(50.0), TransitionSegment("cubic-parabola", 60.0, inf, 400.0), ArcSegment(400.0, 30.0)]
+    path = tmp_path / "exact.dxf"
+    write_alignment_dxf(path, Route(HorizontalAlignment.from_elements((0.0, 0.0), 70.0, segments), None, "exact"),
+                        spline_tolerance=1e-3)
+    assert spline_report(path) is None  # the cubic parabola is its polynomial, exactly
