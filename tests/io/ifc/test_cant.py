@@ -93,6 +93,14 @@ def test_a_curvature_ramp_under_a_family_is_its_law_and_under_a_polynomial_refus
                          *s[2:]), axis="inner_rail")
     kinds = [c.kind for c in cant_layout_segments(Route(route.horizontal, route.profile, "r", cant=layout))[2]]
     assert kinds[1] == "BLOSSCURVE"
+    with pytest.raises(EasementError, match=r"cant.segments\[1\] ramps with shape 'curvature' under a polynomial") \
+            as error:
+        cant_layout_segments(polynomial_route())
+    assert error.value.field == "cant.segments[1].shape"
+
+
+def polynomial_route():
+    """A line, the paper's polynomial transition and an arc, the cant ramp following the transition's curvature."""
     polynomial = HorizontalAlignment.from_elements((E0, N0), 60.0, [
         LineSegment(100.0), TransitionSegment("polynomial", 90.0, start_radius=math.inf, end_radius=900.0),
         ArcSegment(900.0, 100.0)])
@@ -100,10 +108,7 @@ def test_a_curvature_ramp_under_a_family_is_its_law_and_under_a_polynomial_refus
     layout = CantLayout((CantSegment(0.0, 100.0, 0.0, 0.0),
                          CantSegment(g[1].start_station, g[1].length, 0.0, 0.1, "curvature", g[1].geometry),
                          CantSegment(g[2].start_station, g[2].length, 0.1, 0.1)))
-    with pytest.raises(EasementError, match=r"cant.segments\[1\] ramps with shape 'curvature' under a polynomial") \
-            as error:
-        cant_layout_segments(Route(polynomial, None, "p", cant=layout))
-    assert error.value.field == "cant.segments[1].shape"
+    return Route(polynomial, None, "p", cant=layout)
 
 
 @pytest.mark.parametrize("change, field", [

@@ -4,7 +4,6 @@ read back exactly; other tools' Cant (Civil 3D-style: appliedCant in mm, curvatu
 from __future__ import annotations
 
 import datetime
-import math
 from pathlib import Path
 
 import pytest
@@ -18,7 +17,7 @@ from easement.io.landxml import read_alignment_landxml, write_alignment_landxml
 from easement.io.landxml.alignments import read_alignments
 from easement.io.landxml.cant import ROTATION_POINTS, TRANSITION_TYPES
 
-from ..ifc.test_cant import railway
+from ..ifc.test_cant import polynomial_route, railway
 
 xmlschema = pytest.importorskip("xmlschema")
 SUBSET = Path(__file__).resolve().parents[2] / "data" / "landxml" / "landxml-1.2-subset.xsd"
@@ -70,18 +69,8 @@ def test_an_edited_cant_is_refused_and_a_curvature_ramp_under_a_polynomial_too(t
     path.write_text(path.read_text().replace('appliedCant="120.0"', 'appliedCant="121.0"', 1))
     with pytest.raises(FormatError, match="the file was edited after easement wrote it"):
         read_alignment_landxml(path)
-    from easement.alignment import HorizontalAlignment
-    from easement.alignment.chain import ArcSegment, LineSegment, TransitionSegment
-
-    h = HorizontalAlignment.from_elements((0.0, 0.0), 90.0, [
-        LineSegment(50.0), TransitionSegment("polynomial", 60.0, start_radius=math.inf, end_radius=500.0),
-        ArcSegment(500.0, 50.0)])
-    e = h.elements
-    cant = CantLayout((CantSegment(0.0, 50.0, 0.0, 0.0),
-                       CantSegment(e[1].start_station, e[1].length, 0.0, 0.1, "curvature", e[1].geometry),
-                       CantSegment(e[2].start_station, e[2].length, 0.1, 0.1)))
     with pytest.raises(EasementError, match="no LandXML 1.2 spiralType states") as error:
-        write_alignment_landxml(tmp_path / "p.xml", Route(h, None, "p", cant=cant), timestamp=WHEN)
+        write_alignment_landxml(tmp_path / "p.xml", polynomial_route(), timestamp=WHEN)
     assert error.value.field == "cant.segments[1].shape" and not (tmp_path / "p.xml").exists()
 
 
@@ -148,9 +137,8 @@ def test_bad_cant_attributes_are_format_errors(tmp_path, attribute, value):
     if attribute == "gauge":
         text = text.replace('gauge="1.435"', f'gauge="{value}"')
     else:
-        text = text.replace(f'<CantStation station="180" appliedCant="100.0" curvature="cw"',
-                            f'<CantStation station="180" appliedCant="100.0" curvature="cw"'.replace(
-                                f'{attribute}="', f'{attribute}="{value}" x{attribute}="'), 1)
+        station = '<CantStation station="180" appliedCant="100.0" curvature="cw"'
+        text = text.replace(station, station.replace(f'{attribute}="', f'{attribute}="{value}" x{attribute}="'), 1)
     path.write_text(text)
     try:
         (reading,) = read_alignments(path)
