@@ -21,13 +21,13 @@ import scipy.interpolate as si
 
 from easement import design
 from easement.approximation import (
-    LAW_DERIVATIVE_BOUNDS,
     MAX_CONTROL_POINTS,
     CurveApproximation,
     _spiral_source,
     approximate_curve,
 )
 from easement.errors import EasementError
+from easement.kernels.spiral import LAW_BREAKS, LAW_DERIVATIVE_BOUNDS
 from easement.families import FAMILIES, Spiral
 from easement.kernels import approximate as ap
 from easement.kernels import bspline
@@ -357,6 +357,10 @@ def test_describe():
 
 # ---------------------------------------------------------------- law bounds
 def test_law_bounds_cover_every_family_and_are_the_maxima():
+    # their home is kernels.spiral, beside the laws; approximation keeps the old names (the same objects)
+    import easement.approximation as approximation
+
+    assert approximation.LAW_DERIVATIVE_BOUNDS is LAW_DERIVATIVE_BOUNDS and approximation.LAW_BREAKS is LAW_BREAKS
     assert set(LAW_DERIVATIVE_BOUNDS) == set(LAWS)
     t = np.linspace(0.0, 1.0, 200_001)
     for family in LAWS:

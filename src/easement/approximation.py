@@ -49,7 +49,6 @@ import dataclasses
 import math
 import numbers
 from dataclasses import dataclass
-from types import MappingProxyType
 
 import numpy as np
 
@@ -213,20 +212,10 @@ MAX_CONTROL_POINTS = 1000
 #: its positions (m): they are accurate to 1e-12 m up to 1 km (:mod:`easement.kernels.spiral`), with a margin.
 ROUNDING_ALLOWANCE = 1e-10
 
-#: Upper bounds of :math:`|f'|, |f''|, |f'''|, |f''''|` over :math:`t \in [0, 1]` of each curvature law
-#: (:mod:`easement.kernels.spiral`); Helmert's f''' and f'''' are 0 on each half.  Derived in
-#: :func:`approximate_curve`; all but the Viennese bend's f'' are the maxima themselves.
-LAW_DERIVATIVE_BOUNDS = MappingProxyType({
-    "clothoid": (1.0, 0.0, 0.0, 0.0),
-    "bloss": (1.5, 6.0, 12.0, 0.0),
-    "helmert": (2.0, 4.0, 0.0, 0.0),
-    "cosine": (math.pi / 2, math.pi**2 / 2, math.pi**3 / 2, math.pi**4 / 2),
-    "sine": (2.0, 2.0 * math.pi, 4.0 * math.pi**2, 8.0 * math.pi**3),
-    "viennese-bend": (140.0 / 64.0, 420.0 / 16.0 * 0.64 / math.sqrt(5.0), 52.5, 840.0),
-})
-
-#: Where a law has fewer than four continuous derivatives inside (0, 1): Helmert's change of branch.
-LAW_BREAKS = MappingProxyType({"helmert": (0.5,)})
+#: The bounds of each curvature law's derivatives and where a law has fewer than four continuous ones: their
+#: home is :mod:`easement.kernels.spiral`, beside the laws (the same objects, under their old names here).
+LAW_DERIVATIVE_BOUNDS = kernel_spiral.LAW_DERIVATIVE_BOUNDS
+LAW_BREAKS = kernel_spiral.LAW_BREAKS
 
 _ENDS = {0: "position", 1: "position and tangent (G1)", 2: "position, tangent and curvature (G2)"}
 
@@ -318,7 +307,7 @@ def _spiral_source(spiral):
         cos, sin = np.cos(theta), np.sin(theta)
         return np.stack([x, y], axis=1), np.stack([cos, sin], axis=1), np.stack([-kappa * sin, kappa * cos], axis=1)
 
-    f1, f2, f3, f4 = LAW_DERIVATIVE_BOUNDS[family]
+    f1, f2, f3, f4 = kernel_spiral.LAW_DERIVATIVE_BOUNDS[family]
     change, cant = abs(k1 - k0), abs(c)
     k_max = max(abs(k0), abs(k1)) + cant / length**2 * f2
     rate_max = change / length * f1 + cant / length**3 * f3
@@ -328,7 +317,7 @@ def _spiral_source(spiral):
     def fourth_bound(a, b):
         return np.full(np.shape(a), bound)
 
-    breaks = length * np.asarray(LAW_BREAKS.get(family, ()), dtype=float)
+    breaks = length * np.asarray(kernel_spiral.LAW_BREAKS.get(family, ()), dtype=float)
     return derivatives, fourth_bound, breaks, spiral.quadrature_bound() + ROUNDING_ALLOWANCE
 
 
@@ -423,7 +412,7 @@ def approximate_curve(curve, degree: int = 3, tolerance: float = DEFAULT_TOLERAN
     and :math:`C'''' = (\kappa'' - \kappa^3) N - 3\kappa\kappa' T`, so
     :math:`M_C = \max|\kappa''| + \max|\kappa|^3 + 3\max|\kappa|\max|\kappa'|`,
     from the law :math:`\kappa = \kappa_0 + \Delta\kappa f(s/L) - (c/L^2) f''(s/L)`
-    and the bounds of :math:`|f^{(k)}|` (:data:`LAW_DERIVATIVE_BOUNDS`: f is
+    and the bounds of :math:`|f^{(k)}|` (:data:`easement.kernels.spiral.LAW_DERIVATIVE_BOUNDS`: f is
     monotone from 0 to 1, so :math:`|\kappa| \le \max(|\kappa_0|, |\kappa_1|) + |c|/L^2 \max|f''|`,
     :math:`|\kappa'| \le |\Delta\kappa|/L \max|f'| + |c|/L^3 \max|f'''|`,
     :math:`|\kappa''| \le |\Delta\kappa|/L^2 \max|f''| + |c|/L^4 \max|f''''|`;

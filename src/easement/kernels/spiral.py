@@ -97,6 +97,7 @@ and ``quad``): what remains is rounding, about 1e-13 m at 1 km.
 from __future__ import annotations
 
 import math
+from types import MappingProxyType
 
 import numpy as np
 from scipy import special
@@ -112,6 +113,8 @@ __all__ = [
     "MIN_PANELS",
     "FRESNEL_SCALE_LIMIT",
     "law",
+    "LAW_DERIVATIVE_BOUNDS",
+    "LAW_BREAKS",
     "law_modulus_bound",
     "heading",
     "curvature",
@@ -259,6 +262,22 @@ def law(family: str, t, derivative: int = 0) -> np.ndarray:
     t = np.asarray(t, dtype=float)
     return _LAWS[family](t, derivative)
 
+
+#: Upper bounds of :math:`|f'|, |f''|, |f'''|, |f''''|` over :math:`t \in [0, 1]` of each curvature law
+#: (:func:`law`); Helmert's f''' and f'''' are 0 on each half.  All but the Viennese bend's f'' are the maxima
+#: themselves (derived in :func:`easement.approximation.approximate_curve`, which certifies its B-splines with
+#: them; tests/test_approximation_spirals.py samples every law against them).
+LAW_DERIVATIVE_BOUNDS = MappingProxyType({
+    "clothoid": (1.0, 0.0, 0.0, 0.0),
+    "bloss": (1.5, 6.0, 12.0, 0.0),
+    "helmert": (2.0, 4.0, 0.0, 0.0),
+    "cosine": (math.pi / 2, math.pi**2 / 2, math.pi**3 / 2, math.pi**4 / 2),
+    "sine": (2.0, 2.0 * math.pi, 4.0 * math.pi**2, 8.0 * math.pi**3),
+    "viennese-bend": (140.0 / 64.0, 420.0 / 16.0 * 0.64 / math.sqrt(5.0), 52.5, 840.0),
+})
+
+#: Where a law has fewer than four continuous derivatives inside (0, 1): Helmert's change of branch.
+LAW_BREAKS = MappingProxyType({"helmert": (0.5,)})
 
 #: The polynomial laws in the power basis of t (Helmert by halves), for :func:`law_modulus_bound`.
 _POLYNOMIALS = {
