@@ -127,13 +127,17 @@ def approximation_note(path) -> str | None:
     What ``easement design`` and ``easement alignment`` print for a ``.dxf``
     export with ``--dxf-max-degree``.
     """
+    return _read_drawing(path).header.custom_vars.get(NOTE_PROPERTIES[3])
+
+
+def _read_drawing(path):
+    """The ezdxf document of a DXF file; :class:`FormatError` naming it if it cannot be read."""
     ezdxf = require_ezdxf()
     name = file_path(path)
     try:
-        doc = ezdxf.readfile(name)
+        return ezdxf.readfile(name)
     except (ezdxf.DXFError, *PARSE_ERRORS) as err:
         raise FormatError(f"{name!r} is not a readable DXF file: {str(err).strip() or type(err).__name__}") from None
-    return doc.header.custom_vars.get(NOTE_PROPERTIES[3])
 
 
 def spline_report(path) -> str | None:
@@ -149,13 +153,7 @@ def spline_report(path) -> str | None:
     from ...approximation import metres
     from ...families import FAMILIES, GraphLaw
 
-    ezdxf = require_ezdxf()
-    name = file_path(path)
-    try:
-        doc = ezdxf.readfile(name)
-    except (ezdxf.DXFError, *PARSE_ERRORS) as err:
-        raise FormatError(f"{name!r} is not a readable DXF file: {str(err).strip() or type(err).__name__}") from None
-    splines = list(doc.modelspace().query("SPLINE"))
+    splines = list(_read_drawing(path).modelspace().query("SPLINE"))
     found = {"approximation": [], "family": []}
     for spline in splines:
         if not spline.has_xdata(XDATA_APPID):
