@@ -56,7 +56,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
 from typing import ClassVar, NamedTuple
 
 import numpy as np
@@ -84,6 +83,31 @@ __all__ = [
 
 #: Samples per polynomial span of a transition for the first guess of the nearest point.
 NEAREST_SAMPLES = 16
+
+
+class _cached:
+    """:func:`functools.cached_property` without the lock that Python 3.11 takes on every first access.
+
+    An element's ends are read once each, by the layout, for thousands of
+    elements of a long route: the lock was a tenth of the layout's time.  The
+    value goes to the instance's ``__dict__`` under the attribute's name, as
+    with functools (Python 3.12 dropped the lock too); elements are immutable,
+    so two threads computing the same value at once store equal values.
+    """
+
+    def __init__(self, func):
+        self.func = func
+        self.name = func.__name__
+        self.__doc__ = func.__doc__
+
+    def __set_name__(self, owner, name):
+        self.name = name
+
+    def __get__(self, instance, owner=None):
+        if instance is None:
+            return self
+        value = instance.__dict__[self.name] = self.func(instance)
+        return value
 
 
 def _refield(error: EasementError, field: str | None = None) -> EasementError:
@@ -178,52 +202,52 @@ class Element:
         return s.reshape(shape)[()], foot.reshape(shape + (2,)), direction.reshape(shape)[()]
 
     # ------------------------------------------------------------ ends
-    @cached_property
+    @_cached
     def start_point(self) -> np.ndarray:
         """Map point at s = 0, m."""
         return readonly(self._point(np.array(0.0)))
 
-    @cached_property
+    @_cached
     def end_point(self) -> np.ndarray:
         """Map point at s = L, m."""
         return readonly(self._point(np.array(self.length)))
 
-    @cached_property
+    @_cached
     def start_direction(self) -> float:
         """Direction at s = 0, radians counter-clockwise from east."""
         return float(self._direction(np.array(0.0)))
 
-    @cached_property
+    @_cached
     def end_direction(self) -> float:
         """Direction at s = L, radians counter-clockwise from east (continuous from :attr:`start_direction`)."""
         return float(self._direction(np.array(self.length)))
 
-    @cached_property
+    @_cached
     def start_bearing(self) -> float:
         """Bearing at s = 0, degrees clockwise from grid north, [0, 360)."""
         return float(bearing_from_direction(self.start_direction))
 
-    @cached_property
+    @_cached
     def end_bearing(self) -> float:
         """Bearing at s = L, degrees clockwise from grid north, [0, 360)."""
         return float(bearing_from_direction(self.end_direction))
 
-    @cached_property
+    @_cached
     def start_curvature(self) -> float:
         """Signed curvature at s = 0, 1/m."""
         return float(self._curvature(np.array(0.0)))
 
-    @cached_property
+    @_cached
     def end_curvature(self) -> float:
         """Signed curvature at s = L, 1/m."""
         return float(self._curvature(np.array(self.length)))
 
-    @cached_property
+    @_cached
     def start_curvature_rate(self) -> float:
         """dκ/ds at s = 0, 1/m²."""
         return float(self._curvature_rate(np.array(0.0)))
 
-    @cached_property
+    @_cached
     def end_curvature_rate(self) -> float:
         """dκ/ds at s = L, 1/m²."""
         return float(self._curvature_rate(np.array(self.length)))
@@ -255,7 +279,7 @@ class Line(Element):
                            finite("line direction", self.direction_rad, "radians", field="direction_rad"))
         object.__setattr__(self, "length", positive("line length", self.length, "m", field="length"))
 
-    @cached_property
+    @_cached
     def _unit(self) -> np.ndarray:
         return np.array([math.cos(self.direction_rad), math.sin(self.direction_rad)])
 
@@ -524,12 +548,12 @@ class Transition(Element):
         """The wrapped curve in its local frame."""
         return self.placed.curve
 
-    @cached_property
+    @_cached
     def length(self) -> float:  # type: ignore[override]
         """Arc length of the curve, m."""
         return self.curve.length()
 
-    @cached_property
+    @_cached
     def _frame_direction(self) -> float:
         """Direction of travel at a zero local tangent angle (radians counter-clockwise from east), in (−π, π].
 
@@ -540,55 +564,55 @@ class Transition(Element):
             ax = -ax
         return math.atan2(ax[1], ax[0])
 
-    @cached_property
+    @_cached
     def _local_ends(self) -> _LocalEnds:
         """What the ends of the element are in the curve's local frame (:class:`_LocalEnds`): the same for every
         element of this curve and direction, so that a layout computes it once (:func:`_sharing_ends`)."""
         return _LocalEnds.of(self.curve, self.reverse)
 
-    @cached_property
+    @_cached
     def _ends(self) -> tuple:
         """``(points, d1, d2, d3)`` at the element's start and end (in the order of travel), from one
         evaluation per derivative order of the curve at x = 0 and x = Δ (a joint needs all of them)."""
         local = self._local_ends
         return (self.placed.placement.to_map(local.points),) + local.derivatives
 
-    @cached_property
+    @_cached
     def start_point(self) -> np.ndarray:
         """Map point at s = 0, m."""
         return readonly(self._ends[0][0])
 
-    @cached_property
+    @_cached
     def end_point(self) -> np.ndarray:
         """Map point at s = L, m."""
         return readonly(self._ends[0][1])
 
-    @cached_property
+    @_cached
     def start_direction(self) -> float:
         """Direction at s = 0, radians counter-clockwise from east."""
         return float(self._frame_direction + self._local_ends.theta[0])
 
-    @cached_property
+    @_cached
     def end_direction(self) -> float:
         """Direction at s = L, radians counter-clockwise from east (continuous from :attr:`start_direction`)."""
         return float(self._frame_direction + self._local_ends.theta[1])
 
-    @cached_property
+    @_cached
     def start_curvature(self) -> float:
         """Signed curvature at s = 0, 1/m."""
         return self._local_ends.curvature[0]
 
-    @cached_property
+    @_cached
     def end_curvature(self) -> float:
         """Signed curvature at s = L, 1/m."""
         return self._local_ends.curvature[1]
 
-    @cached_property
+    @_cached
     def start_curvature_rate(self) -> float:
         """dκ/ds at s = 0, 1/m² (the end spans of the curve: no knot at its ends)."""
         return self._local_ends.curvature_rate[0]
 
-    @cached_property
+    @_cached
     def end_curvature_rate(self) -> float:
         """dκ/ds at s = L, 1/m²."""
         return self._local_ends.curvature_rate[1]
@@ -836,7 +860,7 @@ class FamilyTransition(Element):
         i = int(np.argmax(np.abs(k)))
         return float(s[i]), float(k[i])
 
-    @cached_property
+    @_cached
     def _curvature_candidates(self) -> np.ndarray:
         """Where κ may be extreme: the ends and the interior zeros of dκ/ds (found once)."""
         return readonly(np.concatenate([[0.0, self.length], self._stationary(self._curvature_rate)]))
@@ -856,7 +880,7 @@ class FamilyTransition(Element):
         i = int(np.argmax(np.abs(rate)))
         return float(s[i]), float(rate[i])
 
-    @cached_property
+    @_cached
     def _rate_candidates(self) -> np.ndarray:
         """Where dκ/ds may be extreme (found once; see :meth:`max_abs_curvature_rate`)."""
         from ..families import GraphLaw

@@ -640,11 +640,16 @@ def _assemble(pieces, p0, p1, pis, start_station) -> dict:
         start_label = piece.start_label or (pieces[k - 1][0].end_label if k else "POB")
         end_label = piece.end_label or (pieces[k + 1][0].start_label if k + 1 < n else "POE")
         labels.append((start_label, end_label))
+    at = stations.tolist()  # the same doubles, as floats
     elements = tuple(
-        AlignmentElement(k, piece.kind, float(stations[k]), float(stations[k + 1]), piece.geometry.length,
+        AlignmentElement(k, piece.kind, at[k], at[k + 1], piece.geometry.length,
                          float(piece.radius), pi, labels[k][0], labels[k][1], piece.geometry)
         for k, (piece, pi) in enumerate(pieces)
     )
+    # The gaps at every joint in one call (elementwise: each the hypot of its own two differences).
+    if n > 1:
+        step = np.array([g.start_point for g in geometry[1:]]) - np.array([g.end_point for g in geometry[:-1]])
+        gaps = np.hypot(step[:, 0], step[:, 1]).tolist()
     joints = []
     for k in range(n - 1):
         a, b = pieces[k][0], pieces[k + 1][0]
@@ -652,22 +657,21 @@ def _assemble(pieces, p0, p1, pis, start_station) -> dict:
         # "TS" after a line; "ST/TS" where two curves meet without a tangent between them.
         label = "/".join(dict.fromkeys([labels[k][1], labels[k + 1][0]]))
         joints.append(Joint(
-            k, float(stations[k + 1]), label, f"G{min(a.orders[1], b.orders[0])}",
-            float(np.hypot(*(gb.start_point - ga.end_point))),
+            k, at[k + 1], label, f"G{min(a.orders[1], b.orders[0])}", gaps[k],
             _wrap(gb.start_direction - ga.end_direction),
             gb.start_curvature - ga.end_curvature,
             gb.start_curvature_rate - ga.end_curvature_rate,
         ))
-    key = [KeyPoint("POB", float(stations[0]), readonly(geometry[0].start_point), None)]
+    key = [KeyPoint("POB", at[0], readonly(geometry[0].start_point), None)]
     for k, (piece, pi) in enumerate(pieces):
         if piece.kind == "line":
             continue
         g = piece.geometry
         if not key or key[-1].label != piece.start_label or key[-1].pi != pi:
-            key.append(KeyPoint(piece.start_label, float(stations[k]), readonly(g.start_point), pi))
+            key.append(KeyPoint(piece.start_label, at[k], readonly(g.start_point), pi))
         for label, s in piece.extra:
             key.append(KeyPoint(label, float(stations[k] + s), readonly(g.point(s)), pi))
-        key.append(KeyPoint(piece.end_label, float(stations[k + 1]), readonly(g.end_point), pi))
-    key.append(KeyPoint("POE", float(stations[-1]), readonly(geometry[-1].end_point), None))
+        key.append(KeyPoint(piece.end_label, at[k + 1], readonly(g.end_point), pi))
+    key.append(KeyPoint("POE", at[-1], readonly(geometry[-1].end_point), None))
     return {"geometry": geometry, "start_station": start_station, "start": readonly(p0), "end": readonly(p1),
             "pis": tuple(pis), "elements": elements, "joints": tuple(joints), "key_points": tuple(key)}
