@@ -126,3 +126,16 @@ def test_a_route_without_cant_is_refused():
         check_cant(Route(route.horizontal), CantCriteria(), V)
     assert caught.value.field == "cant"
     assert len(CANT_CHECKS) == 9
+
+
+def test_check_alignment_runs_the_cant_checks_with_its_criteria():
+    from easement.alignment.checks import ALL_CHECKS, CHECKS, DesignCriteria, check_alignment
+
+    route, _ = _route()
+    criteria = DesignCriteria.from_kmh(160.0, e_max=0.1, f_max=0.0734, comfort_limit=0.5)
+    plain = check_alignment(route, criteria)
+    limits = rule_set("en13803", max_cant_deficiency=0.1)
+    report = check_alignment(route, criteria, cant=CantCriteria(limits))
+    assert plain.passed and [v.check for v in report.violations] == ["cant_deficiency"]
+    assert report.by_check("cant_deficiency") == report.violations and ALL_CHECKS[:4] == CHECKS
+    assert check_alignment(Route(route.horizontal), criteria, cant=CantCriteria(limits)).passed  # no layout
