@@ -86,7 +86,8 @@ def route_spec(mapping, limits: Limits):
         raise SpecError("missing key 'speed_kmh' (the design speed in km/h; or speed in m/s), and e_max and f_max: "
                         "the alignment view runs the design checks", field="speed_kmh")
     route = spec.route()
-    return spec, route, check_alignment(route, spec.criteria)
+    cant = getattr(spec, "cant", None)  # a railway's cant checks too (docs/cant.md)
+    return spec, route, check_alignment(route, spec.criteria, cant=None if cant is None else cant.criteria)
 
 
 def rows_interval(interval, length: float, limits: Limits, field: str = "interval") -> float | None:

@@ -25,6 +25,7 @@ from ..errors import EasementError, SpecError
 from ..limits import LIMITS, Limits
 from ..units import DEFAULT_COMFORT_LIMIT, DEFAULT_SPEED_KMH
 from ..validate import whole
+from .crossfall import crossfall_view
 from .limits import analysis_points, design_spec, route_spec, rows_interval
 
 __all__ = ["design_view", "analysis_view", "alignment_view", "case_specs", "strict_json"]
@@ -261,7 +262,8 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
 
     samples = whole("samples", samples, 2, 200, SpecError)
     parsed, route, checks = route_spec(spec, limits)
-    summary = route_summary(route, checks, interval=rows_interval(interval, route.length, limits))
+    summary = route_summary(route, checks, interval=rows_interval(interval, route.length, limits),
+                            cant=None if getattr(parsed, "cant", None) is None else parsed.cant.criteria)
     speed = checks.criteria.speed
     elements = []
     drawn = 0
@@ -285,7 +287,11 @@ def alignment_view(spec: Mapping, *, samples: int = 48, interval=None, limits: L
     if route.profile is not None:
         st = np.linspace(route.start_station, route.end_station, 400)
         drawing["profile"] = {"stations": _floats(st), "elevations": _floats(route.elevation(st))}
-    return {**summary, "drawing": drawing}
+    answer = {**summary, "drawing": drawing}
+    crossfall = crossfall_view(parsed, route, checks, drawn=drawn, limits=limits, samples=samples)  # cant, superelevation
+    if crossfall is not None:
+        answer["crossfall"] = crossfall
+    return answer
 
 
 # ------------------------------------------------------------------ presets
