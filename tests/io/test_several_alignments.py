@@ -12,11 +12,14 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 from pathlib import Path
 
 import ifcopenshell
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from easement.alignment.route import Route
 from easement.app.alignment_spec import load_alignment_specs
@@ -146,3 +149,21 @@ def test_a_bad_target_of_one_alignment_leaves_no_file(tmp_path, capsys):
                  "--export", str(tmp_path / "r.xml")]) == 2
     assert "r-Ramp_B.csv" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r-Ramp_B.csv"]
+
+
+@settings(max_examples=80, deadline=None)
+@given(names=st.lists(st.text(max_size=30), min_size=1, max_size=8))
+def test_alignment_paths_are_safe_and_distinct_for_any_names(names):
+    taken: set = set()
+    files = [alignment_path("out/road.csv", name, taken) for name in names]
+    assert len({f.name.lower() for f in files}) == len(files)
+    for file in files:
+        assert file.parent == Path("out") and file.suffix == ".csv"
+        assert re.fullmatch(r"road-[A-Za-z0-9][A-Za-z0-9._-]*", file.stem)
+
+
+def test_a_name_no_alignment_has(tmp_path):
+    for name in ("Ramp C", ""):
+        with pytest.raises(FormatError, match="the file holds 'Main road', 'Ramp B'") as error:
+            load_alignment_specs(OTHER_TOOLS, name)
+        assert error.value.field == "name"
