@@ -450,6 +450,11 @@ def compare_geometry(alignment, values: list[CantValues], tolerance: float, samp
         import ifcopenshell.geom
         from ifcopenshell import ifcopenshell_wrapper
 
+        from .model import unevaluable
+
+        why = unevaluable(reference)  # IfcOpenShell's mapping crashes on a mistyped or cyclic curve
+        if why is not None:
+            raise ValueError(why)
         settings = ifcopenshell.geom.settings()
         functions = [ifcopenshell_wrapper.map_shape(settings, c) for c in (reference, reference.BaseCurve)]
         evaluate = [ifcopenshell_wrapper.function_item_evaluator(settings, f) for f in functions]

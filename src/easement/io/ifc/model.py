@@ -8,7 +8,8 @@ path), the build-and-write tail (:func:`write_model`: the model built,
 written as text, atomically, with ifcopenshell's errors wrapped), and the
 defaults and documentation of the keyword options both writers take
 (:data:`PROJECT_NAME`, :data:`MAX_SEGMENT_LENGTH`, :data:`CURVATURE_TOLERANCE`,
-:func:`writer_doc`).
+:func:`writer_doc`); and for the reader (:mod:`.read`, :mod:`.cant`), what a read file's curve must be
+before IfcOpenShell's evaluator may see it (:func:`unevaluable`).
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ from pathlib import Path
 from ...errors import EasementError
 from ..atomic import atomic_path
 
-__all__ = ["require_ifcopenshell", "check_tolerance", "check_name", "writer_names", "ifc_target", "write_model",
+__all__ = ["require_ifcopenshell", "unevaluable", "check_tolerance", "check_name", "writer_names", "ifc_target",
+           "write_model",
            "PROJECT_NAME", "MAX_SEGMENT_LENGTH", "CURVATURE_TOLERANCE", "writer_doc"]
 
 #: ``IfcProject.Name`` by default.
@@ -149,3 +151,66 @@ def write_model(path, target: Path, build) -> None:
             tmp.write_text(text, encoding="utf-8")
     except OSError as err:
         raise EasementError(f"cannot write IFC file {os.fspath(path)!r}: {err.strerror or err}") from None
+
+
+def unevaluable(item) -> str | None:
+    """Why IfcOpenShell's geometry evaluator must not be given ``item`` (a curve of a read file), or None.
+
+    IfcOpenShell's C++ mapping trusts the schema: an attribute of the wrong type
+    (a reference pointed at another kind of entity, a nested list for a
+    coordinate), a missing required attribute, an abstract entity or a cycle
+    of references crashes the process (a segmentation fault, an endless
+    recursion) instead of raising.  Every instance ``item`` refers to,
+    directly or not, is checked first against the file's schema
+    (``ifcopenshell.validate.assert_valid``), and the references for a cycle;
+    the message names the first offending entity and attribute.
+    """
+    import ifcopenshell
+    import ifcopenshell.validate as validate
+    from ifcopenshell import ifcopenshell_wrapper
+
+    schema = ifcopenshell_wrapper.schema_by_name(item.file.schema_identifier)
+    children = {}
+    for inst in item.file.traverse(item):
+        declaration = schema.declaration_by_name(inst.is_a())
+        if not isinstance(declaration, ifcopenshell_wrapper.entity) or not inst.id():
+            continue
+        if declaration.is_abstract():
+            return f"#{inst.id()} {inst.is_a()} is abstract"
+        refs = []
+        for i, (attribute, derived) in enumerate(zip(declaration.all_attributes(), declaration.derived())):
+            try:
+                value = inst[i]
+            except Exception:  # noqa: BLE001 - ifcopenshell's own: a value it cannot read
+                return f"#{inst.id()} {inst.is_a()}.{attribute.name()} cannot be read"
+            if value is None:
+                if not attribute.optional() and not derived:
+                    return f"#{inst.id()} {inst.is_a()}.{attribute.name()} is missing"
+                continue
+            if not validate.assert_valid(attribute.type_of_attribute(), value, schema, no_throw=True):
+                return f"#{inst.id()} {inst.is_a()}.{attribute.name()} is not of its type in the schema"
+            stack = [value]
+            while stack:
+                v = stack.pop()
+                if isinstance(v, tuple):
+                    stack.extend(v)
+                elif isinstance(v, ifcopenshell.entity_instance) and v.id():
+                    refs.append(v.id())
+        children[inst.id()] = refs
+    state = {}  # DFS without recursion: 1 on the path, 2 done
+    for root in children:
+        if root in state:
+            continue
+        state[root], path = 1, [(root, iter(children[root]))]
+        while path:
+            node, it = path[-1]
+            step = next(it, None)
+            if step is None:
+                state[node] = 2
+                path.pop()
+            elif state.get(step) == 1:
+                return f"#{step} refers back to itself through its references (a cycle)"
+            elif step not in state and step in children:
+                state[step] = 1
+                path.append((step, iter(children[step])))
+    return None

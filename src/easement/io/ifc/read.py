@@ -125,6 +125,7 @@ from ...families import FAMILIES, Spiral
 from ...limits import LIMITS, Limits
 from ..files import read_bytes
 from .cant import cant_values, read_cant
+from .model import unevaluable
 
 __all__ = ["IfcAlignmentReading", "read_alignments", "read_alignment", "alignment_mapping", "alignment_mappings",
            "TOLERANCE", "ANGLE_TOLERANCE", "SAMPLES", "SCHEMAS", "HORIZONTAL_FAMILIES"]
@@ -574,6 +575,9 @@ def _evaluator(ifcopenshell, item):
     import ifcopenshell.geom
     from ifcopenshell import ifcopenshell_wrapper
 
+    why = unevaluable(item)  # IfcOpenShell's mapping crashes on a mistyped or cyclic curve
+    if why is not None:
+        raise ValueError(why)
     settings = ifcopenshell.geom.settings()
     function = ifcopenshell_wrapper.map_shape(settings, item)
     evaluate = ifcopenshell_wrapper.function_item_evaluator(settings, function)
