@@ -397,3 +397,16 @@ def test_geometry_ifcopenshell_would_crash_on_is_not_evaluated(tmp_path, seeds, 
                        rb"\g<1>" + reference + rb");")
         err = _not_evaluated(tmp_path, path, f"{reference.decode()} IfcCurveSegment.ParentCurve is not of its type")
         assert "cant geometry" in err
+
+
+@pytest.mark.parametrize("value", [b"5.E-324", b"1.E-320", b"-1.E-13"])
+def test_a_radius_whose_curvature_overflows_names_the_entity(tmp_path, seeds, value):
+    # was: exit 2 with "start_curvature = inf must be a finite number in 1/m", naming neither file nor entity
+    data = seeds["viennese"]
+    segment = re.search(rb"^(#\d+)=IFCALIGNMENTHORIZONTALSEGMENT\(\$,\$,#\d+,[^,]*,0\.,-400\.", data, re.M).group(1)
+    path = _edited(tmp_path, data, rb"^(" + segment + rb"=IFCALIGNMENTHORIZONTALSEGMENT\(\$,\$,#\d+,[^,]*,)0\.",
+                   rb"\g<1>" + value)
+    code, out, err = run([str(path)])
+    check_outcome(code, out, err, path.name, json_output=False)
+    assert code == 2 and f"{segment.decode()} IfcAlignmentHorizontalSegment.StartRadiusOfCurvature = " in err
+    assert "must be 0 (infinite) or of magnitude >= 1e-12 m" in err

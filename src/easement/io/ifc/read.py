@@ -382,6 +382,9 @@ def _read_plan(reader: _Reader, alignment, layout, tolerance: float, warnings: l
         direction = reader.number(p, "StartDirection", reader.angle, unit="radians (the file's angle unit)")
         r0 = reader.number(p, "StartRadiusOfCurvature", reader.length)
         r1 = reader.number(p, "EndRadiusOfCurvature", reader.length)
+        for attribute, r in (("StartRadiusOfCurvature", r0), ("EndRadiusOfCurvature", r1)):
+            if r and abs(r) < LIMITS.min_magnitude:  # 1/r would overflow to an infinite curvature
+                reader.fail(p, attribute, r, f"must be 0 (infinite) or of magnitude >= {LIMITS.min_magnitude:g} m")
         gravity = reader.number(p, "GravityCenterLineHeight", reader.length, optional=True, default=0.0)
         if length == 0.0:
             if i + 1 < len(products):
