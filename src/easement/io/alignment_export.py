@@ -168,8 +168,8 @@ def alignment_path(path, name: str, taken: set | None = None) -> Path:
     """The file of one alignment of several: ``road.csv`` and ``Main road`` → ``road-Main_road.csv``.
 
     The name's characters other than ASCII letters, digits, ``.``, ``_`` and
-    ``-`` become ``_`` (runs of them one ``_``), leading and trailing ``.`` and
-    ``_`` are dropped (an empty result is ``alignment``).  ``taken`` (the
+    ``-`` become ``_`` (runs of them one ``_``), leading and trailing ``.``,
+    ``_`` and ``-`` are dropped (an empty result is ``alignment``).  ``taken`` (the
     lower-case names already given, updated) makes the names distinct:
     ``-2``, ``-3``, … after the name.
 
@@ -179,7 +179,7 @@ def alignment_path(path, name: str, taken: set | None = None) -> Path:
     ['r-A_1.dxf', 'r-A_1-2.dxf', 'r-alignment.dxf']
     """
     target = Path(path)
-    stem = re.sub(r"[^A-Za-z0-9._-]+", "_", str(name)).strip("._") or "alignment"
+    stem = re.sub(r"[^A-Za-z0-9._-]+", "_", str(name)).strip("._-") or "alignment"
     candidate, n = stem, 1
     while taken is not None and f"{target.stem}-{candidate}{target.suffix}".lower() in taken:
         n += 1
