@@ -1,20 +1,27 @@
-"""CPU time of long routes and long setting-out tables through the command line, in-process.
+"""CPU time of long routes and long setting-out tables through the command line, per PI, against a baseline.
 
     python benchmarks/route_scale.py            # 100, 1,000 and 10,000 PIs; the long B-spline CSV
     python benchmarks/route_scale.py --quick    # 100 and 1,000 PIs; the long B-spline CSV
     python benchmarks/route_scale.py --repeats 5
     python benchmarks/route_scale.py --all      # every variant at 10,000 PIs too (minutes)
+    git worktree add -f /tmp/wt_route_old 990abf1
+    python benchmarks/route_scale.py --baseline /tmp/wt_route_old/src   # and the old code's figures, the ratio
 
-Each figure is the minimum over ``--repeats`` runs of the CPU time
-(:func:`time.process_time`, all threads of this process) of exactly what the
-user runs: ``easement.cli.main([...])`` with stdout redirected, from reading the
-spec to the last byte written.  The routes are random walks (:func:`random_route`,
-seeded): PIs 300-2000 m apart, deflections 2-40 degrees, radii 300-3000 m in
-steps of 50 m, transition-arc-transition curves (cases a and d, Bézier and
-B-spline, transitions 30-200 m in steps of 10 m) with some plain arcs and
-some general (case e) transitions, and a vertical profile with one VPI per
-1-3 km (parabolas and polynomial curves).  The per-PI column is the time
-divided by the number of PIs: flat from 1,000 to 10,000 PIs means O(n).
+Each figure is the minimum over ``--repeats`` runs (one at 10,000 PIs) of the
+CPU time (:func:`time.process_time`, all threads) of exactly what the user
+runs, ``easement.cli.main([...])`` with stdout redirected, from reading the
+spec to the last byte written, measured inside a fresh Python process (the
+imports excluded).  With ``--baseline SRC`` the same command runs with
+``PYTHONPATH=SRC`` too (another checkout's ``src``, for instance the commit
+before issue 10's batched layout, 990abf1), the two interleaved run by run,
+and the table adds the baseline's ms per PI and the ratio baseline / this
+tree.  The routes are random walks (:func:`random_route`, seeded): PIs
+300-2000 m apart, deflections 2-40 degrees, radii 300-3000 m in steps of
+50 m, transition-arc-transition curves (cases a and d, Bézier and B-spline,
+transitions 30-200 m in steps of 10 m) with some plain arcs and some general
+(case e) transitions, and a vertical profile with one VPI per 1-3 km
+(parabolas and polynomial curves).  The per-PI column is the time divided by
+the number of PIs: flat from 1,000 to 10,000 PIs means O(n).
 
 The long B-spline is a quartic with three interior knots on Δ = 3 km whose
 curve is 80 km long (``LONG_BSPLINE``): its arc length needs 128
@@ -26,24 +33,18 @@ nothing about time: it measures.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import json
 import math
 import os
+import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-if (ROOT / "src").is_dir():
-    sys.path.insert(0, str(ROOT / "src"))
-
-from easement import cli  # noqa: E402
 
 #: The long B-spline of issue 10 (TOML): 80 km of curve over Δ = 3 km.
 LONG_BSPLINE = """\
@@ -136,16 +137,48 @@ def random_route(count: int, seed: int = 10) -> dict:
     }
 
 
-def cpu_time(argv: list[str], repeats: int) -> tuple[float, int]:
-    """Minimum CPU time (s) of ``easement.cli.main(argv)`` over ``repeats`` runs, and its exit status."""
+#: What a measuring process runs: the command line's main on argv, stdout into a sink; prints CPU s and status.
+_CHILD = """
+import contextlib, io, json, sys, time
+from easement import cli
+argv = json.loads(sys.argv[1])
+sink = io.StringIO()
+t0 = time.process_time()
+with contextlib.redirect_stdout(sink):
+    status = cli.main(argv)
+print(json.dumps([time.process_time() - t0, status]))
+"""
+
+
+def cpu_time(argv: list[str], repeats: int, src: Path | None = None) -> tuple[float, int]:
+    """Minimum CPU time (s) of ``easement.cli.main(argv)`` over ``repeats`` fresh processes, and its exit status.
+
+    ``src``: the ``src`` folder of the easement to run (default: this tree's).
+    """
     best, status = math.inf, None
     for _ in range(repeats):
-        sink = io.StringIO()
-        t0 = time.process_time()
-        with contextlib.redirect_stdout(sink):
-            status = cli.main(argv)
-        best = min(best, time.process_time() - t0)
+        seconds, status = _one_run(argv, src)
+        best = min(best, seconds)
     return best, status
+
+
+def _one_run(argv: list[str], src: Path | None) -> tuple[float, int]:
+    env = dict(os.environ, PYTHONPATH=str(src or ROOT / "src"))
+    done = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(argv)], env=env, capture_output=True,
+                          text=True, check=True)
+    seconds, status = json.loads(done.stdout.strip().splitlines()[-1])
+    return seconds, status
+
+
+def compare(argv: list[str], repeats: int, baseline: Path) -> tuple[float, int, float, int]:
+    """``(seconds, status, baseline seconds, baseline status)``: minimum CPU times, the two runs interleaved."""
+    best, old = math.inf, math.inf
+    for _ in range(repeats):
+        seconds, status = _one_run(argv, None)
+        best = min(best, seconds)
+        seconds, old_status = _one_run(argv, baseline)
+        old = min(old, seconds)
+    return best, status, old, old_status
 
 
 def main(argv=None) -> int:
@@ -153,11 +186,13 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true", help="100 and 1,000 PIs only")
     parser.add_argument("--repeats", type=int, default=3, help="runs per figure; the minimum is shown")
     parser.add_argument("--all", action="store_true", help="also --json, --interval and --export at 10,000 PIs")
+    parser.add_argument("--baseline", type=Path, help="the src folder of another easement to compare with")
     args = parser.parse_args(argv)
     counts = (100, 1000) if args.quick else (100, 1000, 10_000)
     with tempfile.TemporaryDirectory(prefix="easement-bench-") as tmp:
         tmp = Path(tmp)
-        print(f"{'case':<48} {'CPU s':>9} {'ms per PI':>10}  status")
+        extra = f" {'base ms/PI':>10} {'ratio':>6}" if args.baseline else ""
+        print(f"{'case':<48} {'CPU s':>9} {'ms per PI':>10}{extra}  status")
         for count in counts:
             spec = tmp / f"route_{count}.json"
             spec.write_text(json.dumps(random_route(count)))
@@ -167,10 +202,16 @@ def main(argv=None) -> int:
                 ("--interval 100", [str(spec), "--interval", "100"]),
                 ("--export r.csv --interval 100", [str(spec), "--export", str(tmp / "r.csv"), "--interval", "100"]),
             ]
-            for label, rest in cases[:1] if count >= 10_000 and not args.all else cases:
+            for label, rest in cases[:2] if count >= 10_000 and not args.all else cases:
                 repeats = 1 if count >= 10_000 else args.repeats
-                seconds, status = cpu_time(["alignment", *rest], repeats)
-                print(f"{f'alignment, {count:,} PIs {label}':<48} {seconds:9.3f} {1e3 * seconds / count:10.3f}  {status}")
+                name = f"alignment, {count:,} PIs {label}"
+                if args.baseline:
+                    seconds, status, old, old_status = compare(["alignment", *rest], repeats, args.baseline)
+                    status = status if status == old_status else f"{status} (baseline {old_status})"
+                    extra = f" {1e3 * old / count:10.3f} {old / seconds:6.1f}"
+                else:
+                    seconds, status = cpu_time(["alignment", *rest], repeats)
+                print(f"{name:<48} {seconds:9.3f} {1e3 * seconds / count:10.3f}{extra}  {status}")
                 sys.stdout.flush()
         spec = tmp / "long_bspline.toml"
         spec.write_text(LONG_BSPLINE)
@@ -178,7 +219,9 @@ def main(argv=None) -> int:
             seconds, status = cpu_time(["design", str(spec), "--export", str(tmp / "a.csv"), "--interval", interval],
                                        args.repeats)
             rows = sum(1 for _ in open(tmp / "a.csv")) - 1 if status == 0 else 0
-            print(f"{f'long B-spline CSV, --interval {interval} ({rows:,} rows)':<48} {seconds:9.3f} {'':>10}  {status}")
+            extra = f" {'':>10} {'':>6}" if args.baseline else ""
+            print(f"{f'long B-spline CSV, --interval {interval} ({rows:,} rows)':<48} {seconds:9.3f} {'':>10}{extra}  "
+                  f"{status}")
     return 0
 
 

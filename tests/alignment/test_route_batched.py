@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from easement.alignment import layout
 from easement.alignment.checks import _Analyses, check_alignment
@@ -27,8 +29,9 @@ from easement.alignment.elements import Transition, _LocalEnds
 from easement.alignment.transition import analyse_curves, preset_curves
 from easement.app.alignment_report import route_summary
 from easement.app.alignment_spec import parse_alignment_spec
-from easement.errors import LayoutError
-from easement.alignment import PI, GeneralTransitionSpec, HorizontalAlignment
+from easement.errors import EasementError, LayoutError
+from easement.alignment import (PI, ArcSpec, GeneralTransitionSpec, HorizontalAlignment, TransitionArcTransitionSpec,
+                                TransitionSpec)
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -134,3 +137,57 @@ def test_a_refused_general_transition_raises_the_per_pi_error_in_pi_order():
     legs = [(b - a) / np.hypot(*(b - a)) for a, b in zip(points[:-1], points[1:])]
     assert layout._general_prefill(pis, legs, 1e-10) == {}
     assert set(layout._general_prefill(pis[:1], legs[:1] + [legs[1]], 1e-10)) == {0}
+
+
+@st.composite
+def _small_routes(draw):
+    """3-5 PIs on a walk of random legs and turns (up to 170 degrees), each a general transition (min_radius or
+    t1, t2, some unlike enough to be refused), a transition-arc-transition or an arc."""
+    count = draw(st.integers(3, 5))
+    headings = [0.0]
+    for _ in range(count):
+        headings.append(headings[-1] + draw(st.sampled_from([-1.0, 1.0])) * draw(st.floats(0.5, 170.0)))
+    legs = [draw(st.floats(50.0, 3000.0)) for _ in headings]
+    points = [np.zeros(2)]
+    for h, leg in zip(headings, legs):
+        points.append(points[-1] + leg * np.array([math.cos(math.radians(h)), math.sin(math.radians(h))]))
+    pis = []
+    for p in points[1:-1]:
+        kind = draw(st.sampled_from(["min_radius", "tangents", "tat", "arc"]))
+        form = draw(st.sampled_from(["bezier", "bspline"]))
+        if kind == "min_radius":
+            curve = GeneralTransitionSpec(min_radius=draw(st.floats(20.0, 3000.0)), form=form)
+        elif kind == "tangents":
+            curve = GeneralTransitionSpec(t1=draw(st.floats(1.0, 800.0)), t2=draw(st.floats(1.0, 800.0)), form=form)
+        elif kind == "tat":
+            curve = TransitionArcTransitionSpec(draw(st.floats(100.0, 3000.0)),
+                                                TransitionSpec(length=draw(st.floats(10.0, 200.0)), form=form))
+        else:
+            curve = ArcSpec(draw(st.floats(50.0, 3000.0)))
+        pis.append(PI(float(p[0]), float(p[1]), curve))
+    return points[0], pis, points[-1]
+
+
+def _outcome(route):
+    start, pis, end = route
+    try:
+        h = HorizontalAlignment.from_pis(start, pis, end)
+    except EasementError as error:
+        return ("error", type(error).__name__, str(error), error.field)
+    return ([(e.kind, e.start_station, e.end_station, e.radius) for e in h.elements],
+            [(k.label, k.station, tuple(k.point)) for k in h.key_points], h.joints)
+
+
+@pytest.mark.slow
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_small_routes())
+def test_random_small_routes_batched_equal_per_pi_or_fail_alike(route):
+    # Good and bad layouts alike (tangents that overlap, angles past 90 degrees at TS, refused designs):
+    # the batched layout gives the per-PI result, or the same error naming the same field.
+    new = _outcome(route)
+    with pytest.MonkeyPatch.context() as m:
+        _per_pi(m)
+        old = _outcome(route)
+    assert new == old
+    if new[0] == "error":
+        assert new[3] is not None and new[3].startswith(("pi[", "start", "end"))
