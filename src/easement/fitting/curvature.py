@@ -12,7 +12,7 @@ Steps (:func:`estimate`), for points already in route order:
 2. **Window.** A local cubic fit over a window of length W through N = W/Δ
    points (Δ the median spacing) estimates κ with a standard deviation of
    about σ √(720/N) / W²; W is chosen so that this is ``target``
-   (:data:`TARGET_CURVATURE_NOISE`, 5e-5 1/m) —
+   (:data:`TARGET_CURVATURE_NOISE`, 1.5e-5 1/m: a tenth of the curvature of a 5 km arc) —
    W = (√(720 Δ) σ / target)^(2/5) — and kept within
    [max(10 Δ, :data:`MIN_WINDOW`), :data:`MAX_WINDOW`].
 3. **Diagram.** The points are resampled on an even grid of the chord length
@@ -39,7 +39,7 @@ __all__ = ["Diagram", "estimate", "part", "noise_scale", "window_length", "TARGE
            "MAX_WINDOW", "OUTLIER_SIGMAS", "MIN_NOISE"]
 
 #: The standard deviation (1/m) the smoothing aims the curvature estimate at.
-TARGET_CURVATURE_NOISE = 5e-5
+TARGET_CURVATURE_NOISE = 1.5e-5
 #: The shortest and longest smoothing windows, m.
 MIN_WINDOW = 5.0
 MAX_WINDOW = 250.0

@@ -13,7 +13,7 @@ Jacobian of :func:`easement.fitting.model.jacobian`, ``x_scale="jac"``):
 like one of about 4.5 f; ``"linear"`` is plain least squares) and ``f``
 (``f_scale``) is 3 σ, σ the noise estimated from the points.  The bounds hold
 every transition at least ``min_transition_length`` long, every line and arc
-at least ``min_element_length``, and every curvature level within
+at least ``min_element_length`` (and none longer than twice the stretch), and every curvature level within
 ±1/``min_radius``.  The last element's length is fitted too, and the chain
 is cut where the last point's foot is.
 
@@ -24,8 +24,10 @@ chain is refitted, and kept when its cost is at most the old one plus the
 price of the parameters it drops (``penalty`` · log n · f² a parameter; the
 same BIC-like rule as the segmentation).  :func:`split` does the reverse
 for a transition whose curvature runs through 0 (a reverse curve's S): two
-transitions meeting at a free curvature, kept when the cost falls by more
-than the price of the two parameters they add.
+transitions meeting at a free curvature, and for two transitions meeting at
+a curvature (a curve the segmentation saw without its arc): an arc between
+them; each kept when the cost falls by more than the price of the two
+parameters it adds.
 """
 
 from __future__ import annotations
@@ -120,11 +122,12 @@ def initial(pieces: list[Piece], family: str, start_point: np.ndarray, start_dir
     return layout, x0, np.asarray(start_point, dtype=float), normal
 
 
-def _bounds(layout: Layout, settings: FitSettings, fixed: dict):
+def _bounds(layout: Layout, settings: FitSettings, fixed: dict, span: float):
     count = layout.parameter_count
     lo, hi = np.full(count, -np.inf), np.full(count, np.inf)
     for i, kind in enumerate(layout.kinds):
         lo[2 + i] = settings.min_transition_length if kind == TRANSITION else settings.min_element_length
+        hi[2 + i] = span
     limit = 1.0 / settings.min_radius
     base = 2 + layout.size
     lo[base:], hi[base:] = -limit, limit
@@ -138,7 +141,8 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
     from scipy.optimize import least_squares
 
     fixed = dict(fixed or {})
-    lo, hi, free = _bounds(layout, settings, fixed)
+    span = 2.0 * float(np.sum(layout.lengths(np.asarray(x0)))) + 100.0  # no element longer than twice the stretch
+    lo, hi, free = _bounds(layout, settings, fixed, span)
     x = np.array(x0, dtype=float)
     for j, v in fixed.items():
         x[j] = v
@@ -169,6 +173,8 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
     result = least_squares(residual, z0, jac=jac, bounds=(lo[free], hi[free]), loss=settings.loss, f_scale=scale,
                            x_scale="jac", max_nfev=settings.max_iterations, method="trf", ftol=1e-12, xtol=1e-10, gtol=1e-12)
     y = full(result.x)
+    import os, time
+    if os.environ.get('FITDEBUG'): print('lsq', result.status, result.nfev, result.njev, result.cost, layout.kinds, time.process_time())
     s, e, _, _, _ = project(layout, y, base, normal, q, state["s"])
     # The chain ends at the last point's foot and starts at the first's: trim the end elements.
     lengths = y[2:2 + layout.size]
@@ -225,11 +231,12 @@ def pieces_of(chain: Chain) -> list[Piece]:
 
 
 def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> Chain:
-    """Split each transition through κ = 0 in two meeting at a free curvature, where the cost pays for it."""
+    """Split each transition through κ = 0 in two meeting at a free curvature, and put an arc between two transitions
+    meeting at a curvature, where the cost pays for it."""
     price = settings.penalty * math.log(max(len(q), 2)) * chain.scale**2 / 9.0
     for _ in range(chain.layout.size):
         pieces = pieces_of(chain)
-        best = None
+        best, trials = None, []
         for n, piece in enumerate(pieces):
             if piece.kind != TRANSITION or piece.start_curvature * piece.end_curvature >= 0:
                 continue
@@ -237,8 +244,17 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
                                                                                     - piece.end_curvature)
             if min(at - piece.start, piece.end - at) < settings.min_transition_length:
                 continue
-            trial_pieces = pieces[:n] + [replace(piece, end=at, end_curvature=0.0),
-                                         replace(piece, start=at, start_curvature=0.0)] + pieces[n + 1:]
+            trials.append(pieces[:n] + [replace(piece, end=at, end_curvature=0.0),
+                                        replace(piece, start=at, start_curvature=0.0)] + pieces[n + 1:])
+        for n in range(len(pieces) - 1):  # two transitions meeting at a curvature of one sign: an arc between?
+            a, b = pieces[n], pieces[n + 1]
+            if a.kind == b.kind == TRANSITION and a.end_curvature != 0.0 and a.start_curvature * a.end_curvature >= 0 \
+                    and b.start_curvature * b.end_curvature >= 0:
+                half = 0.25 * min(a.end - a.start, b.end - b.start)
+                arc = Piece(ARC, a.end - half, b.start + half, a.end_curvature, a.end_curvature)
+                trials.append(pieces[:n] + [replace(a, end=a.end - half), arc, replace(b, start=b.start + half)]
+                              + pieces[n + 2:])
+        for trial_pieces in trials:
             start = chain.base + chain.x[0] * chain.normal
             layout, x0, base, normal = initial(trial_pieces, chain.layout.family, start, float(chain.x[1]))
             trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
