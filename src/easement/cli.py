@@ -12,6 +12,8 @@
                            [--dxf-max-degree N] [--dxf-spline-tolerance M] [--dxf-polyline-tolerance M]
    easement serve [--host 127.0.0.1] [--port 8000] [--workers N]
    easement compare SPEC [--json] [--plot FILE] [--case a|d] [--form F] [--name NAME] [--replace FILE ...]
+   easement fit POINTS [--family F|best] [--spec FILE] [--export PATH ...] [--offsets FILE] [--plot FILE] [--json]
+                       [--scheduler tcp://HOST:PORT] ... (easement.app.fit, docs/fitting.md)
    easement --version
 
 ``design`` reads a spec file (see :mod:`easement.app.design_spec`), designs the curve
@@ -240,7 +242,28 @@ def _parser() -> argparse.ArgumentParser:
                        "(default: the number of CPUs)")
     serve.set_defaults(run=_serve)
     _add_compare(commands)
+    _add_fit(commands)
     return parser
+
+
+def _add_fit(commands) -> None:
+    """``easement fit POINTS ...``: survey points to an alignment by elements (:mod:`easement.app.fit`)."""
+    from .app.fit import add_arguments
+
+    fit = commands.add_parser(
+        "fit", help="fit lines, arcs and transitions to survey points and write the alignment",
+        description="Read survey points (CSV or text, DXF, LandXML; projected metres), fit an alignment of lines, "
+        "arcs and transitions to them by least squares (G1 everywhere, G2 at transitions) and print the elements "
+        "and residuals; write it as an element-wise spec, through the route exporters, the offsets and a figure.",
+    )
+    add_arguments(fit, _positive, _whole)
+    fit.set_defaults(run=_fit)
+
+
+def _fit(args) -> int:
+    from .app.fit import run
+
+    return run(args, sys.stdout, _progress(sys.stderr))
 
 
 def _add_compare(commands) -> None:
@@ -413,7 +436,7 @@ def _report_dxf(paths, max_degree) -> None:
 
 def _report_splines(paths) -> None:
     """One line on stderr per .dxf written with SPLINEs in place of the design: how many, the certified max deviation."""
-    dxf = [path for path in paths if Path(path).suffix.lower() == ".dxf"]
+    dxf = [path for path in paths or () if Path(path).suffix.lower() == ".dxf"]
     if not dxf:
         return
     from .io.dxf import spline_report
