@@ -9,7 +9,7 @@
                          [--comfort-limit 0.6] [--tolerance 1e-9] [--json]
    easement paper [--out DIR] [--speed-kmh 120] [--comfort-limit 0.6] [--no-figures]
    easement alignment SPEC [--name NAME] [--json] [--plot FILE] [--export PATH ...] [--interval M] [--strict]
-                           [--dxf-max-degree N] [--dxf-spline-tolerance M] [--dxf-polyline-tolerance M]
+                           [--speed-kmh V] [--dxf-max-degree N] [--dxf-spline-tolerance M] [--dxf-polyline-tolerance M]
    easement serve [--host 127.0.0.1] [--port 8000] [--workers N]
    easement compare SPEC [--json] [--plot FILE] [--case a|d] [--form F] [--name NAME] [--replace FILE ...]
    easement fit POINTS [--family F|best] [--spec FILE] [--export PATH ...] [--offsets FILE] [--plot FILE] [--json]
@@ -66,6 +66,7 @@ The command line uses only the public API.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import sys
@@ -225,6 +226,9 @@ def _parser() -> argparse.ArgumentParser:
                            help="also print the setting-out table every M m plus the key points (and give M to "
                            "the exports)")
     _add_dxf_options(alignment, "transitions and vertical curves", "the plan")
+    alignment.add_argument("--speed-kmh", type=_positive, metavar="V",
+                           help="design speed in km/h for the checks (and a railway's cant deficiency in the "
+                           "setting-out table), in place of the spec's speed_kmh")
     alignment.add_argument("--strict", action="store_true",
                            help="exit with status 1 when a design check is violated (default: 0, violations are "
                            "only reported)")
@@ -509,6 +513,11 @@ def _alignment(args) -> int:
         options = {**(options or {}), "dxf": dxf}
     # Every alignment of another tool's file without --name (one of a spec file); reads and validates, writes nothing
     specs = load_alignment_specs(args.spec, args.name)
+    if args.speed_kmh is not None:  # the design speed of the checks and of the CSV's cant_deficiency_m
+        specs = [_with_speed(spec, args.speed_kmh, args.spec) for spec in specs]
+    cants = [getattr(spec, "cant", None) for spec in specs]  # a railway's [cant] (easement.app.cant_spec)
+    if len(specs) == 1 and cants[0] is not None and any(Path(p).suffix.lower() == ".csv" for p in args.export):
+        options = {**(options or {}), "csv": {**(options or {}).get("csv", {}), "speed": specs[0].criteria.speed}}
     for spec in specs:
         for note in spec.notes:  # what a reader of another tool's file approximated: never silent
             print(f"easement: warning: {note}", file=sys.stderr)
@@ -525,8 +534,10 @@ def _alignment(args) -> int:
     if any(s.criteria is None for s in specs) and (plot is not None or args.strict):  # by elements, no design keys
         raise EasementError(f"{'--plot draws' if plot is not None else '--strict needs'} the design checks, and "
                             f"{args.spec} gives no design speed: add speed_kmh, e_max and f_max to the spec")
-    checks = [None if s.criteria is None else check_alignment(r, s.criteria) for s, r in zip(specs, routes)]
-    summaries = [route_summary(r, c, interval=args.interval) for r, c in zip(routes, checks)]
+    checks = [None if s.criteria is None else check_alignment(r, s.criteria, cant=c and c.criteria)
+              for s, r, c in zip(specs, routes, cants)]
+    summaries = [route_summary(r, k, interval=args.interval, cant=c and c.criteria)
+                 for r, k, c in zip(routes, checks, cants)]
     if len(specs) == 1:
         text = json.dumps(summaries[0], indent=2, allow_nan=False) if args.json else format_route_summary(summaries[0])
     else:  # several: a JSON list in file order (names may repeat), or the summaries one after another
@@ -546,6 +557,14 @@ def _alignment(args) -> int:
                 plot.save(figure, target if len(specs) == 1 else alignment_path(target, spec.name, names))
     sys.stdout.write(text + "\n")
     return EXIT_VIOLATIONS if args.strict and not all(c.passed for c in checks) else EXIT_OK
+
+
+def _with_speed(spec, speed_kmh: float, path):
+    """``spec`` with its design speed replaced (``--speed-kmh``); a spec without design criteria cannot take one."""
+    if spec.criteria is None:
+        raise EasementError(f"--speed-kmh {speed_kmh:g} replaces the design speed, and {path} gives none: add "
+                            "speed_kmh, e_max and f_max to the spec", field="speed_kmh", value=speed_kmh)
+    return dataclasses.replace(spec, criteria=dataclasses.replace(spec.criteria, speed=kmh_to_ms(speed_kmh)))
 
 
 def _is_loopback(host: str) -> bool:
