@@ -22,7 +22,7 @@ start point and bearing followed by every element, so the result is one
 valid alignment, G1 everywhere and G2 at every transition, with no gap.  The
 joins run one after the other on the caller's process; they cost a small
 part of the windows' fits.  This assumes that every overlap holds a line or
-an arc longer than ``window_overlap`` / 4; otherwise the fit names
+an arc longer than ``window_overlap`` / 10; otherwise the fit names
 ``window_overlap``.
 
 :func:`fit_routes` fits many routes (a network): every window of every route
@@ -165,9 +165,9 @@ def _join(chains: list[Chain], route: _Route, settings: FitSettings, window_over
         s_prev_points = prev.station[a - prev_first:last - prev_first]
         lo, hi = float(np.min(s_prev_points)), float(np.max(s_prev_points))
         size, where = _cut(prev, lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo))
-        if where is None or size < window_overlap / 4:
+        if where is None or size < window_overlap / 10:
             raise FitError(f"window {k}: its overlap with window {k - 1} holds no line or arc longer than "
-                           f"window_overlap / 4 = {window_overlap / 4:g} m to join them on; raise window_overlap",
+                           f"window_overlap / 10 = {window_overlap / 10:g} m to join them on; raise window_overlap",
                            field="window_overlap", value=window_overlap)
         element, cut = where
         pose_p, pose_d, _, _ = evaluate(prev.layout, prev.x, prev.base, prev.normal, np.array([cut]))
