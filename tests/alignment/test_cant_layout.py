@@ -8,6 +8,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from easement.alignment import PI, ArcSpec, HorizontalAlignment, Route, TransitionArcTransitionSpec, VerticalProfile
 from easement.alignment.cant import CurveCant, Train, cant_layout, cant_quantities, default_shape, rail_lines
@@ -168,3 +170,29 @@ def test_rail_lines_are_a_rail_distance_apart_and_right_minus_left_is_the_cant()
         rail_lines(Route(route.horizontal, route.profile), s)
     assert caught.value.field == "cant"
     assert math.isclose(left[0, 1], 0.75) and math.isclose(right[0, 1], -0.75)
+
+
+_families = st.sampled_from(["clothoid", "bloss", "cosine", "sine", "helmert", "polynomial"])
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(radius=st.floats(600.0, 3000.0), length=st.floats(60.0, 200.0), cant=st.floats(0.0, 0.18),
+       family=_families, ramp=st.one_of(st.none(), st.floats(40.0, 250.0)), turn=st.sampled_from([1.0, -1.0]))
+def test_any_layout_is_contiguous_continuous_and_banks_its_arc(radius, length, cant, family, ramp, turn):
+    entry = TransitionSpec(length=length, length_kind="arc") if family == "polynomial" else \
+        FamilyTransitionSpec(family, length)
+    h = HorizontalAlignment.from_pis((0.0, 0.0), [PI(1500.0, 0.0, TransitionArcTransitionSpec(radius, entry))],
+                                     (3000.0, turn * 600.0))
+    layout = cant_layout(h, [CurveCant(cant, entry_ramp=ramp)])
+    segments = layout.segments
+    assert segments[0].start_station == h.start_station
+    assert segments[-1].end_station == pytest.approx(h.end_station, abs=1e-9)
+    for a, b in zip(segments, segments[1:]):
+        assert b.start_station == pytest.approx(a.end_station, abs=1e-9)
+        assert b.start_cant == pytest.approx(a.end_cant, abs=1e-15)  # no jump of cant anywhere
+    arc = h.elements[2]
+    assert layout.cant(0.5 * (arc.start_station + arc.end_station)) == pytest.approx(turn * cant, abs=1e-15)
+    assert layout.cant([h.start_station, h.end_station]).tolist() == [0.0, 0.0]
+    s = np.linspace(h.start_station, h.end_station, 4001)
+    d = layout.cant(s)
+    assert np.all(turn * d >= -1e-15) and np.all(turn * d <= cant + 1e-15)  # the ramps stay between 0 and D
