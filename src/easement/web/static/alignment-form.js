@@ -192,6 +192,7 @@ export class FormPart {
       this.renderPis();
     }
     this.renderVpis();
+    this.renderCrossfall();  // the cant or superelevation fields (alignment-crossfall.js)
   }
 
   renderElements() {

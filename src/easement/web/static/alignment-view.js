@@ -11,7 +11,7 @@
 // computing, errors), alignment-form.js (the form and its edits), alignment-plan.js (the plan, zoom and pan),
 // alignment-stations.js (the charts over the stations and the cursor), alignment-report.js (checks, violations
 // and tables), alignment-twins.js (each family transition beside its polynomial twin); alignment-route.js and
-// alignment-labels.js hold what they share.  Its test interface (data attributes) is listed in main.js.
+// alignment-labels.js hold what they share; alignment-crossfall.js the cant or superelevation card and fields.  Its test interface (data attributes) is listed in main.js.
 //
 // The plan zooms (wheel or pinch about the pointer, the +/− buttons, "+"/"-" keys about the centre) and pans
 // (drag, arrow keys); its view survives edits until "fit" (or 0, Home) or a new spec; choosing a violation
@@ -31,6 +31,7 @@ import { ReportPart } from "./alignment-report.js";
 import { clone, isTable, routeSeries, setPath, violationKey } from "./alignment-route.js";
 import { StationPart } from "./alignment-stations.js";
 import { TwinPart } from "./alignment-twins.js";
+import { CrossfallPart } from "./alignment-crossfall.js";
 
 const MARGIN = { top: 26, right: 18, bottom: 38, left: 78 };  // px round a station chart
 /** The design keys a route keeps when another tool's file (which has none) is opened in its place. */
@@ -129,7 +130,7 @@ export class AlignmentView {
       html("div", { class: "toolbar" },
         [this.openButton, this.saveToml, this.saveJson, this.exampleButton, this.linkButton]),
       this.fileStatus, this.general, this.fileFields, this.routeFields, this.pointFields, this.piFields,
-      this.elementFields, this.profileFields,
+      this.elementFields, this.profileFields, this.buildCrossfallFields(),
       exportFields,
     ]);
     this.buildRouteFields();
@@ -179,7 +180,8 @@ export class AlignmentView {
       "Vertical profile: elevation against station, the grade lines through the VPIs and the vertical curves " +
       "(vertical scale exaggerated).");
     this.tables = html("div", { class: "numbers", id: "alignment-tables" });
-    this.charts = html("div", { class: "al-charts" }, [this.planBox, this.kappaBox, this.zBox, this.profileBox]);
+    this.charts = html("div", { class: "al-charts" }, [this.planBox, this.kappaBox, this.zBox, this.profileBox,
+      this.buildCrossfall()]);  // the cant or superelevation card (alignment-crossfall.js)
     this.content = html("div", { class: "content" }, [this.report, this.charts, this.tables, this.buildTwins()]);
     s.replaceChildren(this.form, this.content);
     this.errors = new ErrorBinder(this.form, this.general);
@@ -453,6 +455,7 @@ export class AlignmentView {
     this.drawPlan(r);
     this.drawStationCharts(r);
     this.drawTables(r);
+    this.drawCrossfall(r);
     this.drawHighlight();
   }
 
@@ -473,7 +476,7 @@ export class AlignmentView {
 }
 
 // The methods of the other concerns (their modules' classes hold no state of their own).
-for (const part of [FormPart, PlanPart, StationPart, ReportPart, TwinPart]) {
+for (const part of [FormPart, PlanPart, StationPart, ReportPart, TwinPart, CrossfallPart]) {
   for (const name of Object.getOwnPropertyNames(part.prototype)) {
     if (name !== "constructor") Object.defineProperty(AlignmentView.prototype, name,
       Object.getOwnPropertyDescriptor(part.prototype, name));

@@ -30,6 +30,12 @@
 //                   #alignment-twins-table tr.twin-row data-index (the element) and #alignment-twin-figures
 //                   (the charted one, #alignment-twin-choice): td data-key (the summary's key), data-role
 //                   ("spiral", "twin", "difference", "both"), data-value (the number unrounded)
+//   #alignment-crossfall the cant or superelevation card (alignment-crossfall.js), data-kind "cant" or
+//                   "superelevation" (hidden for a route with neither); its charts #alignment-cant, -cant-deficiency,
+//                   -cant-aq, -cant-rate, -cant-gradient or #alignment-superelevation, -side-friction,
+//                   -relative-gradient: line.limit-line data-value, data-label; rect.violation-band data-check,
+//                   data-start-station, data-end-station; li.crossfall-violation data-check; the train shown
+//                   #alignment-crossfall-train; the fields #alignment-crossfall-mode and [data-field] as below
 //   #designer-twin  the Transition tab's family-and-twin card, data-state as #alignment-twins; its form
 //                   #designer-twin-form ([data-field] = the compare spec's key), #designer-twin-figures as above
 //   both forms      [data-field] = the spec path an input edits; [data-error-for] = its error slot;
