@@ -105,3 +105,35 @@ def test_a_route_carries_a_cant_layout_that_covers_it():
     with pytest.raises(EasementError) as caught:
         Route(h, cant="0.1")
     assert caught.value.field == "cant"
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_any = st.one_of(st.none(), st.booleans(), st.integers(-3, 3), st.floats(allow_nan=True, allow_infinity=True),
+                 st.text(max_size=4), st.sampled_from(["clothoid", "bloss", "curvature", "constant", "inner_rail"]),
+                 st.lists(st.floats(-1, 1), max_size=2))
+
+
+@settings(max_examples=300)
+@given(args=st.lists(_any, min_size=4, max_size=6), axis=_any, rail=_any)
+def test_random_values_are_refused_with_a_field_or_accepted(args, axis, rail):
+    from easement.alignment.cant import CurveCant, Train
+    from easement.alignment.cant_checks import CantLimits
+
+    for make in (lambda: CantSegment(*args[:5]), lambda: CantLayout((CantSegment(0.0, 1.0, 0.0, 0.0),), rail, axis),
+                 lambda: CurveCant(*args[:4]), lambda: Train(*args[:3]), lambda: CantLimits(max_cant=args[0]),
+                 lambda: CantLayout(args)):
+        try:
+            make()
+        except EasementError as error:
+            assert error.field, error
+
+
+@pytest.mark.parametrize("profile", [True, None, 5, "xy", {"a": 1}])
+def test_a_train_profile_that_is_no_sequence_names_its_field(profile):
+    from easement.alignment.cant import Train
+
+    with pytest.raises(EasementError) as caught:
+        Train("x", 10.0, profile)
+    assert caught.value.field in ("profile", "profile[0]")

@@ -423,6 +423,9 @@ class Train:
             raise EasementError(f"name = {self.name!r} must be a non-empty string", field="name", value=self.name)
         put = object.__setattr__
         put(self, "speed", positive("speed", self.speed, "m/s"))
+        if isinstance(self.profile, (str, bytes)) or not isinstance(self.profile, (list, tuple)):
+            raise EasementError(f"profile = {self.profile!r} must be a sequence of (station m, speed m/s) pairs",
+                                field="profile", value=self.profile)
         points = []
         for i, pair in enumerate(self.profile):
             try:
