@@ -113,6 +113,8 @@ def test_an_arc_without_transitions_jumps_at_its_ends():
     (lambda: CantCriteria(trains=(1.0,)), "train[0]"),
     (lambda: CantCriteria(limits=1.0), "limits"),
     (lambda: CantCriteria(gravity=0.0), "gravity"),
+    (lambda: CantCriteria(trains=3), "train"),
+    (lambda: rule_set("en13803", max_gauge=1.0), "max_gauge"),
 ])
 def test_bad_criteria_name_their_field(make, field):
     with pytest.raises(EasementError) as caught:

@@ -150,6 +150,9 @@ def rule_set(name: str | None = None, **limits) -> CantLimits:
     >>> round(rule_set("fra-arema").max_cant_rate, 6), rule_set(max_cant=0.1).rule_set
     (0.030536, 'custom')
     """
+    unknown = [key for key in limits if key not in LIMIT_KEYS]
+    if unknown:
+        raise EasementError(f"{unknown[0]} is not a cant limit; valid: {', '.join(LIMIT_KEYS)}", field=unknown[0])
     if name is None:
         return CantLimits(**limits)
     if not isinstance(name, str) or name not in RULE_SETS:
@@ -181,6 +184,9 @@ class CantCriteria:
         if not isinstance(self.limits, CantLimits):
             raise EasementError(f"limits is a {type(self.limits).__name__}; give CantLimits (rule_set(...))",
                                 field="limits")
+        if not isinstance(self.trains, (list, tuple)):
+            raise EasementError(f"trains = {self.trains!r} must be a sequence of Train", field="train",
+                                value=self.trains)
         trains = tuple(self.trains)
         for i, train in enumerate(trains):
             if not isinstance(train, Train):
