@@ -196,3 +196,29 @@ def test_any_layout_is_contiguous_continuous_and_banks_its_arc(radius, length, c
     s = np.linspace(h.start_station, h.end_station, 4001)
     d = layout.cant(s)
     assert np.all(turn * d >= -1e-15) and np.all(turn * d <= cant + 1e-15)  # the ramps stay between 0 and D
+
+
+def test_inner_rail_lines_keep_the_inner_rail_on_the_profile():
+    bend = FamilyTransitionSpec("clothoid", 150.0)
+    for turn in (1.0, -1.0):
+        h = HorizontalAlignment.from_pis((0.0, 0.0), [PI(1000.0, 0.0, TransitionArcTransitionSpec(1200.0, bend))],
+                                         (2000.0, turn * 400.0))
+        layout = cant_layout(h, [0.15], axis="inner_rail")
+        route = Route(h, VerticalProfile([(0.0, 100.0), (3000.0, 130.0)]), cant=layout)
+        s = np.linspace(0.0, route.end_station, 41)
+        left, right = rail_lines(route, s)
+        inner, outer = (left, right) if turn > 0 else (right, left)
+        np.testing.assert_allclose(inner[:, 2], route.elevation(s), atol=1e-12)
+        np.testing.assert_allclose(outer[:, 2] - inner[:, 2], np.abs(layout.cant(s)), atol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(left - right, axis=1), 1.5, atol=1e-12)
+        np.testing.assert_allclose(inner[:, :2], h.offset_point(s, turn * 0.75), atol=1e-12)  # the axis stays put
+
+
+def test_a_spec_train_with_a_speed_diagram():
+    from easement.app.cant_spec import parse_cant
+
+    spec = parse_cant({"train": [{"name": "stopping", "speed_kmh": 120, "speed_profile": [[0, 120], [900, 36]]}]},
+                      [{"cant": 0.1}], 1)
+    (train,) = spec.criteria.trains
+    assert train.profile == ((0.0, 120 / 3.6), (900.0, 10.0)) and train.speed_at([450.0]).tolist() == [
+        pytest.approx((120 / 3.6 + 10.0) / 2)]
