@@ -114,6 +114,8 @@ def test_the_batched_designs_are_the_single_designs_and_a_refused_row_refuses_th
         one = layout.preset_curve("e", "bezier", delta, start, end)
         assert np.array_equal(curve.ordinates, one.ordinates) and curve.conditions == one.conditions
     assert preset_curves("e", "bezier", rows + [(1.0, {"angle": -95.0}, {"y": 0.0, "angle": 95.0})]) is None
+    # Case a solves a linear system: not batched, so that no last bit can differ from the single design.
+    assert preset_curves("a", "bezier", [(100.0, {"angle": -3.0}, {"curvature": 0.002})]) is None
 
 
 def _walk(headings_deg, leg=1000.0):

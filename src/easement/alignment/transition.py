@@ -112,15 +112,24 @@ def preset_curve(case: str, form: str, delta: float, start: dict, end: dict) -> 
 def preset_curves(case: str, form: str, rows) -> list[TransitionCurve] | None:
     """:func:`preset_curve` of every ``(delta, start, end)`` in ``rows``, designed in one batch, or ``None``.
 
-    :func:`easement.batch.design` designs the rows of each pattern at once,
-    row i bit for bit :func:`preset_curve` of row i (the same code, vectorised
-    over rows).  ``None`` if any row is refused: the caller then designs row
-    by row, so that the first refused row raises its own error, with its key.
+    :func:`easement.batch.design` designs the rows of each pattern at once;
+    where both ends take the paper's closed forms (Eqs. 5–10 / 12–15: case e,
+    for one) row i is bit for bit :func:`preset_curve` of row i, the same
+    formulas vectorised over rows.  ``None`` if a pattern needs the general
+    solver (whose factored matrix may round the last bit otherwise) or if any
+    row is refused: the caller then designs row by row, so that the first
+    refused row raises its own error, with its key.
     """
     from .. import batch
+    from ..construct import plan
 
     try:
         conditions = [preset(case, delta, EndCondition(**start), EndCondition(**end)) for delta, start, end in rows]
+        patterns = {}
+        for c in conditions:  # which quantities each end imposes, and which are 0: what decides the plan
+            patterns.setdefault(tuple((v != v, v == 0) for v in c.start.values() + c.end.values()), c)
+        if any(plan(c, form, None, None, "auto").route != "closed" for c in patterns.values()):
+            return None
         designed = batch.design(conditions, form)
     except EasementError:
         return None
