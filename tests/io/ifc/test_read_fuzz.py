@@ -140,6 +140,8 @@ def mutate(data: bytes, how: str, a: int, b: int, pick: int) -> bytes:
         return re.sub(rb"FILE_SCHEMA\(\('[^']*'\)\)", b"FILE_SCHEMA(('" + SCHEMAS[pick % len(SCHEMAS)] + b"'))", data)
     if how == "cut":
         return data[:a % max(len(data), 1)]
+    if b"DATA;" not in data or b"ENDSEC;" not in data[data.index(b"DATA;"):]:  # an earlier cut
+        return data
     head, lines, tail = _split(data)
     if not lines:
         return data
@@ -410,3 +412,16 @@ def test_a_radius_whose_curvature_overflows_names_the_entity(tmp_path, seeds, va
     check_outcome(code, out, err, path.name, json_output=False)
     assert code == 2 and f"{segment.decode()} IfcAlignmentHorizontalSegment.StartRadiusOfCurvature = " in err
     assert "must be 0 (infinite) or of magnitude >= 1e-12 m" in err
+
+
+@pytest.mark.parametrize("value", [b"1.E308", b"-1.E12"])
+def test_a_huge_start_direction_names_the_entity(tmp_path, seeds, value):
+    # was: numpy's RuntimeWarning (overflow in degrees) on stderr, then "start.bearing = nan", naming no entity
+    data = seeds["viennese"]
+    segment = re.search(rb"^(#\d+)=IFCALIGNMENTHORIZONTALSEGMENT\(", data, re.M).group(1)
+    path = _edited(tmp_path, data, rb"^(" + segment + rb"=IFCALIGNMENTHORIZONTALSEGMENT\(\$,\$,#\d+,)[^,]*",
+                   rb"\g<1>" + value)
+    code, out, err = run([str(path), "--json"])
+    check_outcome(code, out, err, path.name, json_output=True)
+    assert code == 2 and f"{segment.decode()} IfcAlignmentHorizontalSegment.StartDirection = " in err
+    assert "must be an angle of magnitude <= 1e+09 radians" in err

@@ -380,6 +380,9 @@ def _read_plan(reader: _Reader, alignment, layout, tolerance: float, warnings: l
         length = reader.number(p, "SegmentLength", reader.length, nonnegative=True)
         start = reader.point(p, "StartPoint")
         direction = reader.number(p, "StartDirection", reader.angle, unit="radians (the file's angle unit)")
+        if abs(direction) > LIMITS.max_magnitude:  # no bearing in degrees (overflow), nor a meaningful one
+            reader.fail(p, "StartDirection", direction, f"must be an angle of magnitude <= {LIMITS.max_magnitude:g} "
+                        "radians")
         r0 = reader.number(p, "StartRadiusOfCurvature", reader.length)
         r1 = reader.number(p, "EndRadiusOfCurvature", reader.length)
         for attribute, r in (("StartRadiusOfCurvature", r0), ("EndRadiusOfCurvature", r1)):
