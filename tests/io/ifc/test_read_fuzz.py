@@ -425,3 +425,14 @@ def test_a_huge_start_direction_names_the_entity(tmp_path, seeds, value):
     check_outcome(code, out, err, path.name, json_output=True)
     assert code == 2 and f"{segment.decode()} IfcAlignmentHorizontalSegment.StartDirection = " in err
     assert "must be an angle of magnitude <= 1e+09 radians" in err
+
+
+def test_a_representation_of_the_wrong_type_is_refused(tmp_path, seeds):
+    # was: AttributeError (a traceback): IfcProductDefinitionShape.Representations holding an IfcCurveSegment
+    data = seeds["viennese"]
+    segment = re.search(rb"^(#\d+)=IFCCURVESEGMENT\(", data, re.M).group(1)
+    path = _edited(tmp_path, data, rb"^(#\d+=IFCPRODUCTDEFINITIONSHAPE\(\$,\$,\()#\d+", rb"\g<1>" + segment)
+    code, out, err = run([str(path)])
+    check_outcome(code, out, err, path.name, json_output=False)
+    assert code == 2 and "a reference to an entity of the wrong type (entity instance of type " \
+        "'IFC4X3_ADD2.IfcCurveSegment' has no attribute 'Items')" in err

@@ -919,8 +919,14 @@ def read_alignments(path: str | os.PathLike, name: str | None = None, *, toleran
         alignments = chosen
     else:  # all: a child alignment that reuses its parent's layouts (IFC 4.3 concept 4.1.4.4.1.2) has none to read
         alignments = [a for a in alignments if _layout(a, "IfcAlignmentHorizontal") is not None] or alignments[:1]
-    return tuple(_read_one(ifcopenshell, reader, a, tolerance, angle_tolerance, samples, list(notes))
-                 for a in alignments)
+    try:
+        return tuple(_read_one(ifcopenshell, reader, a, tolerance, angle_tolerance, samples, list(notes))
+                     for a in alignments)
+    except AttributeError as err:  # ifcopenshell's: a reference to an entity of another type than the schema's
+        if not str(err).startswith("entity instance of type"):
+            raise
+        raise FormatError(f"{source}: a reference to an entity of the wrong type ({err}); give the type the "
+                          "IFC 4.3 schema names for that attribute") from None
 
 
 def read_alignment(path: str | os.PathLike, name: str | None = None, **options) -> IfcAlignmentReading:
