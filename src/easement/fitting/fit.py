@@ -3,7 +3,10 @@ r"""Survey points → alignment: the steps of one fit, and its result.
 :func:`fit_chain` fits one stretch of ordered points (the whole of a short
 route, or one window of a long one, :mod:`easement.fitting.windows`): the
 curvature diagram (:mod:`~easement.fitting.curvature`), its segmentation
-(:mod:`~easement.fitting.segment`), the joint least squares, the splitting of
+(:mod:`~easement.fitting.segment`), the joint least squares (on at most
+``max_fit_points`` of the points, every k-th, where there are more: a window
+of 3 km at 0.25 m has 12,000, and 4,000 fix its dozen elements as well within
+the noise; every point's offset is then taken on the fitted chain), the splitting of
 transitions through κ = 0 and the pruning (:mod:`~easement.fitting.solve`); with ``family="best"`` once per family of
 :data:`~easement.fitting.model.FIT_FAMILIES`, keeping the one of least cost
 unless an earlier family of that tuple (the clothoid first) is within
@@ -136,16 +139,22 @@ def fit_chain(q: np.ndarray, settings: FitSettings = FitSettings(), *, diagram=N
     """The fitted chain of ordered points ``q`` (n, 2) (see the module's text)."""
     diagram = curvature.estimate(q, window=settings.window) if diagram is None else diagram
     pieces = _pieces(diagram, settings)
+    every = max(1, int(np.ceil(len(q) / settings.max_fit_points)))
+    q_all, s_all = q, diagram.point_station
+    q, s0 = q[::every], diagram.point_station[::every]
     families = FIT_FAMILIES if settings.family == "best" else (settings.family,)
     if not any(p.kind == TRANSITION for p in pieces):
         families = families[:1]
     best = None
     for family in families:
         layout, x0, base, normal = initial(pieces, family, diagram.point[0], float(diagram.heading[0]))
-        chain = solve(layout, x0, base, normal, q, diagram.point_station, diagram.noise, settings)
+        chain = solve(layout, x0, base, normal, q, s0, diagram.noise, settings)
         chain = prune(split(chain, q, diagram.noise, settings), q, diagram.noise, settings)
         if best is None or chain.cost < best.cost * (1.0 - FAMILY_TOLERANCE):
             best = chain
+    if every > 1:  # every point's foot and offset on the chain fitted to the thinned points
+        s, e, _, _, _ = best.project(q_all, np.interp(s_all, s0, best.station))
+        best = Chain(best.layout, best.x, best.base, best.normal, s, e, best.cost, best.scale)
     return best
 
 

@@ -179,6 +179,16 @@ def _locate(starts: np.ndarray, s: np.ndarray) -> np.ndarray:
     return np.clip(np.searchsorted(starts, s, side="right") - 1, 0, len(starts) - 2)
 
 
+def _groups(where: np.ndarray):
+    """``(element, indices)`` for each element that has points (one stable sort, not a mask per element)."""
+    order = np.argsort(where, kind="stable")
+    sorted_where = where[order]
+    cuts = np.flatnonzero(np.diff(sorted_where)) + 1
+    for part in np.split(order, cuts):
+        if part.size:
+            yield int(where[part[0]]), part
+
+
 def evaluate(layout: Layout, x: np.ndarray, base: np.ndarray, normal: np.ndarray, s: np.ndarray, pose=None):
     """Points ``(n, 2)``, directions ``(n,)``, curvatures ``(n,)`` and element indices at chain stations ``s``."""
     p, theta, starts = pose if pose is not None else poses(layout, x, base, normal)
@@ -189,8 +199,7 @@ def evaluate(layout: Layout, x: np.ndarray, base: np.ndarray, normal: np.ndarray
     points = np.empty((len(s), 2))
     direction = np.empty(len(s))
     curvature = np.empty(len(s))
-    for i in np.unique(where):
-        sel = where == i
+    for i, sel in _groups(where):
         lx, ly, lt, lk = _local(layout.kinds[i], layout.family, s[sel] - starts[i], float(lengths[i]), k0[i], k1[i])
         c, sn = math.cos(theta[i]), math.sin(theta[i])
         points[sel, 0] = p[i, 0] + c * lx - sn * ly
@@ -231,11 +240,10 @@ def jacobian(layout: Layout, x: np.ndarray, base: np.ndarray, normal: np.ndarray
     r = points - p[where]
     along = tx * r[:, 0] + ty * r[:, 1]
     out = -(nx[:, None] * a[:, 0] + ny[:, None] * a[:, 1]) - b * along[:, None]
-    for i in np.unique(where):
+    for i, sel in _groups(where):
         kind = layout.kinds[i]
         if kind == LINE:
             continue
-        sel = np.flatnonzero(where == i)
         local_s = s[sel] - starts[i]
         length = float(lengths[i])
         lx, ly, _, _ = _local(kind, layout.family, local_s, length, k0[i], k1[i])

@@ -53,7 +53,8 @@ class FitSettings:
     ``min_radius``, ``min_transition_length``, ``min_element_length``: bounds (m);
     ``penalty``: the price of a piece or parameter (segmentation and pruning);
     ``loss``: a ``least_squares`` loss; ``window``: the smoothing window (m, None: from the noise);
-    ``max_iterations``: function evaluations of one least-squares run.
+    ``max_iterations``: function evaluations of one least-squares run; ``max_fit_points``: the most points of one
+    stretch the least squares takes (every k-th point beyond).
     """
 
     family: str = "clothoid"
@@ -64,6 +65,7 @@ class FitSettings:
     loss: str = DEFAULT_LOSS
     window: float | None = None
     max_iterations: int = 200
+    max_fit_points: int = 4000
 
 
 @dataclass(frozen=True, eq=False)

@@ -66,6 +66,10 @@ def _check(settings: FitSettings, order: str, window_length: float, window_overl
                        f"{', '.join(FAMILY_CHOICES)}", field="family", value=settings.family)
     for name in ("min_radius", "min_transition_length", "min_element_length", "penalty"):
         positive(name, getattr(settings, name), "")
+    if isinstance(settings.max_fit_points, bool) or not isinstance(settings.max_fit_points, int) or \
+            settings.max_fit_points < 100:
+        raise FitError(f"max_fit_points = {settings.max_fit_points!r} must be a whole number >= 100",
+                       field="max_fit_points", value=settings.max_fit_points)
     if settings.window is not None:
         positive("window", settings.window, "m")
     if settings.loss not in ("linear", "soft_l1", "huber", "cauchy", "arctan"):
@@ -196,6 +200,8 @@ def _join(chains: list[Chain], route: _Route, settings: FitSettings, window_over
         guess = nxt.station - s_next
         keep = guess >= 0.0
         index = np.arange(a, b)[keep]
+        index = index[::max(1, int(np.ceil(len(index) / settings.max_fit_points)))]  # thinned as in fit_chain
+        keep = np.isin(np.arange(a, b), index)
         refit = solve(layout, x0, base, normal, q[index], guess[keep], route.diagram.noise, settings, fixed)
         pieces_all.extend(kept)
         origin += cut
