@@ -245,14 +245,26 @@ _SHOWN = {"cant": ("the cant", 1e3, "mm"), "cant_gradient": ("the cant gradient"
           "ramp_length": ("the ramp is", 1.0, "m")}
 
 
-def _locate(route, train, gravity, check, limit, inside: float, outside: float) -> float:
-    """The station between ``inside`` (past the limit) and ``outside`` (not) where the figure crosses it."""
+def _locate(route, train, gravity, brackets: list) -> np.ndarray:
+    """Where each figure crosses its limit: ``brackets`` are (check, limit, inside, outside) with the figure past
+    the limit at ``inside`` and not at ``outside``; one bisection of them all, to 1e-6 m."""
+    if not brackets:
+        return np.zeros(0)
+    checks = np.array([b[0] for b in brackets])
+    limits, inside, outside = (np.array([b[k] for b in brackets], dtype=float) for k in (1, 2, 3))
     for _ in range(60):
-        if abs(inside - outside) <= 1e-6:
+        moving = np.abs(inside - outside) > 1e-6
+        if not moving.any():
             break
         mid = 0.5 * (inside + outside)
-        value = _figures(cant_quantities(route, np.array([mid]), train, gravity))[check][0]
-        inside, outside = (mid, outside) if value > limit else (inside, mid)
+        figures = _figures(cant_quantities(route, mid, train, gravity))
+        value = np.empty_like(mid)
+        for check in np.unique(checks):
+            mask = checks == check
+            value[mask] = figures[str(check)][mask]
+        past = value > limits
+        inside = np.where(moving & past, mid, inside)
+        outside = np.where(moving & ~past, mid, outside)
     return inside
 
 
@@ -275,8 +287,9 @@ def _message(check, a, b, value, limit, train, speed, rules, pi) -> str:
             f"{limit * factor:.6g} {unit} (rule set {rules})")
 
 
-def _runs(route, train, gravity, check, limit, stations, values, rtol) -> list:
-    """The runs past the limit, as (start, end, figure, station of the figure), merged across piece boundaries."""
+def _runs(check, limit, stations, values, rtol, brackets: list) -> list:
+    """The runs past the limit in each piece, as [start, end, figure, station of the figure]; an end that lies
+    between two samples is the index of its bracket in ``brackets`` (appended to), to be located."""
     runs = []
     for piece_stations, piece_values in zip(stations, values):
         bad = piece_values > limit * (1.0 + rtol)
@@ -284,23 +297,29 @@ def _runs(route, train, gravity, check, limit, stations, values, rtol) -> list:
             continue
         edges = np.flatnonzero(np.diff(np.concatenate(([0], bad.astype(np.int8), [0]))))
         for first, stop in zip(edges[::2], edges[1::2]):
-            a, b = piece_stations[first], piece_stations[stop - 1]
+            a, b = piece_stations[0] - _INSIDE, piece_stations[-1] + _INSIDE  # the piece's own ends
             if first > 0:
-                a = _locate(route, train, gravity, check, limit, a, piece_stations[first - 1])
-            else:
-                a = piece_stations[0] - _INSIDE  # the piece's own end
+                brackets.append((check, limit, piece_stations[first], piece_stations[first - 1]))
+                a = len(brackets) - 1
             if stop < piece_stations.size:
-                b = _locate(route, train, gravity, check, limit, b, piece_stations[stop])
-            else:
-                b = piece_stations[-1] + _INSIDE
+                brackets.append((check, limit, piece_stations[stop - 1], piece_stations[stop]))
+                b = len(brackets) - 1
             peak = first + int(np.argmax(piece_values[first:stop]))
-            run = (float(a), float(b), float(piece_values[peak]), float(piece_stations[peak]))
-            if runs and run[0] - runs[-1][1] <= COINCIDENT:  # it continues the run of the piece before
-                last = runs[-1]
-                runs[-1] = (last[0], run[1]) + (last[2:] if last[2] >= run[2] else run[2:])
-            else:
-                runs.append(run)
+            runs.append([a, b, float(piece_values[peak]), float(piece_stations[peak]), first > 0, stop < bad.size])
     return runs
+
+
+def _merged(runs, located) -> list:
+    """The runs with their located ends, as (start, end, figure, station), those meeting at a piece boundary one."""
+    out = []
+    for a, b, value, at, locate_a, locate_b in runs:
+        run = (float(located[a] if locate_a else a), float(located[b] if locate_b else b), value, at)
+        if out and run[0] - out[-1][1] <= COINCIDENT:  # it continues the run of the piece before
+            last = out[-1]
+            out[-1] = (last[0], run[1]) + (last[2:] if last[2] >= run[2] else run[2:])
+        else:
+            out.append(run)
+    return out
 
 
 def check_cant(route, criteria: CantCriteria, speed: float | None = None, *, rtol: float = 1e-9) -> list:
@@ -329,12 +348,16 @@ def check_cant(route, criteria: CantCriteria, speed: float | None = None, *, rto
     violations = []
     for n, train in enumerate(criteria.all_trains(speed)):
         figures = _figures(cant_quantities(route, stations, train, g))
+        brackets, found = [], []
         for check in CANT_CHECKS:
             limit = getattr(limits, _LIMIT_OF[check])
             if check == "ramp_length" or (n and check in _TRAIN_FREE) or limit is None:
                 continue
+            found.append((check, limit, _runs(check, limit, stations, figures[check], rtol, brackets)))
+        located = _locate(route, train, g, brackets)
+        for check, limit, runs in found:
             name = None if check in _TRAIN_FREE else train.name
-            for a, b, value, at in _runs(route, train, g, check, limit, stations, figures[check], rtol):
+            for a, b, value, at in _merged(runs, located):
                 a, b = max(a, route.start_station), min(b, route.end_station)
                 pi, element = _where(route, at)
                 message = _message(check, a, b, value, limit, name, float(train.speed_at(at)), limits.rule_set, pi)
@@ -346,37 +369,44 @@ def check_cant(route, criteria: CantCriteria, speed: float | None = None, *, rto
     return violations
 
 
+def _ramp_needs(route, segments, train, limits: CantLimits, gravity: float) -> tuple[np.ndarray, np.ndarray]:
+    """(lengths needed, m; the train's largest speeds, m/s) of ramps by the ``ramp_length`` rule, all at once."""
+    a = np.array([seg.start_station for seg in segments])
+    b = np.array([seg.end_station for seg in segments])
+    ends = cant_quantities(route, np.concatenate([a + _INSIDE, b - _INSIDE]), train, gravity)
+    grid = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, _SAMPLES + 1)[None, :]
+    v = np.max(train.speed_at(grid), axis=1)
+    change = np.abs(np.array([seg.end_cant - seg.start_cant for seg in segments]))
+    deficiency = np.abs(ends.cant_deficiency[a.size:] - ends.cant_deficiency[:a.size])
+    needs = np.full(a.size, limits.min_ramp_length or 0.0)
+    for limit, length in ((limits.max_cant_gradient, change), (limits.max_cant_rate, v * change),
+                          (limits.max_cant_deficiency_rate, v * deficiency)):
+        if limit is not None:
+            needs = np.maximum(needs, length / limit)
+    return needs, v
+
+
 def ramp_requirement(route, segment, train, limits: CantLimits, gravity: float = kernel.GRAVITY) -> float:
     """The length (m) a ramp needs by the ``ramp_length`` rule (module notes) for ``train``; 0 if nothing limits it."""
-    a, b = segment.start_station, segment.end_station
-    ends = cant_quantities(route, np.array([a + _INSIDE, b - _INSIDE]), train, gravity)
-    speeds = train.speed_at(np.linspace(a, b, _SAMPLES + 1))
-    v = float(np.max(speeds))
-    change, deficiency = abs(segment.end_cant - segment.start_cant), abs(float(np.diff(ends.cant_deficiency)[0]))
-    needs = [limits.min_ramp_length or 0.0]
-    if limits.max_cant_gradient is not None:
-        needs.append(change / limits.max_cant_gradient)
-    if limits.max_cant_rate is not None:
-        needs.append(v * change / limits.max_cant_rate)
-    if limits.max_cant_deficiency_rate is not None:
-        needs.append(v * deficiency / limits.max_cant_deficiency_rate)
-    return max(needs)
+    return float(_ramp_needs(route, [segment], train, limits, gravity)[0][0])
 
 
 def _ramp_violations(route, train, limits, gravity, rtol, violation) -> list:
+    lo, hi = route.start_station + COINCIDENT, route.end_station - COINCIDENT
+    ramps = [seg for seg in route.cant.segments
+             if seg.shape != "constant" and seg.end_cant != seg.start_cant and seg.end_station > lo
+             and seg.start_station < hi]
+    if not ramps:
+        return []
+    needs, speeds = _ramp_needs(route, ramps, train, limits, gravity)
     out = []
-    for seg in route.cant.segments:
-        if seg.shape == "constant" or seg.end_cant == seg.start_cant:
-            continue
-        if seg.end_station <= route.start_station + COINCIDENT or seg.start_station >= route.end_station - COINCIDENT:
-            continue
-        need = ramp_requirement(route, seg, train, limits, gravity)
+    for seg, need, v in zip(ramps, needs, speeds):
         if seg.length < need * (1.0 - rtol):
             pi, element = _where(route, 0.5 * (seg.start_station + seg.end_station))
-            v = float(np.max(train.speed_at(np.linspace(seg.start_station, seg.end_station, _SAMPLES + 1))))
-            out.append(violation("ramp_length", seg.start_station, seg.end_station, seg.length, need, "m", pi,
+            out.append(violation("ramp_length", seg.start_station, seg.end_station, seg.length, float(need), "m", pi,
                                  element, None, _message("ramp_length", seg.start_station, seg.end_station,
-                                                         seg.length, need, train.name, v, limits.rule_set, pi)))
+                                                         seg.length, float(need), train.name, float(v),
+                                                         limits.rule_set, pi)))
     return out
 
 
