@@ -30,6 +30,7 @@ import numpy as np
 
 from ..errors import EasementError
 from ..fitting import FAMILY_CHOICES, MAX_POINTS, FitResult, FitSettings
+from ..fitting.windows import WINDOW_LENGTH, WINDOW_OVERLAP
 
 __all__ = ["element_mapping", "spec_text", "fit_summary", "format_fit", "write_offsets", "add_arguments", "run",
            "SPEC_SUFFIXES"]
@@ -163,6 +164,18 @@ def _columns(text: str | None) -> dict | None:
     return out
 
 
+_DEFAULT = FitSettings()
+#: The positive-number options of ``easement fit``: flag, default (FitSettings' and the windows'), help.
+_NUMBERS = (
+    ("--min-radius", _DEFAULT.min_radius, "smallest radius allowed, m"),
+    ("--min-transition-length", _DEFAULT.min_transition_length, "shortest transition allowed, m"),
+    ("--penalty", _DEFAULT.penalty, "price of an element: larger gives fewer elements"),
+    ("--window", None, "smoothing window of the curvature diagram, m (default: from the noise)"),
+    ("--window-length", WINDOW_LENGTH, "long routes are fitted in windows of M m"),
+    ("--window-overlap", WINDOW_OVERLAP, "overlap of the windows, m"),
+)
+
+
 def add_arguments(parser, positive, whole) -> None:
     """The options of ``easement fit`` (``positive``, ``whole``: the command line's number types)."""
     parser.add_argument("points", metavar="POINTS", help="survey points: .csv/.txt/.xyz (easting, northing "
@@ -173,22 +186,13 @@ def add_arguments(parser, positive, whole) -> None:
     parser.add_argument("--layer", metavar="L", help="DXF: read this layer only")
     parser.add_argument("--order", choices=("auto", "input", "station", "route"), default="auto",
                         help="how to order the points: by station, as given, along the route (default: auto)")
-    parser.add_argument("--family", choices=FAMILY_CHOICES, default="clothoid",
+    parser.add_argument("--family", choices=FAMILY_CHOICES, default=_DEFAULT.family,
                         help="the transitions' family, or best (by residual; default: %(default)s)")
-    parser.add_argument("--min-radius", type=positive, default=50.0, metavar="M",
-                        help="smallest radius allowed, m (default: %(default)g)")
-    parser.add_argument("--min-transition-length", type=positive, default=10.0, metavar="M",
-                        help="shortest transition allowed, m (default: %(default)g)")
-    parser.add_argument("--penalty", type=positive, default=4.0, metavar="P",
-                        help="price of an element: larger gives fewer elements (default: %(default)g)")
-    parser.add_argument("--loss", choices=("soft_l1", "huber", "cauchy", "arctan", "linear"), default="soft_l1",
+    for flag, default, help_ in _NUMBERS:
+        parser.add_argument(flag, type=positive, default=default, metavar="M",
+                            help=help_ + ("" if default is None else " (default: %(default)g)"))
+    parser.add_argument("--loss", choices=("soft_l1", "huber", "cauchy", "arctan", "linear"), default=_DEFAULT.loss,
                         help="least-squares loss; linear is plain least squares (default: %(default)s)")
-    parser.add_argument("--window", type=positive, metavar="M",
-                        help="smoothing window of the curvature diagram, m (default: from the noise)")
-    parser.add_argument("--window-length", type=positive, default=3000.0, metavar="M",
-                        help="long routes are fitted in windows of M m (default: %(default)g)")
-    parser.add_argument("--window-overlap", type=positive, default=600.0, metavar="M",
-                        help="overlap of the windows, m (default: %(default)g)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="Dask scheduler for the windows (tcp://HOST:PORT), or serial; default: a local "
                         "cluster on this machine's cores when Dask is installed and there are several windows")
