@@ -164,8 +164,8 @@ def test_superelevation_diagram_matches_the_layout_and_edits_it(page):
     friction = chart_data(page, "alignment-side-friction")["samples"]
     k = route.horizontal.curvature(s)
     f = np.where(k == 0.0, np.nan, side_friction(100 / 3.6, k, outer_bank(layout, k, s), 9.81))
-    close(column(friction, "f (1)"), f, 1e-12)
-    assert np.nanmax(column(friction, "f (1)")) == pytest.approx(0.097310, abs=1e-6)  # docs/superelevation.md
+    close(column(friction, "f"), f, 1e-12)
+    assert np.nanmax(column(friction, "f")) == pytest.approx(0.097310, abs=1e-6)  # docs/superelevation.md
     gradient = chart_data(page, "alignment-relative-gradient")["samples"]
     assert np.max(column(gradient, "relative gradient (%)")) == pytest.approx(0.2625, rel=1e-9)
     expect(page.locator(".crossfall-violation")).to_have_count(0)

@@ -230,7 +230,7 @@ export class CrossfallPart {
       const stash = this.crossfallStash.cant;
       spec.cant = stash && isTable(stash.table) ? stash.table : {};
       if (stash) stash.pis.forEach((keys, i) => { if (isTable(pis[i])) Object.assign(pis[i], keys); });
-      else pis.forEach((pi) => { if (isTable(pi) && pi.type !== "transition") pi.cant = 0.1; });
+      else pis.forEach((pi) => { if (isTable(pi) && pi.type === "transition-arc-transition") pi.cant = 0.1; });
     } else if (kind === "superelevation") {
       const stash = this.crossfallStash.superelevation;
       spec.superelevation = isTable(stash) ? stash : {};
@@ -322,7 +322,8 @@ export class CrossfallPart {
       ? pm(L.max_lateral_acceleration).map((v) => [v, "max a_q"]) : [];
     const rateLines = L.max_lateral_acceleration_rate !== null
       ? pm(L.max_lateral_acceleration_rate).map((v) => [v, "max da_q/dt"]) : [];
-    const figures = [
+    this.crossfallFigures.replaceChildren();  // each chart's figure is put back before it is drawn
+    this.crossfallCharts = [
       this.stationChart(r, x, {
         id: "alignment-cant", shade: SHADES.cant, unit: "mm", ylabel: "cant (mm, + left)",
         caption: `Cant diagram: the applied cant D and the equilibrium cant b·v²κ/g of ${t.name} (mm), against `
@@ -361,7 +362,6 @@ export class CrossfallPart {
         lines: pm(L.max_cant_gradient, 1000).map((v) => [v, "max dD/ds"]),
       }),
     ];
-    this.crossfallFigures.replaceChildren(...figures);
   }
 
   drawSuperelevation(r, x) {
@@ -374,7 +374,8 @@ export class CrossfallPart {
       + "the right edge; f = v²|κ|/g − e_o with e_o the outer lane's bank.";
     legend(this.crossfallLegend, [["xf-a", "e / f / gradient"], ["xf-b", "left slope"], ["xf-c", "right slope"],
       ["limit-line", "limit"], [this.bandSwatch(), "violated"]]);
-    const figures = [
+    this.crossfallFigures.replaceChildren();
+    this.crossfallCharts = [
       this.stationChart(r, x, {
         id: "alignment-superelevation", shade: SHADES.e, unit: "%", ylabel: "cross slope (%)",
         caption: "Superelevation diagram: e and the side slopes (%, rising outwards from the axis), against ±e_max.",
@@ -383,7 +384,7 @@ export class CrossfallPart {
         lines: [[100 * L.e_max, "e_max"], [-100 * L.e_max, "e_max"]],
       }),
       this.stationChart(r, x, {
-        id: "alignment-side-friction", shade: SHADES.friction, unit: "1", ylabel: "side friction f",
+        id: "alignment-side-friction", shade: SHADES.friction, unit: "", ylabel: "side friction f",
         caption: `Side-friction demand f at ${fmtSig(x.speed_kmh)} km/h on the curves, against f_max `
           + `${fmtSig(L.f_max)} (${L.rules})` + (L.f_max_design !== L.f_max ? ` and the design criteria's ${fmtSig(L.f_max_design)}.` : "."),
         series: [["f", "xf-a", x.side_friction], ["e_o (%)", null, pct(x.outer_bank)]],
@@ -397,7 +398,6 @@ export class CrossfallPart {
         lines: [[100 * L.max_relative_gradient, "max relative gradient"]],
       }),
     ];
-    this.crossfallFigures.replaceChildren(...figures);
   }
 
   bandSwatch() {
@@ -412,6 +412,7 @@ export class CrossfallPart {
    */
   stationChart(r, x, { id, caption, series, lines, shade, unit, ylabel }) {
     const entry = this.crossfallSvg(id, caption);
+    this.crossfallFigures.append(entry.box);  // in the page: its width, and its data table found again
     const chart = this.chart(entry.el, 210);
     const s = x.stations;
     const drawn = series.filter(([, cls]) => cls);
@@ -432,19 +433,19 @@ export class CrossfallPart {
     }
     for (const [value, label] of lines) {
       chart.hline(value, { class: "limit-line", "data-value": value, "data-label": label });
-      chart.label(r.end_station, value, `${label} ${fmtSig(value)} ${unit}`,
+      chart.label(r.end_station, value, `${label} ${fmtSig(value)}${unit ? ` ${unit}` : ""}`,
         { dx: -6, dy: value >= 0 ? -5 : 13, anchor: "end", cls: "label small limit-label" }, chart.plot);
     }
     for (const [name, cls, v] of drawn) {
       chart.line(s.map((st, i) => [st, v[i] === null ? NaN : v[i]]), { class: `xf-line ${cls}`, "data-series": name });
     }
-    const unitOf = (name) => (/\(([^)]*)\)$/.test(name) ? "" : ` (${unit})`);
+    const unitOf = (name) => (/\(([^)]*)\)$/.test(name) || !unit ? "" : ` (${unit})`);
     chart.describe({
       summary: `${drawn.map(([name]) => name).join(", ")} at the ${s.length} stations, the limits and `
         + `${bands.length} violated ranges`,
       columns: ["station (m)", ...series.map(([name]) => `${name}${unitOf(name)}`)],
       rows: s.map((st, i) => [st, ...series.map(([, , v]) => v[i])]),
-      marks: { columns: ["limit or violation", "station (m)", `value (${unit})`, "to station (m)"], rows: [
+      marks: { columns: ["limit or violation", "station (m)", unit ? `value (${unit})` : "value", "to station (m)"], rows: [
         ...lines.map(([value, label]) => [label, null, value, null]),
         ...bands.map((v) => [v.check, v.start_station, null, v.end_station]),
       ] },
