@@ -436,3 +436,12 @@ def test_a_representation_of_the_wrong_type_is_refused(tmp_path, seeds):
     check_outcome(code, out, err, path.name, json_output=False)
     assert code == 2 and "a reference to an entity of the wrong type (entity instance of type " \
         "'IFC4X3_ADD2.IfcCurveSegment' has no attribute 'Items')" in err
+
+
+def test_a_polynomial_curve_without_its_y_coefficients_is_not_evaluated(tmp_path, seeds):
+    # schema-valid (IfcPolynomialCurve's coefficients are OPTIONAL), but IfcOpenShell's evaluator dereferenced the
+    # missing CoefficientsY and killed the process (SIGSEGV)
+    data = seeds["easement"]
+    curve = re.search(rb"^(#\d+)=IFCPOLYNOMIALCURVE\(", data, re.M).group(1)
+    path = _edited(tmp_path, data, rb"^(" + curve + rb"=IFCPOLYNOMIALCURVE\(#\d+,\([^)]*\),)\([^)]*\)", rb"\g<1>$")
+    _not_evaluated(tmp_path, path, f"{curve.decode()} IfcPolynomialCurve.CoefficientsY is missing")

@@ -153,12 +153,17 @@ def write_model(path, target: Path, build) -> None:
         raise EasementError(f"cannot write IFC file {os.fspath(path)!r}: {err.strerror or err}") from None
 
 
+#: Attributes the schema leaves OPTIONAL that IfcOpenShell's evaluator reads all the same (it crashes without).
+_EVALUATOR_NEEDS = {"IfcPolynomialCurve": ("CoefficientsX", "CoefficientsY")}
+
+
 def unevaluable(item) -> str | None:
     """Why IfcOpenShell's geometry evaluator must not be given ``item`` (a curve of a read file), or None.
 
     IfcOpenShell's C++ mapping trusts the schema: an attribute of the wrong type
     (a reference pointed at another kind of entity, a nested list for a
-    coordinate), a missing required attribute, an abstract entity or a cycle
+    coordinate), a missing required attribute (or one of :data:`_EVALUATOR_NEEDS`,
+    such as an ``IfcPolynomialCurve``'s ``CoefficientsY``), an abstract entity or a cycle
     of references crashes the process (a segmentation fault, an endless
     recursion) instead of raising.  Every instance ``item`` refers to,
     directly or not, is checked first against the file's schema
@@ -184,7 +189,8 @@ def unevaluable(item) -> str | None:
             except Exception:  # noqa: BLE001 - ifcopenshell's own: a value it cannot read
                 return f"#{inst.id()} {inst.is_a()}.{attribute.name()} cannot be read"
             if value is None:
-                if not attribute.optional() and not derived:
+                if (not attribute.optional() and not derived) or attribute.name() in _EVALUATOR_NEEDS.get(
+                        inst.is_a(), ()):
                     return f"#{inst.id()} {inst.is_a()}.{attribute.name()} is missing"
                 continue
             if not validate.assert_valid(attribute.type_of_attribute(), value, schema, no_throw=True):
