@@ -1,10 +1,7 @@
 """Fuzz the [cant] table and the PIs' cant keys through the command line, in-process (hypothesis): exit 0, or exit 2
 with one line naming the field.  The spec is the worked example's (examples/railway_cant.toml) with random cant."""
 
-import contextlib
-import io
 import json
-import re
 import tomllib
 from pathlib import Path
 
@@ -15,8 +12,7 @@ from hypothesis import strategies as st
 from easement.app.alignment_spec import load_alignment_spec
 from easement.app.cant_spec import CANT_KEYS, PI_CANT_KEYS, TRAIN_KEYS
 from easement.alignment.cant_checks import check_cant
-from easement.cli import main
-from easement.errors import EasementError
+from ..spec_fuzz import check_exits_naming_the_field, run_alignment as _run
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = tomllib.loads((ROOT / "examples" / "railway_cant.toml").read_text(encoding="utf-8"))
@@ -43,31 +39,16 @@ _pi = st.fixed_dictionaries({}, optional={
     "cant_ramp": st.one_of(_numbers, _junk), "cant_exit_ramp": st.one_of(_numbers, _junk)})
 
 
-def _run(path: Path) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main(["alignment", str(path)])
-    return code, out.getvalue(), err.getvalue()
+def _api(path: Path) -> None:
+    """What the command line does, through the API: load, lay out, run the cant checks."""
+    spec = load_alignment_spec(path)
+    route = spec.route()
+    if spec.cant is not None:
+        check_cant(route, spec.cant.criteria, spec.criteria.speed)
 
 
 def _check(path: Path) -> None:
-    code, out, err = _run(path)
-    assert code in (0, 2), (code, err)
-    if code == 0:
-        assert err == "" or "warning" in err.lower()
-        return
-    assert out == "" and err.startswith("easement: error: ") and err.count("\n") == 1, err
-    try:  # the same error in-process carries the field the line names
-        spec = load_alignment_spec(path)
-        route = spec.route()
-        if spec.cant is not None:
-            check_cant(route, spec.cant.criteria, spec.criteria.speed)
-    except EasementError as error:
-        assert error.field, err
-        leaf = re.sub(r"\[\d+\]$", "", error.field.split(".")[-1])
-        assert error.field in err or leaf in err, (error.field, err)
-    else:
-        pytest.fail(f"the CLI failed but the API did not: {err}")
+    check_exits_naming_the_field(path, _api)
 
 
 def _write(tmp_path: Path, table, pis) -> Path:
