@@ -82,16 +82,24 @@ _INSIDE = 1e-7  # m: a piece's ends are sampled this far inside it (the value on
 class CantLimits:
     """The limits of the cant checks (``None``: not checked) and the name of the rule set they come from.
 
-    Attributes (SI units; the spec's ``[cant]`` keys of the same names)
+    Attributes
     ----------
-    max_cant : m
-    max_cant_deficiency, max_cant_excess : m
-    max_cant_gradient : m/m
-    max_cant_rate, max_cant_deficiency_rate : m/s
-    max_lateral_acceleration : m/s²
-    max_lateral_acceleration_rate : m/s³
-    min_ramp_length : m, the fixed part :math:`L_{min}` of ``ramp_length``
-    rule_set : str, for messages (``"custom"`` if none)
+    max_cant, max_cant_deficiency, max_cant_excess : float or None
+        m, > 0.
+    max_cant_gradient : float or None
+        m/m, > 0.
+    max_cant_rate, max_cant_deficiency_rate : float or None
+        m/s, > 0.
+    max_lateral_acceleration : float or None
+        m/s², > 0.
+    max_lateral_acceleration_rate : float or None
+        m/s³, > 0.
+    min_ramp_length : float or None
+        m, >= 0: the fixed part :math:`L_{min}` of ``ramp_length``.
+    rule_set : str
+        The name in messages (``"custom"`` if none).
+
+    The spec's ``[cant]`` keys have the same names (:mod:`easement.app.cant_spec`).
     """
 
     max_cant: float | None = None
