@@ -135,7 +135,11 @@ def preset_curves(case: str, form: str, rows) -> list[TransitionCurve] | None:
         return None
     if designed.failed.any():
         return None
-    return designed.curves()
+    # Each curve as preset_curve makes it (design's TransitionCurve of its Conditions), from the batch's rows:
+    # BatchDesign.curve would rebuild every row's Conditions from its columns, and these are at hand.
+    knots = designed.knots
+    return [TransitionCurve(form, int(designed.degree[i]), c.delta, knots[i][~np.isnan(knots[i])],
+                            designed.ordinates[i, :int(designed.count[i])], c) for i, c in enumerate(conditions)]
 
 
 class CurveAnalysis(NamedTuple):
