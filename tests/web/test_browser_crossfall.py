@@ -105,6 +105,10 @@ def test_cant_diagram_shows_the_cant_quantities_and_an_edit_updates_the_checks(p
     assert float(band.get_attribute("data-start-station")) == pytest.approx(3729.126, abs=1e-3)
     expect(page.locator(".crossfall-violation")).to_have_count(1)
     expect(page.locator('.violation-row[data-check="cant_excess"]')).to_have_count(1)  # in the check report too
+    page.click('.violation-row[data-check="cant_excess"]')  # chosen there, it is highlighted on the card too
+    highlight = page.locator('#alignment-cant-deficiency rect.highlight-band[data-check="cant_excess"]')
+    expect(highlight).to_have_count(1)
+    assert highlight.get_attribute("data-start-station") == band.get_attribute("data-start-station")
 
     # Less cant on PI 0 (120 mm): no excess for the slow trains, but the design train's deficiency
     # D_eq − D = 251.8 − 120 = 131.8 mm passes the line's 110 mm.

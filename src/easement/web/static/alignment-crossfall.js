@@ -78,7 +78,11 @@ export class CrossfallPart {
     this.crossfallNote = html("p", { class: "case-note", id: "alignment-crossfall-note" });
     this.crossfallTrain = html("select", { id: "alignment-crossfall-train" });
     this.crossfallTrainRow = html("label", { class: "row" }, [html("span", {}, [], "train"), this.crossfallTrain]);
-    this.crossfallTrain.addEventListener("change", () => { if (this.result) this.drawCrossfall(this.result); });
+    this.crossfallTrain.addEventListener("change", () => {
+      if (!this.result) return;
+      this.drawCrossfall(this.result);
+      this.drawHighlight();
+    });
     this.crossfallLegend = html("div", { class: "chart-legend", role: "group", "aria-label": "Legend" });
     this.crossfallFigures = html("div", { class: "crossfall-figures" });
     this.crossfallViolations = html("ul", { class: "crossfall-violations", id: "alignment-crossfall-violations" });
@@ -271,6 +275,8 @@ export class CrossfallPart {
       const captionEl = html("figcaption", { id: `${id}-caption` });
       entry = { el, caption: captionEl, box: html("figure", { class: "xf-figure" }, [el, captionEl]) };
       this.crossfallSvgs[id] = entry;
+      el.addEventListener("pointermove", (event) => this.hover(event, el, "station"));  // the route's cursor
+      el.addEventListener("pointerleave", () => this.hover(null));
     }
     entry.caption.textContent = caption;
     return entry;
@@ -278,6 +284,12 @@ export class CrossfallPart {
 
   /** Draw the answer's crossfall, or hide the card. */
   drawCrossfall(r) {
+    // This card's charts join the station charts (alignment-stations.js): the cursor, the chosen violation.
+    const mine = new Set(Object.values(this.crossfallSvgs).map((entry) => entry.el));
+    const kept = (this.stationCharts || []).map((chart, i) => (mine.has(chart.el) ? -1 : i)).filter((i) => i >= 0);
+    for (const name of ["stationCharts", "stationCursors", "stationHighlights"]) {
+      if (this[name]) this[name] = kept.map((i) => this[name][i]);
+    }
     const x = r.crossfall;
     this.crossfallBox.hidden = !x;
     if (!x) { this.crossfallBox.removeAttribute("data-kind"); return; }
@@ -438,6 +450,13 @@ export class CrossfallPart {
     }
     for (const [name, cls, v] of drawn) {
       chart.line(s.map((st, i) => [st, v[i] === null ? NaN : v[i]]), { class: `xf-line ${cls}`, "data-series": name });
+    }
+    if (this.stationCharts) {
+      this.stationCharts.push(chart);
+      this.stationCursors.push(svg("g", { class: "cursor" }, chart.overlay));
+      const g = svg("g", { class: "highlights" }, chart.plot);
+      chart.plot.insertBefore(g, chart.plot.firstChild);
+      this.stationHighlights.push(g);
     }
     const unitOf = (name) => (/\(([^)]*)\)$/.test(name) || !unit ? "" : ` (${unit})`);
     chart.describe({
