@@ -352,14 +352,15 @@ def test_spec_errors_beyond_the_table():
         _spec(extra={"speed_kmh": 150}).route()
     assert caught.value.field == "speed_kmh" and "AASHTO-2018" in str(caught.value)
     elements = tomllib.loads((ROOT / "examples" / "elements_clothoid.toml").read_text(encoding="utf-8"))
-    for criteria in (True, False):
-        mapping = dict(elements, superelevation={})
-        if not criteria:
-            for key in ("speed_kmh", "e_max", "f_max", "comfort_limit", "g", "speed"):
-                mapping.pop(key, None)
-        with pytest.raises(SpecError) as caught:
-            parse_alignment_spec(mapping, None)
-        assert caught.value.field == "superelevation"
+    # by elements: designed along their curves with the design keys; without them, only segments can give it
+    designed = parse_alignment_spec(dict(elements, superelevation={}), None).route().superelevation
+    assert designed is not None and len(designed.segments) > 1
+    mapping = dict(elements, superelevation={})
+    for key in ("speed_kmh", "e_max", "f_max", "comfort_limit", "g", "speed"):
+        mapping.pop(key, None)
+    with pytest.raises(SpecError) as caught:
+        parse_alignment_spec(mapping, None)
+    assert caught.value.field == "superelevation.segment"
 
 
 def test_the_spec_defaults():

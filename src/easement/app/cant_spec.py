@@ -10,6 +10,14 @@ r"""The cant of a railway alignment spec: the ``[cant]`` table, its trains, and 
    # max_cant = 0.16              # any limit overrides its rule set's (m, m/m, m/s, m/s^2, m/s^3):
    # max_cant_deficiency, max_cant_excess, max_cant_gradient, max_cant_rate, max_cant_deficiency_rate,
    # max_lateral_acceleration, max_lateral_acceleration_rate, min_ramp_length
+   [[cant.segment]]               # optional: the layout given explicitly, segment by segment, in station order
+   start_station = 0.0            # m, or "km+mmm.mmm"; each segment starts where the one before ends
+   length = 120.0                 # m, > 0
+   start_cant = 0.0               # m, signed (right rail minus left: + in a left turn), |D| < rail_distance
+   end_cant = 0.15                # m; default start_cant
+   shape = "clothoid"             # "constant", a family's law ("clothoid": linear, "bloss", ...) or "curvature"
+                                  # (D follows the curvature of the transition exactly under it); default
+                                  # "constant" where the cants are equal, else "clothoid"
    [[cant.train]]                 # optional: the trains of the speed diagram besides the design speed
    name = "freight"
    speed_kmh = 80                 # km/h, > 0: its speed (constant) ...
@@ -22,6 +30,14 @@ r"""The cant of a railway alignment spec: the ``[cant]`` table, its trains, and 
                                   # paper's polynomial: D proportional to kappa)
    # cant_ramp = 180.0            # m: the entry ramp (default: the entry transition's length)
    # cant_exit_ramp = 180.0       # m: the exit ramp (default: cant_ramp, or the exit transition's length)
+
+``[[cant.segment]]`` tables give the layout instead of the PIs' cant keys
+(both at once are refused, naming the PI's key) and are the cant of an
+alignment by ``[[element]]`` tables (:mod:`easement.app.element_spec`), as
+the IFC and LandXML readers produce it (:func:`cant_table`).  They must cover
+the alignment's stations without gaps (errors name ``cant.segment[i]``).
+A ``[cant]`` without segments in an alignment by elements is a layout of
+zero cant.
 
 The design speed (``speed_kmh``; ``easement alignment --speed-kmh`` overrides
 it) is always checked as the train ``"design"``.  A PI's ``cant`` also
@@ -48,17 +64,21 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 from .. import validate
-from ..alignment.cant import AXES, CANT_SHAPES, CurveCant, Train, cant_layout
+from ..alignment.cant import AXES, CANT_SHAPES, CantLayout, CantSegment, CurveCant, Train, cant_layout
 from ..alignment.cant_checks import LIMIT_KEYS, RULE_SETS, CantCriteria, rule_set
 from ..alignment.specs import FamilyTransitionSpec, TransitionArcTransitionSpec
 from ..errors import EasementError, SpecError
-from ..io.mapping import is_number, kind, show
+from ..io.mapping import is_number, kind, show, under
+from ..limits import LIMITS
 from ..units import kmh_to_ms
 
-__all__ = ["CANT_KEYS", "TRAIN_KEYS", "PI_CANT_KEYS", "CantSpec", "parse_cant", "NO_RULES", "MAX_RAIL_DISTANCE"]
+__all__ = ["CANT_KEYS", "TRAIN_KEYS", "PI_CANT_KEYS", "SEGMENT_KEYS", "CantSpec", "parse_cant", "cant_table",
+           "NO_RULES", "MAX_RAIL_DISTANCE"]
 
 #: Keys of ``[cant]``.
-CANT_KEYS = ("rules", "rail_distance", "axis", "train") + LIMIT_KEYS
+CANT_KEYS = ("rules", "rail_distance", "axis", "train", "segment") + LIMIT_KEYS
+#: Keys of a ``[[cant.segment]]`` table.
+SEGMENT_KEYS = ("start_station", "length", "start_cant", "end_cant", "shape")
 #: Keys of a ``[[cant.train]]`` table.
 TRAIN_KEYS = ("name", "speed_kmh", "speed_profile")
 #: The cant keys of a ``[[pi]]`` table.
@@ -67,6 +87,7 @@ PI_CANT_KEYS = ("cant", "cant_shape", "cant_ramp", "cant_exit_ramp")
 MAX_RAIL_DISTANCE = 5.0
 #: ``rules = "none"``: no rule set, only the limits the table gives.
 NO_RULES = "none"
+_UNDER = 1e-6  # m: a "curvature" segment this close to a transition's start and length lies under it
 _UNITS = {"max_cant_gradient": "m/m", "max_cant_rate": "m/s", "max_cant_deficiency_rate": "m/s",
           "max_lateral_acceleration": "m/s^2", "max_lateral_acceleration_rate": "m/s^3"}
 
@@ -147,6 +168,62 @@ def _curve(i: int, table: Mapping, rail_distance: float) -> CurveCant | None:
     return CurveCant(cant, shape, ramps.get("cant_ramp"), ramps.get("cant_exit_ramp"))
 
 
+def _segment(j: int, table, rail_distance: float) -> tuple:
+    """A ``[[cant.segment]]`` table as (start_station, length, start_cant, end_cant, shape), checked."""
+    from .alignment_spec import _station  # one rule for stations (imported here: it imports this module)
+
+    path = f"cant.segment[{j}]"
+    if not isinstance(table, Mapping):
+        raise SpecError(f"{path} = {show(table)} is {kind(table)}; give a table (start_station, length, start_cant, "
+                        "end_cant, shape)", field=path, value=table)
+    _keys(table, SEGMENT_KEYS, path)
+    for key, what in (("start_station", "m, or \"km+mmm.mmm\""), ("length", "m, > 0"),
+                      ("start_cant", "m, signed: right rail minus left")):
+        if key not in table:
+            raise SpecError(f"missing key {key!r} in [[cant.segment]] {j} ({what})", field=f"{path}.{key}")
+    start = _station(table["start_station"], f"{path}.start_station")
+    length = _number(table["length"], f"{path}.length", "m", positive=True)
+    cants = []
+    for key in ("start_cant", "end_cant"):
+        value = table.get(key, table["start_cant"])
+        cant = _number(value, f"{path}.{key}", "m")
+        if not abs(cant) < rail_distance:
+            raise SpecError(f"{path}.{key} = {show(value)} must be in ({-rail_distance:g}, {rail_distance:g}) m: "
+                            f"below the rail distance {rail_distance:g} m (cant.rail_distance) either way",
+                            field=f"{path}.{key}", value=value)
+        cants.append(cant)
+    shape = _choice(table.get("shape", "constant" if cants[0] == cants[1] else "clothoid"), f"{path}.shape",
+                    CANT_SHAPES)
+    if shape == "constant" and cants[0] != cants[1]:
+        raise SpecError(f"{path}.end_cant = {show(table['end_cant'])} differs from start_cant = "
+                        f"{show(table['start_cant'])} in a constant segment; give equal cants or a ramp shape "
+                        "(\"clothoid\": linear)", field=f"{path}.end_cant", value=table["end_cant"])
+    return start, length, cants[0], cants[1], shape
+
+
+def _follows(horizontal, j: int, start: float, length: float):
+    """The transition element exactly under a ``"curvature"`` segment (within 1e-6 m): (start, length, geometry)."""
+    for element in horizontal.elements:
+        if element.kind == "transition" and abs(element.start_station - start) <= _UNDER and \
+                abs(element.length - length) <= _UNDER:
+            return element.start_station, element.length, element.geometry
+    raise SpecError(f"cant.segment[{j}].shape = \"curvature\" follows the curvature of the transition exactly "
+                    f"under it, and no transition starts at {start!r} m with the length {length!r} m; give a "
+                    "family's law (\"clothoid\": linear)", field=f"cant.segment[{j}].shape", value="curvature")
+
+
+def _segment_field(error: EasementError) -> EasementError:
+    """A layout error about ``segments[i]`` (CantLayout's chain, Route's cover) under ``cant.segment``."""
+    field = error.field or ""
+    for old in ("cant.segments", "segments"):
+        if field == old or field.startswith(old + "[") or field.startswith(old + "."):
+            new = "cant.segment" + field[len(old):]
+            text = str(error).replace("segments[", "cant.segment[")
+            return type(error)(text if "cant.segment" in text else f"cant.segment: {text}", field=new,
+                               value=error.value)
+    return error
+
+
 @dataclass(frozen=True)
 class CantSpec:
     """A validated ``[cant]`` table with the cant of every PI.
@@ -159,10 +236,33 @@ class CantSpec:
     criteria: CantCriteria
     rail_distance: float = 1.5
     axis: str = "centreline"
+    segments: tuple = ()  # [[cant.segment]]: (start_station, length, start_cant, end_cant, shape) each, keyword
 
-    def layout(self, horizontal):
-        """The cant layout along ``horizontal`` (:func:`~easement.alignment.cant.cant_layout`)."""
-        return cant_layout(horizontal, self.curves, rail_distance=self.rail_distance, axis=self.axis)
+    def layout(self, horizontal) -> CantLayout:
+        """The cant layout along ``horizontal``: the ``[[cant.segment]]`` tables, else designed from the PIs'
+        cant (:func:`~easement.alignment.cant.cant_layout`; no PIs: zero cant).  Errors name the spec field."""
+        if not self.segments:
+            return cant_layout(horizontal, self.curves if getattr(horizontal, "pis", ()) else (),
+                               rail_distance=self.rail_distance, axis=self.axis)
+        chain = []
+        for j, (start, length, d0, d1, shape) in enumerate(self.segments):
+            follows = None
+            if shape == "curvature":
+                start, length, follows = _follows(horizontal, j, start, length)
+            try:
+                chain.append(CantSegment(start, length, d0, d1, shape, follows=follows))
+            except EasementError as error:
+                problem = under(error, f"cant.segment[{j}]")
+                raise type(error)(f"cant.segment[{j}]: {error}", field=problem.field, value=problem.value) from None
+        try:
+            return CantLayout(tuple(chain), self.rail_distance, self.axis)
+        except EasementError as error:
+            raise _segment_field(error) from None
+
+    @staticmethod
+    def field_of(error: EasementError) -> EasementError:
+        """A route's error about its cant's cover (field ``cant.segments``) named as the spec's ``cant.segment``."""
+        return _segment_field(error)
 
     def couple(self, pis: tuple) -> tuple:
         """The PIs with every Viennese bend coupled to the cant (``centre_of_gravity_height`` > 0) given the
@@ -228,6 +328,22 @@ def parse_cant(table, pi_tables, pis: int) -> CantSpec | None:
         if name in names[:j]:
             raise SpecError(f"cant.train[{j}].name = {json.dumps(name)} is given twice; name each train once",
                             field=f"cant.train[{j}].name", value=name)
+    segments = table.get("segment", [])
+    if not isinstance(segments, list):
+        raise SpecError(f"cant.segment = {show(segments)} is {kind(segments)}; give [[cant.segment]] tables",
+                        field="cant.segment", value=segments)
+    if len(segments) > LIMITS.max_pis:
+        raise SpecError(f"cant.segment has {len(segments)} segments, above easement's limit of {LIMITS.max_pis} "
+                        "(easement.limits.LIMITS.max_pis)", field="cant.segment")
+    segments = tuple(_segment(j, t, rail) for j, t in enumerate(segments))
+    if segments:
+        given = [(i, k) for i, t in enumerate(pi_tables) for k in PI_CANT_KEYS if k in t]
+        if given:
+            i, key = given[0]
+            raise SpecError(f"pi[{i}].{key} and [[cant.segment]] are both given; the segments are the whole cant "
+                            f"layout: leave out the PIs' cant keys, or the segments", field=f"pi[{i}].{key}",
+                            value=pi_tables[i][key])
     curves = tuple(_curve(i, t, rail) for i, t in enumerate(pi_tables[:pis]))
-    return CantSpec(curves + (None,) * (pis - len(curves)), CantCriteria(limits, trains), rail, axis)
+    return CantSpec(curves + (None,) * (pis - len(curves)), CantCriteria(limits, trains), rail, axis,
+                    segments=segments)
 

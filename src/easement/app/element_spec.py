@@ -38,6 +38,9 @@ contract of the IFC and LandXML readers, which produce the same mapping):
    radius = -650.0             # signed m, + turns left
    length = 300.0              # m
 
+   # [cant] with [[cant.segment]] tables, and [superelevation] (designed along the curves, or its
+   # [[superelevation.segment]] tables): as in a PI spec (easement.app.cant_spec, superelevation_spec)
+
    # Any element may carry its own start (as IFC and LandXML files do):
    #   start = { easting = ..., northing = ..., bearing = ... }
    # it then starts there, and the joint before it reports the gap and the bearing jump.
@@ -98,6 +101,8 @@ from ..errors import EasementError, SpecError
 from ..io.mapping import is_number, kind, named, show, under
 from ..limits import LIMITS
 from .alignment_spec import _check_keys, _choice, _number, _profile, _require, _table
+from .cant_spec import CantSpec, parse_cant
+from .superelevation_spec import SuperelevationSpec, parse_superelevation
 
 __all__ = ["ElementAlignmentSpec", "parse_elements", "ELEMENT_TYPES", "ELEMENT_KEYS", "START_KEYS",
            "TRANSITION_FAMILIES", "VIENNESE_KEYS", "POLYNOMIAL_KEYS", "GENERAL_KEYS"]
@@ -257,6 +262,8 @@ class ElementAlignmentSpec:
     profile: VerticalProfile | None = None
     source: str = "alignment spec"
     notes: tuple = ()
+    superelevation: SuperelevationSpec | None = None  # [superelevation] (app.superelevation_spec), keyword
+    cant: CantSpec | None = None  # [cant] with its [[cant.segment]] tables (app.cant_spec), keyword
 
     @property
     def pis(self) -> tuple:
@@ -274,9 +281,12 @@ class ElementAlignmentSpec:
         try:
             horizontal = HorizontalAlignment.from_elements(self.start, self.bearing, self.elements,
                                                            self.start_station)
-            return Route(horizontal, self.profile, self.name)
+            speed = None if self.criteria is None else self.criteria.speed_kmh
+            se = None if self.superelevation is None else self.superelevation.layout(horizontal, speed)
+            cant = None if self.cant is None else self.cant.layout(horizontal)
+            return Route(horizontal, self.profile, self.name, superelevation=se, cant=cant)
         except EasementError as error:  # the chain names its element (element[2].shape), the profile its VPI
-            raise named(error, self.source) from None
+            raise named(CantSpec.field_of(error), self.source) from None
 
     def route(self) -> Route:
         """The route of the elements (:meth:`HorizontalAlignment.from_elements`) with the profile; built once."""
@@ -312,5 +322,9 @@ def parse_elements(mapping: Mapping, name: str, criteria: DesignCriteria | None,
                         "(easement.limits.LIMITS.max_pis)", field="element")
     segments = tuple(_element(i, table) for i, table in enumerate(elements))
     profile = _profile(mapping["profile"]) if "profile" in mapping else None
+    se = None
+    if "superelevation" in mapping:
+        se = parse_superelevation(mapping["superelevation"], e_max=None if criteria is None else criteria.e_max)
+    cant = parse_cant(mapping["cant"], [], 0) if "cant" in mapping else None
     return ElementAlignmentSpec(name, (easting, northing), bearing, segments, criteria, start_station, profile,
-                                source)
+                                source, superelevation=se, cant=cant)

@@ -17,9 +17,25 @@ r"""The ``[superelevation]`` table of an alignment spec: a road's cross slopes, 
    runoff_length = 60.0             # m (default: the transition's length, or w e / Delta without one)
    runout_length = 24.0             # m (default: NC / e times the runoff length)
 
+   # ... or the layout given explicitly, instead of designing it (then no e_max_percent, normal_crown_percent,
+   # runoff_on_tangent nor [[superelevation.curve]]): segments in station order, each starting where the one
+   # before ends, covering the alignment
+   [[superelevation.segment]]
+   start_station = 0.0              # m, or "km+mmm.mmm"
+   length = 60.0                    # m, > 0
+   start_left_percent = -2.0        # each side's slope, %: the rise going outwards from the axis (crown: -2, -2)
+   end_left_percent = 2.0           # default: the start's
+   start_right_percent = -2.0
+   end_right_percent = -2.0
+   shape = "clothoid"               # "constant" or a family's law ("clothoid": linear); default "constant"
+                                    # where the slopes stay, else "clothoid"
+
 Bounds: slopes from 0 to :data:`easement.limits.MAX_CROSS_SLOPE_PERCENT`
 (20 %), the half width above 0 and up to :data:`easement.limits.MAX_HALF_WIDTH`
-(50 m), lengths > 0 (runout ≥ 0); e_max at least the crown.  Every error is a
+(50 m), lengths > 0 (runout ≥ 0); e_max at least the crown; a segment's
+slopes from −20 % to 20 %.  The segments are the superelevation of an
+alignment by ``[[element]]`` tables too (where the spec has no design speed,
+they are its only way), as the design along its curves is where it has one.  Every error is a
 :class:`~easement.errors.SpecError` naming the field
 (``superelevation.curve[1].e_percent``).
 
@@ -44,22 +60,29 @@ from ..alignment.superelevation import (
     DEFAULT_RULES,
     DEFAULT_RUNOFF_ON_TANGENT,
     RULE_SETS,
+    SHAPES,
     CurveSuperelevation,
     SuperelevationCriteria,
     SuperelevationLayout,
+    SuperelevationSegment,
     design_superelevation,
 )
 from ..errors import EasementError, SpecError
 from ..io.mapping import kind, show, under
-from ..limits import MAX_CROSS_SLOPE_PERCENT, MAX_HALF_WIDTH
+from ..limits import LIMITS, MAX_CROSS_SLOPE_PERCENT, MAX_HALF_WIDTH
 
-__all__ = ["SUPERELEVATION_KEYS", "CURVE_KEYS", "SuperelevationSpec", "parse_superelevation"]
+__all__ = ["SUPERELEVATION_KEYS", "CURVE_KEYS", "SEGMENT_KEYS", "SuperelevationSpec", "parse_superelevation"]
 
 #: Keys of ``[superelevation]``.
 SUPERELEVATION_KEYS = ("rules", "e_max_percent", "normal_crown_percent", "lane_width", "half_width", "axis",
-                       "runoff_on_tangent", "f_max", "max_relative_gradient_percent", "curve")
+                       "runoff_on_tangent", "f_max", "max_relative_gradient_percent", "curve", "segment")
 #: Keys of a ``[[superelevation.curve]]`` table.
 CURVE_KEYS = ("pi", "e_percent", "runoff_length", "runout_length")
+#: Keys of a ``[[superelevation.segment]]`` table.
+SEGMENT_KEYS = ("start_station", "length", "start_left_percent", "end_left_percent", "start_right_percent",
+                "end_right_percent", "shape")
+#: The keys that design a layout, refused beside ``[[superelevation.segment]]``.
+DESIGN_KEYS = ("e_max_percent", "normal_crown_percent", "runoff_on_tangent", "curve")
 
 _WHERE = "superelevation"
 
@@ -106,9 +129,23 @@ class SuperelevationSpec:
     criteria: SuperelevationCriteria = SuperelevationCriteria()
     curves: tuple = ()      # CurveSuperelevation per [[superelevation.curve]] entry, in file order
     curve_keys: tuple = ()  # the entries' pi (their keys in design_superelevation's curves)
+    segments: tuple = ()    # SuperelevationSegment per [[superelevation.segment]]: the layout as given
 
-    def layout(self, horizontal, speed_kmh: float) -> SuperelevationLayout:
-        """The layout along ``horizontal`` at a design speed (km/h); errors name ``superelevation.…`` fields."""
+    def layout(self, horizontal, speed_kmh: float | None) -> SuperelevationLayout:
+        """The layout along ``horizontal`` at a design speed (km/h): the segments as given, else designed;
+        errors name ``superelevation.…`` fields."""
+        if self.segments:
+            try:
+                return SuperelevationLayout(self.segments, self.axis, self.half_width, self.criteria)
+            except EasementError as error:  # the chain's segments[i].start_station
+                field = (error.field or "").replace("segments", f"{_WHERE}.segment", 1)
+                text = str(error).replace("segments[", f"{_WHERE}.segment[")
+                raise type(error)(text if f"{_WHERE}.segment" in text else f"{_WHERE}.segment: {text}", field=field,
+                                  value=error.value) from None
+        if speed_kmh is None:
+            raise SpecError(f"{_WHERE}: designing the superelevation needs the design speed (speed_kmh, e_max, "
+                            f"f_max) and the spec gives none; add them, or give [[{_WHERE}.segment]] tables",
+                            field=f"{_WHERE}.segment")
         known = set(self.curve_keys)
         try:
             return design_superelevation(horizontal, speed_kmh, e_max=self.e_max, normal_crown=self.normal_crown,
@@ -156,7 +193,80 @@ def _curve(j: int, table, pis: int | None) -> tuple[int, CurveSuperelevation]:
     return index, CurveSuperelevation(e, runoff, runout)
 
 
-def parse_superelevation(table, *, e_max: float, pis: int | None = None) -> SuperelevationSpec:
+def _segment(j: int, table) -> SuperelevationSegment:
+    from .alignment_spec import _station  # one rule for stations
+
+    path = f"{_WHERE}.segment[{j}]"
+    if not isinstance(table, Mapping):
+        raise SpecError(f"{path} = {show(table)} is {kind(table)}; give a table (start_station, length, "
+                        "start_left_percent, ...)", field=path, value=table)
+    _keys(table, SEGMENT_KEYS, path)
+    for key, what in (("start_station", "m, or \"km+mmm.mmm\""), ("length", "m, > 0"),
+                      ("start_left_percent", "the left side's slope, %"),
+                      ("start_right_percent", "the right side's slope, %")):
+        if key not in table:
+            raise SpecError(f"missing key {key!r} in [[{_WHERE}.segment]] {j} ({what})", field=f"{path}.{key}")
+    start = _station(table["start_station"], f"{path}.start_station")
+    length = validate.positive(f"{path}.length", _number(table["length"], f"{path}.length", "m"), "m", SpecError)
+    slopes = {}
+    for side in ("left", "right"):
+        for end in ("start", "end"):
+            key = f"{end}_{side}_percent"
+            value = table.get(key, table[f"start_{side}_percent"])
+            slopes[f"{end}_{side}"] = _between(value, f"{path}.{key}", -MAX_CROSS_SLOPE_PERCENT,
+                                               MAX_CROSS_SLOPE_PERCENT, "%") / 100.0
+    steady = slopes["start_left"] == slopes["end_left"] and slopes["start_right"] == slopes["end_right"]
+    shape = _choice(table.get("shape", "constant" if steady else "clothoid"), f"{path}.shape", SHAPES)
+    if shape == "constant" and not steady:
+        raise SpecError(f"{path}.shape = \"constant\" keeps the start slopes, and the end slopes differ; give "
+                        "equal slopes or a ramp shape (\"clothoid\": linear)", field=f"{path}.shape", value=shape)
+    return SuperelevationSegment(start, length, slopes["start_left"], slopes["end_left"], slopes["start_right"],
+                                 slopes["end_right"], shape)
+
+
+def _limits(table) -> tuple:
+    """The user's ``f_max`` and ``max_relative_gradient_percent`` (a fraction), None where not given."""
+    f_max = gradient = None
+    if "f_max" in table:
+        f_max = _between(table["f_max"], f"{_WHERE}.f_max", 0.0, 0.99, None, open_low=True)
+    if "max_relative_gradient_percent" in table:
+        gradient = _between(table["max_relative_gradient_percent"], f"{_WHERE}.max_relative_gradient_percent", 0.0,
+                            MAX_CROSS_SLOPE_PERCENT, "%", open_low=True) / 100.0
+    return f_max, gradient
+
+
+def _width(table) -> float:
+    if "lane_width" in table and "half_width" in table:
+        raise SpecError(f"both {_WHERE}.lane_width and {_WHERE}.half_width are given (the same width, centreline to "
+                        "edge); give one of them", field=f"{_WHERE}.half_width", value=table["half_width"])
+    key = "half_width" if "half_width" in table else "lane_width"
+    return _between(table.get(key, 3.5), f"{_WHERE}.{key}", 0.0, MAX_HALF_WIDTH, "m", open_low=True)
+
+
+def _given(table, rules: str) -> SuperelevationSpec:
+    """A ``[superelevation]`` with ``[[superelevation.segment]]`` tables: the layout as given."""
+    for key in DESIGN_KEYS:
+        if key in table:
+            raise SpecError(f"{_WHERE}.{key} designs the layout, and [[{_WHERE}.segment]] tables give it; leave "
+                            f"out one of them", field=f"{_WHERE}.{key}", value=table[key])
+    entries = table["segment"]
+    if not isinstance(entries, list) or not entries:
+        what = "empty" if isinstance(entries, list) else kind(entries)
+        raise SpecError(f"{_WHERE}.segment = {show(entries)} is {what}; give [[{_WHERE}.segment]] tables",
+                        field=f"{_WHERE}.segment", value=entries)
+    if len(entries) > LIMITS.max_pis:
+        raise SpecError(f"{_WHERE}.segment has {len(entries)} segments, above easement's limit of {LIMITS.max_pis} "
+                        "(easement.limits.LIMITS.max_pis)", field=f"{_WHERE}.segment")
+    width = _width(table)
+    axis = _choice(table.get("axis", "centreline"), f"{_WHERE}.axis", AXES)
+    f_max, gradient = _limits(table)
+    segments = tuple(_segment(j, entry) for j, entry in enumerate(entries))
+    top = max(max(abs(s.start_left), abs(s.end_left), abs(s.start_right), abs(s.end_right)) for s in segments)
+    return SuperelevationSpec(top, DEFAULT_NORMAL_CROWN, width, axis, criteria=SuperelevationCriteria(rules, f_max,
+                              gradient), segments=segments)
+
+
+def parse_superelevation(table, *, e_max: float | None, pis: int | None = None) -> SuperelevationSpec:
     """Validate a ``[superelevation]`` table (the module's keys); ``e_max`` is the spec's (a fraction), the
     default of ``e_max_percent``; ``pis`` the number of PIs (None: an alignment by elements)."""
     if not isinstance(table, Mapping):
@@ -164,6 +274,12 @@ def parse_superelevation(table, *, e_max: float, pis: int | None = None) -> Supe
                         field=_WHERE, value=table)
     _keys(table, SUPERELEVATION_KEYS, _WHERE)
     rules = _choice(table.get("rules", DEFAULT_RULES), f"{_WHERE}.rules", tuple(RULE_SETS))
+    if "segment" in table:
+        return _given(table, rules)
+    if e_max is None:
+        raise SpecError(f"{_WHERE}: designing the superelevation needs the design speed (speed_kmh, e_max, f_max) "
+                        f"and the spec gives none; add them, or give [[{_WHERE}.segment]] tables",
+                        field=f"{_WHERE}.segment")
     nc = _between(table.get("normal_crown_percent", 100.0 * DEFAULT_NORMAL_CROWN), f"{_WHERE}.normal_crown_percent",
                   0.0, MAX_CROSS_SLOPE_PERCENT, "%") / 100.0
     if "e_max_percent" in table:
@@ -178,20 +294,11 @@ def parse_superelevation(table, *, e_max: float, pis: int | None = None) -> Supe
     if top < nc:
         raise SpecError(f"{field} = {100 * top:g} % is below the normal crown {100 * nc:g} %: a curve banked less "
                         "than the crown keeps the crown; give at least the crown", field=field, value=top)
-    if "lane_width" in table and "half_width" in table:
-        raise SpecError(f"both {_WHERE}.lane_width and {_WHERE}.half_width are given (the same width, centreline to "
-                        "edge); give one of them", field=f"{_WHERE}.half_width", value=table["half_width"])
-    key = "half_width" if "half_width" in table else "lane_width"
-    width = _between(table.get(key, 3.5), f"{_WHERE}.{key}", 0.0, MAX_HALF_WIDTH, "m", open_low=True)
+    width = _width(table)
     axis = _choice(table.get("axis", "centreline"), f"{_WHERE}.axis", AXES)
     on_tangent = _between(table.get("runoff_on_tangent", DEFAULT_RUNOFF_ON_TANGENT), f"{_WHERE}.runoff_on_tangent",
                           0.0, 1.0, None)
-    f_max = gradient = None
-    if "f_max" in table:
-        f_max = _between(table["f_max"], f"{_WHERE}.f_max", 0.0, 0.99, None, open_low=True)
-    if "max_relative_gradient_percent" in table:
-        gradient = _between(table["max_relative_gradient_percent"], f"{_WHERE}.max_relative_gradient_percent", 0.0,
-                            MAX_CROSS_SLOPE_PERCENT, "%", open_low=True) / 100.0
+    f_max, gradient = _limits(table)
     entries = table.get("curve", [])
     if not isinstance(entries, list):
         raise SpecError(f"{_WHERE}.curve = {show(entries)} is {kind(entries)}; give [[superelevation.curve]] tables",
