@@ -100,7 +100,9 @@ Rules:
   (its last VPI at or after the end station).
 * Without ``[[pi]]`` the alignment is one straight line.
 * A railway's cant: a ``[cant]`` table and the ``cant`` keys of each
-  ``[[pi]]`` (:mod:`easement.app.cant_spec`).
+  ``[[pi]]``, or its ``[[cant.segment]]`` tables (:mod:`easement.app.cant_spec`);
+  a road's ``[superelevation]`` (:mod:`easement.app.superelevation_spec`).
+  Both hold in an alignment by ``[[element]]`` tables too.
 * Instead of ``[[pi]]`` (and ``[end]``), ``[[element]]`` tables with a start
   bearing list the alignment by elements: :mod:`easement.app.element_spec`.
 * Every number is 0 or of a magnitude from 1e-12 to 1e9, and there are at
@@ -509,7 +511,7 @@ class AlignmentSpec:
             cant = None if self.cant is None else self.cant.layout(horizontal)
             return Route(horizontal, self.profile, self.name, superelevation=se, cant=cant)
         except EasementError as error:  # the layout names its PI or VPI (pi[2].radius, profile.vpi[1])
-            raise named(error, self.source) from None
+            raise named(CantSpec.field_of(error), self.source) from None
 
     def route(self) -> Route:
         """The route laid out from the PIs (:meth:`HorizontalAlignment.from_pis`) with the profile.
@@ -542,12 +544,6 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
         raise SpecError(f"name = {show(name)} must be a non-empty string", field="name", value=name)
     start_station = _station(mapping.get("start_station", 0.0), "start_station")
 
-    if "element" in mapping and "cant" in mapping:
-        raise SpecError("cant: a [cant] table is laid out along [[pi]] curves; an alignment by [[element]] tables "
-                        "has none yet", field="cant")
-    if "element" in mapping and "superelevation" in mapping:
-        raise SpecError("superelevation: a [superelevation] table is designed along [[pi]] curves; an alignment by "
-                        "[[element]] tables has none yet", field="superelevation")
     if "element" in mapping and not any(key in mapping for key in CRITERIA_KEYS):  # by elements, unchecked
         from .element_spec import parse_elements
 
