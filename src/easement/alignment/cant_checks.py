@@ -430,11 +430,12 @@ def cant_figures(route, criteria: CantCriteria, speed: float | None = None) -> d
         raise EasementError(f"route {getattr(route, 'name', route)!r} has no cant layout ([cant] in a spec)",
                             field="cant")
     stations = _samples(_pieces(route))
-    out, trains = {}, []
-    for n, train in enumerate(criteria.all_trains(speed)):
+    along = np.asarray(route.horizontal._stations(stations), dtype=float)  # no train needed (a file's cant has none)
+    out = {"max_cant": float(np.abs(route.cant.cant(along)).max()),
+           "max_cant_gradient": float(np.abs(route.cant.cant_gradient(along)).max())}
+    trains = []
+    for train in criteria.all_trains(speed):
         figures = _figures(cant_quantities(route, stations, train, criteria.gravity))
-        if not n:
-            out = {"max_cant": float(figures["cant"].max()), "max_cant_gradient": float(figures["cant_gradient"].max())}
         row = {"name": train.name, "speed": float(np.max(train.speed_at(stations)))}
         for check in CANT_CHECKS:
             if check not in _TRAIN_FREE and check != "ramp_length":

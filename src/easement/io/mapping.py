@@ -28,7 +28,7 @@ from ..errors import EasementError, SpecError
 from ..limits import LIMITS, MAX_DEPTH, Limits, shown
 
 __all__ = ["SYNTAXES", "parse_mapping", "read_mapping", "show", "kind", "is_number", "spec_kind", "ALIGNMENT_KEYS",
-           "DESIGN_KEYS", "named", "under"]
+           "DESIGN_KEYS", "named", "under", "with_cant"]
 
 _TOO_MANY_DIGITS = ("a number has thousands of digits; numbers here are 64-bit (integers up to 2^63, floats up to "
                     "1.8e308)")
@@ -125,6 +125,27 @@ def named(error: EasementError, name: str | None) -> EasementError:
     out = type(error).__new__(type(error))
     EasementError.__init__(out, f"{name}: {error}", field=error.field, value=error.value)
     return out
+
+
+def with_cant(mapping: dict, layout) -> dict:
+    """An element-wise alignment spec mapping read from a file, with the file's cant layout as its ``[cant]``.
+
+    ``layout`` (a :class:`~easement.alignment.cant.CantLayout`, or None: the
+    mapping as it is) becomes ``rail_distance``, ``axis`` and one
+    ``[[cant.segment]]`` per segment (:mod:`easement.app.cant_spec`); a number
+    below 1e-12 in magnitude (a file's rounding of 0) is 0.  The readers of
+    :data:`easement.app.alignment_spec.FILE_READERS` give their cant so.
+    """
+    if layout is None:
+        return mapping
+
+    def clean(x) -> float:
+        return 0.0 if abs(x) < LIMITS.min_magnitude else float(x)
+
+    segments = [{"start_station": clean(s.start_station), "length": float(s.length), "start_cant": clean(s.start_cant),
+                 "end_cant": clean(s.end_cant), "shape": s.shape} for s in layout.segments]
+    return {**mapping, "cant": {"rail_distance": float(layout.rail_distance), "axis": layout.axis,
+                                "segment": segments}}
 
 
 def under(error: EasementError, prefix: str) -> EasementError:

@@ -124,6 +124,7 @@ from ...errors import EasementError, FormatError
 from ...families import FAMILIES, Spiral
 from ...limits import LIMITS, Limits
 from ..files import read_bytes
+from ..mapping import with_cant
 from .cant import cant_values, read_cant
 from .model import unevaluable
 
@@ -604,8 +605,12 @@ def _compare_plan(ifcopenshell, composite, plan, tolerance, angle_tolerance, sam
     for segment in plan:
         s = np.linspace(0.0, segment.length, samples)
         s[-1] = segment.length * (1.0 - 1e-12)  # inside the segment, not the next one's start
-        designed = _designed(segment, s)
         where = f"horizontal segment {segment.index} ({_where(segment.params)}, {segment.kind})"
+        try:
+            designed = _designed(segment, s)
+        except EasementError as error:  # a transition no family evaluates: the spec's builder refuses it, naming it
+            warnings.append(f"{where}: not compared with the geometry ({error})")
+            continue
         frames = []
         for u in segment.along + (s if designed is not None else s[:1]):
             if u > total:
@@ -981,7 +986,8 @@ def alignment_mappings(path: str | os.PathLike, name: str | None = None,
     The reader of ``easement alignment FILE.ifc`` (without ``--name``: all of
     them; :func:`easement.app.alignment_spec.load_alignment_specs`).
     """
-    return tuple((found.spec, found.warnings) for found in read_alignments(path, name, **options))
+    return tuple((with_cant(found.spec, found.cant), found.warnings)
+                 for found in read_alignments(path, name, **options))
 
 
 def alignment_mapping(path: str | os.PathLike, name: str | None = None, **options) -> tuple[dict, tuple[str, ...]]:
@@ -992,4 +998,4 @@ def alignment_mapping(path: str | os.PathLike, name: str | None = None, **option
     with its keywords.
     """
     found = read_alignment(path, name, **options)
-    return found.spec, found.warnings
+    return with_cant(found.spec, found.cant), found.warnings

@@ -93,6 +93,7 @@ import numpy as np
 
 from ...errors import EasementError, FormatError
 from ...limits import LIMITS, Limits, over_limit
+from ..mapping import with_cant
 from .cant import read_cant
 from .document import MATCH_TOLERANCE, parse_file, q
 
@@ -815,7 +816,7 @@ def alignment_mappings(path: str | os.PathLike, name: str | None = None, *,
             raise FormatError(f"{os.fspath(path)}: {what} Alignment named {name!r}; the file holds {names}",
                               field="name", value=name)
         found = tuple(chosen)
-    return tuple((a.spec, a.notes) for a in found)
+    return tuple((with_cant(a.spec, a.cant), a.notes) for a in found)
 
 
 def alignment_mapping(path: str | os.PathLike, name: str | None = None, *,
