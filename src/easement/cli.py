@@ -516,7 +516,8 @@ def _alignment(args) -> int:
     if args.speed_kmh is not None:  # the design speed of the checks and of the CSV's cant_deficiency_m
         specs = [_with_speed(spec, args.speed_kmh, args.spec) for spec in specs]
     cants = [getattr(spec, "cant", None) for spec in specs]  # a railway's [cant] (easement.app.cant_spec)
-    if len(specs) == 1 and cants[0] is not None and any(Path(p).suffix.lower() == ".csv" for p in args.export):
+    if len(specs) == 1 and cants[0] is not None and specs[0].criteria is not None and \
+            any(Path(p).suffix.lower() == ".csv" for p in args.export):  # a file's cant without a speed: cant_m only
         options = {**(options or {}), "csv": {**(options or {}).get("csv", {}), "speed": specs[0].criteria.speed}}
     for spec in specs:
         for note in spec.notes:  # what a reader of another tool's file approximated: never silent
