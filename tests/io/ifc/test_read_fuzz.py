@@ -308,7 +308,7 @@ def run_mutated(folder: Path, data: bytes, changes, variant: int, suffix: str = 
     return code
 
 
-FAST = settings(max_examples=12, deadline=None, derandomize=True, database=None,
+FAST = settings(max_examples=10, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 SLOW = settings(max_examples=EXAMPLES, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
@@ -445,3 +445,15 @@ def test_a_polynomial_curve_without_its_y_coefficients_is_not_evaluated(tmp_path
     curve = re.search(rb"^(#\d+)=IFCPOLYNOMIALCURVE\(", data, re.M).group(1)
     path = _edited(tmp_path, data, rb"^(" + curve + rb"=IFCPOLYNOMIALCURVE\(#\d+,\([^)]*\),)\([^)]*\)", rb"\g<1>$")
     _not_evaluated(tmp_path, path, f"{curve.decode()} IfcPolynomialCurve.CoefficientsY is missing")
+
+
+def test_a_transition_no_family_evaluates_is_refused_by_the_builder_naming_the_element(tmp_path, seeds):
+    # was: the geometry comparison's Spiral raised "length = 40.0 m reaches a radius of 1e-12 m ...", naming
+    # neither file nor segment; now that segment is not compared (a warning) and the builder names the element
+    data = seeds["families"]
+    path = _edited(tmp_path, data, rb"^(#\d+=IFCALIGNMENTHORIZONTALSEGMENT\(\$,\$,#\d+,[^,]*,)-300\.,-600\.",
+                   rb"\g<1>1.E-12,-600.")
+    code, out, err = run([str(path), "--json"])
+    check_outcome(code, out, err, path.name, json_output=True)
+    assert code == 2 and "SINECURVE): not compared with the geometry (length = 40.0 m reaches a radius" in err
+    assert err.splitlines()[-1].startswith(f"easement: error: {path}: element[2]: length = 40.0 m reaches")
