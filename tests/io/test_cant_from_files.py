@@ -1,0 +1,84 @@
+"""Another tool's cant reaches the route: IFC (IfcOpenShell's API) and LandXML files through ``easement alignment``.
+
+The readers' element spec mapping carries the file's cant as ``[cant]`` with ``[[cant.segment]]`` tables
+(:func:`easement.io.mapping.with_cant`), so the cant is in the route, its summary, the CSV's ``cant_m`` and the
+re-exported files: other tool -> easement -> IFC / LandXML -> easement keeps every segment.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+
+from easement.app.alignment_spec import load_alignment_spec
+from easement.cli import main
+from easement.io.ifc.read import alignment_mapping, read_alignment
+from easement.io.landxml.alignments import read_alignments
+
+from .ifc.test_cant import other_tool
+from .ifc.test_read import write
+from .landxml.test_cant import other
+
+
+def _run(*args) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(["alignment", *map(str, args)])
+    return code, out.getvalue(), err.getvalue()
+
+
+def _rows(layout):
+    return [(s.start_station, s.length, s.start_cant, s.end_cant, s.shape) for s in layout.segments]
+
+
+@pytest.mark.parametrize("kind", ["BLOSSCURVE", "LINEARTRANSITION"])
+def test_an_ifc_files_cant_through_easement_and_back(tmp_path, kind):
+    path = write(other_tool(kind), tmp_path / "o.ifc")
+    read = read_alignment(path).cant
+    mapping, _ = alignment_mapping(path)
+    assert mapping["cant"]["rail_distance"] == 1.5 and mapping["cant"]["axis"] == "inner_rail"
+    assert [tuple(s.values()) for s in mapping["cant"]["segment"]] == _rows(read)
+    route = load_alignment_spec(path).route()
+    assert _rows(route.cant) == _rows(read) and route.cant.axis == "inner_rail"
+    code, out, err = _run(path, "--json", "--export", tmp_path / "again.ifc", "--export", tmp_path / "o.csv")
+    assert code == 0, err
+    summary = json.loads(out)["cant"]
+    assert [(s["start_station"], s["length"], s["start_cant"], s["end_cant"], s["shape"])
+            for s in summary["segments"]] == _rows(read)
+    assert summary["max_cant"] == pytest.approx(0.1)
+    with open(tmp_path / "o.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert "cant_deficiency_m" not in rows[0]  # no design speed in the file
+    stations = np.array([float(r["station_m"]) for r in rows])
+    assert np.allclose([float(r["cant_m"]) for r in rows], read.cant(stations), atol=1e-6)
+    again = read_alignment(tmp_path / "again.ifc")
+    assert again.cant.segments == read.segments and again.cant.axis == read.axis
+    assert again.cant.rail_distance == read.rail_distance
+
+
+def test_a_landxml_files_cant_through_easement_and_back(tmp_path):
+    path = other(tmp_path)
+    (reading,) = read_alignments(path)
+    route = load_alignment_spec(path).route()
+    assert _rows(route.cant) == _rows(reading.cant)
+    assert (route.cant.rail_distance, route.cant.axis) == (1.435, "inner_rail")
+    code, out, err = _run(path, "--json", "--export", tmp_path / "again.xml", "--export", tmp_path / "again.ifc")
+    assert code == 0, err
+    assert json.loads(out)["cant"]["rail_distance"] == 1.435
+    (again,) = read_alignments(tmp_path / "again.xml")
+    assert again.cant.segments == reading.cant.segments and again.cant.axis == reading.cant.axis
+    assert read_alignment(tmp_path / "again.ifc").cant.segments == reading.cant.segments
+
+
+def test_a_file_without_cant_has_none(tmp_path):
+    path = tmp_path / "plain.xml"
+    text = other(tmp_path).read_text()
+    start, end = text.index("<Cant "), text.index("</Cant>") + len("</Cant>")
+    path.write_text(text[:start] + text[end:])
+    spec = load_alignment_spec(path)
+    assert spec.cant is None and spec.route().cant is None
