@@ -276,9 +276,13 @@ class TransitionCurve:
         return list(self._extrema)
 
     @cached_property
+    def _found(self) -> piecewise.Found:
+        """Inflections, curvature extrema and the zeros of dz/dx, found once, in one search (the curve is immutable)."""
+        return piecewise.shape_and_z_roots(self._pieces)
+
+    @property
     def _shape(self) -> piecewise.Shape:
-        """Inflections and curvature extrema, found once, in one search (the curve is immutable)."""
-        return piecewise.shape(self._pieces)
+        return self._found.shape
 
     @cached_property
     def _extrema(self) -> tuple[CurvatureExtremum, ...]:
@@ -305,7 +309,7 @@ class TransitionCurve:
         :math:`N'(1+y'^2) - 6y'y''N` with :math:`N = y'''(1+y'^2) - 3y'y''^2`
         is again a polynomial on each span (:func:`easement.piecewise.max_abs_z`).
         """
-        x, z = piecewise.max_abs_z(self._pieces, _speed(speed))
+        x, z = piecewise.max_abs_z(self._pieces, _speed(speed), z_roots=self._found.z_roots)
         return float(x[0]), float(z[0])
 
     @cached_property

@@ -12,12 +12,13 @@ through the same functions, so a single curve and a batch cannot disagree:
   sign on many intervals at once (sampling, polynomial hints, the Illinois
   method, then bisection to adjacent doubles);
 * :func:`inflections`, :func:`curvature_extrema`, :func:`max_abs_curvature`,
-  :func:`max_abs_z` — the shape analysis, from the numerators of Eq. 16
+  :func:`max_abs_z` — the shape analysis (:func:`shape_and_z_roots`: the
+  searches of :func:`shape` and :func:`max_abs_z` as one), from the numerators of Eq. 16
   (:mod:`easement.kernels.geometry`) as polynomials on each span.
 
-Every function is vectorised over curves and points; the only Python loop is
-over the spans' polynomial roots (``numpy.polynomial.polynomial.polyroots``),
-one call per span.
+Every function is vectorised over curves and points; the only Python loops
+are the root refinement's steps and, for the polynomial hints (the
+eigenvalues of companion matrices), one step per polynomial degree.
 """
 
 from __future__ import annotations
@@ -40,6 +41,8 @@ __all__ = [
     "curvature_extrema",
     "max_abs_curvature",
     "max_abs_z",
+    "Found",
+    "shape_and_z_roots",
     "ROOT_IMAG_TOLERANCE",
     "SAMPLES_PER_DEGREE",
 ]
@@ -177,7 +180,9 @@ class _Series:
     def __mul__(self, other):
         # The products a_i b_j laid out by i + j, then summed over i in order (a reduction over a
         # non-contiguous axis adds row after row): the arithmetic of the schoolbook loop, in four calls.
-        a, b = self.coef, self._lift(other)
+        if not isinstance(other, _Series):  # a constant: each product a_i c alone in its column, as laid out below
+            return _Series(self.coef * float(other))
+        a, b = self.coef, other.coef
         i, k = _skew(a.shape[1], b.shape[1])
         laid = np.zeros((a.shape[0], a.shape[1], a.shape[1] + b.shape[1] - 1))
         laid[:, i, k] = (a[:, :, None] * b[:, None, :]).reshape(a.shape[0], -1)
@@ -242,10 +247,25 @@ _ORDERS = {"d2y": (2,), "rate": (1, 2, 3), "dz": (1, 2, 3, 4)}
 
 def _span_hints(pieces: Pieces, name: str, curves: np.ndarray):
     """Real roots (m) of numerator ``name`` on every span of ``curves``: ``(x, curve, span)``."""
-    p = {j: _power(pieces, curves, j) for j in _ORDERS[name]}
-    r, row = _real_unit_roots(_numerator(name, p).coef)
-    c, s = curves[row // pieces.spans], row % pieces.spans
-    return pieces.breaks[c, s] + pieces.widths[c, s] * r, c, s
+    return _all_span_hints(pieces, (name,), curves)[0]
+
+
+def _all_span_hints(pieces: Pieces, names: tuple, curves: np.ndarray) -> list:
+    """:func:`_span_hints` of each of ``names``, from one power form of each derivative and one root finding."""
+    p = {j: _power(pieces, curves, j) for j in sorted({j for name in names for j in _ORDERS[name]})}
+    coefs = [_numerator(name, p).coef for name in names]
+    stacked = np.zeros((sum(c.shape[0] for c in coefs), max(c.shape[1] for c in coefs)))
+    first = np.cumsum([0] + [c.shape[0] for c in coefs])
+    for c, row in zip(coefs, first):
+        stacked[row : row + c.shape[0], : c.shape[1]] = c
+    r, row = _real_unit_roots(stacked)  # each row's roots as if alone (zero padding changes no eigenvalue)
+    out = []
+    for n in range(len(names)):
+        mine = (row >= first[n]) & (row < first[n + 1])
+        local = row[mine] - first[n]
+        c, s = curves[local // pieces.spans], local % pieces.spans
+        out.append((pieces.breaks[c, s] + pieces.widths[c, s] * r[mine], c, s))
+    return out
 
 
 def _values(pieces: Pieces, name: str, rows: np.ndarray, x: np.ndarray, side: str = "right") -> np.ndarray:
@@ -262,29 +282,57 @@ def _whole_curve_roots(pieces: Pieces, names: tuple, curves: np.ndarray):
     Returns ``(roots, before, curve, name index)``; interval k is curve
     ``curves[k % C]`` and numerator ``names[k // C]``.
     """
-    count = curves.size
+    return _search(pieces, names, None, curves)
+
+
+def _search(pieces: Pieces, names: tuple, per_span, curves: np.ndarray):
+    """Sign changes of numerators ``names`` over each whole curve (0, Δ) and of ``per_span`` (a name or None)
+    on each span, in one search: ``(roots, before, curve, name index)``, index ``len(names)`` for ``per_span``.
+
+    Interval k < W C (W = ``len(names)``) is curve ``curves[k % C]`` and numerator
+    ``names[k // C]``, sampled at :data:`SAMPLES_PER_DEGREE` · S · p points with the
+    interior knots among its hints; interval W C + c S + s is span s of curve
+    ``curves[c]``, sampled at :data:`SAMPLES_PER_DEGREE` · p points.  Each interval's
+    roots are those of a search of it alone (the kernel treats intervals apart), so
+    one call answers what several would, with one evaluation of the derivatives per step.
+    """
+    count, spans = curves.size, pieces.spans
     position = np.full(pieces.size, -1)
     position[curves] = np.arange(count)
     interior = pieces.breaks[curves, 1:-1]
+    every = names + (() if per_span is None else (per_span,))
+    found = _all_span_hints(pieces, every, curves)
     hints, hint_ids = [], []
-    for n, name in enumerate(names):
-        hx, hc, _ = _span_hints(pieces, name, curves)
+    for n, (hx, hc, _) in enumerate(found[: len(names)]):
         hints += [interior.reshape(-1), hx]
         hint_ids += [n * count + np.repeat(np.arange(count), interior.shape[1]), n * count + position[hc]]
-    orders = sorted({j for name in names for j in _ORDERS[name]})
+    whole = count * len(names)
+    curve_of = [np.tile(curves, len(names))]
+    a, b = [np.zeros(whole)], [np.tile(pieces.breaks[curves, -1], len(names))]
+    samples = [np.full(whole, SAMPLES_PER_DEGREE * spans * max(pieces.degree, 1))]
+    if per_span is not None:
+        hx, hc, hs = found[-1]
+        hints.append(hx)
+        hint_ids.append(whole + position[hc] * spans + hs)
+        cc, ss = np.repeat(curves, spans), np.tile(np.arange(spans), count)
+        curve_of.append(cc)
+        a.append(pieces.breaks[cc, ss])
+        b.append(pieces.breaks[cc, ss + 1])
+        samples.append(np.full(cc.size, SAMPLES_PER_DEGREE * max(pieces.degree, 1)))
+    curve_of = np.concatenate(curve_of)
+    kind = np.minimum(np.arange(curve_of.size) // max(count, 1), len(names))
+    orders = sorted({j for name in every for j in _ORDERS[name]})
 
     def f(ids, x):
-        rows = curves[ids % count]
-        p = evaluate_orders(pieces, rows, x, orders)
-        values = _numerator(names[0], p)
-        for n in range(1, len(names)):
-            values = np.where(ids >= n * count, _numerator(names[n], p), values)
+        p = evaluate_orders(pieces, curve_of[ids], x, orders)
+        values = _numerator(every[0], p)
+        for n in range(1, len(every)):
+            values = np.where(kind[ids] >= n, _numerator(every[n], p), values)
         return values
 
-    samples = SAMPLES_PER_DEGREE * pieces.spans * max(pieces.degree, 1)
-    roots, before, ids = sign_change_roots(f, np.zeros(count * len(names)), np.tile(pieces.breaks[curves, -1], len(names)),
-                                           np.concatenate(hints), np.concatenate(hint_ids), samples)
-    return roots, before, curves[ids % count], ids // count
+    roots, before, ids = sign_change_roots(f, np.concatenate(a), np.concatenate(b), np.concatenate(hints),
+                                           np.concatenate(hint_ids), np.concatenate(samples))
+    return roots, before, curve_of[ids], kind[ids]
 
 
 def _curves(pieces: Pieces, curves) -> np.ndarray:
@@ -374,27 +422,42 @@ def _candidates(pieces: Pieces, curves: np.ndarray, xs: np.ndarray, cs: np.ndarr
     return x[order], c[order]
 
 
-def max_abs_z(pieces: Pieces, speed: float, curves=None):
+def max_abs_z(pieces: Pieces, speed: float, curves=None, z_roots=None):
     """``(x, z)`` per curve (arrays ``(C,)``, NaN for curves not asked): where |z| (m/s³) is largest at v (m/s).
 
     Candidates: both one-sided limits at every span end and the interior zeros
     of dz/dx, whose numerator :math:`N'(1+y'^2) - 6y'y''N`
     (:func:`easement.kernels.geometry.dz_numerator`) is a polynomial on each span.
+    ``z_roots``: :attr:`Found.z_roots` of these curves if already found (they do not depend on v).
     """
     curves = _curves(pieces, curves)
-    spans = pieces.spans
-    hx, hc, hs = _span_hints(pieces, "dz", curves)
-    position = np.full(pieces.size, -1)
-    position[curves] = np.arange(curves.size)
-    cc = np.repeat(curves, spans)
-    ss = np.tile(np.arange(spans), curves.size)
-    roots, _, ids = sign_change_roots(
-        lambda ids, x: _values(pieces, "dz", cc[ids], x),
-        pieces.breaks[cc, ss], pieces.breaks[cc, ss + 1],
-        hx, position[hc] * spans + hs, SAMPLES_PER_DEGREE * max(pieces.degree, 1),
-    )
-    x, c = _candidates(pieces, curves, roots, cc[ids], knots="all")
+    if z_roots is None:
+        roots, _, where, _ = _search(pieces, (), "dz", curves)
+    else:
+        roots, where = z_roots
+    x, c = _candidates(pieces, curves, roots, where, knots="all")
     v3 = float(speed) ** 3
     p = {side: evaluate_orders(pieces, c, x, (1, 2, 3), side) for side in ("right", "left")}
     z = {side: geometry.z(p[side][1], p[side][2], p[side][3], v3) for side in p}
     return _best(np.concatenate([x, x]), np.concatenate([c, c]), np.concatenate([z["right"], z["left"]]), pieces.size)
+
+
+class Found(NamedTuple):
+    """What :func:`shape_and_z_roots` finds: the :class:`Shape`, and ``z_roots`` ``(x, curve)``, the interior
+    zeros of dz/dx on each span (the speed-independent candidates of :func:`max_abs_z`)."""
+
+    shape: Shape
+    z_roots: tuple
+
+
+def shape_and_z_roots(pieces: Pieces, curves=None) -> Found:
+    """:func:`shape` and the zeros of dz/dx that :func:`max_abs_z` looks for, in one root search.
+
+    Bit for bit the results of the separate searches; pass them on as
+    ``max_abs_curvature(..., extrema=found.shape.extrema)`` and
+    ``max_abs_z(..., z_roots=found.z_roots)``.
+    """
+    roots, before, where, which = _search(pieces, ("d2y", "rate"), "dz", _curves(pieces, curves))
+    flex, ext, dz = which == 0, which == 1, which == 2
+    shape = Shape((roots[flex], where[flex]), _extrema_of(pieces, roots[ext], before[ext], where[ext]))
+    return Found(shape, (roots[dz], where[dz]))

@@ -13,11 +13,12 @@ import numpy as np
 __all__ = ["sign_change_roots"]
 
 
-def sign_change_roots(f, a, b, hints=(), hint_ids=None, samples: int = 32, margin: float = 1e-7):
+def sign_change_roots(f, a, b, hints=(), hint_ids=None, samples=32, margin: float = 1e-7):
     """Where ``f`` changes sign inside each interval ``(a[k], b[k])``, for many intervals at once.
 
     ``f(ids, x)`` evaluates interval ``ids[j]``'s function at ``x[j]``.  Each
-    interval is sampled at ``samples`` evenly spaced points, at ``margin · (b − a)``
+    interval is sampled at ``samples`` evenly spaced points (an int, or an array
+    of one count per interval: searches of different resolutions in one call), at ``margin · (b − a)``
     from its ends, and at its ``hints`` (``hint_ids`` names each hint's interval;
     approximate polynomial roots, which separate close pairs of roots).  Every
     sign change is refined by the Illinois method (false position that halves the
@@ -52,9 +53,14 @@ def sign_change_roots(f, a, b, hints=(), hint_ids=None, samples: int = 32, margi
     hints = np.concatenate([hints, 0.5 * (hints[1:] + hints[:-1])[pair]])
     hint_ids = np.concatenate([hint_ids, hint_ids[1:][pair]])
     inside = np.ones(hints.size, dtype=bool)
-    grid = np.linspace(lo_end, hi_end, samples + 1, axis=-1).reshape(-1)
-    xs = np.concatenate([grid, hints[inside]])
-    ids = np.concatenate([np.repeat(np.arange(count), samples + 1), hint_ids[inside]])
+    grids, grid_ids = [], []
+    counts = np.broadcast_to(np.asarray(samples, dtype=int), (count,))
+    for n in np.unique(counts):  # one grid per sample count: each interval's points as if it were alone
+        which = np.flatnonzero(counts == n)
+        grids.append(np.linspace(lo_end[which], hi_end[which], n + 1, axis=-1).reshape(-1))
+        grid_ids.append(np.repeat(which, n + 1))
+    xs = np.concatenate(grids + [hints[inside]])
+    ids = np.concatenate(grid_ids + [hint_ids[inside]])
     order = np.lexsort((xs, ids))
     xs, ids = xs[order], ids[order]
     keep = np.ones(xs.size, dtype=bool)
