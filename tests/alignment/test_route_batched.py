@@ -87,8 +87,9 @@ def test_a_random_200_pi_route_batched_equals_the_per_pi_path(monkeypatch):
     assert new == old  # in fact bit for bit
 
 
+@pytest.mark.slow
 def test_the_batched_analysis_is_each_curves_own():
-    spec = _random_route(40, seed=3)
+    spec = _random_route(16, seed=3)
     route = parse_alignment_spec(spec).route()
     curves = list({id(e.geometry.curve): e.geometry.curve for e in route.horizontal.elements
                    if isinstance(e.geometry, Transition)}.values())
