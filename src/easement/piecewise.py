@@ -133,6 +133,18 @@ def evaluate_orders(pieces: Pieces, rows: np.ndarray, x: np.ndarray, orders, sid
     return out
 
 
+def _order_table(pieces: Pieces, orders):
+    """The Bézier rows of d^j y/dx^j, j in ``orders`` (each at most the degree; at least one), of every curve and span, zero-padded
+    to one width: ``(table (C, S, len(orders), width), degrees)``, for
+    :func:`~easement.kernels.bernstein.evaluate_rows` with ``degrees`` — what :func:`evaluate_orders`
+    gathers on each call, gathered once for a search's many calls (the same rows, the same arithmetic)."""
+    low = min(orders)
+    table = np.zeros(pieces.breaks.shape[:1] + (pieces.spans, len(orders), pieces.degree + 1 - low))
+    for n, j in enumerate(orders):
+        table[:, :, n, : pieces.degree + 1 - j] = pieces.by_order[j]
+    return table, np.array([pieces.degree - j for j in orders])
+
+
 # ---------------------------------------------------------------- hints
 
 
@@ -322,12 +334,19 @@ def _search(pieces: Pieces, names: tuple, per_span, curves: np.ndarray):
     curve_of = np.concatenate(curve_of)
     kind = np.minimum(np.arange(curve_of.size) // max(count, 1), len(names))
     orders = sorted({j for name in every for j in _ORDERS[name]})
+    present = [j for j in orders if j <= pieces.degree]  # higher orders are 0, as evaluate_orders gives them
+    table, degrees = _order_table(pieces, present)
 
     def f(ids, x):
-        p = evaluate_orders(pieces, curve_of[ids], x, orders)
+        c, s, u = _locate(pieces, curve_of[ids], x, "right")
+        values = bernstein.evaluate_rows(table[c, s].reshape(-1, table.shape[-1]), np.repeat(u, len(present)),
+                                         np.tile(degrees, x.size)).reshape(x.size, len(present))
+        p = {j: np.zeros(x.shape) for j in orders}
+        p.update(zip(present, values.T))
+        k = kind[ids]
         values = _numerator(every[0], p)
         for n in range(1, len(every)):
-            values = np.where(kind[ids] >= n, _numerator(every[n], p), values)
+            values = np.where(k >= n, _numerator(every[n], p), values)
         return values
 
     roots, before, ids = sign_change_roots(f, np.concatenate(a), np.concatenate(b), np.concatenate(hints),
