@@ -154,6 +154,7 @@ def test_superelevation_segments_by_elements_without_design_keys():
     ({"segment": CROWNED, "e_max_percent": 6.0}, "superelevation.e_max_percent"),
     ({"segment": [{**CROWNED[1], "shape": "constant"}]}, "superelevation.segment[0].shape"),
     ({"segment": []}, "superelevation.segment"),
+    ({"segment": CROWNED[:2]}, "superelevation.segment"),  # short of the end: the cover
     ({"segment": [{k: v for k, v in CROWNED[0].items() if k != "length"}]}, "superelevation.segment[0].length"),
 ])
 def test_superelevation_segment_errors_name_the_field(change, field):

@@ -212,14 +212,15 @@ def _follows(horizontal, j: int, start: float, length: float):
                     "family's law (\"clothoid\": linear)", field=f"cant.segment[{j}].shape", value="curvature")
 
 
-def _segment_field(error: EasementError) -> EasementError:
-    """A layout error about ``segments[i]`` (CantLayout's chain, Route's cover) under ``cant.segment``."""
+def _segment_field(error: EasementError, layers=("cant", "superelevation")) -> EasementError:
+    """A layout error about ``segments[i]`` (CantLayout's chain; Route's cover, ``cant.segments`` or
+    ``superelevation.segments``) under the spec's ``cant.segment`` (``superelevation.segment``)."""
     field = error.field or ""
-    for old in ("cant.segments", "segments"):
+    for layer, old in [(layer, f"{layer}.segments") for layer in layers] + [("cant", "segments")]:
         if field == old or field.startswith(old + "[") or field.startswith(old + "."):
-            new = "cant.segment" + field[len(old):]
-            text = str(error).replace("segments[", "cant.segment[")
-            return type(error)(text if "cant.segment" in text else f"cant.segment: {text}", field=new,
+            new = f"{layer}.segment" + field[len(old):]
+            text = str(error).replace("segments[", f"{layer}.segment[")
+            return type(error)(text if new.split("[")[0] in text else f"{new.split('[')[0]}: {text}", field=new,
                                value=error.value)
     return error
 
@@ -261,7 +262,8 @@ class CantSpec:
 
     @staticmethod
     def field_of(error: EasementError) -> EasementError:
-        """A route's error about its cant's cover (field ``cant.segments``) named as the spec's ``cant.segment``."""
+        """A route's error about its cant's (superelevation's) cover, field ``cant.segments``, named as the spec's
+        ``cant.segment`` (``superelevation.segment``)."""
         return _segment_field(error)
 
     def couple(self, pis: tuple) -> tuple:
