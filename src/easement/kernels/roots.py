@@ -79,6 +79,7 @@ def sign_change_roots(f, a, b, hints=(), hint_ids=None, samples=32, margin: floa
     lo, hi = xs[i].copy(), xs[j].copy()
     flo, fhi = values[i].astype(float), values[j].astype(float)
     side = np.zeros(lo.size, dtype=int)  # which end moved last: -1 lo, +1 hi
+    nudged = np.zeros(lo.size, dtype=bool)  # the last step was a few ULPs from an end (see below)
     active = ~zeros
     for _ in range(200):
         active &= (hi - lo) > 4.0 * np.spacing(np.maximum(np.abs(lo), np.abs(hi)))
@@ -89,7 +90,14 @@ def sign_change_roots(f, a, b, hints=(), hint_ids=None, samples=32, margin: floa
         with np.errstate(divide="ignore", invalid="ignore"):
             c = (a_ * fb - b_ * fa) / (fb - fa)
         mid = 0.5 * (a_ + b_)
-        c = np.where(np.isfinite(c) & (c > a_) & (c < b_), c, mid)
+        # False position lands on an end whose value is rounding-small next to the other's (an end at an accurate
+        # hint): the root is a few ULPs inside, so step that far in, not to the middle (bisection from a bracket as
+        # wide as the sampling's would take some 40 halvings); after such a step that did not bracket, bisect.
+        inside = np.isfinite(c) & (c > a_) & (c < b_)
+        step = 4.0 * np.spacing(np.maximum(np.abs(a_), np.abs(b_)))
+        nudge = ~inside & ~nudged[k] & (b_ - a_ > 2.0 * step)
+        c = np.where(inside, c, np.where(nudge, np.where(np.abs(fa) <= np.abs(fb), a_ + step, b_ - step), mid))
+        nudged[k] = nudge
         fc = np.asarray(f(where[k], c), dtype=float)
         hit = fc == 0
         lo[k[hit]] = hi[k[hit]] = c[hit]
