@@ -34,7 +34,7 @@ r"""The cant of a railway alignment spec: the ``[cant]`` table, its trains, and 
 ``[[cant.segment]]`` tables give the layout instead of the PIs' cant keys
 (both at once are refused, naming the PI's key) and are the cant of an
 alignment by ``[[element]]`` tables (:mod:`easement.app.element_spec`), as
-the IFC and LandXML readers produce it (:func:`cant_table`).  They must cover
+the IFC and LandXML readers produce it (:func:`easement.io.mapping.with_cant`).  They must cover
 the alignment's stations without gaps (errors name ``cant.segment[i]``).
 A ``[cant]`` without segments in an alignment by elements is a layout of
 zero cant.
@@ -72,7 +72,7 @@ from ..io.mapping import is_number, kind, show, under
 from ..limits import LIMITS
 from ..units import kmh_to_ms
 
-__all__ = ["CANT_KEYS", "TRAIN_KEYS", "PI_CANT_KEYS", "SEGMENT_KEYS", "CantSpec", "parse_cant", "cant_table",
+__all__ = ["CANT_KEYS", "TRAIN_KEYS", "PI_CANT_KEYS", "SEGMENT_KEYS", "CantSpec", "parse_cant", "segment_stretch",
            "NO_RULES", "MAX_RAIL_DISTANCE"]
 
 #: Keys of ``[cant]``.
@@ -168,21 +168,28 @@ def _curve(i: int, table: Mapping, rail_distance: float) -> CurveCant | None:
     return CurveCant(cant, shape, ramps.get("cant_ramp"), ramps.get("cant_exit_ramp"))
 
 
-def _segment(j: int, table, rail_distance: float) -> tuple:
-    """A ``[[cant.segment]]`` table as (start_station, length, start_cant, end_cant, shape), checked."""
+def segment_stretch(j: int, table, layer: str, keys: tuple, required: tuple) -> tuple[str, float, float]:
+    """The common part of a ``[[cant.segment]]`` and a ``[[superelevation.segment]]`` table (``layer``):
+    ``(path, start_station, length)``, its keys checked against ``keys`` and the ``(key, what)`` pairs of
+    ``required`` present (besides start_station and length)."""
     from .alignment_spec import _station  # one rule for stations (imported here: it imports this module)
 
-    path = f"cant.segment[{j}]"
+    path = f"{layer}.segment[{j}]"
     if not isinstance(table, Mapping):
-        raise SpecError(f"{path} = {show(table)} is {kind(table)}; give a table (start_station, length, start_cant, "
-                        "end_cant, shape)", field=path, value=table)
-    _keys(table, SEGMENT_KEYS, path)
-    for key, what in (("start_station", "m, or \"km+mmm.mmm\""), ("length", "m, > 0"),
-                      ("start_cant", "m, signed: right rail minus left")):
+        raise SpecError(f"{path} = {show(table)} is {kind(table)}; give a table ({', '.join(keys)})", field=path,
+                        value=table)
+    _keys(table, keys, path)
+    for key, what in (("start_station", "m, or \"km+mmm.mmm\""), ("length", "m, > 0")) + required:
         if key not in table:
-            raise SpecError(f"missing key {key!r} in [[cant.segment]] {j} ({what})", field=f"{path}.{key}")
+            raise SpecError(f"missing key {key!r} in [[{layer}.segment]] {j} ({what})", field=f"{path}.{key}")
     start = _station(table["start_station"], f"{path}.start_station")
-    length = _number(table["length"], f"{path}.length", "m", positive=True)
+    return path, start, _number(table["length"], f"{path}.length", "m", positive=True)
+
+
+def _segment(j: int, table, rail_distance: float) -> tuple:
+    """A ``[[cant.segment]]`` table as (start_station, length, start_cant, end_cant, shape), checked."""
+    path, start, length = segment_stretch(j, table, "cant", SEGMENT_KEYS,
+                                          (("start_cant", "m, signed: right rail minus left"),))
     cants = []
     for key in ("start_cant", "end_cant"):
         value = table.get(key, table["start_cant"])

@@ -194,20 +194,11 @@ def _curve(j: int, table, pis: int | None) -> tuple[int, CurveSuperelevation]:
 
 
 def _segment(j: int, table) -> SuperelevationSegment:
-    from .alignment_spec import _station  # one rule for stations
+    from .cant_spec import segment_stretch  # one rule for the stretch of a segment table
 
-    path = f"{_WHERE}.segment[{j}]"
-    if not isinstance(table, Mapping):
-        raise SpecError(f"{path} = {show(table)} is {kind(table)}; give a table (start_station, length, "
-                        "start_left_percent, ...)", field=path, value=table)
-    _keys(table, SEGMENT_KEYS, path)
-    for key, what in (("start_station", "m, or \"km+mmm.mmm\""), ("length", "m, > 0"),
-                      ("start_left_percent", "the left side's slope, %"),
-                      ("start_right_percent", "the right side's slope, %")):
-        if key not in table:
-            raise SpecError(f"missing key {key!r} in [[{_WHERE}.segment]] {j} ({what})", field=f"{path}.{key}")
-    start = _station(table["start_station"], f"{path}.start_station")
-    length = validate.positive(f"{path}.length", _number(table["length"], f"{path}.length", "m"), "m", SpecError)
+    path, start, length = segment_stretch(j, table, _WHERE, SEGMENT_KEYS,
+                                          (("start_left_percent", "the left side's slope, %"),
+                                           ("start_right_percent", "the right side's slope, %")))
     slopes = {}
     for side in ("left", "right"):
         for end in ("start", "end"):
