@@ -167,9 +167,10 @@ def analyse_curves(curves, speed: float | None = None) -> list[CurveAnalysis]:
 
     The curves of one degree and span count are stacked into one
     :class:`~easement.piecewise.Pieces` (:data:`ANALYSIS_CHUNK` at a time) and
-    analysed by :func:`easement.piecewise.shape`,
-    :func:`~easement.piecewise.max_abs_curvature` and (with a ``speed``, m/s)
-    :func:`~easement.piecewise.max_abs_z`: the functions each curve's own
+    analysed by :func:`easement.piecewise.shape` (with a ``speed``, m/s:
+    :func:`~easement.piecewise.shape_and_z_roots` and
+    :func:`~easement.piecewise.max_abs_z`) and
+    :func:`~easement.piecewise.max_abs_curvature`: the functions each curve's own
     methods call on its one-row store, vectorised over rows, so every figure
     is bit for bit the curve's own (``tests/alignment/test_route_scale.py``),
     for a few searches instead of one per curve.  A route's layout and its
@@ -189,9 +190,12 @@ def analyse_curves(curves, speed: float | None = None) -> list[CurveAnalysis]:
         for c0 in range(0, len(members), ANALYSIS_CHUNK):
             part = members[c0:c0 + ANALYSIS_CHUNK]
             pieces = _stacked([curves[i] for i in part])
-            shape = piecewise.shape(pieces)
+            if speed is None:
+                shape, (xz, z) = piecewise.shape(pieces), (None, None)
+            else:  # the shape and the zeros of dz/dx in one search, as each curve finds them
+                found = piecewise.shape_and_z_roots(pieces)
+                shape, (xz, z) = found.shape, piecewise.max_abs_z(pieces, speed, z_roots=found.z_roots)
             xk, k = piecewise.max_abs_curvature(pieces, extrema=shape.extrema)
-            xz, z = piecewise.max_abs_z(pieces, speed) if speed is not None else (None, None)
             flex_x, flex_c = shape.inflections
             ext_x, ext_c = shape.extrema[0], shape.extrema[3]
             flex = _split(flex_x, flex_c, len(part))
