@@ -457,3 +457,20 @@ def test_a_transition_no_family_evaluates_is_refused_by_the_builder_naming_the_e
     check_outcome(code, out, err, path.name, json_output=True)
     assert code == 2 and "SINECURVE): not compared with the geometry (length = 40.0 m reaches a radius" in err
     assert err.splitlines()[-1].startswith(f"easement: error: {path}: element[2]: length = 40.0 m reaches")
+
+
+def test_segments_are_counted_before_they_are_read(tmp_path, seeds):
+    # was: a file of 30,000 LINE segments read in 2 s of CPU (IfcOpenShell's parse: 0.6 s) before the builder
+    # refused its 30,000 elements; the reader now counts each layout's segments first (LIMITS.max_pis)
+    import dataclasses
+
+    from easement.errors import FormatError
+    from easement.io.ifc.read import read_alignments
+    from easement.limits import LIMITS
+
+    path = tmp_path / "v.ifc"
+    path.write_bytes(seeds["viennese"])
+    assert read_alignments(path, limits=dataclasses.replace(LIMITS, max_pis=5))  # 5 segments and the closing one
+    with pytest.raises(FormatError, match=r"IfcAlignment's IfcAlignmentHorizontal nests 6 segments, more than the "
+                                          r"limit max_pis = 4 \(a reader reads more with limits="):
+        read_alignments(path, limits=dataclasses.replace(LIMITS, max_pis=4))

@@ -122,7 +122,7 @@ import numpy as np
 from ... import units
 from ...errors import EasementError, FormatError
 from ...families import FAMILIES, Spiral
-from ...limits import LIMITS, Limits
+from ...limits import LIMITS, Limits, over_limit
 from ..files import read_bytes
 from ..mapping import with_cant
 from .cant import cant_values, read_cant
@@ -887,7 +887,8 @@ def read_alignments(path: str | os.PathLike, name: str | None = None, *, toleran
     samples : int
         Points compared per segment, ends included (>= 2).
     limits : Limits
-        ``max_file_bytes``.
+        ``max_file_bytes``; ``max_pis``: segments per layout of an alignment,
+        counted before any is read.
 
     Returns
     -------
@@ -924,6 +925,12 @@ def read_alignments(path: str | os.PathLike, name: str | None = None, *, toleran
         alignments = chosen
     else:  # all: a child alignment that reuses its parent's layouts (IFC 4.3 concept 4.1.4.4.1.2) has none to read
         alignments = [a for a in alignments if _layout(a, "IfcAlignmentHorizontal") is not None] or alignments[:1]
+    for a in alignments:  # counted before they are read: the builder's limit, max_pis elements
+        for kind in ("IfcAlignmentHorizontal", "IfcAlignmentVertical", "IfcAlignmentCant"):
+            count = len(_nested(_layout(a, kind), ("IfcAlignmentSegment",)))
+            if count > limits.max_pis + 1:  # and the closing zero-length one
+                raise FormatError(f"{source}: #{a.id()} IfcAlignment's {kind} nests {count} segments, "
+                                  f"{over_limit('max_pis', limits)}", field="max_pis", value=count)
     try:
         return tuple(_read_one(ifcopenshell, reader, a, tolerance, angle_tolerance, samples, list(notes))
                      for a in alignments)
