@@ -105,9 +105,14 @@ def mutate(data: bytes, how: str, a: int, b: int, pick: int) -> bytes:
     if how == "cut":
         return data[:a % max(len(data), 1)]
     try:
-        root = ET.fromstring(data)
+        return _mutate_tree(data, ET.fromstring(data), how, a, b, pick)
     except ET.ParseError:  # an earlier cut
         return data
+    except RecursionError:  # an earlier nest: ElementTree's writer recurses; the file stays as it is
+        return data
+
+
+def _mutate_tree(data: bytes, root, how: str, a: int, b: int, pick: int) -> bytes:
     everything = _elements(root)
     parents = {child: parent for parent in everything for child in parent}
     if how in ("attribute", "remove"):
@@ -188,10 +193,7 @@ def mutate(data: bytes, how: str, a: int, b: int, pick: int) -> bytes:
                 node.set("spiType", SPIRAL_TYPES[pick % len(SPIRAL_TYPES)])
             else:
                 node.set("rot", ["cw", "ccw", "left", ""][pick % 4])
-    try:
-        text = ET.tostring(root, encoding="utf-8", xml_declaration=True)
-    except RecursionError:  # an earlier nest: ElementTree's writer recurses; the file stays as it is
-        return data
+    text = ET.tostring(root, encoding="utf-8", xml_declaration=True)
     if how == "nest":  # the marked element inside ``depth`` elements of one tag, in the text
         marker = b' fuzz-nest="1"'
         start = text.index(marker)
