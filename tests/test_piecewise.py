@@ -100,3 +100,87 @@ def test_evaluate_orders_is_evaluate_order_by_order():
             got = piecewise.evaluate_orders(pieces, rows, x, (1, 2, 3, 4, 9), side)
             for j in (1, 2, 3, 4, 9):
                 assert np.array_equal(got[j], piecewise.evaluate(pieces, rows, x, j, side))
+
+
+def _stacked(curves) -> piecewise.Pieces:
+    return piecewise.Pieces(curves[0].degree, np.concatenate([c.pieces.breaks for c in curves]),
+                            np.concatenate([c.pieces.widths for c in curves]),
+                            tuple(np.concatenate([c.pieces.by_order[j] for c in curves])
+                                  for j in range(curves[0].degree + 1)))
+
+
+def _splines():
+    # B-splines of several spans and degrees (knots on the spans' ends, dz/dx's zeros per span) and Béziers.
+    c = example_conditions("c")
+    return ([design(c, "bspline", degree=p, interior_knots=knots)
+             for p, knots in ((2, [0.25, 0.5, 0.75]), (3, [0.3, 0.7]), (4, [0.5]))] + _paper_curves())
+
+
+def test_one_search_finds_what_the_separate_searches_find_bit_for_bit():
+    # shape_and_z_roots is shape() and max_abs_z's zeros of dz/dx in one search: the same bits, for one
+    # curve and for a batch of curves of one degree and span count (the speed only scales z).
+    for curve in _splines():
+        found = piecewise.shape_and_z_roots(curve.pieces)
+        alone = piecewise.shape(curve.pieces)
+        for got, want in zip(found.shape.inflections + found.shape.extrema, alone.inflections + alone.extrema):
+            assert np.array_equal(got, want)
+        for speed in (10.0, 120 / 3.6):
+            want = piecewise.max_abs_z(curve.pieces, speed)
+            got = piecewise.max_abs_z(curve.pieces, speed, z_roots=found.z_roots)
+            assert np.array_equal(got, want)
+            assert (got[0][0], got[1][0]) == curve.max_abs_z(speed)
+    curves = [design(preset("e", delta, EndCondition(angle=25.0), EndCondition(y=0.0, angle=-30.0)))
+              for delta in (1030.67, 640.0, 800.0)]
+    pieces = _stacked(curves)
+    found = piecewise.shape_and_z_roots(pieces, curves=[2, 0])
+    for i in (0, 2):
+        alone = piecewise.shape(pieces, curves=[i])
+        assert found.shape.inflections[0][found.shape.inflections[1] == i].tolist() == alone.inflections[0].tolist()
+        assert found.shape.extrema[0][found.shape.extrema[3] == i].tolist() == alone.extrema[0].tolist()
+    got = piecewise.max_abs_z(pieces, 20.0, curves=[2, 0], z_roots=found.z_roots)
+    want = piecewise.max_abs_z(pieces, 20.0, curves=[2, 0])
+    assert np.array_equal(got[0], want[0], equal_nan=True) and np.array_equal(got[1], want[1], equal_nan=True)
+
+
+def test_z_roots_are_zeros_of_dz_dx_on_their_spans():
+    # Each z root brackets a sign change of dz/dx's numerator between adjacent doubles (or is an exact zero).
+    for curve in _splines():
+        x, c = piecewise.shape_and_z_roots(curve.pieces).z_roots
+        assert np.all(c == 0) and np.all((x > 0) & (x < curve.delta))
+        rows = np.zeros(x.size, dtype=int)
+        below = piecewise._values(curve.pieces, "dz", rows, np.nextafter(x, -np.inf))
+        above = piecewise._values(curve.pieces, "dz", rows, np.nextafter(x, np.inf))
+        at = piecewise._values(curve.pieces, "dz", rows, x)
+        assert np.all((np.sign(below) != np.sign(above)) | (at == 0) | (np.sign(at) != np.sign(below))
+                      | (np.sign(at) != np.sign(above)))
+
+
+def test_sample_counts_per_interval_give_each_interval_its_own_search():
+    # One call with a sample count per interval finds, bit for bit, what one call per count finds.
+    funcs = [lambda x: np.sin(7.0 * x) - 0.2, lambda x: (x - 0.3) * (x - 0.33) * (x + 1.0), lambda x: np.cos(3.0 * x)]
+
+    def f(ids, x):
+        return np.choose(ids, [g(x) for g in funcs])
+
+    a, b, counts = np.array([0.0, 0.0, 1.0]), np.array([2.0, 1.0, 4.0]), np.array([40, 8, 40])
+    roots, before, ids = sign_change_roots(f, a, b, [0.3], [1], samples=counts)
+    for k in range(3):
+        alone = sign_change_roots(lambda i, x: funcs[k](x), a[k:k + 1], b[k:k + 1], [0.3] if k == 1 else (),
+                                  [0] if k == 1 else None, samples=int(counts[k]))
+        assert roots[ids == k].tolist() == alone[0].tolist() and before[ids == k].tolist() == alone[1].tolist()
+
+
+def test_a_root_at_an_accurate_hint_is_found_in_a_few_steps_to_adjacent_doubles():
+    # The hint is the root to a few ULPs: false position lands on it, and a step of a few ULPs inside
+    # brackets the root (bisection from the sampling's bracket took some 45 evaluations).
+    root = 0.1 + 2.0**-30
+    calls = []
+
+    def f(ids, x):
+        calls.append(x.size)
+        return (x - root) * (x + 3.0)
+
+    found, before, _ = sign_change_roots(f, [0.0], [1.0], [np.nextafter(root, 0.0)], [0], samples=8)
+    assert len(calls) <= 6
+    assert before.tolist() == [-1.0]
+    assert abs(found[0] - root) <= np.spacing(root)
