@@ -50,6 +50,14 @@ naming the field (``cant.train[1].speed_kmh``, ``pi[0].cant_ramp``).
 ...                   [{"cant": 0.1}], 1)
 >>> spec.criteria.limits.rule_set, spec.criteria.trains[0].speed, spec.curves[0].cant
 ('fra-arema', 10.0, 0.1)
+>>> spec = parse_cant({"segment": [{"start_station": 0, "length": 50, "start_cant": 0, "end_cant": 0.1},
+...                                {"start_station": 50, "length": 30, "start_cant": 0.1}]}, [], 0)
+>>> spec.segments
+((0.0, 50.0, 0.0, 0.1, 'clothoid'), (50.0, 30.0, 0.1, 0.1, 'constant'))
+>>> parse_cant({"segment": [{"start_station": 0, "length": 50, "start_cant": 1.6}]}, [], 0)
+Traceback (most recent call last):
+...
+easement.errors.SpecError: cant.segment[0].start_cant = 1.6 must be in (-1.5, 1.5) m: below the rail distance 1.5 m (cant.rail_distance) either way
 >>> parse_cant({"axis": "outer"}, [], 0)
 Traceback (most recent call last):
 ...
