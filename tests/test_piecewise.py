@@ -170,17 +170,16 @@ def test_sample_counts_per_interval_give_each_interval_its_own_search():
         assert roots[ids == k].tolist() == alone[0].tolist() and before[ids == k].tolist() == alone[1].tolist()
 
 
-def test_a_root_at_an_accurate_hint_is_found_in_a_few_steps_to_adjacent_doubles():
-    # The hint is the root to a few ULPs: false position lands on it, and a step of a few ULPs inside
-    # brackets the root (bisection from the sampling's bracket took some 45 evaluations).
-    root = 0.1 + 2.0**-30
+def test_a_root_at_an_accurate_hint_is_found_in_a_few_steps(monkeypatch):
+    # Case e's B-spline: an extremum's hint is its root to rounding, so false position lands on the hint;
+    # a step of a few ULPs inside brackets the root, where halving the sampling's bracket took 45 evaluations.
+    curve = design(example_conditions("e"), "bspline")
     calls = []
 
-    def f(ids, x):
-        calls.append(x.size)
-        return (x - root) * (x + 3.0)
+    def counted(f, *args):
+        return sign_change_roots(lambda ids, x: calls.append(x.size) or f(ids, x), *args)
 
-    found, before, _ = sign_change_roots(f, [0.0], [1.0], [np.nextafter(root, 0.0)], [0], samples=8)
-    assert len(calls) <= 6
-    assert before.tolist() == [-1.0]
-    assert abs(found[0] - root) <= np.spacing(root)
+    monkeypatch.setattr(piecewise, "sign_change_roots", counted)
+    found = piecewise.shape_and_z_roots(curve.pieces)
+    assert len(calls) <= 8
+    assert found.shape.extrema[0].tolist() == [e.x for e in curve.curvature_extrema()]
