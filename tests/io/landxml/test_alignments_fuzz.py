@@ -305,3 +305,24 @@ def test_a_subnormal_spiral_length_or_radius_names_the_attribute(tmp_path, seeds
     line = _spiral_line(seeds["feet"])
     path = _edited(tmp_path, seeds["feet"], line, re.sub(rf'{attribute}="[^"]*"', f'{attribute}="{value}"', line))
     _refused(path, "CoordGeom element 1 <Spiral>", f"attribute {attribute} = ", "must be a number > 0 in m, of magnitude >= 1e-12")
+
+
+def _equations(tmp_path, seeds, n: int) -> Path:
+    rows = "".join(f'<StaEquation staInternal="{10000 + 0.1 * (k + 1):.1f}" staAhead="{20000 + k}"/>' for k in range(n))
+    text = re.sub(r"<StaEquation [^>]*/>", rows, seeds["feet"].decode("utf-8"), count=1)
+    path = tmp_path / "equations.xml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_station_equations_are_counted_and_checked_in_linear_time(tmp_path, seeds):
+    # was: every equation's check walked all those before it (4,000 equations: 0.7 s of CPU, 40,000: about 70 s)
+    # and the note listed them all in one line of 294 kB; now at most MAX_EQUATIONS, the note lists five
+    from easement.io.landxml.alignments import MAX_EQUATIONS, read_alignments
+
+    (found,) = read_alignments(_equations(tmp_path, seeds, MAX_EQUATIONS))
+    (note,) = [n for n in found.notes if "station equations (" in n]
+    assert f"{MAX_EQUATIONS} station equations (" in note and note.count(" back = ") == 5 and ", ...)" in note
+    assert len(note) < 1000
+    _refused(_equations(tmp_path, seeds, MAX_EQUATIONS + 1),
+             f"{MAX_EQUATIONS + 1} StaEquation elements, more than easement reads (MAX_EQUATIONS = 1000 per alignment)")

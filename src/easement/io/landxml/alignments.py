@@ -97,8 +97,8 @@ from ..mapping import with_cant
 from .cant import read_cant
 from .document import MATCH_TOLERANCE, parse_file, q
 
-__all__ = ["SPIRAL_TYPES", "SPIRAL_KINDS", "LINEAR_UNITS", "ANGULAR_UNITS", "DIRECTION_TOLERANCE", "ReadAlignment",
-           "read_alignments", "alignment_mapping", "alignment_mappings"]
+__all__ = ["SPIRAL_TYPES", "SPIRAL_KINDS", "LINEAR_UNITS", "ANGULAR_UNITS", "DIRECTION_TOLERANCE", "MAX_EQUATIONS",
+           "ReadAlignment", "read_alignments", "alignment_mapping", "alignment_mappings"]
 
 #: LandXML 1.2's ``spiralType`` enumeration, in the schema's order.
 SPIRAL_KINDS = ("biquadratic", "bloss", "clothoid", "cosine", "cubic", "sinusoid", "revBiquadratic", "revBloss",
@@ -141,6 +141,8 @@ LINEAR_UNITS = MappingProxyType({
 })
 #: LandXML 1.2's ``angularType`` (``angularUnit``, ``directionUnit``; the schema's default is radians).
 ANGULAR_UNITS = ("radians", "grads", "decimal degrees", "decimal dd.mm.ss")
+#: ``StaEquation`` elements read per alignment (a real one has a handful; each element's staStart is checked with them).
+MAX_EQUATIONS = 1000
 #: radians: a ``dir``, ``dirStart``, ``dirEnd`` or ``delta`` farther than this from the geometry is noted.
 DIRECTION_TOLERANCE = 1e-4
 
@@ -671,13 +673,17 @@ def _equations(node: ET.Element, where: str, start_station: float, length: float
     """
     found = []
     end = start_station + length
-    for k, equation in enumerate(node.findall(q("StaEquation"))):
+    nodes = node.findall(q("StaEquation"))
+    if len(nodes) > MAX_EQUATIONS:  # counted before they are read
+        raise FormatError(f"{where}: {len(nodes)} StaEquation elements, more than easement reads "
+                          f"(MAX_EQUATIONS = {MAX_EQUATIONS} per alignment)")
+    for k, equation in enumerate(nodes):
         here = f"{where}: StaEquation {k}"
         ahead = _number(equation, "staAhead", here)
         back = _number(equation, "staBack", here, required=False)
         internal = _number(equation, "staInternal", here, required=back is None)
         if internal is None:  # required by the schema; some tools give only staBack: where the stations reach it
-            internal = back - (_displayed(found, found[-1][0]) - found[-1][0] if found else 0.0)
+            internal = back - (_displayed(found[-1:], found[-1][0]) - found[-1][0] if found else 0.0)
             notes.append(f"{here}: no staInternal; placed where the stations reach staBack = {back!r} m, at "
                          f"{internal!r} m without equations")
         if equation.get("staIncrement", "increasing") != "increasing":
@@ -689,7 +695,7 @@ def _equations(node: ET.Element, where: str, start_station: float, length: float
         if not start_station - MATCH_TOLERANCE <= internal <= end + MATCH_TOLERANCE:
             raise FormatError(f"{here}: staInternal = {internal!r} m is outside the alignment, stations "
                               f"{start_station!r} to {end!r} m without equations")
-        expected = _displayed(found, internal)
+        expected = _displayed(found[-1:], internal)  # the last equation before it decides: O(1), not O(n)
         if back is not None and abs(back - expected) > MATCH_TOLERANCE:
             notes.append(f"{here}: staBack = {back!r} m, but the stations before it reach {expected!r} m there; "
                          "read with staInternal and staAhead")
@@ -749,8 +755,8 @@ def _alignment(node: ET.Element, index: int, source: str, limits: Limits, units:
             notes.append(f"{here}: staStart = {given!r} m, but the elements before it end at station {at!r} m"
                          f"{also} (a gap in the stationing); stationed continuously")
     if equations:
-        listed = ", ".join(f"{_displayed(equations[:k], i)!r} back = {a!r} ahead at {i!r} m"
-                           for k, (i, a) in enumerate(equations))
+        listed = ", ".join(f"{_displayed(equations[k - 1:k], i)!r} back = {a!r} ahead at {i!r} m"
+                           for k, (i, a) in enumerate(equations[:5])) + (", ..." if len(equations) > 5 else "")
         notes.append(f"{where}: {len(equations)} station equations ({listed}): easement stations the alignment "
                      "continuously from staStart, as LandXML's staInternal does, and reads the profile's stations "
                      "so; the equations are not kept in its files")
