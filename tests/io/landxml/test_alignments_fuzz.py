@@ -304,7 +304,8 @@ def test_a_subnormal_spiral_length_or_radius_names_the_attribute(tmp_path, seeds
     # neither file nor element: the Spiral's length squared is 0
     line = _spiral_line(seeds["feet"])
     path = _edited(tmp_path, seeds["feet"], line, re.sub(rf'{attribute}="[^"]*"', f'{attribute}="{value}"', line))
-    _refused(path, "CoordGeom element 1 <Spiral>", f"attribute {attribute} = ", "must be a number > 0 in m, of magnitude >= 1e-12")
+    _refused(path, "CoordGeom element 1 <Spiral>", f"attribute {attribute} = ",
+             "must be a number > 0 in m, of magnitude >= 1e-12")
 
 
 def _equations(tmp_path, seeds, n: int) -> Path:
