@@ -82,3 +82,18 @@ def test_a_file_without_cant_has_none(tmp_path):
     path.write_text(text[:start] + text[end:])
     spec = load_alignment_spec(path)
     assert spec.cant is None and spec.route().cant is None
+
+
+def test_a_cant_that_stops_short_is_held_at_its_end_and_noted(tmp_path):
+    model = other_tool("BLOSSCURVE")
+    for product in model.by_type("IfcAlignmentCantSegment"):
+        if product.StartDistAlong == 180.0:
+            product.HorizontalLength = 50.0  # the cant ends at 230 m, the alignment at 280 m
+    path = write(model, tmp_path / "short.ifc")
+    spec = load_alignment_spec(path)
+    layout = spec.route().cant
+    assert [(s.start_station, s.length, s.end_cant, s.shape) for s in layout.segments][-2:] == [
+        (180.0, 50.0, -0.1, "constant"), (230.0, 50.0, -0.1, "constant")]
+    assert any("covers stations 0.0 to 230.0 m of the alignment's 0.0 to 280.0 m" in n for n in spec.notes)
+    code, _, err = _run(path, "--json")
+    assert code == 0 and "held constant" in err

@@ -30,6 +30,7 @@ from ..limits import LIMITS, MAX_DEPTH, Limits, shown
 __all__ = ["SYNTAXES", "parse_mapping", "read_mapping", "show", "kind", "is_number", "spec_kind", "ALIGNMENT_KEYS",
            "DESIGN_KEYS", "named", "under", "with_cant"]
 
+_COVER = 1e-9  # m: a cant layout this close to the alignment's ends covers it (stationing's COINCIDENT)
 _TOO_MANY_DIGITS = ("a number has thousands of digits; numbers here are 64-bit (integers up to 2^63, floats up to "
                     "1.8e308)")
 
@@ -127,25 +128,42 @@ def named(error: EasementError, name: str | None) -> EasementError:
     return out
 
 
-def with_cant(mapping: dict, layout) -> dict:
+def with_cant(mapping: dict, layout, notes=()) -> tuple[dict, tuple]:
     """An element-wise alignment spec mapping read from a file, with the file's cant layout as its ``[cant]``.
 
     ``layout`` (a :class:`~easement.alignment.cant.CantLayout`, or None: the
     mapping as it is) becomes ``rail_distance``, ``axis`` and one
     ``[[cant.segment]]`` per segment (:mod:`easement.app.cant_spec`); a number
-    below 1e-12 in magnitude (a file's rounding of 0) is 0.  The readers of
-    :data:`easement.app.alignment_spec.FILE_READERS` give their cant so.
+    below 1e-12 in magnitude (a file's rounding of 0) is 0.  A layout that
+    stops short of the elements' stations is held at its end cant beyond
+    (a constant segment each side), and a note added to ``notes``.  Returns
+    ``(mapping, notes)``: what the readers of
+    :data:`easement.app.alignment_spec.FILE_READERS` give.
     """
+    notes = tuple(notes)
     if layout is None:
-        return mapping
+        return mapping, notes
 
     def clean(x) -> float:
         return 0.0 if abs(x) < LIMITS.min_magnitude else float(x)
 
-    segments = [{"start_station": clean(s.start_station), "length": float(s.length), "start_cant": clean(s.start_cant),
-                 "end_cant": clean(s.end_cant), "shape": s.shape} for s in layout.segments]
+    segments = [{"start_station": clean(s.start_station), "length": float(s.length),
+                 "start_cant": clean(s.start_cant), "end_cant": clean(s.end_cant), "shape": s.shape}
+                for s in layout.segments]
+    lo = float(mapping.get("start_station", 0.0))
+    hi = lo + sum(float(e.get("length", 0.0)) for e in mapping.get("element", ()))
+    first, last = layout.segments[0], layout.segments[-1]
+    if first.start_station > lo + _COVER or last.end_station < hi - _COVER:
+        if first.start_station > lo + _COVER:
+            segments.insert(0, {"start_station": clean(lo), "length": first.start_station - lo,
+                                "start_cant": clean(first.start_cant), "shape": "constant"})
+        if last.end_station < hi - _COVER:
+            segments.append({"start_station": clean(last.end_station), "length": hi - last.end_station,
+                             "start_cant": clean(last.end_cant), "shape": "constant"})
+        notes += (f"the cant layout covers stations {first.start_station!r} to {last.end_station!r} m of the "
+                  f"alignment's {lo!r} to {hi!r} m; its end cants are held constant over the rest",)
     return {**mapping, "cant": {"rail_distance": float(layout.rail_distance), "axis": layout.axis,
-                                "segment": segments}}
+                                "segment": segments}}, notes
 
 
 def under(error: EasementError, prefix: str) -> EasementError:

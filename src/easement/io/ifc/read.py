@@ -993,7 +993,7 @@ def alignment_mappings(path: str | os.PathLike, name: str | None = None,
     The reader of ``easement alignment FILE.ifc`` (without ``--name``: all of
     them; :func:`easement.app.alignment_spec.load_alignment_specs`).
     """
-    return tuple((with_cant(found.spec, found.cant), found.warnings)
+    return tuple(with_cant(found.spec, found.cant, found.warnings)
                  for found in read_alignments(path, name, **options))
 
 
@@ -1005,4 +1005,4 @@ def alignment_mapping(path: str | os.PathLike, name: str | None = None, **option
     with its keywords.
     """
     found = read_alignment(path, name, **options)
-    return with_cant(found.spec, found.cant), found.warnings
+    return with_cant(found.spec, found.cant, found.warnings)

@@ -822,7 +822,7 @@ def alignment_mappings(path: str | os.PathLike, name: str | None = None, *,
             raise FormatError(f"{os.fspath(path)}: {what} Alignment named {name!r}; the file holds {names}",
                               field="name", value=name)
         found = tuple(chosen)
-    return tuple((with_cant(a.spec, a.cant), a.notes) for a in found)
+    return tuple(with_cant(a.spec, a.cant, a.notes) for a in found)
 
 
 def alignment_mapping(path: str | os.PathLike, name: str | None = None, *,
