@@ -22,8 +22,10 @@ def sign_change_roots(f, a, b, hints=(), hint_ids=None, samples=32, margin: floa
     from its ends, and at its ``hints`` (``hint_ids`` names each hint's interval;
     approximate polynomial roots, which separate close pairs of roots).  Every
     sign change is refined by the Illinois method (false position that halves the
-    value kept twice, so both ends converge) until its bracket is a few ULPs
-    wide, then by bisection to adjacent doubles.  The ends are excluded:
+    value kept twice, so both ends converge; where a step would land on an end,
+    as it does next to an accurate hint, it goes 4 ULPs inside instead, once,
+    then halves) until its bracket is a few ULPs wide, then by bisection to
+    adjacent doubles.  The ends are excluded:
     conditions imposed there make ``f`` vanish, and its sign there is rounding
     noise; zeros without a sign change (double roots) are not returned.
 
