@@ -305,7 +305,7 @@ def test_a_subnormal_spiral_length_or_radius_names_the_attribute(tmp_path, seeds
     line = _spiral_line(seeds["feet"])
     path = _edited(tmp_path, seeds["feet"], line, re.sub(rf'{attribute}="[^"]*"', f'{attribute}="{value}"', line))
     _refused(path, "CoordGeom element 1 <Spiral>", f"attribute {attribute} = ",
-             "must be a number > 0 in m, of magnitude >= 1e-12")
+             "must be a number > 0 in m, of magnitude from 1e-12 to 1e+09")
 
 
 def _equations(tmp_path, seeds, n: int) -> Path:
@@ -327,3 +327,11 @@ def test_station_equations_are_counted_and_checked_in_linear_time(tmp_path, seed
     assert len(note) < 1000
     _refused(_equations(tmp_path, seeds, MAX_EQUATIONS + 1),
              f"{MAX_EQUATIONS + 1} StaEquation elements, more than easement reads (MAX_EQUATIONS = 1000 per alignment)")
+
+
+def test_a_huge_vertical_curve_length_names_the_attribute(tmp_path, seeds):
+    # was: numpy's RuntimeWarnings (overflow in multiply) on stderr while the asymmetric parabola was compared,
+    # before the builder refused profile.vpi[2].length = 1e+308
+    path = _edited(tmp_path, seeds["other-tools"], 'lengthOut="100.0"', 'lengthOut="1e308"')
+    _refused(path, "element 2 <UnsymParaCurve>: attribute lengthOut = '1e308' must be a number > 0 in m, of "
+             "magnitude from 1e-12 to 1e+09")

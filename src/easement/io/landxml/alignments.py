@@ -208,9 +208,10 @@ def _number(node: ET.Element, attribute: str, where: str, *, required: bool = Tr
     if math.isnan(value) or (math.isinf(value) and not infinite):
         what = "a finite number or INF" if infinite else "a finite number"
         raise FormatError(f"{where}: attribute {attribute} = {text[:40]!r} must be {what} in m")
-    if positive and not (abs(value) if infinite else value) >= LIMITS.min_magnitude:  # 1e-320: no 1/x, no x * x
+    magnitude = abs(value) if infinite else value  # 1e-320: no 1/x, no x * x; 1e308: overflows
+    if positive and not (LIMITS.min_magnitude <= magnitude <= LIMITS.max_magnitude or math.isinf(magnitude)):
         raise FormatError(f"{where}: attribute {attribute} = {text[:40]!r} must be a number > 0 in m, of "
-                          f"magnitude >= {LIMITS.min_magnitude:g}")
+                          f"magnitude from {LIMITS.min_magnitude:g} to {LIMITS.max_magnitude:g}")
     return value
 
 
