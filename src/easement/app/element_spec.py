@@ -251,6 +251,12 @@ class ElementAlignmentSpec:
     notes : tuple of str
         What a reader of another tool's file approximated, one line each
         (:attr:`AlignmentSpec.notes <easement.app.alignment_spec.AlignmentSpec.notes>`).
+    superelevation : SuperelevationSpec or None
+        ``[superelevation]``: designed along the elements' curves (with the
+        design keys) or its ``[[superelevation.segment]]`` tables.
+    cant : CantSpec or None
+        ``[cant]`` with its ``[[cant.segment]]`` tables (none: zero cant); the
+        IFC and LandXML readers give a file's cant so.
     """
 
     name: str
