@@ -424,7 +424,7 @@ def test_a_huge_start_direction_names_the_entity(tmp_path, seeds, value):
     code, out, err = run([str(path), "--json"])
     check_outcome(code, out, err, path.name, json_output=True)
     assert code == 2 and f"{segment.decode()} IfcAlignmentHorizontalSegment.StartDirection = " in err
-    assert "must be an angle of magnitude <= 1e+09 radians" in err
+    assert "must be of magnitude <= 1e+09 in radians (the file's angle unit)" in err
 
 
 def test_a_representation_of_the_wrong_type_is_refused(tmp_path, seeds):
@@ -474,3 +474,25 @@ def test_segments_are_counted_before_they_are_read(tmp_path, seeds):
     with pytest.raises(FormatError, match=r"IfcAlignment's IfcAlignmentHorizontal nests 6 segments, more than the "
                                           r"limit max_pis = 4 \(a reader reads more with limits="):
         read_alignments(path, limits=dataclasses.replace(LIMITS, max_pis=4))
+
+
+@pytest.mark.parametrize("attribute, value, words", [
+    (5, b"1.E308", "StartGradient = 1e+308 must be of magnitude <= 1e+09 in (a ratio)"),
+    (6, b"1.E308", "EndGradient = 1e+308 must be of magnitude <= 1e+09 in (a ratio)"),
+    (3, b"1.E-320", "HorizontalLength = 1e-320 must be 0 or of magnitude from 1e-12 to 1e+09 in m"),
+])
+def test_vertical_numbers_out_of_range_name_the_entity(tmp_path, seeds, attribute, value, words):
+    # were: numpy's RuntimeWarnings (overflow, invalid value in multiply) on stderr, then exit 0 with a grade of
+    # 1e308 read as a CONSTANTGRADIENT's, or an error about an infinite elevation naming no entity
+    data = seeds["vertical"]
+    line = re.search(rb"^#\d+=IFCALIGNMENTVERTICALSEGMENT\(.*PARABOLICARC\.\);$", data, re.M).group(0)
+    if attribute == 5:
+        line = re.search(rb"^#\d+=IFCALIGNMENTVERTICALSEGMENT\(.*CONSTANTGRADIENT\.\);$", data, re.M).group(0)
+    head, args = line.split(b"(", 1)
+    parts = args[:-2].split(b",")
+    parts[attribute] = value
+    path = tmp_path / "e.ifc"
+    path.write_bytes(data.replace(line, head + b"(" + b",".join(parts) + b");", 1))
+    code, out, err = run([str(path)])
+    check_outcome(code, out, err, path.name, json_output=False)
+    assert code == 2 and f"{head.split(b'=')[0].decode()} IfcAlignmentVerticalSegment.{words}" in err, err

@@ -246,7 +246,11 @@ class _Reader:
             self.fail(entity, attribute, value, f"must be a finite number in {unit}")
         if nonnegative and value < 0:
             self.fail(entity, attribute, value, f"must be a finite number >= 0 in {unit}")
-        return float(value) * scale
+        out = float(value) * scale  # in metres (radians): easement's range of numbers, LIMITS
+        if not abs(out) <= LIMITS.max_magnitude or (nonnegative and 0.0 < out < LIMITS.min_magnitude):
+            size = (f"0 or of magnitude from {LIMITS.min_magnitude:g} to" if nonnegative else "of magnitude <=")
+            self.fail(entity, attribute, value, f"must be {size} {LIMITS.max_magnitude:g} in {unit}")
+        return out
 
     def point(self, entity, attribute: str) -> tuple[float, float]:
         point = getattr(entity, attribute, None)
@@ -381,9 +385,6 @@ def _read_plan(reader: _Reader, alignment, layout, tolerance: float, warnings: l
         length = reader.number(p, "SegmentLength", reader.length, nonnegative=True)
         start = reader.point(p, "StartPoint")
         direction = reader.number(p, "StartDirection", reader.angle, unit="radians (the file's angle unit)")
-        if abs(direction) > LIMITS.max_magnitude:  # no bearing in degrees (overflow), nor a meaningful one
-            reader.fail(p, "StartDirection", direction, f"must be an angle of magnitude <= {LIMITS.max_magnitude:g} "
-                        "radians")
         r0 = reader.number(p, "StartRadiusOfCurvature", reader.length)
         r1 = reader.number(p, "EndRadiusOfCurvature", reader.length)
         for attribute, r in (("StartRadiusOfCurvature", r0), ("EndRadiusOfCurvature", r1)):
