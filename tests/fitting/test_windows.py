@@ -55,3 +55,33 @@ def test_options_are_checked():
     with pytest.raises(FitError) as error:
         fit_points(points, FitSettings(family="spline"))
     assert error.value.field == "family"
+
+
+def test_run_all_serially_reports_progress():
+    from easement.fitting.parallel import run_all
+
+    seen = []
+    assert run_all(abs, [-1, -2, 3], "serial", lambda done, total, what: seen.append((done, total))) == [1, 2, 3]
+    assert seen == [(0, 3), (1, 3), (2, 3), (3, 3)]
+    assert run_all(abs, [-4], None) == [4]  # one job: no cluster
+
+
+def test_a_scheduler_without_dask_is_refused(monkeypatch):
+    import builtins
+
+    from easement.errors import EasementError
+    from easement.fitting import parallel
+
+    real = builtins.__import__
+
+    def blocked(name, *args, **kwargs):
+        if name.startswith("dask"):
+            raise ModuleNotFoundError(name)
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", blocked)
+    assert not parallel.dask_available()
+    assert parallel.run_all(abs, [-1, -2], None) == [1, 2]  # without Dask: serially
+    with pytest.raises(EasementError) as error:
+        parallel.run_all(abs, [-1, -2], "tcp://127.0.0.1:1")
+    assert error.value.field == "scheduler" and "easement[scale]" in str(error.value)

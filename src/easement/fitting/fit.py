@@ -147,7 +147,8 @@ def fit_chain(q: np.ndarray, settings: FitSettings = FitSettings(), *, diagram=N
         families = families[:1]
     best = None
     for family in families:
-        layout, x0, base, normal = initial(pieces, family, diagram.point[0], float(diagram.heading[0]))
+        layout, x0, base, normal = initial(pieces, family, diagram.point[0], float(diagram.heading[0]),
+                                           (diagram.station, diagram.heading))
         chain = solve(layout, x0, base, normal, q, s0, diagram.noise, settings)
         chain = prune(split(chain, q, diagram.noise, settings), q, diagram.noise, settings)
         if best is None or chain.cost < best.cost * (1.0 - FAMILY_TOLERANCE):

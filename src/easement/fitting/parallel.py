@@ -64,9 +64,9 @@ def run_all(function, jobs, scheduler=None, progress=None, what: str = "fitting 
         if progress:
             progress(total, total, what)
         return out
+    client, cluster = _client(scheduler)
     from dask.distributed import as_completed
 
-    client, cluster = _client(scheduler)
     try:
         futures = client.map(function, jobs, pure=False)
         index = {f.key: k for k, f in enumerate(futures)}

@@ -2,8 +2,9 @@ r"""The joint nonlinear least squares of a whole element chain over its survey p
 
 From the pieces of the segmentation (:mod:`easement.fitting.segment`),
 :func:`initial` builds the :class:`~easement.fitting.model.Layout` and the
-starting parameters: the start point and direction from the smoothed path,
-each piece's length, the arcs' mean curvatures.  :func:`solve` then minimises
+starting parameters: the start point from the smoothed path, each piece's
+length, and the start direction and curvature levels that fit the smoothed
+path's heading best (linear least squares: the heading is linear in them).  :func:`solve` then minimises
 
     Σ_i ρ( e_i(x)² / f² ) f²,      e_i the signed offset of point i from the chain,
 
@@ -40,7 +41,7 @@ import numpy as np
 from .model import ARC, LINE, TRANSITION, Layout, jacobian, project
 from .segment import Piece
 
-__all__ = ["Chain", "FitSettings", "initial", "solve", "prune", "split", "pieces_of", "DEFAULT_LOSS"]
+__all__ = ["Chain", "FitSettings", "initial", "heading_basis", "solve", "prune", "split", "pieces_of", "DEFAULT_LOSS"]
 
 DEFAULT_LOSS = "soft_l1"
 
@@ -114,11 +115,50 @@ def _levels(pieces: list[Piece]):
     return tuple(start), tuple(end), tuple(kinds), values
 
 
-def initial(pieces: list[Piece], family: str, start_point: np.ndarray, start_direction: float):
-    """``(layout, x0, base, normal)`` of the chain of ``pieces`` starting at ``start_point`` (m) in ``start_direction``."""
+def heading_basis(layout: Layout, lengths: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """The chain's heading at stations ``s`` is ``θ0 + B @ levels``: ``B`` (len(s), levels), for given lengths.
+
+    θ is linear in the levels: a line turns by 0, an arc by κL, a transition by
+    κ0 (s − L F(t)) + κ1 L F(t) up to s (F = ∫ f, t = s/L; all of it: (κ0 + κ1) L/2).
+    """
+    from ..kernels.spiral import law
+
+    starts = np.concatenate([[0.0], np.cumsum(lengths)])
+    basis = np.zeros((len(s), len(layout.level_kind) + 1))  # the last column collects level -1 (zero): dropped
+    where = np.clip(np.searchsorted(starts, s, side="right") - 1, 0, layout.size - 1)
+    for i, kind in enumerate(layout.kinds):
+        length = float(lengths[i])
+        local = np.clip(s - starts[i], 0.0, length)
+        local = np.where(where > i, length, np.where(where == i, local, 0.0))
+        a, b = layout.start_level[i], layout.end_level[i]
+        if kind == ARC:
+            basis[:, a] += local
+        elif kind == TRANSITION:
+            part = length * law(layout.family, local / length, -1)
+            basis[:, a] += local - part
+            basis[:, b] += part
+    return basis[:, :-1]
+
+
+def initial(pieces: list[Piece], family: str, start_point: np.ndarray, start_direction: float,
+            heading: tuple | None = None):
+    """``(layout, x0, base, normal)`` of the chain of ``pieces`` starting at ``start_point`` (m) in ``start_direction``.
+
+    With ``heading = (s, θ)`` (a diagram's stations and headings), the start
+    direction and the levels are the linear least squares of the chain's
+    heading against θ for the pieces' lengths (:func:`heading_basis`): a
+    first guess whose heading follows the route's over the whole stretch, so
+    its positions do not drift away from the points.
+    """
     start, end, kinds, values = _levels(pieces)
     layout = Layout(tuple(p.kind for p in pieces), family, start, end, kinds)
     lengths = [p.end - p.start for p in pieces]
+    if heading is not None and values:
+        s, theta = (np.asarray(v, dtype=float) for v in heading)
+        matrix = np.column_stack([np.ones(len(s)), heading_basis(layout, np.asarray(lengths), s)])
+        solution = np.linalg.lstsq(matrix, theta, rcond=None)[0]
+        if np.all(np.isfinite(solution)):
+            start_direction, values = float(solution[0]), list(solution[1:])
     x0 = np.concatenate([[0.0, start_direction], lengths, values])
     normal = np.array([-math.sin(start_direction), math.cos(start_direction)])
     return layout, x0, np.asarray(start_point, dtype=float), normal
@@ -269,18 +309,27 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
 
 
 def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, rounds: int = 6) -> Chain:
-    """Drop elements on their length bound while the cost allows (see the module's text)."""
+    """Drop elements on their length bound, and merge two transitions that are one, while the cost allows."""
     price = settings.penalty * math.log(max(len(q), 2)) * chain.scale**2 / 9.0
     for _ in range(rounds):
         lengths = chain.layout.lengths(chain.x)
         bound = [settings.min_transition_length if k == TRANSITION else settings.min_element_length
                  for k in chain.layout.kinds]
-        candidates = [i for i in range(chain.layout.size) if lengths[i] <= bound[i] * 1.05 + 0.05]
-        if not candidates:
+        current = pieces_of(chain)
+        trials = [_drop(current, i) for i in range(chain.layout.size) if lengths[i] <= bound[i] * 1.05 + 0.05]
+        for n in range(len(current) - 1):  # transitions that are one: the curvature monotone through them all
+            for m in range(n + 1, len(current)):
+                a, b = current[m - 1], current[m]
+                if not (a.kind == b.kind == TRANSITION and (a.end_curvature - a.start_curvature) *
+                        (b.end_curvature - b.start_curvature) > 0):
+                    break
+                first = current[n]
+                trials.append(current[:n] + [Piece(TRANSITION, first.start, b.end, first.start_curvature,
+                                                   b.end_curvature)] + current[m + 1:])
+        if not trials:
             return chain
         improved = None
-        for n in candidates:
-            pieces = _drop(pieces_of(chain), n)
+        for pieces in trials:
             if not pieces:
                 continue
             start = chain.base + chain.x[0] * chain.normal
