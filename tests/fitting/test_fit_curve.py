@@ -63,6 +63,7 @@ def test_outliers_do_not_move_the_fit():
     assert np.sqrt(np.mean(fit.offset[~fit.outliers()] ** 2)) == pytest.approx(0.01, rel=0.25)
 
 
+@pytest.mark.slow
 def test_a_straight_line():
     rng = np.random.default_rng(5)
     from easement.alignment import HorizontalAlignment
