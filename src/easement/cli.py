@@ -9,7 +9,8 @@
                          [--comfort-limit 0.6] [--tolerance 1e-9] [--json]
    easement paper [--out DIR] [--speed-kmh 120] [--comfort-limit 0.6] [--no-figures]
    easement alignment SPEC [--name NAME] [--json] [--plot FILE] [--export PATH ...] [--interval M] [--strict]
-                           [--speed-kmh V] [--dxf-max-degree N] [--dxf-spline-tolerance M] [--dxf-polyline-tolerance M]
+                           [--speed-kmh V] [--e-max E] [--f-max F] [--dxf-max-degree N] [--dxf-spline-tolerance M]
+                           [--dxf-polyline-tolerance M]
    easement serve [--host 127.0.0.1] [--port 8000] [--workers N]
    easement compare SPEC [--json] [--plot FILE] [--case a|d] [--form F] [--name NAME] [--replace FILE ...]
    easement fit POINTS [--family F|best] [--spec FILE] [--export PATH ...] [--offsets FILE] [--plot FILE] [--json]
@@ -229,6 +230,13 @@ def _parser() -> argparse.ArgumentParser:
     alignment.add_argument("--speed-kmh", type=_positive, metavar="V",
                            help="design speed in km/h for the checks (and a railway's cant deficiency in the "
                            "setting-out table), in place of the spec's speed_kmh")
+    alignment.add_argument("--e-max", type=_finite, metavar="E",
+                           help="largest superelevation of the checks, a fraction (0.07 for 7 %%), in place of the "
+                           "spec's e_max")
+    alignment.add_argument("--f-max", type=_finite, metavar="F",
+                           help="largest side friction of the checks, a fraction (0.12), in place of the spec's f_max; "
+                           "another tool's file gives no design criteria: --speed-kmh, --e-max and --f-max together "
+                           "give them, and the checks run (a railway's cant checks too)")
     alignment.add_argument("--strict", action="store_true",
                            help="exit with status 1 when a design check is violated (default: 0, violations are "
                            "only reported)")
@@ -513,8 +521,10 @@ def _alignment(args) -> int:
         options = {**(options or {}), "dxf": dxf}
     # Every alignment of another tool's file without --name (one of a spec file); reads and validates, writes nothing
     specs = load_alignment_specs(args.spec, args.name)
-    if args.speed_kmh is not None:  # the design speed of the checks and of the CSV's cant_deficiency_m
-        specs = [_with_speed(spec, args.speed_kmh, args.spec) for spec in specs]
+    given = {key: value for key, value in (("speed", args.speed_kmh), ("e_max", args.e_max), ("f_max", args.f_max))
+             if value is not None}
+    if given:  # the design criteria of the checks and of the CSV's cant_deficiency_m, in place of the spec's
+        specs = [_with_criteria(spec, given, args.spec) for spec in specs]
     cants = [getattr(spec, "cant", None) for spec in specs]  # a railway's [cant] (easement.app.cant_spec)
     if len(specs) == 1 and cants[0] is not None and specs[0].criteria is not None and \
             any(Path(p).suffix.lower() == ".csv" for p in args.export):  # a file's cant without a speed: cant_m only
@@ -560,12 +570,30 @@ def _alignment(args) -> int:
     return EXIT_VIOLATIONS if args.strict and not all(c.passed for c in checks) else EXIT_OK
 
 
-def _with_speed(spec, speed_kmh: float, path):
-    """``spec`` with its design speed replaced (``--speed-kmh``); a spec without design criteria cannot take one."""
-    if spec.criteria is None:
-        raise EasementError(f"--speed-kmh {speed_kmh:g} replaces the design speed, and {path} gives none: add "
-                            "speed_kmh, e_max and f_max to the spec", field="speed_kmh", value=speed_kmh)
-    return dataclasses.replace(spec, criteria=dataclasses.replace(spec.criteria, speed=kmh_to_ms(speed_kmh)))
+def _with_criteria(spec, given: dict, path):
+    """``spec`` with the design criteria ``given`` by the command line (``--speed-kmh``, ``--e-max``, ``--f-max``).
+
+    ``given`` maps ``speed`` (km/h), ``e_max`` and ``f_max`` to their values.  A
+    spec with criteria has the given ones replaced; a spec without (another
+    tool's file, an alignment by elements without design keys) takes criteria
+    only when all three are given, and a refusal names the first one missing.
+    """
+    from .alignment.checks import DesignCriteria
+
+    values = dict(given)
+    if "speed" in values:
+        values["speed"] = kmh_to_ms(values["speed"])
+    if spec.criteria is not None:
+        return dataclasses.replace(spec, criteria=dataclasses.replace(spec.criteria, **values))
+    flags = {"speed": "--speed-kmh", "e_max": "--e-max", "f_max": "--f-max"}
+    missing = [flag for key, flag in flags.items() if key not in values]
+    if missing:
+        shown = " ".join(f"{flags[key]} {value:g}" for key, value in given.items())
+        raise EasementError(f"{shown}: {path} gives no design criteria, so the checks need all of --speed-kmh, "
+                            f"--e-max and --f-max; add {', '.join(missing)} (or speed_kmh, e_max and f_max to "
+                            "the spec)", field=missing[0].lstrip("-").replace("-", "_"), value=None)
+    return dataclasses.replace(spec, criteria=DesignCriteria(**values))
+
 
 
 def _is_loopback(host: str) -> bool:

@@ -97,3 +97,34 @@ def test_a_cant_that_stops_short_is_held_at_its_end_and_noted(tmp_path):
     assert any("covers stations 0.0 to 230.0 m of the alignment's 0.0 to 280.0 m" in n for n in spec.notes)
     code, _, err = _run(path, "--json")
     assert code == 0 and "held constant" in err
+
+
+def test_design_criteria_on_the_command_line_run_a_files_checks(tmp_path):
+    path = write(other_tool("LINEARTRANSITION"), tmp_path / "o.ifc")
+    code, out, err = _run(path, "--json")
+    assert code == 0, err
+    assert json.loads(out)["checks"] is None  # another tool's file gives no design speed: no checks
+    # R = 900 m under 0.1 m of cant at 160 km/h: equilibrium cant 1.5 v^2 / (g R) = 0.3357 m, a deficiency of
+    # 0.236 m, beyond EN 13803's 0.13 m (the default rule set)
+    code, out, err = _run(path, "--json", "--speed-kmh", 160, "--e-max", 0.1, "--f-max", 0.07,
+                          "--export", tmp_path / "o.csv", "--interval", 10)
+    assert code == 0, err
+    checks = json.loads(out)["checks"]
+    assert checks["criteria"]["speed_kmh"] == pytest.approx(160.0) and checks["criteria"]["f_max"] == 0.07
+    assert "cant_deficiency" in {v["check"] for v in checks["violations"]}  # the cant checks run too
+    with open(tmp_path / "o.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    kappa = np.array([float(r["curvature_per_m"]) for r in rows])
+    cant = np.array([float(r["cant_m"]) for r in rows])
+    v = 160 / 3.6  # cant deficiency: the equilibrium cant s v^2 kappa / g less the applied one, on the turn's side
+    expected = np.sign(kappa) * (1.5 * v * v * kappa / 9.80665 - cant)
+    assert np.allclose([float(r["cant_deficiency_m"]) for r in rows], expected, atol=2e-6)  # 6 decimals
+
+
+@pytest.mark.parametrize("given, missing", [(["--speed-kmh", 120], "--e-max"),
+                                            (["--e-max", 0.1, "--f-max", 0.07], "--speed-kmh")])
+def test_criteria_for_a_file_need_all_three_flags(tmp_path, given, missing):
+    path = write(other_tool("LINEARTRANSITION"), tmp_path / "o.ifc")
+    code, out, err = _run(path, *given)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and missing in err and "gives no design criteria" in err
