@@ -335,3 +335,48 @@ def test_a_huge_vertical_curve_length_names_the_attribute(tmp_path, seeds):
     path = _edited(tmp_path, seeds["other-tools"], 'lengthOut="100.0"', 'lengthOut="1e308"')
     _refused(path, "element 2 <UnsymParaCurve>: attribute lengthOut = '1e308' must be a number > 0 in m, of "
              "magnitude from 1e-12 to 1e+09")
+
+
+# -------------------------------------------------------- every number, swept
+SWEPT = ["1e308", "-1e308", "1e-320", "0"]
+_NUMERIC = re.compile(r'(\w+)="(-?\d[^"]*)"|>(-?\d[^<]*)<')
+
+
+def sweep(data: bytes):
+    """Each numeric attribute and each number of a point's text replaced by each of :data:`SWEPT`."""
+    text = data.decode("utf-8")
+    start = text.index("<Alignments")
+    for m in _NUMERIC.finditer(text, start):
+        if m.group(1) in ("version", "date", "time"):
+            continue
+        if m.group(2) is not None:
+            spans = [m.span(2)]
+        else:
+            base = m.start(3)
+            spans = [(base + w.start(), base + w.end()) for w in re.finditer(r"\S+", m.group(3))]
+        for a, b in spans:
+            for value in SWEPT:
+                yield (text[:a] + value + text[b:]).encode("utf-8")
+
+
+@pytest.mark.slow  # about 25 s
+@pytest.mark.parametrize("name", ["other-tools", "feet"])
+def test_every_number_swept(tmp_path, seeds, name):
+    for k, data in enumerate(sweep(seeds[name])):
+        path = tmp_path / "m.xml"
+        path.write_bytes(data)
+        code, out, err = run([str(path)] + (["--json"] if k % 2 else []))
+        check_outcome(code, out, err, path.name, json_output=bool(k % 2))
+
+
+@pytest.mark.parametrize("old, new, words", [
+    (">1400.0000000000 101.0000000000<", ">1400.0000000000 1e308<",
+     "element 2 <UnsymParaCurve>: text '1400.0000000000 1e308' must be 'station elevation', finite numbers in m of "
+     "magnitude <= 1e+09"),
+    ('radius="-3000.0"', 'radius="1e308"', "element 3 <CircCurve>: attribute radius = '1e308' must be of magnitude "
+     "<= 1e+09 in m"),
+])
+def test_huge_profile_numbers_name_the_element(tmp_path, seeds, old, new, words):
+    # were (found by test_every_number_swept): numpy's RuntimeWarnings (overflow) on stderr while the approximate
+    # vertical curves were compared, then the builder's refusal, or exit 0 for a circular curve of R = 1e308 m
+    _refused(_edited(tmp_path, seeds["other-tools"], old, new), words)

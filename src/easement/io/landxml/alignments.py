@@ -212,6 +212,9 @@ def _number(node: ET.Element, attribute: str, where: str, *, required: bool = Tr
     if positive and not (LIMITS.min_magnitude <= magnitude <= LIMITS.max_magnitude or math.isinf(magnitude)):
         raise FormatError(f"{where}: attribute {attribute} = {text[:40]!r} must be a number > 0 in m, of "
                           f"magnitude from {LIMITS.min_magnitude:g} to {LIMITS.max_magnitude:g}")
+    if abs(value) > LIMITS.max_magnitude and not math.isinf(value):  # 1e308: overflows what is computed from it
+        raise FormatError(f"{where}: attribute {attribute} = {text[:40]!r} must be of magnitude <= "
+                          f"{LIMITS.max_magnitude:g} in m")
     return value
 
 
@@ -562,8 +565,9 @@ def _profile(alignment: ET.Element, where: str, notes: list, limits: Limits) -> 
             values = [float(t) for t in text]
         except ValueError:
             values = []
-        if len(values) < 2 or not all(math.isfinite(v) for v in values[:2]):
-            raise FormatError(f"{here}: text {' '.join(text)[:60]!r} must be 'station elevation', finite numbers in m")
+        if len(values) < 2 or not all(abs(v) <= LIMITS.max_magnitude for v in values[:2]):  # finite, no overflow
+            raise FormatError(f"{here}: text {' '.join(text)[:60]!r} must be 'station elevation', finite numbers in m "
+                              f"of magnitude <= {LIMITS.max_magnitude:g}")
         rows.append((node, here, (values[0], values[1])))
     if len(rows) < 2:
         raise FormatError(f"{label}: {len(rows)} PVI; a profile needs at least two (station elevation)")
