@@ -496,3 +496,31 @@ def test_vertical_numbers_out_of_range_name_the_entity(tmp_path, seeds, attribut
     code, out, err = run([str(path)])
     check_outcome(code, out, err, path.name, json_output=False)
     assert code == 2 and f"{head.split(b'=')[0].decode()} IfcAlignmentVerticalSegment.{words}" in err, err
+
+
+# -------------------------------------------------------- every number, swept
+SWEPT = [b"1.E308", b"-1.E308", b"1.E-320", b"0."]
+
+
+def sweep(data: bytes):
+    """Each number of each design-parameter entity (and its points) replaced by each of :data:`SWEPT`."""
+    head, lines, tail = _split(data)
+    for k, line in enumerate(lines):
+        if line.split(b"(", 1)[0].split(b"=")[-1] not in DESIGN:
+            continue
+        for m in NUMBER.finditer(line):
+            if line[:m.start()].count(b"(") < 1:  # the entity's own id
+                continue
+            for value in SWEPT:
+                yield head + b"".join(lines[:k]) + line[:m.start()] + value + line[m.end():] + b"".join(
+                    lines[k + 1:]) + tail
+
+
+@pytest.mark.slow  # about 25 s
+@pytest.mark.parametrize("name", ["vertical", "viennese"])
+def test_every_number_swept(tmp_path, seeds, name):
+    for k, data in enumerate(sweep(seeds[name])):
+        path = tmp_path / "m.ifc"
+        path.write_bytes(data)
+        code, out, err = run([str(path)] + (["--json"] if k % 2 else []))
+        check_outcome(code, out, err, path.name, json_output=bool(k % 2))
