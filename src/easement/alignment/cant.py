@@ -136,7 +136,7 @@ class CantSegment:
 
 
 @dataclass(frozen=True, eq=False)
-class CantLayout:
+class CantLayout(segment_chain.Chain):
     """The cant along the stations: contiguous :class:`CantSegment`\\ s, the rail distance and the axis.
 
     Parameters
@@ -167,16 +167,6 @@ class CantLayout:
         put(self, "segments", segment_chain.contiguous(self.segments, CantSegment, "cant layout"))
         put(self, "rail_distance", positive("rail_distance", self.rail_distance, "m"))
         put(self, "axis", segment_chain.choice(self.axis, AXES))
-
-    @property
-    def start_station(self) -> float:
-        """Station where the layout starts, m."""
-        return self.segments[0].start_station
-
-    @property
-    def end_station(self) -> float:
-        """Station where the layout ends, m."""
-        return self.segments[-1].end_station
 
     def __repr__(self) -> str:
         return (f"CantLayout({len(self.segments)} segments, {format_station(self.start_station)} to "

@@ -24,7 +24,27 @@ from ..errors import DomainError, EasementError
 from ..validate import finite_column
 from .stationing import COINCIDENT, format_station
 
-__all__ = ["choice", "contiguous", "inside", "evaluate"]
+__all__ = ["Chain", "choice", "contiguous", "inside", "evaluate"]
+
+
+class Chain:
+    """What a layout of contiguous ``segments`` (each with ``start_station`` and ``end_station``) has for its ends.
+
+    A mixin of the cross-fall layouts (``CantLayout``, ``SuperelevationLayout``),
+    whose ``segments`` :func:`contiguous` has checked.
+    """
+
+    __slots__ = ()
+
+    @property
+    def start_station(self) -> float:
+        """Station where the layout starts (its first segment's start), m."""
+        return self.segments[0].start_station
+
+    @property
+    def end_station(self) -> float:
+        """Station where the layout ends (its last segment's end), m."""
+        return self.segments[-1].end_station
 
 
 def choice(value, valid: tuple, name: str = "axis", what: str = "an axis of rotation") -> str:

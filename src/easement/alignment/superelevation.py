@@ -283,7 +283,7 @@ def _axis(value) -> str:
 
 
 @dataclass(frozen=True, eq=False)
-class SuperelevationLayout:
+class SuperelevationLayout(chain.Chain):
     """The cross slopes of a road along its stations: contiguous :class:`SuperelevationSegment`\\ s.
 
     Parameters
@@ -325,16 +325,6 @@ class SuperelevationLayout:
     def __repr__(self) -> str:
         return (f"SuperelevationLayout({len(self.segments)} segments, {format_station(self.start_station)} to "
                 f"{format_station(self.end_station)}, axis={self.axis!r}, half_width={self.half_width!r})")
-
-    @property
-    def start_station(self) -> float:
-        """Station of the start of the first segment, m."""
-        return self.segments[0].start_station
-
-    @property
-    def end_station(self) -> float:
-        """Station of the end of the last segment, m."""
-        return self.segments[-1].end_station
 
     @property
     def breaks(self) -> np.ndarray:
