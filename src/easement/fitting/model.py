@@ -19,7 +19,8 @@ another arc directly is G1 there, as designed.
 
 :func:`evaluate` gives points, directions and curvatures at stations;
 :func:`project` the foot station and signed offset (+ left) of survey points
-(Newton's method on (q − P(s))·T(s) = 0 from a guess);
+(Newton's method on (q − P(s))·T(s) = 0 from a guess, at most ``iterations`` steps, until no foot moves
+by more than 1e-9 m);
 :func:`jacobian` the derivative of the offsets with respect to the parameters
 at fixed foot stations — exact to first order, since the foot moves along
 the tangent and the offset is measured along the normal: ∂e/∂p = −N·∂P/∂p.
@@ -50,6 +51,8 @@ LINE, ARC, TRANSITION = "line", "arc", "transition"
 FIT_FAMILIES = spiral.FAMILY_NAMES
 _LENGTH_STEP = 1e-6
 _LEVEL_STEP = 1e-9
+#: Newton's method for the feet stops once no foot moves by more than this (m).
+_FOOT_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -220,7 +223,10 @@ def project(layout: Layout, x: np.ndarray, base: np.ndarray, normal: np.ndarray,
         t = np.column_stack([np.cos(direction), np.sin(direction)])
         along = np.einsum("ij,ij->i", r, t)
         across = r[:, 1] * t[:, 0] - r[:, 0] * t[:, 1]
-        s += along / np.maximum(1.0 - curvature * across, 0.2)
+        step = along / np.maximum(1.0 - curvature * across, 0.2)
+        s += step
+        if not step.size or float(np.max(np.abs(step))) <= _FOOT_TOLERANCE:
+            break  # converged (the least squares starts each call from the feet before: mostly one step)
     points, direction, curvature, where = evaluate(layout, x, base, normal, s, pose)
     r = q - points
     offset = r[:, 1] * np.cos(direction) - r[:, 0] * np.sin(direction)

@@ -1,0 +1,43 @@
+"""The fit's kernels: feet on a known chain, and the least squares' BLAS thread count held at one and restored."""
+
+import numpy as np
+
+from easement.fitting import model, solve
+from easement.fitting.segment import Piece
+
+
+def _chain():
+    pieces = [Piece("line", 0.0, 100.0, 0.0, 0.0), Piece("transition", 100.0, 220.0, 0.0, 1 / 600.0),
+              Piece("arc", 220.0, 400.0, 1 / 600.0, 1 / 600.0)]
+    return solve.initial(pieces, "clothoid", np.array([1000.0, 2000.0]), 0.3)
+
+
+def test_project_finds_the_feet_to_a_nanometre():
+    layout, x, base, normal = _chain()
+    s_true = np.linspace(5.0, 390.0, 200)
+    points, direction, _, _ = model.evaluate(layout, x, base, normal, s_true)
+    offset = np.linspace(-2.0, 2.0, 200)
+    q = points + offset[:, None] * np.column_stack([-np.sin(direction), np.cos(direction)])
+    s, e, _, _, _ = model.project(layout, x, base, normal, q, s_true + 0.5)
+    assert np.max(np.abs(s - s_true)) < 1e-8
+    assert np.max(np.abs(e - offset)) < 1e-8
+
+
+def test_project_stops_once_the_feet_stand_still(monkeypatch):
+    layout, x, base, normal = _chain()
+    s_true = np.linspace(5.0, 390.0, 50)
+    points, _, _, _ = model.evaluate(layout, x, base, normal, s_true)
+    calls = []
+    evaluate = model.evaluate
+    monkeypatch.setattr(model, "evaluate", lambda *a, **k: calls.append(1) or evaluate(*a, **k))
+    s, e, _, _, _ = model.project(layout, x, base, normal, points, s_true)
+    assert len(calls) == 2  # one Newton step (no foot moves) and the final evaluation, not 4 + 1
+    assert np.max(np.abs(s - s_true)) < 1e-9 and np.max(np.abs(e)) < 1e-9
+
+
+def test_the_least_squares_runs_on_one_blas_thread_and_restores_the_count():
+    controls = solve._blas_controls()
+    before = [int(get()) for _, get in controls]
+    with solve._one_blas_thread():
+        assert all(int(get()) == 1 for _, get in controls)
+    assert [int(get()) for _, get in controls] == before
