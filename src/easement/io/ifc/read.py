@@ -101,7 +101,15 @@ which are compared with the design parameters evaluated by easement
 ``tolerance`` m, or a tangent more than ``angle_tolerance`` radians off, is a
 warning naming the segment, the distance along and the size.  Heights of the
 ``IfcGradientCurve`` are compared with the vertical design parameters likewise.
-A file with the semantic layer only is read all the same.
+A file with the semantic layer only is read all the same.  A curve that
+IfcOpenShell's evaluator cannot be given safely (an attribute of the wrong type,
+a cycle of references: :func:`easement.io.ifc.model.unevaluable`) is not
+compared, with a warning naming the entity.
+
+Every number read is of magnitude at most ``LIMITS.max_magnitude`` (in metres
+or radians), a length 0 or at least ``LIMITS.min_magnitude``, and each layout
+holds at most ``limits.max_pis`` segments (and the closing one), counted before
+any is read.
 
 Errors are :class:`~easement.errors.FormatError` naming the file, the entity
 (``#45 IfcAlignmentHorizontalSegment``) and the attribute.
