@@ -290,10 +290,16 @@ def check_outcome(code: int, out: str, err: str, name: str, *, json_output: bool
     assert len(error) < 2500, error[:3000]  # a long value is quoted by a short prefix
 
 
-def run_mutated(folder: Path, data: bytes, changes, variant: int, suffix: str = ".ifc"):
+def run_mutated(folder: Path, data: bytes, changes, variant: int, suffix: str = ".ifc", *, how=None,
+                names=None):
+    """Run ``easement alignment`` on ``data`` mutated by ``changes`` (``how``: the format's mutate) and check it.
+
+    ``variant`` picks the options: odd adds ``--json``, 10 and above ``--name`` of one of ``names``.
+    """
+    how, names = how or mutate, names or NAMES
     path = folder / f"m{suffix}"
     for change in changes:
-        data = mutate(data, *change)
+        data = how(data, *change)
     path.write_bytes(data)
     args = [str(path)]
     json_output = variant % 2 == 1
@@ -301,7 +307,7 @@ def run_mutated(folder: Path, data: bytes, changes, variant: int, suffix: str = 
         args.append("--json")
     wanted = None
     if variant >= 10:  # one alignment by name: there, or not
-        wanted = NAMES[variant % len(NAMES)]
+        wanted = names[variant % len(names)]
         args += ["--name", wanted]
     code, out, err = run(args)
     check_outcome(code, out, err, path.name, json_output=json_output, wanted=wanted)

@@ -33,6 +33,7 @@ from easement.cli import main
 from easement.io.landxml import NAMESPACE
 
 from ..ifc.test_read_fuzz import check_outcome, run
+from ..ifc.test_read_fuzz import run_mutated as fuzz_run
 from .test_units_and_equations import document, layout
 
 DATA = Path(__file__).resolve().parents[2] / "data" / "landxml"
@@ -219,21 +220,7 @@ def mutations(draw):
 
 
 def run_mutated(folder: Path, data: bytes, changes, variant: int) -> int:
-    path = folder / "m.xml"
-    for change in changes:
-        data = mutate(data, *change)
-    path.write_bytes(data)
-    args = [str(path)]
-    json_output = variant % 2 == 1
-    if json_output:
-        args.append("--json")
-    wanted = None
-    if variant >= 10:  # one alignment by name: there, or not
-        wanted = NAMES[variant % len(NAMES)]
-        args += ["--name", wanted]
-    code, out, err = run(args)
-    check_outcome(code, out, err, path.name, json_output=json_output, wanted=wanted)
-    return code
+    return fuzz_run(folder, data, changes, variant, ".xml", how=mutate, names=NAMES)
 
 
 FAST = settings(max_examples=15, deadline=None, derandomize=True, database=None,
