@@ -13,7 +13,7 @@
                            [--dxf-polyline-tolerance M]
    easement serve [--host 127.0.0.1] [--port 8000] [--workers N]
    easement compare SPEC [--json] [--plot FILE] [--case a|d] [--form F] [--name NAME] [--replace FILE ...]
-   easement fit POINTS [--family F|best] [--spec FILE] [--export PATH ...] [--offsets FILE] [--plot FILE] [--json]
+   easement fit POINTS ... [--family F|best] [--spec FILE] [--export PATH ...] [--offsets FILE] [--plot FILE] [--json]
                        [--scheduler tcp://HOST:PORT] ... (easement.app.fit, docs/fitting.md)
    easement --version
 

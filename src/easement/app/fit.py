@@ -18,6 +18,16 @@ loads; :func:`spec_text` as TOML (or JSON by the target's suffix).
 
 :func:`format_fit` prints the same as text; :func:`write_offsets` writes each
 point's station and signed offset as CSV.  :func:`run` is the command.
+
+Several POINTS files are a network, one route each (:func:`route_names`:
+the files' stems, made distinct): they are fitted together by
+:func:`~easement.fitting.fit_routes` (the windows of all routes in one pool,
+on Dask as for one route), ``--json`` prints a list of summaries in file
+order, and every ``--spec``, ``--offsets``, ``--plot`` target and every
+``--export`` other than IFC and LandXML (which hold several alignments in one
+file) is written once per route as
+:func:`~easement.io.alignment_export.alignment_path` names it:
+``fitted.toml`` → ``fitted-<name>.toml``.
 """
 
 from __future__ import annotations
@@ -33,7 +43,7 @@ from ..fitting import FAMILY_CHOICES, MAX_POINTS, FitResult, FitSettings
 from ..fitting.windows import WINDOW_LENGTH, WINDOW_OVERLAP
 
 __all__ = ["element_mapping", "spec_text", "fit_summary", "format_fit", "write_offsets", "add_arguments", "run",
-           "SPEC_SUFFIXES"]
+           "route_names", "route_targets", "SPEC_SUFFIXES"]
 
 #: Suffixes ``--spec`` writes.
 SPEC_SUFFIXES = (".toml", ".json")
@@ -178,9 +188,10 @@ _NUMBERS = (
 
 def add_arguments(parser, positive, whole) -> None:
     """The options of ``easement fit`` (``positive``, ``whole``: the command line's number types)."""
-    parser.add_argument("points", metavar="POINTS", help="survey points: .csv/.txt/.xyz (easting, northing "
-                        "[, elevation, station]), .dxf (LWPOLYLINE, POLYLINE, POINT) or .xml (LandXML CgPoints, "
-                        "IrregularLine); projected coordinates in metres")
+    parser.add_argument("points", metavar="POINTS", nargs="+", help="survey points: .csv/.txt/.xyz (easting, "
+                        "northing [, elevation, station]), .dxf (LWPOLYLINE, POLYLINE, POINT) or .xml (LandXML "
+                        "CgPoints, IrregularLine); projected coordinates in metres; several files are several "
+                        "routes (a network), each fitted and written on its own (out.toml -> out-<name>.toml)")
     parser.add_argument("--columns", metavar="MAP", help="text: which columns, e.g. easting=E,northing=N,station=CH "
                         "(header names or 1-based positions; default: by header name, else columns 1, 2 [, 3])")
     parser.add_argument("--layer", metavar="L", help="DXF: read this layer only")
@@ -200,7 +211,8 @@ def add_arguments(parser, positive, whole) -> None:
                         help="most points read (default: %(default)s)")
     parser.add_argument("--max-file-bytes", type=whole(1, 1 << 40, " (bytes)"), metavar="B",
                         help="largest input file, bytes (default: 64 MiB)")
-    parser.add_argument("--name", metavar="NAME", help="the alignment's name (default: the file's stem)")
+    parser.add_argument("--name", metavar="NAME", help="the alignment's name (default: the file's stem; one "
+                        "POINTS file only)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument("--spec", metavar="FILE", action="append", default=[],
                         help="write the fitted alignment as an element-wise spec (.toml or .json)")
@@ -212,72 +224,132 @@ def add_arguments(parser, positive, whole) -> None:
                         "(.svg, .png or .pdf)")
 
 
-def _check_targets(args) -> None:
-    """Every output target checked before the fit (suffix, folder, not an input, not twice)."""
+def route_names(paths, name: str | None = None) -> list[str]:
+    """The routes' names: ``name`` for one file, else each file's stem (a repeated stem gets ``-2``, ``-3``, …).
+
+    >>> route_names(["a/north.csv", "b/north.csv", "south.dxf"])
+    ['north', 'north-2', 'south']
+    >>> route_names(["p.csv"], "Main line")
+    ['Main line']
+    """
+    if name is not None:
+        if len(paths) != 1:
+            raise EasementError(f"--name {name!r} names one route, and {len(paths)} POINTS files were given: drop "
+                                "--name (each route is named by its file's stem)", field="name", value=name)
+        return [name]
+    out, seen = [], set()
+    for path in paths:
+        stem, n = Path(path).stem, 1
+        candidate = stem
+        while candidate.lower() in seen:
+            n += 1
+            candidate = f"{stem}-{n}"
+        seen.add(candidate.lower())
+        out.append(candidate)
+    return out
+
+
+def route_targets(path, names: list[str]) -> list[Path]:
+    """One target per route: ``path`` itself for one route, else :func:`~easement.io.alignment_export.alignment_path`.
+
+    >>> [p.name for p in route_targets("out/fit.toml", ["north", "south"])]
+    ['fit-north.toml', 'fit-south.toml']
+    """
+    if len(names) == 1:
+        return [Path(path)]
+    from ..io.alignment_export import alignment_path
+
+    taken: set = set()
+    return [alignment_path(path, name, taken) for name in names]
+
+
+def _check_targets(args, names: list[str]) -> None:
+    """Every output target checked before the fit (suffix, folder, not an input, not twice; one per route)."""
     import os
 
     from ..io.export import check_target, claim_target, suffix_of
 
     seen: dict = {}
-    protect = {os.path.realpath(args.points)}
+    protect = {os.path.realpath(p) for p in args.points}
     for path in args.spec:
         if Path(path).suffix.lower() not in SPEC_SUFFIXES:
             raise EasementError(f"--spec {path}: suffix must be one of {', '.join(SPEC_SUFFIXES)}", field="spec",
                                 value=path)
     for path in args.spec + ([args.offsets] if args.offsets else []):
-        check_target(path)
-        claim_target(path, seen, protect)
+        for target in route_targets(path, names):
+            check_target(target)
+            claim_target(target, seen, protect)
     if args.plot:
         from .. import plot
 
         for path in args.plot:
             suffix_of(path, plot.FORMATS, "plot")
-            check_target(path)
-            claim_target(path, seen, protect)
+            for target in route_targets(path, names):
+                check_target(target)
+                claim_target(target, seen, protect)
         plot.require_matplotlib()
     if args.export:
-        from ..io.alignment_export import check_alignment_exports
+        from ..io.alignment_export import alignment_targets, check_alignment_exports
 
-        check_alignment_exports(args.export, protect=[args.points, *seen], profile=False)
+        targets = [t for t, _ in alignment_targets(args.export, names)]
+        check_alignment_exports(targets, protect=[*args.points, *seen], profile=False)
 
 
 def run(args, stdout, progress=None) -> int:
-    """``easement fit``: read, fit, write the targets, print the summary; 0 on success (errors raise)."""
+    """``easement fit``: read, fit, write the targets, print the summary; 0 on success (errors raise).
+
+    ``args.points`` is a list of files (a single path is one); several are
+    several routes (see the module's text).
+    """
     from dataclasses import replace
 
-    from ..fitting import fit_points, read_points
+    from ..fitting import fit_points, fit_routes, read_points
     from ..limits import LIMITS
 
-    _check_targets(args)
+    paths = [args.points] if isinstance(args.points, (str, Path)) else list(args.points)
+    args.points = paths
+    names = route_names(paths, args.name)
+    _check_targets(args, names)
     limits = LIMITS if args.max_file_bytes is None else replace(LIMITS, max_file_bytes=args.max_file_bytes)
-    survey = read_points(args.points, columns=_columns(args.columns), layer=args.layer, limits=limits,
-                         max_points=args.max_points)
+    surveys = [read_points(path, columns=_columns(args.columns), layer=args.layer, limits=limits,
+                           max_points=args.max_points) for path in paths]
     settings = FitSettings(family=args.family, min_radius=args.min_radius,
                            min_transition_length=args.min_transition_length, penalty=args.penalty, loss=args.loss,
                            window=args.window)
-    result = fit_points(survey, settings, order=args.order, window_length=args.window_length,
-                        window_overlap=args.window_overlap, scheduler=args.scheduler, progress=progress)
-    name = args.name or Path(args.points).stem
-    summary = fit_summary(result, name)
+    options = dict(order=args.order, window_length=args.window_length, window_overlap=args.window_overlap,
+                   scheduler=args.scheduler, progress=progress)
+    if len(surveys) == 1:
+        results = [fit_points(surveys[0], settings, **options)]
+    else:
+        results = fit_routes(surveys, settings, **options)
+    summaries = [fit_summary(result, name) for result, name in zip(results, names)]
     from ..io.atomic import atomic_path
 
     for path in args.spec:
-        with atomic_path(Path(path)) as tmp:
-            Path(tmp).write_text(spec_text(summary["spec"], Path(path).suffix.lower()), encoding="utf-8")
+        for target, summary in zip(route_targets(path, names), summaries):
+            with atomic_path(target) as tmp:
+                Path(tmp).write_text(spec_text(summary["spec"], target.suffix.lower()), encoding="utf-8")
     if args.offsets:
-        write_offsets(args.offsets, result)
+        for target, result in zip(route_targets(args.offsets, names), results):
+            write_offsets(target, result)
     if args.export:
         from ..alignment.route import Route
         from ..io.alignment_export import export_alignment
 
-        export_alignment(args.export, Route(result.alignment(), None, name))
+        routes = [Route(result.alignment(), None, name) for result, name in zip(results, names)]
+        export_alignment(args.export, routes[0] if len(routes) == 1 else routes)
     if args.plot:
         from .. import plot
         from ..fit_figure import fit_figure
 
-        figure = fit_figure(result, title=name)
-        for path in args.plot:
-            plot.save(figure, path)
-    text = json.dumps(summary, indent=2, allow_nan=False) if args.json else format_fit(summary)
+        for k, (result, name) in enumerate(zip(results, names)):
+            figure = fit_figure(result, title=name)
+            for path in args.plot:
+                plot.save(figure, route_targets(path, names)[k])
+    if len(summaries) == 1:
+        text = json.dumps(summaries[0], indent=2, allow_nan=False) if args.json else format_fit(summaries[0])
+    else:  # several: a JSON list in file order, or the summaries one after another
+        text = (json.dumps(summaries, indent=2, allow_nan=False) if args.json
+                else "\n\n".join(format_fit(summary) for summary in summaries))
     stdout.write(text + "\n")
     return 0
