@@ -69,12 +69,13 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 from numpy.polynomial import Polynomial
 
-from .. import analysis
+from .. import analysis, piecewise
 from ..conditions import Conditions, EndCondition
 from ..construct import design, layout
 from ..curves import TransitionCurve
 from ..errors import DomainError, EasementError
 from ..kernels import bernstein, bspline
+from ..kernels.roots import sign_change_roots
 from ..validate import nonnegative, positive
 from .elements import _refield
 
@@ -420,7 +421,8 @@ class VerticalCurve:
         """``(x, y'')`` where |y''| is largest: span ends and the zeros of y''' on each span."""
         c = self.curve
         candidates = [c.breakpoints]
-        for seg in c.segments():
+        # A parabola's third derivative is 0: no candidates inside, and no polynomial to solve.
+        for seg in c.segments() if c.degree >= 3 else ():
             third = Polynomial(bernstein.to_power(seg.ordinates)).deriv(3)
             # Round-off leaves a tiny leading coefficient where y''' is of lower degree (a symmetric
             # quintic's y''' is linear): drop it, or the companion matrix loses the real root.
@@ -472,12 +474,18 @@ class VerticalCurve:
             return ProfileKeyPoint(name, self.bvc, self.bvc_elevation, self.vpi)
         if g2 == 0.0:
             return ProfileKeyPoint(name, self.evc, self.evc_elevation, self.vpi)
-        c = self.curve
-        roots, _ = analysis.sign_change_roots(
-            lambda u: c.derivative(u, 1), 0.0, c.delta, c.breakpoints, 16 * c.degree * c.breakpoints.size, 0.0
-        )
-        station = min(max(self.bvc + float(roots[0]), self.bvc), self.evc)
-        return ProfileKeyPoint(name, station, float(self._eval(np.array([station]), 0)[0]), self.vpi)
+        return self._turning_at(float(_grade_zeros([self.curve])[0]))
+
+    @property
+    def _searches_turning(self) -> bool:
+        """True if :attr:`turning_point` needs the root search of the grade (``g1 g2 < 0``)."""
+        return self.grade_in * self.grade_out < 0
+
+    def _turning_at(self, x: float) -> ProfileKeyPoint:
+        """The high or low point at local abscissa ``x`` (m from the BVC), the root of the grade."""
+        station = min(max(self.bvc + x, self.bvc), self.evc)
+        return ProfileKeyPoint("HIGH" if self.is_crest else "LOW", station,
+                               float(self._eval(np.array([station]), 0)[0]), self.vpi)
 
     @property
     def key_points(self) -> tuple[ProfileKeyPoint, ...]:
@@ -735,6 +743,7 @@ class VerticalProfile:
     def key_points(self) -> tuple[ProfileKeyPoint, ...]:
         """START, every curve's BVC / VPI / EVC / HIGH or LOW, bare VPIs, END; sorted by station."""
         points = [ProfileKeyPoint("START", self.start, float(self.vpis[0, 1]), 0)]
+        self._find_turning_points()
         by_vpi = {c.vpi: c for c in self.curves}
         for i in range(1, self.vpis.shape[0] - 1):
             if i in by_vpi:
@@ -744,6 +753,15 @@ class VerticalProfile:
         last = self.vpis.shape[0] - 1
         points.append(ProfileKeyPoint("END", self.end, float(self.vpis[last, 1]), last))
         return tuple(sorted(points, key=lambda p: p.station))
+
+    def _find_turning_points(self) -> None:
+        """Every curve's :attr:`VerticalCurve.turning_point` not yet known, from one batched root search.
+
+        Bit for bit the curve's own search (:func:`_grade_zeros` runs each curve as if alone).
+        """
+        pending = [c for c in self.curves if "turning_point" not in c.__dict__ and c._searches_turning]
+        for c, x in zip(pending, _grade_zeros([c.curve for c in pending])):
+            c.__dict__["turning_point"] = c._turning_at(float(x))
 
     # ------------------------------------------------------------ evaluation
     def _stations(self, station) -> np.ndarray:
@@ -804,6 +822,35 @@ class VerticalProfile:
     def vertical_curvature_rate(self, station):
         r"""dκ/dl of the vertical curvature along the profile's arc length, 1/m² (Eq. 16)."""
         return self._apply(station, analysis.curvature_rate, (1, 2, 3))
+
+
+def _grade_zeros(curves) -> np.ndarray:
+    """The first zero of y' inside (0, Δ) of each curve (local frame, m), one sign-change search for all.
+
+    Curves of one degree and span count share one store
+    (:class:`~easement.piecewise.Pieces`) and one call of
+    :func:`easement.kernels.roots.sign_change_roots`, which treats each interval
+    as if it were alone (its own samples, 16 per span and unit of degree, its
+    breakpoints as hints, no margin): each curve's result is that of its own
+    search, bit for bit, in O(curves) numpy work, not one Python search per curve.
+    """
+    out = np.full(len(curves), np.nan)
+    groups: dict[tuple, list[int]] = {}
+    for i, c in enumerate(curves):
+        groups.setdefault((c.degree, c.breakpoints.size), []).append(i)
+    for (degree, breaks), which in groups.items():
+        rows = [curves[i].pieces for i in which]
+        pieces = rows[0] if len(rows) == 1 else piecewise.Pieces(
+            degree, np.concatenate([p.breaks for p in rows]), np.concatenate([p.widths for p in rows]),
+            tuple(np.concatenate([p.by_order[j] for p in rows]) for j in range(len(rows[0].by_order))))
+        hints = np.concatenate([curves[i].breakpoints for i in which])
+        hint_ids = np.repeat(np.arange(len(which)), breaks)
+        deltas = np.array([curves[i].delta for i in which], dtype=float)
+        roots, _, ids = sign_change_roots(lambda k, x: piecewise.evaluate(pieces, k, x, 1), np.zeros(len(which)),
+                                          deltas, hints, hint_ids, 16 * degree * breaks, 0.0)
+        first = np.flatnonzero(np.r_[True, ids[1:] != ids[:-1]]) if ids.size else np.empty(0, dtype=int)
+        out[np.asarray(which)[ids[first]]] = roots[first]
+    return out
 
 
 def route_points(horizontal, profile: VerticalProfile, stations) -> np.ndarray:
