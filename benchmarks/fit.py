@@ -6,7 +6,8 @@ A synthetic route (lines, clothoid transitions of 30-300 m, arcs of 150 m-5 km, 
 them) is sampled every ``--spacing`` m with Gaussian noise across it, then fitted by
 :func:`easement.fitting.fit_points` in windows of 3 km overlapping by 600 m: serially for one worker, on a
 ``dask.distributed.LocalCluster`` of N single-threaded worker processes for N > 1 (extra ``scale``).  Printed:
-points, windows, elements found against the truth, RMS, wall and CPU seconds and points per second (wall).
+points, windows, elements found against the truth, RMS, wall and CPU seconds, points per second (wall) and, for one
+worker (all the work on this process), points per CPU-second.
 The issue's figure is ``--km 100 --spacing 0.25`` (400,000 points).
 """
 
@@ -63,12 +64,14 @@ def main(argv=None) -> int:
     print(f"route {truth.length / 1000:.1f} km, {len(truth.elements)} elements, {len(points)} points every "
           f"{args.spacing:g} m, noise {args.noise:g} m; {os.cpu_count()} CPUs, load {os.getloadavg()[0]:.1f}")
     print(f"{'workers':>8}{'windows':>9}{'elements':>10}{'RMS (m)':>10}{'wall (s)':>10}{'CPU here (s)':>14}"
-          f"{'points/s':>10}")
+          f"{'points/s':>10}{'points/CPU-s':>14}")
     for workers in args.workers:
         fit, wall, cpu = run(points, workers)
         windows = next((n.split()[0] for n in fit.notes if "windows" in n), "1")
         found = f"{len(fit.segments)}/{len(truth.elements)}"
-        print(f"{workers:>8}{windows:>9}{found:>10}{fit.rms:>10.4f}{wall:>10.1f}{cpu:>14.1f}{len(points) / wall:>10.0f}")
+        per_cpu = f"{len(points) / cpu:.0f}" if workers == 1 else "-"  # with a cluster the work is not on this process
+        print(f"{workers:>8}{windows:>9}{found:>10}{fit.rms:>10.4f}{wall:>10.1f}{cpu:>14.1f}{len(points) / wall:>10.0f}"
+              f"{per_cpu:>14}")
     return 0
 
 
