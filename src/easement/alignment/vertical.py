@@ -69,8 +69,8 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 from numpy.polynomial import Polynomial
 
-from .. import analysis, piecewise
-from ..conditions import Conditions, EndCondition
+from .. import analysis, construct, piecewise
+from ..conditions import Conditions, ConditionsTable, EndCondition
 from ..construct import design, layout
 from ..curves import TransitionCurve
 from ..errors import DomainError, EasementError
@@ -149,9 +149,13 @@ class ParabolaSpec:
         end_y = grade_in * self.before + grade_out * self.after
         return Conditions(self.length, EndCondition(y=0.0, angle=_angle(grade_in)), EndCondition(y=end_y))
 
+    def _design_options(self) -> tuple:
+        """``(form, degree, interior_knots)`` of :func:`~easement.construct.design` for this spec."""
+        return "bezier", None, None
+
     def curve(self, grade_in: float, grade_out: float) -> TransitionCurve:
         """The parabola as a :class:`~easement.curves.TransitionCurve` (local frame, m)."""
-        return design(self.conditions(grade_in, grade_out), "bezier")
+        return design(self.conditions(grade_in, grade_out), *self._design_options())
 
 
 @dataclass(frozen=True)
@@ -304,10 +308,13 @@ class PolynomialSpec:
         end_y = grade_in * self.before + grade_out * self.after
         return self._unit_conditions(self.length, grade_in, grade_out, end_y)
 
+    def _design_options(self) -> tuple:
+        """``(form, degree, interior_knots)`` of :func:`~easement.construct.design` for this spec."""
+        return self.form, self._degree, None if self.form == "bezier" else self.interior_knots
+
     def curve(self, grade_in: float, grade_out: float) -> TransitionCurve:
         """The vertical curve as a :class:`~easement.curves.TransitionCurve` (local frame, m)."""
-        return design(self.conditions(grade_in, grade_out), self.form, self._degree,
-                      None if self.form == "bezier" else self.interior_knots)
+        return design(self.conditions(grade_in, grade_out), *self._design_options())
 
 
 @dataclass(frozen=True, eq=False)
@@ -349,6 +356,19 @@ class VerticalCurve:
         except EasementError as error:  # the design of computed conditions: it names the VPI, not its own keys
             raise _refield(error, f"profile.vpi[{self.vpi}]") from None
         object.__setattr__(self, "curve", curve)
+
+    @classmethod
+    def _designed(cls, vpi: int, station: float, elevation: float, grade_in: float, grade_out: float, spec,
+                  curve: TransitionCurve) -> VerticalCurve:
+        """The curve with its design already made (``spec.curve(grade_in, grade_out)``, by :func:`_design_curves`).
+
+        For :class:`VerticalProfile`, which has refused a grade change of 0 already.
+        """
+        self = object.__new__(cls)
+        for name, value in (("vpi", vpi), ("station", station), ("elevation", elevation), ("grade_in", grade_in),
+                            ("grade_out", grade_out), ("spec", spec), ("curve", curve)):
+            object.__setattr__(self, name, value)
+        return self
 
     # ------------------------------------------------------------ geometry
     @property
@@ -617,6 +637,10 @@ class VerticalProfile:
         object.__setattr__(self, "_grades", grades)
 
         curves: dict[int, VerticalCurve] = {}
+        wanted = [i for i, spec in enumerate(specs, start=1)
+                  if spec is not None and abs(grades[i] - grades[i - 1]) > self.grade_tolerance]
+        designed = dict(zip(wanted, _design_curves([(specs[i - 1], float(grades[i - 1]), float(grades[i]))
+                                                    for i in wanted])))
         for i, spec in enumerate(specs, start=1):
             if spec is None:
                 continue
@@ -628,7 +652,11 @@ class VerticalProfile:
                     f"{self.grade_tolerance:g}), so a vertical curve there is a straight line; give None for this VPI",
                     field=f"profile.vpi[{i}].curve"
                 )
-            curves[i] = VerticalCurve(i, float(s[i]), float(e[i]), float(grades[i - 1]), float(grades[i]), spec)
+            if designed.get(i) is not None:
+                curves[i] = VerticalCurve._designed(i, float(s[i]), float(e[i]), float(grades[i - 1]),
+                                                    float(grades[i]), spec, designed[i])
+            else:  # its own design, which raises what it raises
+                curves[i] = VerticalCurve(i, float(s[i]), float(e[i]), float(grades[i - 1]), float(grades[i]), spec)
         self._check_spacing(curves, s)
         object.__setattr__(self, "curves", tuple(curves[i] for i in sorted(curves)))
         object.__setattr__(self, "elements", self._build_elements(curves, s, e, grades))
@@ -822,6 +850,35 @@ class VerticalProfile:
     def vertical_curvature_rate(self, station):
         r"""dκ/dl of the vertical curvature along the profile's arc length, 1/m² (Eq. 16)."""
         return self._apply(station, analysis.curvature_rate, (1, 2, 3))
+
+
+def _design_curves(items) -> list:
+    """``spec.curve(grade_in, grade_out)`` of each ``(spec, grade_in, grade_out)``, designed in batches.
+
+    The curves of one plan (:func:`easement.construct.plan`: one pattern of
+    conditions and options) are the rows of one
+    :func:`easement.construct.design_rows` call, whose arithmetic is row by row:
+    each curve is the one :func:`~easement.construct.design` gives, bit for
+    bit.  If any batch is refused, every curve is ``None`` and each is then
+    designed alone (which raises its own error, naming its VPI).
+    """
+    try:
+        conditions = [spec.conditions(g1, g2) for spec, g1, g2 in items]
+        options = [spec._design_options() for spec, _, _ in items]
+        groups: dict[int, tuple] = {}
+        for n, (c, o) in enumerate(zip(conditions, options)):
+            recipe = construct.plan(c, *o)
+            groups.setdefault(id(recipe), (recipe, o[0], []))[2].append(n)
+        out: list = [None] * len(items)
+        for recipe, form, rows in groups.values():
+            table = ConditionsTable.from_conditions([conditions[n] for n in rows])
+            ordinates = construct.design_rows(recipe, table.delta, table.ends)
+            for r, n in enumerate(rows):
+                out[n] = TransitionCurve(form=form, degree=recipe.degree, delta=conditions[n].delta,
+                                         knots=recipe.knots, ordinates=ordinates[:, r], conditions=conditions[n])
+        return out
+    except EasementError:
+        return [None] * len(items)
 
 
 def _grade_zeros(curves) -> np.ndarray:
