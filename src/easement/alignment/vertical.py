@@ -61,6 +61,7 @@ or an array of stations and run the same vectorized code for both.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -243,15 +244,14 @@ class PolynomialSpec:
                 field="interior_knots", value=self.interior_knots
             )
         try:
-            p, knots = layout(self._unit_conditions(), self.form, degree, self.interior_knots)
+            p, knots, xi = _polynomial_layout(self.smooth, self.form, degree, self.interior_knots)
         except EasementError as error:  # the knots (spacing, range): the only input layout() checks here
             raise error.at("interior_knots") if error.field is None else error from None
         if self.form == "bspline":
             object.__setattr__(self, "interior_knots", tuple(float(k) for k in knots[p + 1 : -(p + 1)]))
-        knots = np.array(knots, dtype=float)
-        knots.setflags(write=False)
         object.__setattr__(self, "_degree", p)
         object.__setattr__(self, "_knots", knots)
+        object.__setattr__(self, "_greville", xi)
         before = (length / 2.0 if self.before is None
                   else positive("PolynomialSpec.before", self.before, "m", field="before"))
         lo, hi = self._range(length)
@@ -266,15 +266,10 @@ class PolynomialSpec:
         object.__setattr__(self, "before", before)
 
     def _unit_conditions(self, delta: float = 1.0, grade_in: float = 0.0, grade_out: float = 0.0, end_y: float = 0.0):
-        rate = 0.0 if self.smooth else None
-        return Conditions(
-            delta,
-            EndCondition(y=0.0, angle=_angle(grade_in), curvature=0.0, curvature_rate=rate),
-            EndCondition(y=end_y, angle=_angle(grade_out), curvature=0.0, curvature_rate=rate),
-        )
+        return _polynomial_conditions(self.smooth, delta, grade_in, grade_out, end_y)
 
     def _range(self, length: float) -> tuple[float, float]:
-        xi = bspline.greville(self._knots, self._degree)
+        xi = self._greville
         r = 3 if self.smooth else 2
         return float(xi[r] * length), float(xi[xi.size - 1 - r] * length)
 
@@ -315,6 +310,33 @@ class PolynomialSpec:
     def curve(self, grade_in: float, grade_out: float) -> TransitionCurve:
         """The vertical curve as a :class:`~easement.curves.TransitionCurve` (local frame, m)."""
         return design(self.conditions(grade_in, grade_out), *self._design_options())
+
+
+def _polynomial_conditions(smooth: bool, delta: float = 1.0, grade_in: float = 0.0, grade_out: float = 0.0,
+                           end_y: float = 0.0) -> Conditions:
+    """The endpoint conditions of a :class:`PolynomialSpec` (see :meth:`PolynomialSpec.conditions`)."""
+    rate = 0.0 if smooth else None
+    return Conditions(
+        delta,
+        EndCondition(y=0.0, angle=_angle(grade_in), curvature=0.0, curvature_rate=rate),
+        EndCondition(y=end_y, angle=_angle(grade_out), curvature=0.0, curvature_rate=rate),
+    )
+
+
+@functools.lru_cache(maxsize=256)
+def _polynomial_layout(smooth: bool, form: str, degree, interior_knots) -> tuple:
+    """``(degree, knots, greville abscissae)`` of a :class:`PolynomialSpec`, read-only arrays on [0, 1].
+
+    They depend on the options alone, not on the length: computed once per
+    options (:func:`easement.construct.layout` of the unit conditions).  A
+    refused layout raises, and is not kept.
+    """
+    p, knots = layout(_polynomial_conditions(smooth), form, degree, interior_knots)
+    knots = np.array(knots, dtype=float)
+    knots.setflags(write=False)
+    xi = np.array(bspline.greville(knots, p), dtype=float)
+    xi.setflags(write=False)
+    return p, knots, xi
 
 
 @dataclass(frozen=True, eq=False)
