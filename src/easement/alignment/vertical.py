@@ -68,7 +68,7 @@ from functools import cached_property
 from typing import ClassVar, NamedTuple
 
 import numpy as np
-from numpy.polynomial import Polynomial
+from numpy.polynomial import polynomial, polyutils
 
 from .. import analysis, construct, piecewise
 from ..conditions import Conditions, ConditionsTable, EndCondition
@@ -464,16 +464,18 @@ class VerticalCurve:
         c = self.curve
         candidates = [c.breakpoints]
         # A parabola's third derivative is 0: no candidates inside, and no polynomial to solve.
-        for seg in c.segments() if c.degree >= 3 else ():
-            third = Polynomial(bernstein.to_power(seg.ordinates)).deriv(3)
+        # The power form of every span at once (to_power and polyder work coefficient by coefficient).
+        breaks = c.pieces.breaks[0]
+        thirds = polynomial.polyder(bernstein.to_power(c.pieces.by_order[0][0].T), 3) if c.degree >= 3 else ()
+        for s, third in enumerate(np.transpose(thirds)):
             # Round-off leaves a tiny leading coefficient where y''' is of lower degree (a symmetric
             # quintic's y''' is linear): drop it, or the companion matrix loses the real root.
-            third = third.trim(1e-12 * float(np.max(np.abs(third.coef))))
-            if not np.any(third.coef):
+            third = polyutils.trimcoef(third, 1e-12 * float(np.max(np.abs(third))))
+            if not np.any(third):
                 continue
-            roots = third.roots() if third.degree() > 0 else np.empty(0)
+            roots = polynomial.polyroots(third) if third.size > 1 else np.empty(0)
             roots = roots[np.abs(roots.imag) < 1e-9].real
-            candidates.append(seg.x_start + (seg.x_end - seg.x_start) * roots[(roots >= 0) & (roots <= 1)])
+            candidates.append(breaks[s] + (breaks[s + 1] - breaks[s]) * roots[(roots >= 0) & (roots <= 1)])
         x = np.concatenate(candidates)
         second = c.derivative(x, 2)
         i = int(np.argmax(np.abs(second)))
