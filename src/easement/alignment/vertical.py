@@ -547,7 +547,9 @@ class VerticalCurve:
         """d^order z / ds^order at stations on [BVC, EVC] (already checked)."""
         # The stations lie on [bvc, evc]; clip only the rounding of s - bvc at the ends.
         x = np.clip(stations - self.bvc, 0.0, self.curve.delta)
-        values = np.asarray(self.curve.derivative(x, order), dtype=float)
+        # The curve's own evaluation (TransitionCurve.derivative) without its domain check: x is on [0, Δ].
+        flat = x.reshape(-1)
+        values = piecewise.evaluate(self.curve.pieces, np.zeros(flat.size, dtype=np.intp), flat, order).reshape(x.shape)
         return values + self.datum if order == 0 else values
 
 
