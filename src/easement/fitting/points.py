@@ -97,10 +97,11 @@ class SurveyPoints:
         xy = np.asarray(self.xy, dtype=float)
         if xy.ndim != 2 or xy.shape[1] != 2:
             raise FormatError(f"points have shape {xy.shape}; give (n, 2) easting, northing in m", field="points")
-        bad = np.flatnonzero(~np.isfinite(xy).all(axis=1))
+        bad = np.flatnonzero(~(np.abs(xy) <= LIMITS.max_magnitude).all(axis=1))  # not finite, or 1e308 (overflows)
         if bad.size:
-            raise FormatError(f"{self.source}: point {bad[0]} is {xy[bad[0]].tolist()}, not finite; give finite "
-                              "eastings and northings in m", field=f"row[{bad[0]}]", value=xy[bad[0]].tolist())
+            raise FormatError(f"{self.source}: point {bad[0]} is {xy[bad[0]].tolist()}, not finite numbers of "
+                              f"magnitude at most {LIMITS.max_magnitude:g}; give eastings and northings in m",
+                              field=f"row[{bad[0]}]", value=xy[bad[0]].tolist())
         if len(xy) < 3:
             raise FormatError(f"{self.source}: {len(xy)} point(s); a fit needs at least 3", field="points",
                               value=len(xy))
