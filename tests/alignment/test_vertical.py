@@ -609,3 +609,41 @@ def test_many_vpis_at_many_unsorted_stations_are_the_grade_lines():
     grades = np.diff(vpis[:, 1]) / np.diff(vpis[:, 0])
     inner = s[~np.isin(s, stations)]
     np.testing.assert_allclose(profile.grade(inner), grades[np.searchsorted(stations, inner) - 1], rtol=1e-12)
+
+
+def test_a_long_profile_is_its_curves_designed_and_searched_one_by_one():
+    # Issue 10: a profile designs its curves in batches (one construct.design_rows call per plan) and
+    # finds all their high/low points in one sign-change search; each must be, bit for bit, the curve
+    # built alone (VerticalCurve: its own design; turning_point before key_points: its own search).
+    rng = np.random.default_rng(11)
+    k = 120
+    stations = np.cumsum(rng.uniform(400.0, 900.0, k))
+    vpis = np.column_stack([stations, 100.0 + np.cumsum(rng.uniform(-25.0, 25.0, k))])
+    makers = [lambda L: ParabolaSpec(L), lambda L: PolynomialSpec(L), lambda L: PolynomialSpec(L, smooth=True),
+              lambda L: PolynomialSpec(L, form="bspline"), lambda L: PolynomialSpec(L, smooth=True, form="bspline"),
+              lambda L: PolynomialSpec(L, before=0.45 * L)]
+    specs = [None if i % 7 == 3 else makers[i % len(makers)](float(rng.uniform(50.0, 350.0))) for i in range(k - 2)]
+    profile = VerticalProfile([tuple(v) for v in vpis.tolist()], specs)
+    points = profile.key_points()
+    assert sum(c.turning_point is not None for c in profile.curves) > 20       # the batch holds many searches
+    for c in profile.curves:
+        alone = VerticalCurve(c.vpi, c.station, c.elevation, c.grade_in, c.grade_out, c.spec)
+        assert np.array_equal(alone.curve.ordinates, c.curve.ordinates) and alone.curve.degree == c.curve.degree
+        assert np.array_equal(alone.curve.knots, c.curve.knots) and alone.curve.delta == c.curve.delta
+        assert alone.turning_point == c.turning_point and alone.radius == c.radius
+        assert alone.key_points == c.key_points
+    assert [p for p in points if p.name in ("HIGH", "LOW")] == [c.turning_point for c in profile.curves
+                                                                 if c.turning_point is not None]
+
+
+def test_a_profile_whose_batch_is_refused_raises_the_error_of_the_first_curve_designed_alone():
+    # A refused batch falls back to the curve-by-curve design: the error is the first curve's own, at its VPI
+    # (here VPI 1, whose grade out of 2e11 puts its EVC beyond easement's range of numbers).
+    vpis = [(0.0, 100.0), (500.0, 105.0), (1000.0, 1e14), (1500.0, 100.0)]
+    with pytest.raises(EasementError) as batch:
+        VerticalProfile(vpis, [ParabolaSpec(100.0), ParabolaSpec(100.0)])
+    grades = np.diff([v[1] for v in vpis]) / 500.0
+    with pytest.raises(EasementError) as alone:
+        VerticalCurve(1, 500.0, 105.0, float(grades[0]), float(grades[1]), ParabolaSpec(100.0))
+    assert batch.value.field == alone.value.field == "profile.vpi[1]"
+    assert str(batch.value) == str(alone.value)
