@@ -245,7 +245,8 @@ def _dxf(data: bytes, source: str, layer: str | None, max_points: int) -> Survey
     try:
         doc, _ = recover.read(io.BytesIO(data))
     except (ezdxf.DXFError, ValueError, TypeError, KeyError, IndexError, UnicodeError, AttributeError) as err:
-        raise FormatError(f"{source!r} is not a readable DXF file: {str(err).strip() or type(err).__name__}",
+        why = str(err).strip().encode("utf-8", "backslashreplace").decode("utf-8")  # ezdxf's "\udc80" of bad bytes
+        raise FormatError(f"{source!r} is not a readable DXF file: {why or type(err).__name__}",
                           field="points") from None
     lines, points = [], []
     for entity in doc.modelspace():
