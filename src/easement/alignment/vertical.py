@@ -78,7 +78,7 @@ from ..errors import DomainError, EasementError
 from ..kernels import bernstein, bspline
 from ..kernels.roots import sign_change_roots
 from ..validate import nonnegative, positive
-from .elements import _refield
+from .elements import _refield, _stacked
 
 __all__ = [
     "ParabolaSpec",
@@ -922,10 +922,7 @@ def _grade_zeros(curves) -> np.ndarray:
     for i, c in enumerate(curves):
         groups.setdefault((c.degree, c.breakpoints.size), []).append(i)
     for (degree, breaks), which in groups.items():
-        rows = [curves[i].pieces for i in which]
-        pieces = rows[0] if len(rows) == 1 else piecewise.Pieces(
-            degree, np.concatenate([p.breaks for p in rows]), np.concatenate([p.widths for p in rows]),
-            tuple(np.concatenate([p.by_order[j] for p in rows]) for j in range(len(rows[0].by_order))))
+        pieces = _stacked([curves[i] for i in which])
         hints = np.concatenate([curves[i].breakpoints for i in which])
         hint_ids = np.repeat(np.arange(len(which)), breaks)
         deltas = np.array([curves[i].delta for i in which], dtype=float)
