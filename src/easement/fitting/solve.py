@@ -239,6 +239,8 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
     from scipy.optimize import least_squares
 
     fixed = dict(fixed or {})
+    if layout.kinds[-1] != TRANSITION:  # a last line or arc extends itself: its length moves no offset (set below)
+        fixed.setdefault(1 + layout.size, float(x0[1 + layout.size]))
     span = 2.0 * float(np.sum(layout.lengths(np.asarray(x0)))) + 100.0  # no element longer than twice the stretch
     lo, hi, free = _bounds(layout, settings, fixed, span)
     x = np.array(x0, dtype=float)
@@ -274,12 +276,13 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
                                ftol=1e-12, xtol=1e-10, gtol=1e-12)
     y = full(result.x)
     s, e, _, _, _ = project(layout, y, base, normal, q, state["s"])
-    # The chain ends at the last point's foot and starts at the first's: trim the end elements.
+    # The chain ends at the last point's foot: a last line or arc is cut or extended to it (a transition's length
+    # is fitted).
     lengths = y[2:2 + layout.size]
     end = float(np.max(s))
     total = float(np.sum(lengths))
-    if layout.kinds[-1] != TRANSITION and end < total:
-        lengths[-1] = max(lengths[-1] - (total - end), settings.min_element_length)
+    if layout.kinds[-1] != TRANSITION:
+        lengths[-1] = max(lengths[-1] + (end - total), settings.min_element_length)
     return Chain(layout, y, base, normal, s, e, float(2.0 * result.cost), scale)
 
 
