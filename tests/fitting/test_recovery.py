@@ -9,8 +9,11 @@ residual close to the noise.  At 5 cm (the issue's upper end) only some of them 
 import numpy as np
 import pytest
 
-from easement.alignment.chain import ArcSegment
-from easement.fitting import FitSettings, fit_points
+from easement.alignment import HorizontalAlignment
+from easement.alignment.chain import ArcSegment, LineSegment
+from easement.fitting import FitSettings, curvature, fit_points
+from easement.fitting.fit import FitError, fit_chain, result_of
+from easement.fitting.solve import Chain
 
 from .survey import curve, random_route, survey
 
@@ -102,8 +105,6 @@ def test_two_centimetres_kinds_and_boundaries():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the last element's length is not fitted to the points: the chain ends "
-                   "up to 214 m before the last point (which is measured on its extension; seen 2026-12-17)")
 @pytest.mark.parametrize("family,seed", [("cosine", 2), ("sine", 3)])
 def test_the_chain_reaches_the_last_point(family, seed):
     rng = np.random.default_rng(seed)
@@ -111,3 +112,35 @@ def test_the_chain_reaches_the_last_point(family, seed):
     points, stations = survey(truth, rng, spacing=1.0, noise=0.003, outliers=3)
     fit = fit_points(points, FitSettings(family=family))
     assert sum(s.length for s in fit.segments) == pytest.approx(stations[-1] - stations[0], abs=1.0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("segments,spacing,seed", [
+    ([ArcSegment(600.0, 300.0)], 0.5, 2),
+    ([LineSegment(200.0), ArcSegment(-700.0, 150.0), LineSegment(200.0)], 2.0, 2),
+    ([ArcSegment(-350.0, 400.0)], 1.0, 2)])
+def test_a_last_line_or_arc_ends_at_the_last_point(segments, spacing, seed):
+    # seen 2026-12-17: the last element fitted as 4.49 m, 6.87 m and 8,880 m (refused: "arc turns 1488.8 degrees")
+    rng = np.random.default_rng(seed)
+    truth = HorizontalAlignment.from_elements((431000.0, 5402000.0), 30.0, segments)
+    points, stations = survey(truth, rng, spacing=spacing, noise=0.003)
+    fit = fit_points(points)
+    assert _kinds(fit) == [type(s).__name__ for s in segments]
+    assert sum(s.length for s in fit.segments) == pytest.approx(stations[-1] - stations[0], abs=0.1)
+    assert fit.segments[-1].length == pytest.approx(segments[-1].length - (truth.length - stations[-1]), abs=1.0)
+    assert fit.station[0] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_a_chain_that_stops_short_of_the_last_point_is_refused():
+    rng = np.random.default_rng(5)
+    points, _ = survey(HorizontalAlignment.from_elements((0.0, 0.0), 30.0, [LineSegment(120.0)]), rng, 1.0, 0.003)
+    diagram = curvature.estimate(points)
+    chain = fit_chain(points, diagram=diagram)
+    assert result_of(chain, points, diagram).segments[0].length == pytest.approx(chain.station.max(), abs=0.5)
+    for change in (-2.0, 2.0):
+        x = chain.x.copy()
+        x[2] += change
+        short = Chain(chain.layout, x, chain.base, chain.normal, chain.station, chain.offset, chain.cost, chain.scale)
+        with pytest.raises(FitError, match="end is 2.000 m") as error:
+            result_of(short, points, diagram)
+        assert error.value.field == "points"

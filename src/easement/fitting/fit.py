@@ -36,10 +36,12 @@ from .model import ARC, FIT_FAMILIES, LINE, TRANSITION, element_curvatures, eval
 from .segment import classify
 from .solve import Chain, FitSettings, initial, prune, solve, split
 
-__all__ = ["FitResult", "FitError", "fit_chain", "result_of", "FAMILY_TOLERANCE", "FAMILY_CHOICES"]
+__all__ = ["FitResult", "FitError", "fit_chain", "result_of", "FAMILY_TOLERANCE", "FAMILY_CHOICES", "END_TOLERANCE"]
 
 #: "best" keeps an earlier family unless a later one lowers the cost by more than this fraction.
 FAMILY_TOLERANCE = 0.02
+#: A fitted chain starts and ends within this distance (m) of the first and last points' feet, or is refused.
+END_TOLERANCE = 0.5
 #: The ``family`` values a fit takes.
 FAMILY_CHOICES = FIT_FAMILIES + ("best",)
 
@@ -177,6 +179,17 @@ def _segments(chain: Chain):
     return tuple(out)
 
 
+def _check_ends(chain: Chain, s: np.ndarray) -> None:
+    """Refuse a chain that does not start at the first point's foot and end at the last's (within END_TOLERANCE)."""
+    total = float(np.sum(chain.layout.lengths(chain.x)))
+    first, last = float(np.min(s)), float(np.max(s))
+    for name, point, gap in (("start", "first", first), ("end", "last", total - last)):
+        if not abs(gap) <= END_TOLERANCE:  # gap > 0: the chain runs on beyond the point's foot; < 0: it stops short
+            side = "beyond" if gap > 0 else "short of"
+            raise FitError(f"the fitted chain's {name} is {abs(gap):.3f} m {side} the {point} point's foot "
+                           f"(valid: within {END_TOLERANCE} m of it)", field="points")
+
+
 def result_of(chain: Chain, q: np.ndarray, diagram, notes=()) -> FitResult:
     """The :class:`FitResult` of a chain over its points (the start moved back to the first point's foot)."""
     from ..units import bearing_from_direction
@@ -184,7 +197,7 @@ def result_of(chain: Chain, q: np.ndarray, diagram, notes=()) -> FitResult:
     x = chain.x.copy()
     station = chain.station.copy()
     first = float(np.min(station))
-    if first < 0.0 and chain.layout.kinds[0] != TRANSITION:  # points before the start: begin at the first foot
+    if first != 0.0 and chain.layout.kinds[0] != TRANSITION:  # a line or arc begins at the first point's foot
         point, direction, _, _ = evaluate(chain.layout, x, chain.base, chain.normal, np.array([first]))
         x[2] -= first
         base, x[0], x[1] = point[0], 0.0, float(direction[0])
@@ -198,6 +211,7 @@ def result_of(chain: Chain, q: np.ndarray, diagram, notes=()) -> FitResult:
     if x[2] <= 0.0:
         raise FitError("the fitted chain's first element has no length left", field="points")
     s, e, _, _, where = fitted.project(q, station)
+    _check_ends(fitted, s)
     bearing = float(bearing_from_direction(x[1]))
     return FitResult((float(base[0]), float(base[1])), bearing, _segments(fitted), chain.layout.family,
                      readonly(q), readonly(s), readonly(e), readonly(where), float(diagram.noise),
