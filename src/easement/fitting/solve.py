@@ -15,8 +15,9 @@ like one of about 4.5 f; ``"linear"`` is plain least squares) and ``f``
 (``f_scale``) is 3 σ, σ the noise estimated from the points.  The bounds hold
 every transition at least ``min_transition_length`` long, every line and arc
 at least ``min_element_length`` (and none longer than twice the stretch), and every curvature level within
-±1/``min_radius``.  The last element's length is fitted too, and the chain
-is cut where the last point's foot is.
+±1/``min_radius``.  A last line or arc continues itself past its end, so its
+length moves no offset: it is no parameter, and is set after the solve so that
+the chain ends at the last point's foot (a last transition's length is fitted).
 
 :func:`prune` then tries to drop each element that sits on its length bound
 (an arc squeezed between two transitions, a transition where the route has a
