@@ -22,8 +22,12 @@ start point and bearing followed by every element, so the result is one
 valid alignment, G1 everywhere and G2 at every transition, with no gap.  The
 joins run one after the other on the caller's process; they cost a small
 part of the windows' fits.  This assumes that every overlap holds a line or
-an arc longer than ``window_overlap`` / 10; otherwise the fit names
-``window_overlap``.
+an arc longer than :func:`join_floor` (``window_overlap`` / 100, at least 4
+``min_element_length``: 6 m by default) — the longest one there is taken, however
+short: a window boundary inside a run of short elements (an S-curve of
+transitions with short lines between) is joined on one of those short lines, so
+a valid route is not refused; only an overlap with no line or arc that long
+at all ends in an error naming ``window_overlap``.
 
 :func:`fit_routes` fits many routes (a network): every window of every route
 goes to one pool of jobs.
@@ -153,6 +157,12 @@ def _cut(chain: Chain, lo: float, hi: float):
     return best, where
 
 
+def join_floor(settings: FitSettings, window_overlap: float) -> float:
+    """The shortest line or arc stretch two windows are joined on, m: ``window_overlap`` / 100, at least
+    4 ``min_element_length`` (so that each half of the cut element stays above the bound)."""
+    return max(window_overlap / 100.0, 4.0 * settings.min_element_length)
+
+
 def _join(chains: list[Chain], route: _Route, settings: FitSettings, window_overlap: float):
     """The pieces, start pose and per-point station guesses of the joined chain (see the module's text)."""
     q, s = route.q, route.diagram.point_station
@@ -169,9 +179,10 @@ def _join(chains: list[Chain], route: _Route, settings: FitSettings, window_over
         s_prev_points = prev.station[a - prev_first:last - prev_first]
         lo, hi = float(np.min(s_prev_points)), float(np.max(s_prev_points))
         size, where = _cut(prev, lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo))
-        if where is None or size < window_overlap / 10:
+        if where is None or size < join_floor(settings, window_overlap):
             raise FitError(f"window {k}: its overlap with window {k - 1} holds no line or arc longer than "
-                           f"window_overlap / 10 = {window_overlap / 10:g} m to join them on; raise window_overlap",
+                           f"{join_floor(settings, window_overlap):g} m (the larger of window_overlap / 100 and "
+                           f"4 min_element_length) to join them on; raise window_overlap",
                            field="window_overlap", value=window_overlap)
         element, cut = where
         pose_p, pose_d, _, _ = evaluate(prev.layout, prev.x, prev.base, prev.normal, np.array([cut]))
