@@ -284,6 +284,9 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
     total = float(np.sum(lengths))
     if layout.kinds[-1] != TRANSITION:
         lengths[-1] = max(lengths[-1] + (end - total), settings.min_element_length)
+    elif total - end > 0.5 and 1 + layout.size not in fixed:  # a last transition past the last foot: fix its length
+        reach = max(float(lengths[-1]) + (end - total), settings.min_transition_length)
+        return solve(layout, y, base, normal, q, s, sigma, settings, {**fixed, 1 + layout.size: reach})
     return Chain(layout, y, base, normal, s, e, float(2.0 * result.cost), scale)
 
 
