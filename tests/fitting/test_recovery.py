@@ -6,6 +6,8 @@ residual close to the noise.  At 5 cm (the issue's upper end) only some of them 
 ``test_five_centimetres_*`` (the kinds do not: an extra element is found; the test says so, strictly).
 """
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -40,13 +42,20 @@ def _true_radii(truth):
     return [e.geometry.radius for e in truth.elements if e.kind == "arc"]
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("family,seed", [("bloss", 1), ("cosine", 2), ("sine", 3), ("helmert", 4)])
-def test_a_random_layout_of_each_family_is_recovered(family, seed):
+@functools.cache
+def _random_layout_fit(family: str, seed: int):
+    """A random two-curve layout of ``family``, its survey (1 m, 3 mm, 3 outliers) and its fit: fitted once for
+    the tests that look at it (the sine layout's fit costs minutes of CPU)."""
     rng = np.random.default_rng(seed)
     truth = random_route(rng, family, curves=2)
     points, stations = survey(truth, rng, spacing=1.0, noise=0.003, outliers=3)
-    fit = fit_points(points, FitSettings(family=family))
+    return truth, stations, fit_points(points, FitSettings(family=family))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("family,seed", [("bloss", 1), ("cosine", 2), ("sine", 3), ("helmert", 4)])
+def test_a_random_layout_of_each_family_is_recovered(family, seed):
+    truth, stations, fit = _random_layout_fit(family, seed)
     assert _kinds(fit) == _true_kinds(truth)
     assert fit.family == family
     true_boundaries = np.array([e.start_station for e in truth.elements[1:]])
@@ -107,10 +116,7 @@ def test_two_centimetres_kinds_and_boundaries():
 @pytest.mark.slow
 @pytest.mark.parametrize("family,seed", [("cosine", 2), ("sine", 3)])
 def test_the_chain_reaches_the_last_point(family, seed):
-    rng = np.random.default_rng(seed)
-    truth = random_route(rng, family, curves=2)
-    points, stations = survey(truth, rng, spacing=1.0, noise=0.003, outliers=3)
-    fit = fit_points(points, FitSettings(family=family))
+    _, stations, fit = _random_layout_fit(family, seed)
     assert sum(s.length for s in fit.segments) == pytest.approx(stations[-1] - stations[0], abs=1.0)
 
 
