@@ -93,10 +93,6 @@ DEFAULT_RUNOFF_ON_TANGENT = 2.0 / 3.0
 _SLOPE_LIMIT = 1.0  # |slope| < 1 (45 degrees): any road's cross slope is far inside
 
 
-def _number(name: str, value, unit: str | None) -> float:
-    return finite(name, value, unit)
-
-
 def _slope(name: str, value) -> float:
     value = finite(name, value, None)
     if not abs(value) < _SLOPE_LIMIT:
