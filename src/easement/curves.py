@@ -29,7 +29,7 @@ from .kernels import arclength, bernstein, bspline, fast, geometry
 from .validate import speed as _speed  # a finite speed >= 0 in m/s (engine.py imports it from here)
 from .values import readonly
 
-__all__ = ["TransitionCurve", "Segment", "NurbsData", "CurvatureExtremum"]
+__all__ = ["TransitionCurve", "Segment", "NurbsData", "CurvatureExtremum", "stack_pieces", "search_together"]
 
 
 class Segment(NamedTuple):
@@ -303,13 +303,25 @@ class TransitionCurve:
         return list(self._extrema)
 
     @cached_property
-    def _found(self) -> piecewise.Found:
-        """Inflections, curvature extrema and the zeros of dz/dx, found once, in one search (the curve is immutable)."""
+    def shape_search(self) -> piecewise.Found:
+        """The inflections, curvature extrema and zeros of dz/dx of the curve, found once, in one search.
+
+        :func:`easement.piecewise.shape_and_z_roots` of the one-row store
+        (:attr:`pieces`; the curve is immutable, so it is kept): every row
+        index in it is 0.  :meth:`inflections`, :meth:`curvature_extrema`,
+        :meth:`max_abs_curvature` and :meth:`max_abs_z` read it;
+        :func:`search_together` finds it for many curves in one search.
+        """
         return piecewise.shape_and_z_roots(self._pieces)
 
     @property
+    def shape_searched(self) -> bool:
+        """Whether :attr:`shape_search` has been found (by this curve, or by :func:`search_together`)."""
+        return "shape_search" in vars(self)
+
+    @property
     def _shape(self) -> piecewise.Shape:
-        return self._found.shape
+        return self.shape_search.shape
 
     @cached_property
     def _extrema(self) -> tuple[CurvatureExtremum, ...]:
@@ -336,7 +348,7 @@ class TransitionCurve:
         :math:`N'(1+y'^2) - 6y'y''N` with :math:`N = y'''(1+y'^2) - 3y'y''^2`
         is again a polynomial on each span (:func:`easement.piecewise.max_abs_z`).
         """
-        x, z = piecewise.max_abs_z(self._pieces, _speed(speed), z_roots=self._found.z_roots)
+        x, z = piecewise.max_abs_z(self._pieces, _speed(speed), z_roots=self.shape_search.z_roots)
         return float(x[0]), float(z[0])
 
     @cached_property
@@ -497,6 +509,118 @@ class TransitionCurve:
         """Degree, full knot vector on [0, 1], control points (m) and unit weights."""
         count = self.ordinates.size
         return NurbsData(self.degree, self.knots, self.control_points, readonly(np.ones(count)))
+
+
+def stack_pieces(curves) -> piecewise.Pieces:
+    """The stores (:attr:`TransitionCurve.pieces`) of ``curves`` stacked as one :class:`~easement.piecewise.Pieces`.
+
+    Parameters
+    ----------
+    curves : sequence of TransitionCurve
+        At least one curve, all of one degree and span count (the store's
+        arrays are rectangular).  Anything with a ``pieces`` store of one
+        degree and span count stacks, one-row or not.
+
+    Returns
+    -------
+    Pieces
+        Row ``i`` is ``curves[i]``: its span ends (m), widths (m) and Bézier
+        coefficients of d^j y/dx^j, the very numbers of its own store, so that
+        a batched :mod:`easement.piecewise` function gives each row the bits
+        it gives the curve alone (its arithmetic is row by row).
+
+    Raises
+    ------
+    EasementError
+        ``field`` ``"curves"`` when there are none, ``"curves[i]"`` for an
+        entry that is no curve or differs in degree or span count from ``curves[0]``.
+
+    >>> from easement.conditions import Conditions, EndCondition
+    >>> from easement.construct import design
+    >>> a, b = (design(Conditions(d, EndCondition(y=0.0, angle=0.0, curvature=0.0),
+    ...                           EndCondition(y=2.0, angle=2.0, curvature=1 / 400))) for d in (80.0, 100.0))
+    >>> both = stack_pieces([a, b])
+    >>> both.size, both.breaks[:, -1].tolist()
+    (2, [80.0, 100.0])
+    >>> float(piecewise.evaluate(both, np.array([1]), np.array([50.0]), 0)[0]) == float(b.y(50.0))
+    True
+    """
+    stores = []
+    for i, curve in enumerate(_listed(curves)):
+        store = getattr(curve, "pieces", None)
+        if not isinstance(store, piecewise.Pieces):
+            raise EasementError(f"curves[{i}] is a {type(curve).__name__}, not a transition curve "
+                                "(it has no piecewise store)", field=f"curves[{i}]", value=curve)
+        if stores and (store.degree, store.breaks.shape[1]) != (stores[0].degree, stores[0].breaks.shape[1]):
+            raise EasementError(
+                f"curves[{i}] is of degree {store.degree} with {store.breaks.shape[1] - 1} spans; "
+                f"curves stacked must all be of curves[0]'s degree {stores[0].degree} and "
+                f"{stores[0].breaks.shape[1] - 1} spans", field=f"curves[{i}]", value=curve)
+        stores.append(store)
+    if not stores:
+        raise EasementError("curves = [] must hold at least one transition curve", field="curves", value=[])
+    return piecewise.Pieces(stores[0].degree, np.concatenate([p.breaks for p in stores]),
+                            np.concatenate([p.widths for p in stores]),
+                            tuple(np.concatenate([p.by_order[j] for p in stores])
+                                  for j in range(len(stores[0].by_order))))
+
+
+def search_together(curves) -> tuple[piecewise.Pieces, piecewise.Found]:
+    """The shape search of many curves in one: ``(pieces, found)``; each curve keeps its own rows of it.
+
+    ``pieces`` is :func:`stack_pieces` of ``curves`` (one degree and span
+    count) and ``found`` :func:`easement.piecewise.shape_and_z_roots` of it,
+    rows numbered as ``curves``: pass them on to the batched
+    :func:`~easement.piecewise.max_abs_curvature` and
+    :func:`~easement.piecewise.max_abs_z`.  Each curve whose search is not
+    found yet (:attr:`~TransitionCurve.shape_searched`) keeps its rows of
+    ``found`` as its own search: bit for bit what it finds alone (the search
+    and its candidates are row by row), for one search instead of one per curve.
+
+    Raises
+    ------
+    EasementError
+        As :func:`stack_pieces`, and ``field`` ``"curves[i]"`` for an entry
+        that is not a :class:`TransitionCurve` (only those keep a search).
+
+    >>> from easement.conditions import Conditions, EndCondition
+    >>> from easement.construct import design
+    >>> def made(r):
+    ...     return design(Conditions(100.0, EndCondition(y=0.0, angle=0.0, curvature=0.0),
+    ...                              EndCondition(y=2.0, angle=2.0, curvature=1 / r)))
+    >>> together = [made(r) for r in (300.0, 500.0)]
+    >>> pieces, found = search_together(together)
+    >>> [c.shape_searched for c in together]
+    [True, True]
+    >>> [c.max_abs_z(20.0) == made(r).max_abs_z(20.0) for c, r in zip(together, (300.0, 500.0))]
+    [True, True]
+    """
+    curves = _listed(curves)
+    pieces = stack_pieces(curves)
+    for i, curve in enumerate(curves):
+        if not isinstance(curve, TransitionCurve):
+            raise EasementError(f"curves[{i}] is a {type(curve).__name__}, not a TransitionCurve: only those "
+                                "keep a shape search", field=f"curves[{i}]", value=curve)
+    found = piecewise.shape_and_z_roots(pieces)
+    (flex, flex_row), (ext, kappa, before, ext_row) = found.shape
+    dz, dz_row = found.z_roots
+    for row, curve in enumerate(curves):
+        if curve.shape_searched:
+            continue
+        f, e, z = flex_row == row, ext_row == row, dz_row == row
+        vars(curve)["shape_search"] = piecewise.Found(  # where cached_property keeps its value
+            piecewise.Shape((flex[f], np.zeros_like(flex_row[f])),
+                            (ext[e], kappa[e], before[e], np.zeros_like(ext_row[e]))),
+            (dz[z], np.zeros_like(dz_row[z])))
+    return pieces, found
+
+
+def _listed(curves) -> list:
+    """``curves`` as a list (a generator is read once), or the EasementError of :func:`stack_pieces`."""
+    if isinstance(curves, (str, bytes)) or not hasattr(curves, "__iter__"):
+        raise EasementError(f"curves = {curves!r} must be a sequence of transition curves", field="curves",
+                            value=curves)
+    return list(curves)
 
 
 def _side(side) -> str:

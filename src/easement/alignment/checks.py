@@ -93,11 +93,12 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import analysis, piecewise
+from ..curves import stack_pieces
 from ..kernels import roots as roots_kernel
 from ..errors import EasementError
 from ..units import DEFAULT_COMFORT_LIMIT, G, kmh_to_ms, ms_to_kmh
 from ..validate import fraction, nonnegative, positive
-from .elements import CircularArc, FamilyTransition, Transition, _stacked
+from .elements import CircularArc, FamilyTransition, Transition
 from .horizontal import GeneralTransitionSpec, HorizontalAlignment
 from .cant_checks import CANT_CHECKS, CantCriteria, check_cant
 from .route import Route
@@ -404,7 +405,7 @@ class _Analyses:
         for (degree, size, kind), items in groups.items():
             for c0 in range(0, len(items), _CHUNK):
                 part = items[c0:c0 + _CHUNK]
-                found = _batched_intervals(_stacked([c for c, _, _ in part]), kind, self.speed, part,
+                found = _batched_intervals(stack_pieces([c for c, _, _ in part]), kind, self.speed, part,
                                            32 * max(degree, 1) * (size - 1))
                 for (curve, what, _), intervals in zip(part, found):
                     self._memo[(id(curve), what)] = (curve, intervals)

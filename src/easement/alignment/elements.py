@@ -62,7 +62,7 @@ import numpy as np
 
 from .. import analysis, piecewise
 from ..conditions import Conditions, EndCondition
-from ..curves import TransitionCurve
+from ..curves import TransitionCurve, stack_pieces
 from ..errors import DomainError, EasementError
 from ..kernels import bernstein
 from ..placement import PlacedCurve, Placement
@@ -524,7 +524,7 @@ class _LocalEnds(NamedTuple):
         for i, (curve, _) in enumerate(pairs):
             groups.setdefault((curve.degree, curve.breakpoints.size), []).append(i)
         for members in groups.values():
-            pieces = _stacked([pairs[i][0] for i in members])
+            pieces = stack_pieces([pairs[i][0] for i in members])
             x = np.concatenate([_end_abscissae(*pairs[i]) for i in members])
             rows = np.repeat(np.arange(len(members)), 2)
             d = [piecewise.evaluate(pieces, rows, x, j).reshape(-1, 2) for j in (0, 1, 2, 3)]
@@ -544,14 +544,6 @@ class _LocalEnds(NamedTuple):
 def _end_abscissae(curve: TransitionCurve, reverse: bool) -> np.ndarray:
     """x at the start and the end of a transition element, in the order of travel."""
     return np.array([curve.delta, 0.0]) if reverse else np.array([0.0, curve.delta])
-
-
-def _stacked(curves) -> piecewise.Pieces:
-    """The one-row stores of ``curves`` (one degree and span count) as one :class:`~easement.piecewise.Pieces`."""
-    rows = [c.pieces for c in curves]
-    return piecewise.Pieces(rows[0].degree, np.concatenate([p.breaks for p in rows]),
-                            np.concatenate([p.widths for p in rows]),
-                            tuple(np.concatenate([p.by_order[j] for p in rows]) for j in range(len(rows[0].by_order))))
 
 
 def _share_ends(memo: dict, pairs) -> None:

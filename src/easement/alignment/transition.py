@@ -60,10 +60,10 @@ import numpy as np
 from .. import piecewise
 from ..conditions import EndCondition, preset
 from ..construct import FORMS, design
-from ..curves import TransitionCurve
+from ..curves import TransitionCurve, stack_pieces
 from ..errors import EasementError, LayoutError
 from ..validate import finite, positive
-from .elements import _refield, _stacked
+from .elements import _refield
 from .specs import TRANSITION_CASES, FamilyTransitionSpec, TransitionSpec, one_of
 
 __all__ = ["TransitionGeometry", "shape_range", "design_transition", "transition_geometry", "preset_curve",
@@ -189,7 +189,7 @@ def analyse_curves(curves, speed: float | None = None) -> list[CurveAnalysis]:
     for members in groups.values():
         for c0 in range(0, len(members), ANALYSIS_CHUNK):
             part = members[c0:c0 + ANALYSIS_CHUNK]
-            pieces = _stacked([curves[i] for i in part])
+            pieces = stack_pieces([curves[i] for i in part])
             if speed is None:
                 shape, (xz, z) = piecewise.shape(pieces), (None, None)
             else:  # the shape and the zeros of dz/dx in one search, as each curve finds them

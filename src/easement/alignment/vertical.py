@@ -73,13 +73,13 @@ from numpy.polynomial import polynomial
 from .. import analysis, construct, piecewise
 from ..conditions import Conditions, EndCondition
 from ..construct import design, layout
-from ..curves import TransitionCurve
+from ..curves import TransitionCurve, stack_pieces
 from ..errors import DomainError, EasementError
 from ..kernels import bernstein, bspline
 from ..kernels.roots import sign_change_roots
 from ..validate import nonnegative, positive
 from ..values import readonly
-from .elements import _refield, _stacked
+from .elements import _refield
 
 __all__ = [
     "ParabolaSpec",
@@ -957,7 +957,8 @@ def _elevations(curves, stations) -> list:
         x = np.clip(np.array([stations[i] for i in which]) - np.array([c.bvc for c in members]), 0.0,
                     np.array([c.curve.delta for c in members]))
         rows = np.arange(len(members))
-        z = piecewise.evaluate(_stacked([c.curve for c in members]), rows, x, 0) + np.array([c.datum for c in members])
+        z = (piecewise.evaluate(stack_pieces([c.curve for c in members]), rows, x, 0)
+             + np.array([c.datum for c in members]))
         for i, value in zip(which, z.tolist()):
             out[i] = value
     return out
@@ -1003,7 +1004,7 @@ def _sharpest_of(curves) -> list:
         x = [np.concatenate(parts) for parts in candidates]
         counts = [v.size for v in x]
         rows = np.repeat(np.arange(len(members)), counts)
-        second = piecewise.evaluate(_stacked(members), rows, np.concatenate(x), 2)
+        second = piecewise.evaluate(stack_pieces(members), rows, np.concatenate(x), 2)
         start = 0
         for i, v, count in zip(which, x, counts):
             here = second[start:start + count]
@@ -1028,7 +1029,7 @@ def _grade_zeros(curves) -> np.ndarray:
     for i, c in enumerate(curves):
         groups.setdefault((c.degree, c.breakpoints.size), []).append(i)
     for (degree, breaks), which in groups.items():
-        pieces = _stacked([curves[i] for i in which])
+        pieces = stack_pieces([curves[i] for i in which])
         hints = np.concatenate([curves[i].breakpoints for i in which])
         hint_ids = np.repeat(np.arange(len(which)), breaks)
         deltas = np.array([curves[i].delta for i in which], dtype=float)

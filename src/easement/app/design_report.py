@@ -53,7 +53,7 @@ import weakref
 import numpy as np
 
 from ..conditions import Conditions
-from ..curves import TransitionCurve
+from ..curves import TransitionCurve, search_together
 from ..errors import EasementError
 from ..units import ms_to_kmh
 from ..validate import positive
@@ -118,33 +118,24 @@ def analyse_together(curves, speeds=None) -> None:
     [True, True]
     """
     from .. import piecewise
-    from ..alignment.elements import _stacked
 
     curves = list(curves)
     speeds = [None] * len(curves) if speeds is None else list(speeds)
     groups: dict = {}
     for curve, speed in zip(curves, speeds):
-        if "_found" not in vars(curve):  # TransitionCurve._found, a cached_property, not found yet
+        if not (isinstance(curve, TransitionCurve) and curve.shape_searched):  # others meet their own error
             groups.setdefault((curve.degree, curve.breakpoints.size), []).append((curve, speed))
     for members in groups.values():
         if len(members) < 2:
             continue
         try:
-            pieces = _stacked([curve for curve, _ in members])
-            found = piecewise.shape_and_z_roots(pieces)
+            pieces, found = search_together([curve for curve, _ in members])  # each curve keeps its rows
             kept = [{"curvature": xk, "z": {}} for xk in
                     zip(*(v.tolist() for v in piecewise.max_abs_curvature(pieces, extrema=found.shape.extrema)))]
             _max_abs_z(pieces, found.z_roots, [speed for _, speed in members], kept)
         except Exception:  # each curve analyses itself, and meets its own error there
             continue
-        (flex, flex_row), (ext, kappa, before, ext_row) = found.shape
-        dz, dz_row = found.z_roots
         for row, (curve, _) in enumerate(members):
-            f, e, z = flex_row == row, ext_row == row, dz_row == row
-            vars(curve)["_found"] = piecewise.Found(
-                piecewise.Shape((flex[f], np.zeros_like(flex_row[f])),
-                                (ext[e], kappa[e], before[e], np.zeros_like(ext_row[e]))),
-                (dz[z], np.zeros_like(dz_row[z])))
             _FOUND[curve] = kept[row]
 
 

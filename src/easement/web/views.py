@@ -123,10 +123,10 @@ def _sampled_together(jobs) -> dict:
     """:func:`_sampled` of many ``(spec, curve, samples)`` at once: ``{index in jobs: sampled}``.
 
     The curves of one degree, span count and number of samples are stacked
-    (:func:`easement.alignment.elements._stacked`) and evaluated in one pass; a curve
+    (:func:`easement.curves.stack_pieces`) and evaluated in one pass; a curve
     alone in its group, or in a group whose evaluation fails, is left out (its view samples it alone).
     """
-    from ..alignment.elements import _stacked
+    from ..curves import stack_pieces
     groups: dict = {}
     for k, (spec, curve, samples) in enumerate(jobs):
         try:
@@ -144,7 +144,7 @@ def _sampled_together(jobs) -> dict:
             rows = np.repeat(np.arange(len(members), dtype=np.intp), size)
             v3 = np.repeat([m[4] for m in members], size)
             found = _sampled(None, np.concatenate([m[2] for m in members]), np.concatenate([m[3] for m in members]),
-                             v3, pieces=_stacked([m[1] for m in members]), rows=rows)
+                             v3, pieces=stack_pieces([m[1] for m in members]), rows=rows)
         except Exception:
             continue
         for row, member in enumerate(members):
