@@ -58,6 +58,24 @@ class EasementError(ValueError):
         error.__cause__, error.__context__ = self.__cause__, self.__context__
         return error
 
+    def with_field(self, field: str | None) -> "EasementError":
+        """The same error, of the same class, message and value, naming ``field`` in place of its own.
+
+        For an error of a lower layer whose own key means nothing to the
+        user: the design of a curve whose conditions a layout computed names
+        ``start.angle``, no key of a spec; the PI or VPI is (None: no field).
+
+        >>> error = EasementError("angle = 120 deg must lie in (-90, 90) deg", field="start.angle", value=120.0)
+        >>> renamed = error.with_field("profile.vpi[2]")
+        >>> type(renamed).__name__, renamed.field, renamed.value, str(renamed) == str(error)
+        ('EasementError', 'profile.vpi[2]', 120.0, True)
+        >>> SpecError("...", field="end.y").with_field(None).field is None
+        True
+        """
+        out = type(self).__new__(type(self))
+        EasementError.__init__(out, str(self), field=field, value=self.value)
+        return out
+
     def __reduce__(self):  # keep field and value across processes (the web's workers)
         return _rebuild, (type(self), str(self), self.field, self.value)
 

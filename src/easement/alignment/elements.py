@@ -110,17 +110,6 @@ class _cached:
         return value
 
 
-def _refield(error: EasementError, field: str | None = None) -> EasementError:
-    """``error``, of the same class, message and value, naming ``field`` in place of its own.
-
-    For the design of a curve whose conditions the layout computed: the
-    curve's own ``start.angle`` is no key of a spec, the PI or VPI is.
-    """
-    out = type(error).__new__(type(error))
-    EasementError.__init__(out, str(error), field=field, value=error.value)
-    return out
-
-
 def _map_point(name: str, value, field: str) -> np.ndarray:
     try:
         shape = np.shape(value)

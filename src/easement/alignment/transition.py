@@ -63,7 +63,6 @@ from ..construct import FORMS, design
 from ..curves import TransitionCurve, stack_pieces
 from ..errors import EasementError, LayoutError
 from ..validate import finite, positive
-from .elements import _refield
 from .specs import TRANSITION_CASES, FamilyTransitionSpec, TransitionSpec, one_of
 
 __all__ = ["TransitionGeometry", "shape_range", "design_transition", "transition_geometry", "preset_curve",
@@ -106,7 +105,7 @@ def preset_curve(case: str, form: str, delta: float, start: dict, end: dict) -> 
     try:
         return design(preset(case, delta, EndCondition(**start), EndCondition(**end)), form)
     except EasementError as error:
-        raise _refield(error) from None
+        raise error.with_field(None) from None
 
 
 def preset_curves(case: str, form: str, rows) -> list[TransitionCurve] | None:

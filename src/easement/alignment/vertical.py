@@ -79,7 +79,6 @@ from ..kernels import bernstein, bspline
 from ..kernels.roots import sign_change_roots
 from ..validate import nonnegative, positive
 from ..values import readonly
-from .elements import _refield
 
 __all__ = [
     "ParabolaSpec",
@@ -377,7 +376,7 @@ class VerticalCurve:
         try:
             curve = self.spec.curve(self.grade_in, self.grade_out)
         except EasementError as error:  # the design of computed conditions: it names the VPI, not its own keys
-            raise _refield(error, f"profile.vpi[{self.vpi}]") from None
+            raise error.with_field(f"profile.vpi[{self.vpi}]") from None
         object.__setattr__(self, "curve", curve)
 
     @classmethod
