@@ -16,6 +16,8 @@ from easement.alignment.elements import (
     bearing_from_direction,
     direction_from_bearing,
     reversed_curve,
+    share_ends,
+    sharing_ends,
 )
 from easement.errors import DomainError, EasementError
 from easement.placement import PlacedCurve, Placement
@@ -158,6 +160,49 @@ def test_transition_derivatives_by_finite_differences(case, form, turn, reverse)
     ends = (t.start_curvature, t.end_curvature)
     assert ends == ((pytest.approx(0.0, **near), pytest.approx(turn / 400.0, **near)) if not reverse
                     else (pytest.approx(-turn / 400.0, **near), pytest.approx(0.0, **near)))
+
+
+_END_FIGURES = ("start_point", "end_point", "start_direction", "end_direction", "start_curvature", "end_curvature",
+                "start_curvature_rate", "end_curvature_rate")
+
+
+def _end_figures(element) -> list:
+    return [np.asarray(getattr(element, name)).tolist() for name in _END_FIGURES]
+
+
+def test_shared_ends_are_each_elements_own_bit_for_bit():
+    # Curves of two degrees and span counts, each in both directions and asked for twice: one memo entry per curve
+    # and direction, found together; every element placed with them has the figures it finds alone, to the bit.
+    curves = [paper_curve("a", "bezier", delta=d, radius=r) for d, r in ((80.0, 400.0), (120.0, 350.0))]
+    curves += [paper_curve("a", "bspline", delta=100.0, radius=500.0), general_curve("bspline")]
+    memo = {}
+    pairs = [(c, reverse) for c in curves for reverse in (False, True)]
+    share_ends(memo, pairs + pairs[:3])
+    assert sorted(memo) == sorted((id(c), reverse) for c, reverse in pairs)
+    kept = dict(memo)
+    share_ends(memo, pairs)  # found already: kept as they are
+    assert all(memo[key][1] is kept[key][1] for key in kept)
+    for curve, reverse in pairs:
+        for placement in (PLACEMENT, Placement(0.0, 0.0, 90.0)):
+            alone = Transition(PlacedCurve(curve, placement), reverse)
+            shared = Transition(PlacedCurve(curve, placement), reverse)
+            assert sharing_ends(shared, memo) is shared
+            assert _end_figures(shared) == _end_figures(alone)
+    # Real values: case a forward from the origin due east (bearing 90°): it starts there, on the line (κ = 0),
+    # and ends on the 400 m arc (κ = 1/400 1/m, the left turn of paper_curve).
+    east = sharing_ends(Transition(PlacedCurve(curves[0], Placement(0.0, 0.0, 90.0)), False), memo)
+    assert east.start_point.tolist() == [0.0, 0.0]
+    assert east.start_curvature == pytest.approx(0.0, abs=1e-15) and east.end_curvature == pytest.approx(1 / 400.0)
+
+
+def test_sharing_ends_puts_an_elements_ends_in_the_memo():
+    curve = paper_curve("a", "bezier", delta=90.0, radius=450.0)
+    memo = {}
+    first = sharing_ends(Transition(PlacedCurve(curve, PLACEMENT), True), memo)
+    assert list(memo) == [(id(curve), True)] and memo[(id(curve), True)][0] is curve
+    second = sharing_ends(Transition(PlacedCurve(curve, Placement(10.0, 20.0, 0.0)), True), memo)
+    assert second.end_curvature == first.end_curvature and list(memo) == [(id(curve), True)]
+    assert _end_figures(second) == _end_figures(Transition(PlacedCurve(curve, Placement(10.0, 20.0, 0.0)), True))
 
 
 @pytest.mark.parametrize("form", ["bezier", "bspline"])

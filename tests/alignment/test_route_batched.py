@@ -3,7 +3,7 @@
 Issue 10 (a route of 10,000 PIs in seconds): the layout designs and analyses
 the general transitions of all PIs in batches (``layout._general_prefill``),
 evaluates the ends of every transition in one call per group of curves
-(``elements._share_ends``), and the checks find max|κ| and max|z| of every
+(``elements.share_ends``), and the checks find max|κ| and max|z| of every
 distinct curve in one search per group (``checks._Analyses.prefill``).  Each
 batch runs the functions the per-curve path runs, vectorised over rows; these
 tests switch the batches off (the per-PI path, which is also what runs when a
@@ -52,7 +52,7 @@ def _summary(spec: dict) -> dict:
 def _per_pi(monkeypatch) -> None:
     """Switch every batch off: the layout, the ends and the checks curve by curve."""
     monkeypatch.setattr(layout, "_general_prefill", lambda pis, legs, atol: {})
-    monkeypatch.setattr(layout, "_share_ends", lambda memo, pairs: None)
+    monkeypatch.setattr(layout, "share_ends", lambda memo, pairs: None)
     monkeypatch.setattr(_Analyses, "prefill", lambda self, curves: None)
 
 

@@ -77,6 +77,8 @@ __all__ = [
     "Transition",
     "FamilyTransition",
     "reversed_curve",
+    "share_ends",
+    "sharing_ends",
     "bearing_from_direction",
     "direction_from_bearing",
 ]
@@ -535,18 +537,53 @@ def _end_abscissae(curve: TransitionCurve, reverse: bool) -> np.ndarray:
     return np.array([curve.delta, 0.0]) if reverse else np.array([0.0, curve.delta])
 
 
-def _share_ends(memo: dict, pairs) -> None:
-    """Put the :class:`_LocalEnds` of every ``(curve, reverse)`` of ``pairs`` not yet in ``memo`` there, found
-    together (:meth:`_LocalEnds.many`), for :func:`_sharing_ends`."""
+def share_ends(memo: dict, pairs) -> None:
+    """Find the ends of many transition curves at once, for :func:`sharing_ends` to hand to their elements.
+
+    Parameters
+    ----------
+    memo : dict
+        What :func:`sharing_ends` reads: one entry per curve and direction,
+        ``(id(curve), reverse) -> (curve, ends)`` (the curve is kept, so that
+        its id is not reused while the memo lives).  Entries it holds already are kept.
+    pairs : iterable of (TransitionCurve, bool)
+        The curves and directions (``reverse``, as :class:`Transition`'s) of the
+        elements to come.  Their ends in the curve's frame (the points, the
+        derivatives, the tangent angles, the curvatures and their rates at the
+        start and the end in the order of travel) are found in one
+        evaluation per derivative order and group of curves of one degree and
+        span count (:func:`easement.piecewise.evaluate` on their stacked
+        stores, :func:`easement.curves.stack_pieces`): bit for bit what each
+        element finds alone.
+
+    >>> from easement import EndCondition, design, preset
+    >>> from easement.placement import PlacedCurve, Placement
+    >>> curve = design(preset("a", 80.0, EndCondition(angle=-4.0), EndCondition(curvature=1 / 500)))
+    >>> memo = {}
+    >>> share_ends(memo, [(curve, False), (curve, True), (curve, False)])
+    >>> sorted(reverse for _, reverse in memo)
+    [False, True]
+    >>> placed = PlacedCurve(curve, Placement(0.0, 0.0, 90.0))
+    >>> element = sharing_ends(Transition(placed, False), memo)
+    >>> element.end_point.tolist() == Transition(placed, False).end_point.tolist()
+    True
+    """
     todo = list({(id(c), r): (c, r) for c, r in pairs if (id(c), r) not in memo}.values())
     for (curve, reverse), local in zip(todo, _LocalEnds.many(todo)):
         memo[(id(curve), reverse)] = (curve, local)
 
 
-def _sharing_ends(element: "Transition", memo: dict) -> "Transition":
-    """``element``, its :attr:`Transition._local_ends` taken from (or put in) ``memo``, one entry per curve and
-    direction: a route's layout places each designed transition many times, and computes its ends once
-    (:func:`_share_ends` finds those of many curves at once)."""
+def sharing_ends(element: "Transition", memo: dict) -> "Transition":
+    """``element``, with the ends of its curve in the curve's frame taken from ``memo``, or put there.
+
+    A route's layout places each designed transition many times (its trials,
+    each PI's entry and exit) and finds the curve's ends once per direction:
+    the first element of a curve and direction computes them and leaves them
+    in ``memo`` (keyed as :func:`share_ends` keys it, which finds those of
+    many curves at once), every later one takes them.  The element's end
+    points, directions, curvatures and rates (its placement maps them) are
+    those it computes alone.  Returns the same ``element``.
+    """
     key = (id(element.curve), element.reverse)
     if key not in memo:
         memo[key] = (element.curve, element._local_ends)  # the curve kept alive, so that its id is not reused
@@ -607,7 +644,7 @@ class Transition(Element):
     @_cached
     def _local_ends(self) -> _LocalEnds:
         """What the ends of the element are in the curve's local frame (:class:`_LocalEnds`): the same for every
-        element of this curve and direction, so that a layout computes it once (:func:`_sharing_ends`)."""
+        element of this curve and direction, so that a layout computes it once (:func:`sharing_ends`)."""
         return _LocalEnds.of(self.curve, self.reverse)
 
     @_cached

@@ -51,14 +51,14 @@ from ..errors import EasementError, LayoutError
 from ..placement import PlacedCurve, Placement
 from ..validate import finite, positive
 from ..values import readonly
-from .elements import CircularArc, Element, FamilyTransition, Line, Transition, _share_ends, _sharing_ends
+from .elements import CircularArc, Element, FamilyTransition, Line, Transition, share_ends, sharing_ends
 from .specs import PI, ArcSpec, FamilyTransitionSpec, GeneralTransitionSpec, TransitionArcTransitionSpec, TransitionSpec
 from .transition import (analyse_curves, design_transition, family_geometry, family_transition, preset_curve,
                          preset_curves, transition_geometry)
 
 __all__ = ["AlignmentElement", "KeyPoint", "Joint", "lay_out"]
 
-#: The key, in a layout's ``designs``, of the memo of the transitions' ends in their frames (elements._sharing_ends).
+#: The key, in a layout's ``designs``, of the memo of the transitions' ends in their frames (elements.sharing_ends).
 _ENDS = "transition ends"
 #: Geometric continuity (order) each kind of curve end promises to its neighbour.
 _ORDER = {"a": 2, "d": 3, "e": 3, "arc": 1, "line": 3}
@@ -298,12 +298,12 @@ def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn
         ends = designs.setdefault(_ENDS, {})
         if isinstance(spec.entry, TransitionSpec):
             p_in = Placement(float(ts[0]), float(ts[1]), _bearing(u_in) + _start_angle(designs, entry))
-            first = _sharing_ends(Transition(PlacedCurve(entry, p_in, "entry transition"), False), ends)
+            first = sharing_ends(Transition(PlacedCurve(entry, p_in, "entry transition"), False), ends)
         else:
             first = _placed_entry(entry, ts, u_in)
         if isinstance(spec.exit, TransitionSpec):
             p_out = Placement(float(st[0]), float(st[1]), _bearing(-u_out) + _start_angle(designs, exit_))
-            last = _sharing_ends(Transition(PlacedCurve(exit_, p_out, "exit transition"), True), ends)
+            last = sharing_ends(Transition(PlacedCurve(exit_, p_out, "exit transition"), True), ends)
         else:
             last = _placed_exit(exit_, st, u_out)
         arc = CircularArc(first.end_point, first.end_direction, turn / r, r * arc_angle)
@@ -388,7 +388,7 @@ def _plan_general(spec: GeneralTransitionSpec, where, pi_xy, u_in, u_out, turn, 
     def build():
         ts = pi_xy - t1 * u_in
         placed = PlacedCurve(curve, Placement(float(ts[0]), float(ts[1]), _bearing(chord)), "general transition")
-        element = _sharing_ends(Transition(placed, False), designs.setdefault(_ENDS, {}))
+        element = sharing_ends(Transition(placed, False), designs.setdefault(_ENDS, {}))
         if pre is not None:
             extrema, inflections, (_, peak) = pre.analysis.extrema, pre.analysis.inflections, \
                 pre.analysis.max_abs_curvature
@@ -526,7 +526,7 @@ def lay_out(start, pis, end, start_station: float = 0.0, *, tolerance: float = 1
                            designs, general.get(i)))
     runs = _runs(lengths, plans, pis, names, fields, tol)
     # The ends of every polynomial transition in its frame, in one evaluation per group of curves.
-    _share_ends(designs.setdefault(_ENDS, {}), [pair for plan in plans for pair in plan[0].ends])
+    share_ends(designs.setdefault(_ENDS, {}), [pair for plan in plans for pair in plan[0].ends])
 
     # Assemble the pieces in the direction of travel.
     pieces: list[tuple[_Piece, int | None]] = []
