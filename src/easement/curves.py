@@ -583,16 +583,14 @@ def search_together(curves) -> tuple[piecewise.Pieces, piecewise.Found]:
         As :func:`stack_pieces`, and ``field`` ``"curves[i]"`` for an entry
         that is not a :class:`TransitionCurve` (only those keep a search).
 
-    >>> from easement.conditions import Conditions, EndCondition
+    >>> from easement.conditions import EndCondition, preset
     >>> from easement.construct import design
-    >>> def made(r):
-    ...     return design(Conditions(100.0, EndCondition(y=0.0, angle=0.0, curvature=0.0),
-    ...                              EndCondition(y=2.0, angle=2.0, curvature=1 / r)))
-    >>> together = [made(r) for r in (300.0, 500.0)]
+    >>> ends = [(EndCondition(angle=-a), EndCondition(curvature=1 / r)) for a, r in ((4.0, 400.0), (3.0, 600.0))]
+    >>> together, alone = ([design(preset("a", 80.0, *end)) for end in ends] for _ in range(2))
     >>> pieces, found = search_together(together)
-    >>> [c.shape_searched for c in together]
-    [True, True]
-    >>> [c.max_abs_z(20.0) == made(r).max_abs_z(20.0) for c, r in zip(together, (300.0, 500.0))]
+    >>> pieces.size, [c.shape_searched for c in together], [c.shape_searched for c in alone]
+    (2, [True, True], [False, False])
+    >>> [c.max_abs_z(20.0) == own.max_abs_z(20.0) for c, own in zip(together, alone)]
     [True, True]
     """
     curves = _listed(curves)
