@@ -26,7 +26,7 @@ from . import analysis, piecewise
 from .errors import DomainError, EasementError
 from .limits import LIMITS, check_magnitude
 from .kernels import arclength, bernstein, bspline, fast, geometry
-from .validate import speed as _speed  # a finite speed >= 0 in m/s (engine.py imports it from here)
+from .validate import speed as _speed  # a finite speed >= 0 in m/s
 from .values import readonly
 
 __all__ = ["TransitionCurve", "Segment", "NurbsData", "CurvatureExtremum", "stack_pieces", "search_together"]
