@@ -116,3 +116,34 @@ def test_a_reverse_curve():
     assert arcs[0] == pytest.approx(400.0, rel=2e-3) and arcs[1] == pytest.approx(-500.0, rel=2e-3)
     assert fit.rms == pytest.approx(0.003, rel=0.25)
     assert all(isinstance(s, (LineSegment, ArcSegment, TransitionSegment)) for s in fit.segments)
+
+
+def test_thinned_points_keep_the_last():
+    from easement.fitting.fit import thinned
+
+    assert np.array_equal(thinned(50, 100), np.arange(50))
+    assert np.array_equal(thinned(303, 100), np.r_[np.arange(0, 301, 4), 302])
+    assert np.array_equal(thinned(401, 100), np.arange(0, 401, 5))  # the last is a 5th point already
+
+
+def _line_points(count, spacing=0.5):
+    rng = np.random.default_rng(9)
+    s = spacing * np.arange(count)
+    across = rng.normal(0.0, 0.002, count)
+    bearing = np.radians(25.0)  # clockwise from north
+    along, normal = np.array([np.sin(bearing), np.cos(bearing)]), np.array([-np.cos(bearing), np.sin(bearing)])
+    return np.array([4.1e5, 5.2e6]) + s[:, None] * along + across[:, None] * normal, s
+
+
+@pytest.mark.parametrize("windows", [False, True])
+def test_a_thinned_stretch_ends_at_the_last_points_foot(windows):
+    """Thinned to every k-th point (max_fit_points), the least squares still takes the last point: before
+    2026-12-18 a stretch whose last point was not a k-th one was fitted to end up to k − 1 spacings short of it and
+    refused (seen on a 4.6 km route at 0.5 m: 0.857 m short), in one window or in the last of several."""
+    points, s = _line_points(1202)  # 600.5 m: every 13th point of 1,202 for one stretch, every 6th of a window's
+    options = {"window_length": 300.0, "window_overlap": 100.0} if windows else {}
+    fit = fit_points(points, FitSettings(max_fit_points=100), order="input", scheduler="serial", **options)
+    assert _kinds(fit) == ["LineSegment"]
+    assert any("windows fitted and joined" in n for n in fit.notes) == windows
+    assert sum(seg.length for seg in fit.segments) == pytest.approx(s[-1], abs=0.01)
+    assert fit.station[-1] == pytest.approx(s[-1], abs=0.01)

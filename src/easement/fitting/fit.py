@@ -48,7 +48,7 @@ from .model import (ARC, FIT_FAMILIES, GRAPH_FAMILIES, LAW_FAMILIES, LINE, TRANS
 from .segment import classify
 from .solve import Chain, FitSettings, initial, pieces_of, prune, solve, split
 
-__all__ = ["FitResult", "FitError", "fit_chain", "result_of", "FAMILY_TOLERANCE", "FAMILY_CHOICES", "END_TOLERANCE"]
+__all__ = ["FitResult", "FitError", "fit_chain", "thinned", "result_of", "FAMILY_TOLERANCE", "FAMILY_CHOICES", "END_TOLERANCE"]
 
 #: "best" keeps an earlier family unless a later one lowers the priced cost by more than this fraction.
 FAMILY_TOLERANCE = 0.02
@@ -196,13 +196,22 @@ def _score(chain: Chain, count: int, settings: FitSettings) -> float:
     return chain.cost + price * (chain.layout.parameter_count - len(zero_levels(chain.layout)))
 
 
+def thinned(count: int, most: int) -> np.ndarray:
+    """The indices of the points of a stretch of ``count`` the least squares takes: all of them up to ``most``,
+    else every k-th (k = ⌈count / most⌉) and the last (the chain ends at the last point's foot: without it, it
+    would stop up to k − 1 point spacings short, and be refused)."""
+    every = max(1, int(np.ceil(count / most)))
+    index = np.arange(0, count, every)
+    return index if count == 0 or index[-1] == count - 1 else np.append(index, count - 1)
+
+
 def fit_chain(q: np.ndarray, settings: FitSettings = FitSettings(), *, diagram=None) -> Chain:
     """The fitted chain of ordered points ``q`` (n, 2) (see the module's text)."""
     diagram = curvature.estimate(q, window=settings.window) if diagram is None else diagram
     pieces = _pieces(diagram, settings)
-    every = max(1, int(np.ceil(len(q) / settings.max_fit_points)))
+    chosen = thinned(len(q), settings.max_fit_points)
     q_all, s_all = q, diagram.point_station
-    q, s0 = q[::every], diagram.point_station[::every]
+    q, s0 = q[chosen], diagram.point_station[chosen]
     families = FIT_FAMILIES if settings.family == "best" else (settings.family,)
     if not any(p.kind == TRANSITION for p in pieces):
         families = families[:1]
@@ -227,7 +236,7 @@ def fit_chain(q: np.ndarray, settings: FitSettings = FitSettings(), *, diagram=N
             best, best_score = chain, score
     if best is None:
         raise refused
-    if every > 1:  # every point's foot and offset on the chain fitted to the thinned points
+    if len(chosen) < len(q_all):  # every point's foot and offset on the chain fitted to the thinned points
         s, e, _, _, _ = best.project(q_all, np.interp(s_all, s0, best.station))
         best = Chain(best.layout, best.x, best.base, best.normal, s, e, best.cost, best.scale)
     return best

@@ -44,7 +44,7 @@ import numpy as np
 
 from ..errors import EasementError
 from . import curvature
-from .fit import FAMILY_CHOICES, FitError, FitResult, fit_chain, result_of
+from .fit import FAMILY_CHOICES, FitError, FitResult, fit_chain, result_of, thinned
 from .model import ARC, LINE, TRANSITION, element_curvatures, evaluate
 from .order import drop_repeats, route_order
 from .parallel import run_all
@@ -213,7 +213,7 @@ def _join(chains: list[Chain], route: _Route, settings: FitSettings, window_over
         guess = nxt.station - s_next
         keep = guess >= 0.0
         index = np.arange(a, b)[keep]
-        index = index[::max(1, int(np.ceil(len(index) / settings.max_fit_points)))]  # thinned as in fit_chain
+        index = index[thinned(len(index), settings.max_fit_points)]  # as in fit_chain
         keep = np.isin(np.arange(a, b), index)
         refit = _refit(layout, x0, base, normal, q[index], guess[keep], route.diagram.noise, settings, fixed, nxt)
         if not _agrees(refit, guess[keep], nxt):
