@@ -2,7 +2,7 @@
 
 ``family`` is a fit's family name (:data:`easement.fitting.model.FIT_FAMILIES`): a curvature law, or a graph
 family, whose transitions are the :class:`TransitionSegment` of :data:`~easement.fitting.model.GRAPH_FAMILIES`
-(``"polynomial-d"``: ``family="polynomial", case="d"``).
+(``"polynomial-d"``: ``family="polynomial", case="d", form="bezier"``; ``"polynomial-d-bspline"``: ``form="bspline"``).
 """
 
 import numpy as np
@@ -14,9 +14,9 @@ from easement.fitting.model import GRAPH_FAMILIES
 
 def transition(family, length, start_radius=np.inf, end_radius=np.inf):
     """The :class:`TransitionSegment` of the fit family ``family``."""
-    name, case = GRAPH_FAMILIES.get(family, (family, None))
-    return TransitionSegment(name, length, start_radius=start_radius, end_radius=end_radius,
-                             **({} if case is None else {"case": case}))
+    graph = GRAPH_FAMILIES.get(family)
+    name, options = (family, {}) if graph is None else (graph.family, graph.options)
+    return TransitionSegment(name, length, start_radius=start_radius, end_radius=end_radius, **options)
 
 
 def curve(family="clothoid", radius=600.0, transition=120.0, arc=250.0, tangent=300.0, bearing=70.0, turn=1):

@@ -1,8 +1,10 @@
-"""The graph families in the fit: the paper's polynomials (cases a and d) and the two cubic parabolas.
+"""The graph families in the fit: the paper's polynomials (case a; case d in its Bézier and B-spline forms) and the
+two cubic parabolas.
 
 The model lays them out as the alignment does (to 1e-9 m, entry and exit), its Jacobian is the derivative of the
 offsets, and synthetic surveys of known layouts with those transitions (1 cm of noise, gross outliers) are recovered:
-the kinds, the boundaries within a few metres, the radii within a fraction of a percent.
+the kinds, the boundaries within a few metres, the radii within a fraction of a percent.  Case a's two forms are one
+curve at the fit's C = 1/2 (so it has one family), case d's are two.
 """
 
 import functools
@@ -12,12 +14,14 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from easement.alignment import HorizontalAlignment
-from easement.alignment.chain import ArcSegment, LineSegment
+from easement.alignment import HorizontalAlignment, TransitionSpec
+from easement.alignment.chain import ArcSegment, LineSegment, TransitionSegment
+from easement.alignment.transition import design_transition
 from easement.app.fit import element_mapping
+from easement.cli import main
 from easement.fitting import FitSettings, fit_points
 from easement.fitting import model, solve
-from easement.fitting.fit import FitError
+from easement.fitting.fit import FAMILY_TOLERANCE, FitError, _score, fit_chain
 from easement.fitting.segment import Piece
 
 from .survey import curve, random_route, reverse_curve, survey, transition
@@ -51,6 +55,11 @@ def _reverse_chain(family):
 @pytest.mark.parametrize("family", GRAPHS)
 def test_the_model_lays_out_a_graph_family_as_the_alignment_does(family):
     truth, layout, x, base, normal = _reverse_chain(family)
+    graph = model.GRAPH_FAMILIES[family]
+    if graph.form is not None:  # the alignment's transitions are the paper's of that case and form (design_transition)
+        curves = [e.geometry.curve for e in truth.elements if e.kind == "transition"]
+        degree = {("a", "bezier"): 4, ("d", "bezier"): 6, ("d", "bspline"): 4}[graph.case, graph.form]
+        assert all(c.form == graph.form and c.degree == degree for c in curves)
     assert model.zero_levels(layout) == {1}
     assert np.allclose(model.arc_lengths(layout, x), [e.length for e in truth.elements], atol=1e-9)
     s = np.linspace(-5.0, float(np.sum(layout.lengths(x))) + 5.0, 900)
@@ -114,8 +123,8 @@ def _random_fit(family, seed):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("family,seed", [("polynomial", 1), ("polynomial-d", 2), ("cubic-parabola", 3),
-                                         ("cubic-parabola-tangent", 4)])
+@pytest.mark.parametrize("family,seed", [("polynomial", 1), ("polynomial-d", 2), ("polynomial-d-bspline", 6),
+                                         ("cubic-parabola", 3), ("cubic-parabola-tangent", 4)])
 def test_a_random_layout_of_each_graph_family_is_recovered(family, seed):
     truth, stations, fit = _random_fit(family, seed)
     assert fit.family == family
@@ -129,9 +138,10 @@ def test_a_random_layout_of_each_graph_family_is_recovered(family, seed):
     # the result is the alignment it describes: its stations and offsets are the alignment's own
     station, offset = fit.alignment().station_offset(fit.points[::40])
     assert np.max(np.abs(offset - fit.offset[::40])) < 1e-6 and np.max(np.abs(station - fit.station[::40])) < 1e-6
-    name, case = model.GRAPH_FAMILIES[family]
+    graph = model.GRAPH_FAMILIES[family]
     spec = [e for e in element_mapping(fit)["element"] if e["type"] == "transition"]
-    assert all(e["family"] == name and e.get("case") == case for e in spec)
+    assert all(e["family"] == graph.family and e.get("case") == graph.case for e in spec)
+    assert all(e.get("form", "bezier") == (graph.form or "bezier") for e in spec)
 
 
 @pytest.mark.slow
@@ -167,3 +177,101 @@ def test_a_compound_curve_is_refused_for_a_graph_family():
     with pytest.raises(FitError, match="runs between a straight and an arc") as error:
         fit_points(points, FitSettings(family="polynomial"))
     assert error.value.field == "family" and error.value.value == "polynomial"
+
+
+def _paper(case, form, shape, delta, radius):
+    spec = TransitionSpec(length=delta, case=case, length_kind="delta", shape=shape, form=form)
+    return design_transition(spec, radius)
+
+
+@pytest.mark.parametrize("delta,radius", [(100.0, 400.0), (250.0, 150.0), (30.0, 5000.0)])
+def test_case_a_is_one_curve_in_both_forms_at_the_fits_shape_and_case_d_is_two(delta, radius):
+    x = np.linspace(0.0, delta, 101)
+    scale = delta * delta / radius  # y scales with it
+    cubic = (x**3 / delta - 3.0 * delta * x) / (6.0 * radius)  # case a at C = 1/2 (the model's text)
+    bezier, bspline = (_paper("a", form, 0.5, delta, radius) for form in ("bezier", "bspline"))
+    assert (bezier.degree, bspline.degree) == (4, 3) and np.allclose(bspline.knots[4:-4], [0.5])
+    for curve in (bezier, bspline):
+        assert np.max(np.abs(curve.derivative(x, 0) - cubic)) <= 1e-15 * scale
+        assert np.max(np.abs(curve.derivative(x, 2) * radius - x / delta)) <= 1e-14  # y'' = x/(RΔ)
+    # at another C the two forms of case a differ (by Δ²/(960 R) at C = 0.4), so the equality is C = 1/2's
+    other = [_paper("a", form, 0.4, delta, radius).derivative(x, 0) for form in ("bezier", "bspline")]
+    assert np.max(np.abs(other[0] - other[1])) == pytest.approx(scale / 960.0, rel=1e-9)
+    # case d's Bezier sextic and quartic B-spline (knots Δ/3, 2Δ/3) are two curves at C = 1/2: Δ²/(540 R) apart
+    sextic, quartic = (_paper("d", form, 0.5, delta, radius) for form in ("bezier", "bspline"))
+    assert (sextic.degree, quartic.degree) == (6, 4) and np.allclose(quartic.knots[5:-5], [1 / 3, 2 / 3])
+    assert np.max(np.abs(sextic.derivative(x, 0) - quartic.derivative(x, 0))) == pytest.approx(scale / 540.0,
+                                                                                                 rel=1e-9)
+
+
+def test_the_bspline_family_is_the_papers_case_d_bspline():
+    graph = model.GRAPH_FAMILIES["polynomial-d-bspline"]
+    assert (graph.family, graph.case, graph.form) == ("polynomial", "d", "bspline")
+    assert graph.options == {"case": "d", "form": "bspline"} and model.GRAPH_FAMILIES["cubic-parabola"].options == {}
+    families = model.FIT_FAMILIES
+    assert families.index("polynomial-d") + 1 == families.index("polynomial-d-bspline")  # a near tie: the Bezier
+    derivative, arc = model._forward_graph("polynomial-d-bspline", 120.0, -1 / 500)
+    curve = design_transition(TransitionSpec(length=120.0, case="d", length_kind="delta", form="bspline"), 500.0, -1)
+    x = np.linspace(0.0, 120.0, 61)
+    for order in range(4):
+        assert np.array_equal(derivative(x, order), curve.derivative(x, order))
+    assert float(arc(np.array([120.0]))[0]) == curve.length()
+    segment = transition("polynomial-d-bspline", 80.0, end_radius=-500.0)
+    assert (segment.family, segment.case, segment.form) == ("polynomial", "d", "bspline")
+
+
+_BSPLINE_CURVE = dict(radius=300.0, transition=200.0, arc=150.0)  # Δ²/R = 133 m: where the two forms differ most
+
+
+@pytest.mark.slow
+def test_a_case_d_bspline_layout_is_recovered_in_its_form():
+    rng = np.random.default_rng(1)
+    truth = curve("polynomial-d-bspline", **_BSPLINE_CURVE)
+    points, stations = survey(truth, rng, spacing=1.0, noise=0.01, outliers=2)
+    fit = fit_points(points, FitSettings(family="polynomial-d-bspline"))
+    assert fit.family == "polynomial-d-bspline"
+    assert _kinds(fit) == [type(s).__name__ for s in truth.segments]
+    true_boundaries = np.array([e.start_station for e in truth.elements[1:]])
+    assert np.max(np.abs(np.cumsum([s.length for s in fit.segments])[:-1] + stations[0] - true_boundaries)) < 1.0
+    assert abs(fit.segments[2].radius / 300.0 - 1) < 1e-3
+    transitions = [s for s in fit.segments if isinstance(s, TransitionSegment)]
+    assert [(s.family, s.case, s.form) for s in transitions] == [("polynomial", "d", "bspline")] * 2
+    assert int(fit.outliers().sum()) >= 2 and _inliers_rms(fit) == pytest.approx(0.01, rel=0.15)
+    spec = [e for e in element_mapping(fit)["element"] if e["type"] == "transition"]
+    assert [(e["case"], e["form"]) for e in spec] == [("d", "bspline")] * 2
+
+
+@pytest.mark.slow
+def test_a_case_d_bspline_survey_costs_more_fitted_as_the_bezier():
+    """At 1 cm the Bezier sextic's priced cost is higher, but by less than "best"'s FAMILY_TOLERANCE (docs/fitting.md:
+    0.5-1 % on this curve, none on an ordinary one): at 1 mm it is more than that, and "best" tells them apart."""
+    truth = curve("polynomial-d-bspline", **_BSPLINE_CURVE)
+    for noise, margin in ((0.01, 0.0), (0.001, FAMILY_TOLERANCE)):
+        points, _ = survey(truth, np.random.default_rng(1), spacing=1.0, noise=noise)
+        scores = {}
+        for family in ("polynomial-d-bspline", "polynomial-d"):
+            settings = FitSettings(family=family)
+            scores[family] = _score(fit_chain(points, settings), len(points), settings)
+        assert scores["polynomial-d"] > (1.0 + margin) * scores["polynomial-d-bspline"], noise
+
+
+@pytest.mark.slow
+def test_the_spec_of_a_bspline_fit_lays_out_the_fitted_geometry(tmp_path, capsys):
+    from easement.app.alignment_spec import load_alignment_spec
+    from easement.fitting import read_points
+
+    points, _ = survey(curve("polynomial-d-bspline", **_BSPLINE_CURVE), np.random.default_rng(3), spacing=2.0,
+                       noise=0.01)
+    csv, toml = tmp_path / "pts.csv", tmp_path / "fit.toml"
+    csv.write_text("E,N\n" + "".join(f"{e:.4f},{n:.4f}\n" for e, n in points))
+    assert main(["fit", str(csv), "--family", "polynomial-d-bspline", "--spec", str(toml), "--json"]) == 0
+    capsys.readouterr()
+    assert 'form = "bspline"' in toml.read_text()
+    fitted = fit_points(read_points(csv), FitSettings(family="polynomial-d-bspline")).alignment()
+    laid = load_alignment_spec(toml).route().horizontal
+    assert [e.kind for e in laid.elements] == [e.kind for e in fitted.elements]
+    assert [e.geometry.curve.form for e in laid.elements if e.kind == "transition"] == ["bspline"] * 2
+    s = np.linspace(0.0, fitted.length, 400)
+    assert laid.length == pytest.approx(fitted.length, abs=1e-9)
+    assert np.max(np.hypot(*(laid.point(s) - fitted.point(s)).T)) < 1e-9
+    assert main(["alignment", str(toml)]) == 0  # and easement alignment lays it out

@@ -67,6 +67,8 @@ def element_mapping(result: FitResult, name: str = "fitted alignment") -> dict:
             table = {"type": "transition", "family": segment.family, "length": segment.length}
             if segment.family == "polynomial":  # the paper's: its case (the fit's "polynomial" a, "polynomial-d" d)
                 table["case"] = segment.case
+                if segment.form != "bezier":  # and its form where it is not the default ("polynomial-d-bspline")
+                    table["form"] = segment.form
             for key in ("start_radius", "end_radius"):
                 value = getattr(segment, key)
                 if not math.isinf(value):

@@ -243,13 +243,13 @@ def fit_chain(q: np.ndarray, settings: FitSettings = FitSettings(), *, diagram=N
 
 
 def _segments(chain: Chain):
-    """The chain's element descriptions; a graph transition by its arc length, with its family and case."""
+    """The chain's element descriptions; a graph transition by its arc length, with its family, case and form."""
     from ..alignment.chain import ArcSegment, LineSegment, TransitionSegment
 
     lengths = arc_lengths(chain.layout, chain.x)
     k0, k1 = element_curvatures(chain.layout, chain.x)
-    family, case = GRAPH_FAMILIES.get(chain.layout.family, (chain.layout.family, None))
-    options = {} if case is None else {"case": case}
+    graph = GRAPH_FAMILIES.get(chain.layout.family)
+    family, options = (chain.layout.family, {}) if graph is None else (graph.family, graph.options)
     out = []
     for i, kind in enumerate(chain.layout.kinds):
         length = float(lengths[i])

@@ -34,7 +34,9 @@ Transitions follow :mod:`easement.kernels.spiral` (every curvature-law
 family: positions to 1e-9 m).  The kernels here are pure functions of arrays.
 
 **The graph families** (:data:`GRAPH_FAMILIES`: the paper's polynomials of
-cases a and d, the two cubic parabolas) are graphs y(x) over a tangent, not
+case a, a Bézier quartic, and case d, a Bézier sextic and the quartic
+B-spline of three spans, all with Kobryń's C = 1/2; the two cubic parabolas)
+are graphs y(x) over a tangent, not
 curvature laws: the paper's over the *arc's* end tangent (from x = 0 on the
 straight, sloping by tan θ0 = −CΔ/R, to x = Δ with slope 0 and κ = 1/R;
 :func:`easement.alignment.transition.design_transition` with
@@ -57,6 +59,16 @@ laid out as a clothoid, which :func:`graph_fault` reports so that the fit
 can refuse it.  The cubic parabolas take the arc's curvature as their
 nominal 1/R and end, as :mod:`easement.families` defines them, with a
 curvature a little below it (the chain is G2 only to first order there).
+
+Case a's two forms are one curve at the fit's C = 1/2, so case a has one
+family: its five conditions y(0) = 0, y′(0) = −CΔ/R, y″(0) = 0, y′(Δ) = 0,
+y″(Δ) = 1/R are met by the cubic y = (x³/Δ − 3Δx)/(6R) exactly when C = 1/2
+(y′(0) = −Δ/(2R)); a cubic lies in the space of the quartic Bézier and in that
+of the cubic B-spline with a knot at Δ/2, each of which the five conditions
+fix uniquely, so both forms are that cubic (for another C they differ:
+tests/fitting/test_graph_families.py checks both).  Case d's quartic
+B-spline (knots at Δ/3, 2Δ/3) and its Bézier sextic are different curves
+(4.6 cm apart at Δ = 100 m, R = 400 m).
 """
 
 from __future__ import annotations
@@ -65,6 +77,7 @@ import functools
 import math
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 
@@ -72,18 +85,45 @@ from ..kernels import spiral
 
 __all__ = ["Layout", "evaluate", "project", "jacobian", "poses", "element_curvatures", "LINE", "ARC", "TRANSITION",
            "FIT_FAMILIES", "LAW_FAMILIES", "GRAPH_FAMILIES", "zero_levels", "arc_lengths", "arc_stations",
-           "graph_fault"]
+           "graph_fault", "GraphFamily"]
 
 LINE, ARC, TRANSITION = "line", "arc", "transition"
 #: The curvature laws of :mod:`easement.kernels.spiral`: elements parametrised by their arc length.
 LAW_FAMILIES = spiral.FAMILY_NAMES
-#: The graph families a fit can use, by name: ``(family, case)`` of the
-#: :class:`~easement.alignment.chain.TransitionSegment` they are written as (``case`` None but for the paper's).
+
+
+class GraphFamily(NamedTuple):
+    """The :class:`~easement.alignment.chain.TransitionSegment` a graph family's transitions are written as.
+
+    ``family`` its family; ``case`` and ``form`` the paper's case (``"a"``, ``"d"``) and form (``"bezier"``,
+    ``"bspline"``), None for the cubic parabolas.
+    """
+
+    family: str
+    case: str | None = None
+    form: str | None = None
+
+    @property
+    def options(self) -> dict:
+        """The keywords of its :class:`~easement.alignment.chain.TransitionSegment` beside ``family``: ``case``
+        and ``form`` for the paper's polynomials, none for the cubic parabolas.
+
+        >>> GRAPH_FAMILIES["polynomial-d-bspline"].options, GRAPH_FAMILIES["cubic-parabola"].options
+        ({'case': 'd', 'form': 'bspline'}, {})
+        """
+        return {key: value for key, value in (("case", self.case), ("form", self.form)) if value is not None}
+
+
+#: The graph families a fit can use, by name: the :class:`GraphFamily` (family, case, form) of the
+#: :class:`~easement.alignment.chain.TransitionSegment` they are written as, all the paper's with Kobryń's C = 1/2.
+#: Case a has no B-spline family of its own: at C = 1/2 its Bézier quartic and its cubic B-spline are one curve,
+#: the cubic y = (x³/Δ − 3Δx)/(6R) (see the module's text), while case d's two forms differ.
 GRAPH_FAMILIES = MappingProxyType({
-    "polynomial": ("polynomial", "a"),  # the paper's case a: G2, a Bezier quartic (its B-spline form is the same)
-    "polynomial-d": ("polynomial", "d"),  # the paper's case d: G3, a Bezier sextic
-    "cubic-parabola": ("cubic-parabola", None),
-    "cubic-parabola-tangent": ("cubic-parabola-tangent", None),
+    "polynomial": GraphFamily("polynomial", "a", "bezier"),  # the paper's case a: G2, a Bezier quartic
+    "polynomial-d": GraphFamily("polynomial", "d", "bezier"),  # the paper's case d: G3, a Bezier sextic
+    "polynomial-d-bspline": GraphFamily("polynomial", "d", "bspline"),  # case d: G3, a quartic B-spline, 3 spans
+    "cubic-parabola": GraphFamily("cubic-parabola"),
+    "cubic-parabola-tangent": GraphFamily("cubic-parabola-tangent"),
 })
 #: The families a fit can use: the curvature laws, then the graphs (the order "best" prefers in a near tie).
 FIT_FAMILIES = LAW_FAMILIES + tuple(GRAPH_FAMILIES)
@@ -173,13 +213,13 @@ def _curve_coefficient(delta: float, curvature: float) -> float:
 def _forward_graph(family: str, delta: float, curvature: float):
     """``(derivative(x, order), arc_length(x))`` of the graph of ``family`` over x in [0, ``delta``] whose curvature
     at the arc end is ``curvature`` (signed, nominal for the cubic parabolas), in the frame of its tangent."""
-    name, case = GRAPH_FAMILIES[family]
+    name, case, form = GRAPH_FAMILIES[family]
     if name == "polynomial":
         from ..alignment.specs import TransitionSpec
         from ..alignment.transition import design_transition
 
-        curve = design_transition(TransitionSpec(length=delta, case=case, length_kind="delta"), 1.0 / abs(curvature),
-                                  1 if curvature > 0 else -1)
+        curve = design_transition(TransitionSpec(length=delta, case=case, length_kind="delta", form=form),
+                                  1.0 / abs(curvature), 1 if curvature > 0 else -1)
         return curve.derivative, curve.station
     if name == "cubic-parabola-tangent":
         a = spiral.cubic_parabola_coefficient(1.0 / curvature, delta)
