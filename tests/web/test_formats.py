@@ -15,12 +15,14 @@ import sys
 import tomllib
 import xml.etree.ElementTree as ET
 import zipfile
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
 
 from easement.io.formats import FORMATS, KINDS, formats
+from easement.limits import LIMITS
 from easement.web import service
 from easement.web.app import create_app
 
@@ -32,7 +34,10 @@ KEYS = ["name", "kind", "suffixes", "media_type", "label", "extra", "available"]
 
 @pytest.fixture(scope="module")
 def client():
-    with TestClient(create_app()) as c:
+    # A route's figure (svg, png, pdf) takes about 1.3 s of CPU in a worker: on a loaded 2-core machine (load 13)
+    # more than the default limit of 10 s of wall-clock time.  These tests check the files, not the limit
+    # (tests/web/test_errors.py and test_workers.py do): a limit no loaded machine reaches.
+    with TestClient(create_app(replace(LIMITS, max_request_seconds=600.0))) as c:
         yield c
 
 
