@@ -124,18 +124,32 @@ def test_too_large_is_413():
     assert answer["message"] == "the request body is larger than this server's limit of 100 bytes"
 
 
+def _zigzag(pis: int) -> dict:
+    """A road at 100 km/h of ``pis`` curves, a PI every 1000 m turning 5.7 degrees left and right in turn (R = 2000 m,
+    60 m transitions): its route takes about 1.5 ms of CPU a PI, 123 bytes of JSON a PI."""
+    return {"name": "zigzag", "speed_kmh": 100, "e_max": 0.07, "f_max": 0.12, "comfort_limit": 0.6,
+            "start": {"easting": 0.0, "northing": 0.0},
+            "end": {"easting": 1000.0 * (pis + 1), "northing": 50.0 * (pis % 2)},
+            "pi": [{"easting": 1000.0 * (k + 1), "northing": 50.0 * (k % 2), "type": "transition-arc-transition",
+                    "radius": 2000.0, "entry": {"length": 60.0}} for k in range(pis)]}
+
+
 def test_over_the_time_limit_is_503_with_retry_after():
-    # 87,000 setting-out rows take seconds (16 s on a loaded 2-core machine): the real pool stops the job at 0.5 s.
+    # A route of 6,000 curves (740 kB, under the body limit) takes about 9 s of CPU, 18 times the limit, however
+    # fast the machine: the real pool stops the job at 0.5 s (and the worker spends no more than that).
     with TestClient(create_app(replace(LIMITS, max_request_seconds=0.5), workers=1)) as hurried:
+        hurried.portal.call(hurried.app.state.pool.start)  # the first start (seconds) is not the request's time
         t0 = time.monotonic()
-        response = hurried.post("/api/alignment", json={"spec": ROAD, "samples": 2, "interval": 0.05})
+        response = hurried.post("/api/alignment", json={"spec": _zigzag(6000), "samples": 2})
         waited = time.monotonic() - t0
         answer = shaped(response, 503)
         assert response.headers["retry-after"] == "1"
         assert answer["message"].startswith("the request took longer than this server's limit of 0.5 s")
         assert hurried.app.state.pool.replaced == 1 and waited < 10
-        # The replacement worker answers the next request.
-        assert hurried.post("/api/design", json={"spec": CASE_C, "samples": 20}).status_code == 200
+        # The replacement worker answers the next request: a spec parsed, a few ms of CPU, so that a loaded
+        # machine answers it within the 0.5 s too (a design's first in a fresh worker took 0.04-0.12 s at load 7).
+        parsed = hurried.post("/api/spec/parse", json={"text": "delta = 559.0", "syntax": "toml"})
+        assert parsed.status_code == 200 and parsed.json()["spec"] == {"delta": 559.0}
 
 
 def test_a_defect_is_500_in_the_shape_without_a_traceback(monkeypatch):
@@ -152,19 +166,27 @@ def test_a_defect_is_500_in_the_shape_without_a_traceback(monkeypatch):
 
 def test_a_body_that_stops_arriving_is_408_and_does_not_hold_the_server():
     uvicorn = pytest.importorskip("uvicorn")
+    import urllib.request
+
     app = create_app(replace(LIMITS, max_request_seconds=0.5), workers=1)
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
+    listening = socket.socket()  # bound here and handed to the server: no other process can take the port meanwhile
+    listening.bind(("127.0.0.1", 0))
+    port = listening.getsockname()[1]
     server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning",
                                            timeout_graceful_shutdown=1))
-    thread = threading.Thread(target=server.run, daemon=True)
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [listening]}, daemon=True)
     thread.start()
-    deadline = time.monotonic() + 20
+    deadline = time.monotonic() + 120  # generous: a loaded machine
     while not server.started:
         assert time.monotonic() < deadline and thread.is_alive()
         time.sleep(0.05)
     try:
+        # The workers are up once a job is answered (a spec parsed: ms of CPU, well within the 0.5 s): a server
+        # stopped while its first workers start waits for them (the forkserver's imports, 12-14 s at load 10).
+        parse = urllib.request.Request(f"http://127.0.0.1:{port}/api/spec/parse", data=b'{"text": "delta = 1.0"}',
+                                       headers={"Content-Type": "application/json"})
+        with urllib.request.urlopen(parse, timeout=120) as answer:
+            assert answer.status == 200
         with socket.create_connection(("127.0.0.1", port), timeout=10) as c:
             c.sendall(b"POST /api/design HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                       b"Content-Length: 1000\r\n\r\n{\"spec\": ")
@@ -176,6 +198,7 @@ def test_a_body_that_stops_arriving_is_408_and_does_not_hold_the_server():
     finally:
         server.should_exit = True
         thread.join(10)
+        listening.close()
     assert not thread.is_alive()
 
 
