@@ -83,3 +83,59 @@ def test_the_local_cluster_does_not_need_the_dashboards_usual_port():
     finally:
         holder.close()
     assert results == [2e6, 4e6]
+
+
+def _step(value, add):
+    """A task that takes another's result: ``value + add``, refused for a negative ``add`` (after ``-add`` s)."""
+    import time
+
+    if add < 0:
+        time.sleep(-add)
+        raise ValueError(f"add = {add}")
+    return value + add
+
+
+def _chains(run):
+    """Two chains of three steps each and one more step taking both ends: [3, 30, 33]."""
+    a = b = None
+    for k in range(3):
+        a = run.submit(_step, 0 if a is None else a, 1, what="a")
+        b = run.submit(_step, 0 if b is None else b, 10, what="b")
+    return [a, b, run.submit(_step, a, 30, what="ends")]
+
+
+def test_a_serial_session_runs_tasks_on_their_inputs_in_order():
+    from easement.fitting.parallel import session
+
+    seen = []
+    with session("serial") as run:
+        handles = _chains(run)
+        assert not seen  # nothing runs before it is gathered
+        assert run.gather(handles, lambda done, total, what: seen.append((done, total, what))) == [3, 30, 33]
+    assert seen == [(k, 7, "ab"[k % 2] if k < 6 else "ends") for k in range(7)] + [(7, 7, "ends")]
+
+
+@pytest.mark.slow
+def test_a_cluster_session_gives_the_serial_results_and_the_serial_error():
+    """The same tasks on two workers: the same results; and with two failing tasks, the error of the first one
+    submitted, though it fails last (it sleeps 2 s first), as the serial session raises it; a task taking a failed
+    task's result fails with it."""
+    pytest.importorskip("dask.distributed")
+    from dask.distributed import LocalCluster
+
+    from easement.fitting.parallel import session
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
+        seen = []
+        with session(cluster.scheduler_address) as run:
+            handles = _chains(run)
+            assert run.gather(handles, lambda done, total, what: seen.append(done)) == [3, 30, 33]
+        assert seen == list(range(8))
+        for where in ("serial", cluster.scheduler_address):
+            with session(where) as run:
+                ok = run.submit(_step, 1, 1)
+                late = run.submit(_step, 1, -2.0)
+                early = run.submit(_step, 1, -0.01)
+                after = run.submit(_step, early, 1)
+                with pytest.raises(ValueError, match=r"add = -2\.0"):
+                    run.gather([ok, late, early, after])

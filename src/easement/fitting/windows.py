@@ -21,9 +21,11 @@ iterations: the two agree within the noise there; where the refit does not
 agree with the window's own fit, it is done again in stages, from the first
 300 m on, and a join that still does not agree is refused).  The joined chain is one
 start point and bearing followed by every element, so the result is one
-valid alignment, G1 everywhere and G2 at every transition, with no gap.  The
-joins run one after the other on the caller's process; they cost a small
-part of the windows' fits.  This assumes that every overlap holds a line or
+valid alignment, G1 everywhere and G2 at every transition, with no gap.  Each
+join takes the one before it, so a route's joins run one after the other, each a
+task of its own (:func:`_joined`) that starts as soon as its window is fitted;
+a join costs about a quarter of a window's fit (a least squares from a close
+first guess).  This assumes that every overlap holds a line or
 an arc longer than :func:`join_floor` (``window_overlap`` / 100, at least 4
 ``min_element_length``: 6 m by default) — the longest one there is taken, however
 short: a window boundary inside a run of short elements (an S-curve of
@@ -31,8 +33,11 @@ transitions with short lines between) is joined on one of those short lines, so
 a valid route is not refused; only an overlap with no line or arc that long
 at all ends in an error naming ``window_overlap``.
 
-:func:`fit_routes` fits many routes (a network): every window of every route
-goes to one pool of jobs.
+:func:`fit_routes` fits many routes (a network) in one session
+(:func:`easement.fitting.parallel.session`): every window of every route, and
+every route's chain of joins, are tasks of one pool, so on a cluster the joins
+of one route run beside the windows and joins of the others, on the workers,
+not on the caller's process.
 """
 
 from __future__ import annotations
@@ -47,7 +52,7 @@ from . import curvature
 from .fit import FAMILY_CHOICES, FitError, FitResult, fit_chain, result_of, thinned
 from .model import ARC, LINE, TRANSITION, element_curvatures, evaluate
 from .order import drop_repeats, route_order
-from .parallel import run_all
+from .parallel import session
 from .points import SurveyPoints
 from .segment import Piece
 from .solve import Chain, FitSettings, initial, pieces_of, solve
@@ -165,72 +170,80 @@ def join_floor(settings: FitSettings, window_overlap: float) -> float:
     return max(window_overlap / 100.0, 4.0 * settings.min_element_length)
 
 
-def _join(chains: list[Chain], route: _Route, settings: FitSettings, window_overlap: float):
-    """The pieces, start pose and per-point station guesses of the joined chain (see the module's text)."""
-    q, s = route.q, route.diagram.point_station
+@dataclass(frozen=True, eq=False)
+class _Joined:
+    """A route joined up to one of its windows: the pieces kept before that window's chain, the chain (refitted from
+    its joint with the one before; its stations over points ``first`` .. ``last`` − 1 of the route), and the route's
+    start point and direction."""
+
+    pieces: tuple
+    chain: Chain
+    first: int
+    last: int
+    start: np.ndarray
+    theta: float
+
+
+def _opened(route: _Route, chain: Chain) -> _Joined:
+    """The route joined up to its first window: that window's own chain."""
     first, last = route.windows[0]
-    prev = chains[0]
-    prev_first = first
-    pieces_all: list[Piece] = []
-    origin = 0.0  # global station of prev's station 0
-    start_point = prev.base + prev.x[0] * prev.normal
-    start_theta = float(prev.x[1])
-    for k in range(1, len(chains)):
-        a, b = route.windows[k]
-        # The overlap in prev's stations: points a .. last-1 of the previous window.
-        s_prev_points = prev.station[a - prev_first:last - prev_first]
-        lo, hi = float(np.min(s_prev_points)), float(np.max(s_prev_points))
-        size, where = _cut(prev, lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo))
-        if where is None or size < join_floor(settings, window_overlap):
-            raise FitError(f"window {k}: its overlap with window {k - 1} holds no line or arc longer than "
-                           f"{join_floor(settings, window_overlap):g} m (the larger of window_overlap / 100 and "
-                           f"4 min_element_length) to join them on; raise window_overlap",
-                           field="window_overlap", value=window_overlap)
-        element, cut = where
-        pose_p, pose_d, _, _ = evaluate(prev.layout, prev.x, prev.base, prev.normal, np.array([cut]))
-        previous = pieces_of(prev)
-        kept = previous[:element] + [replace(previous[element], end=cut)]
-        # Window k from the cut on: its pieces after its own foot of the cut point.
-        nxt = chains[k]
-        cut_point = pose_p[0]
-        s_next, _, _, _, _ = nxt.project(cut_point[None, :], np.array([np.interp(cut, prev.station, s[prev_first:last])
-                                                                         - (s[a] - nxt.station[0])]))
-        s_next = float(s_next[0])
-        following = [p for p in pieces_of(nxt) if p.end > s_next]
-        head = following[0]
-        level = previous[element].start_curvature
-        following[0] = Piece(previous[element].kind, s_next, head.end if head.kind == previous[element].kind
-                             else max(head.end, s_next + settings.min_element_length), level, level)
-        if head.kind != previous[element].kind and len(following) > 1 and following[1].kind == TRANSITION:
-            following[1] = replace(following[1], start_curvature=level)
-        following = [replace(p, start=p.start - s_next, end=p.end - s_next) for p in following]
-        layout, x0, base, normal = initial(following, nxt.layout.family, cut_point, float(pose_d[0]))
-        fixed = {0: 0.0, 1: float(pose_d[0])}
-        if following[0].kind == ARC:
-            fixed[2 + layout.size + layout.start_level[0]] = level
-        # Window k's points from the cut on.
-        sel = slice(a, b)
-        guess = nxt.station - s_next
-        keep = guess >= 0.0
-        index = np.arange(a, b)[keep]
-        index = index[thinned(len(index), settings.max_fit_points)]  # as in fit_chain
-        keep = np.isin(np.arange(a, b), index)
-        refit = _refit(layout, x0, base, normal, q[index], guess[keep], route.diagram.noise, settings, fixed, nxt)
-        if not _agrees(refit, guess[keep], nxt):
-            raise FitError(f"window {k}: fitted again from its joint with window {k - 1}, it does not converge "
-                           f"(median offset {np.median(np.abs(refit.offset)):.3g} m against its own fit's "
-                           f"{np.median(np.abs(nxt.offset)):.3g} m); try another window_overlap",
-                           field="window_overlap", value=window_overlap)
-        pieces_all.extend(kept)
-        origin += cut
-        prev, prev_first, last = refit, int(index[0]), b
-        # prev's stations are over points index[0] .. b-1: store them densely
-        dense = np.interp(np.arange(prev_first, b), index, refit.station)
-        prev = Chain(refit.layout, refit.x, refit.base, refit.normal, dense, np.zeros_like(dense), refit.cost,
-                     refit.scale)
-        del sel
-    pieces_all.extend(pieces_of(prev))
-    return pieces_all, start_point, start_theta
+    return _Joined((), chain, first, last, chain.base + chain.x[0] * chain.normal, float(chain.x[1]))
+
+
+def _joined(route: _Route, joined: _Joined, k: int, nxt: Chain, settings: FitSettings,
+            window_overlap: float) -> _Joined:
+    """The route joined up to window ``k`` (its own chain ``nxt``) from the route joined up to window k − 1 (see the
+    module's text; a task of its own: the joins of one route follow each other, those of several run side by side)."""
+    q, s = route.q, route.diagram.point_station
+    prev, prev_first, last = joined.chain, joined.first, joined.last
+    a, b = route.windows[k]
+    # The overlap in prev's stations: points a .. last-1 of the previous window.
+    s_prev_points = prev.station[a - prev_first:last - prev_first]
+    lo, hi = float(np.min(s_prev_points)), float(np.max(s_prev_points))
+    size, where = _cut(prev, lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo))
+    if where is None or size < join_floor(settings, window_overlap):
+        raise FitError(f"window {k}: its overlap with window {k - 1} holds no line or arc longer than "
+                       f"{join_floor(settings, window_overlap):g} m (the larger of window_overlap / 100 and "
+                       f"4 min_element_length) to join them on; raise window_overlap",
+                       field="window_overlap", value=window_overlap)
+    element, cut = where
+    pose_p, pose_d, _, _ = evaluate(prev.layout, prev.x, prev.base, prev.normal, np.array([cut]))
+    previous = pieces_of(prev)
+    kept = previous[:element] + [replace(previous[element], end=cut)]
+    # Window k from the cut on: its pieces after its own foot of the cut point.
+    cut_point = pose_p[0]
+    s_next, _, _, _, _ = nxt.project(cut_point[None, :], np.array([np.interp(cut, prev.station, s[prev_first:last])
+                                                                     - (s[a] - nxt.station[0])]))
+    s_next = float(s_next[0])
+    following = [p for p in pieces_of(nxt) if p.end > s_next]
+    head = following[0]
+    level = previous[element].start_curvature
+    following[0] = Piece(previous[element].kind, s_next, head.end if head.kind == previous[element].kind
+                         else max(head.end, s_next + settings.min_element_length), level, level)
+    if head.kind != previous[element].kind and len(following) > 1 and following[1].kind == TRANSITION:
+        following[1] = replace(following[1], start_curvature=level)
+    following = [replace(p, start=p.start - s_next, end=p.end - s_next) for p in following]
+    layout, x0, base, normal = initial(following, nxt.layout.family, cut_point, float(pose_d[0]))
+    fixed = {0: 0.0, 1: float(pose_d[0])}
+    if following[0].kind == ARC:
+        fixed[2 + layout.size + layout.start_level[0]] = level
+    # Window k's points from the cut on.
+    guess = nxt.station - s_next
+    keep = guess >= 0.0
+    index = np.arange(a, b)[keep]
+    index = index[thinned(len(index), settings.max_fit_points)]  # as in fit_chain
+    keep = np.isin(np.arange(a, b), index)
+    refit = _refit(layout, x0, base, normal, q[index], guess[keep], route.diagram.noise, settings, fixed, nxt)
+    if not _agrees(refit, guess[keep], nxt):
+        raise FitError(f"window {k}: fitted again from its joint with window {k - 1}, it does not converge "
+                       f"(median offset {np.median(np.abs(refit.offset)):.3g} m against its own fit's "
+                       f"{np.median(np.abs(nxt.offset)):.3g} m); try another window_overlap",
+                       field="window_overlap", value=window_overlap)
+    # The refit's stations over points index[0] .. b-1, stored densely.
+    dense = np.interp(np.arange(int(index[0]), b), index, refit.station)
+    chain = Chain(refit.layout, refit.x, refit.base, refit.normal, dense, np.zeros_like(dense), refit.cost,
+                  refit.scale)
+    return _Joined(joined.pieces + tuple(kept), chain, int(index[0]), b, joined.start, joined.theta)
 
 
 #: The first stage of a join's staged refit (:func:`_refit`), m of the window from the joint.
@@ -277,18 +290,18 @@ def _merge_joints(pieces: list[Piece]) -> list[Piece]:
     return out
 
 
-def _finish(route: _Route, chains: list[Chain], settings: FitSettings, window_overlap: float) -> FitResult:
-    if len(chains) == 1:
-        return result_of(chains[0], route.q, route.diagram, route.notes)
-    pieces, start, theta = _join(chains, route, settings, window_overlap)
-    pieces = _merge_joints(pieces)
-    family = chains[0].layout.family
-    layout, x, base, normal = initial(pieces, family, start, theta)
+def _finish(route: _Route, joined) -> FitResult:
+    """The route's :class:`FitResult`: of its one window's chain, or of the route joined up to its last window."""
+    if isinstance(joined, Chain):
+        return result_of(joined, route.q, route.diagram, route.notes)
+    pieces = _merge_joints(list(joined.pieces) + pieces_of(joined.chain))
+    family = joined.chain.layout.family
+    layout, x, base, normal = initial(pieces, family, joined.start, joined.theta)
     # Keep the exact levels (initial takes them from the pieces): the chain is the joined one.
     guess = route.diagram.point_station - route.diagram.point_station[0]
     s, e, _, _, _ = Chain(layout, x, base, normal, guess, guess, 0.0, 1.0).project(route.q, guess)
-    joined = Chain(layout, x, base, normal, s, e, float(np.sum(e**2)), chains[0].scale)
-    return result_of(joined, route.q, route.diagram, route.notes + (f"{len(chains)} windows fitted and joined",))
+    whole = Chain(layout, x, base, normal, s, e, float(np.sum(e**2)), joined.chain.scale)
+    return result_of(whole, route.q, route.diagram, route.notes + (f"{len(route.windows)} windows fitted and joined",))
 
 
 def fit_routes(routes, settings: FitSettings = FitSettings(), *, order: str = "auto",
@@ -297,20 +310,20 @@ def fit_routes(routes, settings: FitSettings = FitSettings(), *, order: str = "a
     """Fit several routes (each an (n, 2) array or :class:`SurveyPoints`); every window of all goes to one pool."""
     _check(settings, order, window_length, window_overlap)
     prepared = [prepare(r, settings, order, window_length, window_overlap) for r in routes]
-    jobs, owner = [], []
-    for n, route in enumerate(prepared):
-        for first, last in route.windows:
-            jobs.append((route.q[first:last], curvature.part(route.diagram, first, last), settings))
-            owner.append(n)
-    chains = run_all(_fit_window, jobs, scheduler, progress)
-    out = []
-    for n, route in enumerate(prepared):
-        mine = [c for c, o in zip(chains, owner) if o == n]
-        try:
-            out.append(_finish(route, mine, settings, window_overlap))
-        except EasementError:
-            raise
-    return out
+    tasks = sum(2 * len(route.windows) for route in prepared)
+    with session(scheduler, tasks) as run:
+        results = []
+        for route in prepared:
+            chains = [run.submit(_fit_window, run.share((route.q[first:last], curvature.part(route.diagram, first,
+                                                                                             last), settings)),
+                                 what="fitting windows") for first, last in route.windows]
+            shared = run.share(route)
+            joined = chains[0] if len(chains) == 1 else run.submit(_opened, shared, chains[0], what="joining windows")
+            for k in range(1, len(chains)):
+                joined = run.submit(_joined, shared, joined, k, chains[k], settings, window_overlap,
+                                    what="joining windows")
+            results.append(run.submit(_finish, shared, joined, what="joining windows"))
+        return run.gather(results, progress)
 
 
 def fit_points(points, settings: FitSettings = FitSettings(), *, order: str = "auto",
@@ -329,7 +342,7 @@ def fit_points(points, settings: FitSettings = FitSettings(), *, order: str = "a
     window_length, window_overlap : float
         m; a route longer than 1.5 ``window_length`` is fitted in windows.
     scheduler : None, "serial" or str
-        Where the windows run (:func:`easement.fitting.parallel.run_all`).
+        Where the windows and joins run (:func:`easement.fitting.parallel.session`).
     progress : callable, optional
         ``progress(done, total, what)``.
     """
