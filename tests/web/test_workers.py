@@ -56,12 +56,14 @@ def test_a_stuck_job_is_killed_at_the_limit_and_its_worker_replaced():
     async def go():
         pool = WorkerPool(1, replace(LIMITS, max_request_seconds=0.5))
         try:
-            await pool.run("design", spec=CASE_C, samples=2, compare=False)  # the pool is up
+            await pool.start()
             (first,) = pool._all
             t0 = time.monotonic()
             stuck = await pool.run("sleep", seconds=60)  # a C call (time.sleep) that would hold a thread
             waited = time.monotonic() - t0
-            after = await pool.run("design", spec=CASE_C, samples=2, compare=False)
+            # The replacement answers: a job of no CPU, so that it is within the 0.5 s on a loaded machine too (a
+            # fresh worker's first design took 0.04-0.12 s at load 7).
+            after = await pool.run("sleep", seconds=0)
             return stuck, waited, after, first.process.exitcode, pool.replaced
         finally:
             pool.close()
@@ -120,10 +122,8 @@ def test_a_worker_above_the_memory_bound_is_replaced_after_its_answer():
         try:
             # three different requests: the same one again would be answered by the cache, without a worker
             answers = [await pool.run("design", spec=CASE_C, samples=n, compare=False) for n in (2, 3, 4)]
-            await asyncio.sleep(0)  # let the last replacement be scheduled
-            for _ in range(100):
-                if pool.replaced == 3:
-                    break
+            deadline = time.monotonic() + 60  # the last replacement runs in the background: generous, under load
+            while pool.replaced < 3 and time.monotonic() < deadline:
                 await asyncio.sleep(0.05)
             return answers, pool.replaced
         finally:
@@ -191,7 +191,7 @@ def test_workers_must_be_a_positive_whole_number():
 
 def test_a_cancelled_request_lets_its_worker_finish_and_keeps_it():
     async def go():
-        pool = WorkerPool(1, replace(LIMITS, max_request_seconds=5.0))
+        pool = WorkerPool(1, replace(LIMITS, max_request_seconds=60.0))  # the job is not stopped, even under load
         try:
             await pool.run("sleep", seconds=0)
             (worker,) = pool._all
@@ -316,24 +316,30 @@ def _designs(count: int, seed: int = 3) -> list[dict]:
 
 
 async def _together(requests, prepare=None, cancel=None):
-    """Post the design ``requests`` to a pool of one worker while it sleeps, so that they wait together.
+    """Post the design ``requests`` to a pool of one worker while its worker is taken, so that they wait together.
 
-    ``prepare(pool)`` runs first (once the pool is up), ``cancel`` is the index of a request cancelled while
-    it waits.  Returns the answers (or the CancelledError) and the pool's batch sizes.
+    ``prepare(pool)`` runs first (once the pool is up); then the only worker is taken (as a long job would take
+    it), the requests are posted, and it is given back once they all wait (not after a time: a loaded machine
+    may pause this process longer than any job).  ``cancel`` is the index of a request cancelled while it waits.
+    Returns the answers (or the CancelledError) and the pool's batch sizes.
     """
     pool = WorkerPool(1, cache_bytes=0)
     try:
         await pool.start()
         if prepare is not None:
             await prepare(pool)
-        busy = asyncio.ensure_future(pool.run("sleep", seconds=0.3))
-        await asyncio.sleep(0.05)
+        busy = await pool._idle.get()
         jobs = [asyncio.ensure_future(pool.run("design", **r)) for r in requests]
+        for _ in range(1000):  # loop iterations, not time: each runs every request that is ready
+            if len(pool._waiting.get("design", ())) == len(requests):
+                break
+            await asyncio.sleep(0)
+        else:
+            raise AssertionError(f"{len(pool._waiting.get('design', ()))} of {len(requests)} requests wait")
         if cancel is not None:
-            await asyncio.sleep(0.05)
             jobs[cancel].cancel()
+        pool._idle.put_nowait(busy)
         answers = await asyncio.gather(*jobs, return_exceptions=True)
-        await busy
         return answers, pool.batches, pool.replaced
     finally:
         pool.close()
@@ -412,7 +418,7 @@ def test_a_batch_not_answered_is_computed_request_by_request():
         pool._exchange = stopped
 
     answers, _, _ = run(_together(_designs(4), stopping))
-    assert jobs == ["sleep", "designs", "design", "design", "design", "design"]
+    assert jobs == ["designs", "design", "design", "design", "design"]
     for request, answer in zip(_designs(4), answers):
         assert answer.body == run_job("design", request, LIMITS).body
 
