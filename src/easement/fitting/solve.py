@@ -42,11 +42,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .model import ARC, LINE, TRANSITION, Layout, jacobian, project
+from .model import ARC, LINE, TRANSITION, Layout, evaluate, jacobian, project
 from .parallel import one_blas_thread
 from .segment import LINE_CURVATURE, Piece
 
-__all__ = ["Chain", "FitSettings", "initial", "heading_basis", "solve", "prune", "split", "pieces_of", "DEFAULT_LOSS"]
+__all__ = ["Chain", "FitSettings", "initial", "heading_basis", "solve", "prune", "split", "pieces_of", "trial_start",
+           "parameter_price", "DEFAULT_LOSS"]
 
 DEFAULT_LOSS = "soft_l1"
 
@@ -182,9 +183,53 @@ def _bounds(layout: Layout, settings: FitSettings, fixed: dict, span: float):
     return lo, hi, free
 
 
+def parameter_price(settings: FitSettings, count: int, scale: float) -> float:
+    """The price of one parameter (m²): ``penalty`` · log n · f² / 9 for n points and f = ``scale`` = 3σ (m): what a
+    change of the model must gain (or may lose) per parameter it adds (drops), as the segmentation prices a piece."""
+    return settings.penalty * math.log(max(count, 2)) * scale**2 / 9.0
+
+
+#: A least-squares run stops once its cost has fallen by less than :data:`STALL_FRACTION` of the price of one
+#: parameter (:func:`parameter_price`) over its last :data:`STALL_ITERATIONS` iterations (a crawl along a nearly
+#: flat valley: no choice of the model turns on what is left).
+STALL_ITERATIONS = 10
+STALL_FRACTION = 0.01
+#: A run with a ``target`` stops once at its last :data:`TARGET_ITERATIONS` iterations' rate of descent its
+#: remaining evaluations cannot bring its cost down to the target.
+TARGET_ITERATIONS = 5
+
+
+class _Progress:
+    """The callback of one least-squares run: its cost at every iteration, and whether it is to stop (see
+    :data:`STALL_ITERATIONS` and :data:`TARGET_ITERATIONS`)."""
+
+    def __init__(self, price: float, budget: int, target: float | None):
+        self.price, self.budget, self.target = price, budget, target
+        self.costs: list[float] = []
+        self.hopeless = False
+
+    def __call__(self, intermediate_result):
+        cost = 2.0 * float(intermediate_result.cost)  # the chain's cost: least_squares' is half of it
+        self.costs.append(cost)
+        costs = self.costs
+        if self.target is not None and cost > self.target and len(costs) > TARGET_ITERATIONS:
+            rate = (costs[-1 - TARGET_ITERATIONS] - cost) / TARGET_ITERATIONS
+            if rate * (self.budget - int(intermediate_result.nfev)) < cost - self.target:
+                self.hopeless = True
+                raise StopIteration
+        if len(costs) > STALL_ITERATIONS and costs[-1 - STALL_ITERATIONS] - cost < STALL_FRACTION * self.price:
+            raise StopIteration
+
+
 def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, q: np.ndarray, s0: np.ndarray,
-          sigma: float, settings: FitSettings, fixed: dict | None = None) -> Chain:
-    """The least-squares chain (see the module's text); ``fixed`` maps parameter indices to values kept."""
+          sigma: float, settings: FitSettings, fixed: dict | None = None, target: float | None = None) -> Chain:
+    """The least-squares chain (see the module's text); ``fixed`` maps parameter indices to values kept.
+
+    The run stops at ``settings.max_iterations`` evaluations, at scipy's tolerances, or once it stalls
+    (:data:`STALL_ITERATIONS`).  With ``target`` (m², a trial's cost that a caller keeps only below it), it also
+    stops once it can no longer reach the target (:data:`TARGET_ITERATIONS`): the chain it returns then costs more
+    than ``target``.
+    """
     from scipy.optimize import least_squares
 
     fixed = dict(fixed or {})
@@ -219,12 +264,15 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
                         state["where"])[:, free]
 
     z0 = x[free]
+    progress = _Progress(parameter_price(settings, len(q), scale), settings.max_iterations, target)
     with one_blas_thread():  # the SVD of a tall, thin Jacobian: threads cost more CPU than they save
         result = least_squares(residual, z0, jac=jac, bounds=(lo[free], hi[free]), loss=settings.loss,
                                f_scale=scale, x_scale="jac", max_nfev=settings.max_iterations, method="trf",
-                               ftol=1e-12, xtol=1e-10, gtol=1e-12)
+                               ftol=1e-12, xtol=1e-10, gtol=1e-12, callback=progress)
     y = full(result.x)
     s, e, _, _, _ = project(layout, y, base, normal, q, state["s"])
+    if progress.hopeless:  # it costs more than the target: the caller drops it as it is
+        return Chain(layout, y, base, normal, s, e, float(2.0 * result.cost), scale)
     # The chain ends at the last point's foot: a last line or arc is cut or extended to it (a transition's length
     # is fitted).
     lengths = y[2:2 + layout.size]
@@ -234,7 +282,7 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
         lengths[-1] = max(lengths[-1] + (end - total), settings.min_element_length)
     elif total - end > 0.5 and 1 + layout.size not in fixed:  # a last transition past the last foot: fix its length
         reach = max(float(lengths[-1]) + (end - total), settings.min_transition_length)
-        return solve(layout, y, base, normal, q, s, sigma, settings, {**fixed, 1 + layout.size: reach})
+        return solve(layout, y, base, normal, q, s, sigma, settings, {**fixed, 1 + layout.size: reach}, target)
     return Chain(layout, y, base, normal, s, e, float(2.0 * result.cost), scale)
 
 
@@ -287,10 +335,34 @@ def pieces_of(chain: Chain) -> list[Piece]:
             for i, kind in enumerate(chain.layout.kinds)]
 
 
+#: The stations of a chain's own heading that a trial's first guess is fitted to (:func:`trial_start`) are this far
+#: apart (m), at most :data:`HEADING_NODES` of them.
+HEADING_SPACING = 2.0
+HEADING_NODES = 4000
+
+
+def trial_start(chain: Chain, pieces: list[Piece]):
+    """``(layout, x0, base, normal)`` of a trial of :func:`split` or :func:`prune`: the chain of ``pieces`` from
+    ``chain``'s start point, its start direction and levels the least squares of its heading against ``chain``'s own
+    (:func:`initial` with ``heading=``).
+
+    The trial's pieces are the chain's own but where the trial changes them, so the chain's heading is what the trial
+    must follow: taking the pieces' levels as they stand (an arc put between two transitions shortens them and so
+    turns the chain less; a transition merged from several turns otherwise than they did) left the heading off by
+    milliradians, the points kilometres on metres off, and the least squares then ran to its limit of evaluations or
+    stopped in a worse minimum.
+    """
+    total = float(np.sum(chain.layout.lengths(chain.x)))
+    s = np.linspace(0.0, total, int(min(HEADING_NODES, max(2, math.ceil(total / HEADING_SPACING) + 1))))
+    _, direction, _, _ = evaluate(chain.layout, chain.x, chain.base, chain.normal, s)
+    start = chain.base + chain.x[0] * chain.normal
+    return initial(pieces, chain.layout.family, start, float(chain.x[1]), (s, direction))
+
+
 def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> Chain:
     """Split each transition through κ = 0 in two meeting at a free curvature, and put an arc between two transitions
     meeting at a curvature, where the cost pays for it."""
-    price = settings.penalty * math.log(max(len(q), 2)) * chain.scale**2 / 9.0
+    price = parameter_price(settings, len(q), chain.scale)
     for _ in range(chain.layout.size):
         pieces = pieces_of(chain)
         best, trials = None, []
@@ -312,9 +384,9 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
                 trials.append(pieces[:n] + [replace(a, end=a.end - half), arc, replace(b, start=b.start + half)]
                               + pieces[n + 2:])
         for trial_pieces in trials:
-            start = chain.base + chain.x[0] * chain.normal
-            layout, x0, base, normal = initial(trial_pieces, chain.layout.family, start, float(chain.x[1]))
-            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
+            layout, x0, base, normal = trial_start(chain, trial_pieces)
+            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings,
+                          target=chain.cost - 2 * price)
             if trial.cost < chain.cost - 2 * price and (best is None or trial.cost < best.cost):
                 best = trial
         if best is None:
@@ -325,7 +397,7 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
 
 def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, rounds: int = 6) -> Chain:
     """Drop elements on their length bound, and merge two transitions that are one, while the cost allows."""
-    price = settings.penalty * math.log(max(len(q), 2)) * chain.scale**2 / 9.0
+    price = parameter_price(settings, len(q), chain.scale)
     for _ in range(rounds):
         lengths = chain.layout.lengths(chain.x)
         bound = [settings.min_transition_length if k == TRANSITION else settings.min_element_length
@@ -351,10 +423,10 @@ def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, roun
         for pieces in trials:
             if not pieces:
                 continue
-            start = chain.base + chain.x[0] * chain.normal
-            layout, x0, base, normal = initial(pieces, chain.layout.family, start, float(chain.x[1]))
-            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
+            layout, x0, base, normal = trial_start(chain, pieces)
             dropped = chain.layout.parameter_count - layout.parameter_count
+            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings,
+                          target=chain.cost + max(dropped, 1) * price)
             if trial.cost <= chain.cost + max(dropped, 1) * price and (improved is None or trial.cost < improved.cost):
                 improved = trial
         if improved is None:
