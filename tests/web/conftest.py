@@ -31,10 +31,13 @@ def _chromium() -> str | None:
     return os.environ.get("EASEMENT_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+def _listening() -> socket.socket:
+    """A socket bound to a free port of 127.0.0.1 and listening, for a server to take: bound here and kept, no
+    other process on the machine (another test run) can take the port before the server has it."""
+    listening = socket.socket()
+    listening.bind(("127.0.0.1", 0))
+    listening.listen()
+    return listening
 
 
 def _warm_up(base: str) -> None:
@@ -52,15 +55,24 @@ def _warm_up(base: str) -> None:
 
 @pytest.fixture(scope="session")
 def live_server():
-    """Base URL (``http://127.0.0.1:PORT``) of an easement server running in a thread for the session."""
+    """Base URL (``http://127.0.0.1:PORT``) of an easement server running in a thread for the session.
+
+    A request may take 600 s, not the default 10: a route's figure takes about 1.3 s of CPU, 10 s at load 10 on
+    two cores, and the browser tests check the page, not the limit (``test_errors.py`` and ``test_workers.py`` do).
+    """
     uvicorn = pytest.importorskip("uvicorn")
+    from dataclasses import replace
+
+    from easement.limits import LIMITS
     from easement.web.app import create_app
 
-    port = _free_port()
-    server = uvicorn.Server(uvicorn.Config(create_app(), host="127.0.0.1", port=port, log_level="warning"))
-    thread = threading.Thread(target=server.run, daemon=True)
+    listening = _listening()
+    port = listening.getsockname()[1]
+    server = uvicorn.Server(uvicorn.Config(create_app(replace(LIMITS, max_request_seconds=600.0)), host="127.0.0.1",
+                                           port=port, log_level="warning"))
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [listening]}, daemon=True)
     thread.start()
-    deadline = time.monotonic() + 20
+    deadline = time.monotonic() + 120  # generous: a loaded machine
     while not server.started:
         if time.monotonic() > deadline or not thread.is_alive():
             raise RuntimeError("the test server did not start")
@@ -69,6 +81,7 @@ def live_server():
     yield f"http://127.0.0.1:{port}"
     server.should_exit = True
     thread.join(10)
+    listening.close()
 
 
 @pytest.fixture(scope="session")
@@ -101,9 +114,10 @@ sys.modules["ifcopenshell"] = None
 """
 
 _SERVE = """\
-import sys, uvicorn
+import socket, sys, uvicorn
 from easement.web.app import create_app
-uvicorn.run(create_app(), host="127.0.0.1", port=int(sys.argv[1]), log_level="warning")
+listening = socket.socket(fileno=int(sys.argv[1]))  # bound and listening: the test's, passed down
+uvicorn.Server(uvicorn.Config(create_app(), log_level="warning")).run(sockets=[listening])
 """
 
 
@@ -122,17 +136,16 @@ def server_without_ifcopenshell():
             f.write(_NO_IFCOPENSHELL)
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(p for p in (folder, env.get("PYTHONPATH")) if p)
-        port = _free_port()
         log_path = os.path.join(folder, "server.log")
-        with open(log_path, "wb") as log:
-            process = subprocess.Popen([sys.executable, "-c", _SERVE, str(port)], env=env,
-                                       stdout=subprocess.DEVNULL, stderr=log)
-        base = f"http://127.0.0.1:{port}"
+        with _listening() as listening, open(log_path, "wb") as log:
+            process = subprocess.Popen([sys.executable, "-c", _SERVE, str(listening.fileno())], env=env,
+                                       stdout=subprocess.DEVNULL, stderr=log, pass_fds=[listening.fileno()])
+            base = f"http://127.0.0.1:{listening.getsockname()[1]}"
         try:
-            deadline = time.monotonic() + 30
+            deadline = time.monotonic() + 120  # generous: importing easement under load takes seconds
             while True:
                 try:
-                    urllib.request.urlopen(f"{base}/api/limits", timeout=2).close()
+                    urllib.request.urlopen(f"{base}/api/limits", timeout=30).close()
                     break
                 except OSError:
                     if time.monotonic() > deadline or process.poll() is not None:

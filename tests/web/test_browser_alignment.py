@@ -501,7 +501,8 @@ def test_opening_a_design_spec_says_so(page):
 
 
 def download(page, selector: str) -> tuple[str, bytes]:
-    with page.expect_download() as info:
+    # 120 s, not Playwright's 30: a route's figure takes about 1.3 s of CPU, 10 s at load 10 on two cores.
+    with page.expect_download(timeout=120_000) as info:
         page.click(selector)
     return info.value.suggested_filename, Path(info.value.path()).read_bytes()
 
