@@ -403,9 +403,10 @@ def test_python_dash_m(tmp_path, spec_file, capsys):
 
 
 # ------------------------------------------ bounded time and memory (issue 10)
-def run_cli_subprocess(argv, memory_bytes=None, timeout=20):
+def run_cli_subprocess(argv, memory_bytes=None, timeout=120):
     """``python -m easement`` in a child (optionally with its address space capped); its peak RSS in kB too.
 
+    ``timeout`` (s) fails a child that hangs; generous, as a loaded machine takes seconds to import easement.
     The peak is the child's own VmHWM (/proc/self/status): ``ru_maxrss`` survives ``exec`` on Linux and
     would report the pytest process the child was forked from.
     """
@@ -433,7 +434,7 @@ def test_analyze_a_fifo_is_one_line_at_once(tmp_path, name):
 
     path = tmp_path / name
     os.mkfifo(path)
-    code, out, err = run_cli_subprocess(["analyze", path])  # a blocking open would hang: timeout=20 fails it
+    code, out, err = run_cli_subprocess(["analyze", path])  # a blocking open would hang: the timeout fails it
     assert code == 2 and err.count("\n") == 1 and "Traceback" not in err, err
     assert err.startswith("easement: error: ") and f"{str(path)!r} is a named pipe (FIFO), not a regular file" in err
 

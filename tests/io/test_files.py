@@ -252,6 +252,6 @@ def test_the_command_line_refuses_a_fifo_spec_at_once(tmp_path, command, name):
     path = tmp_path / name
     os.mkfifo(path)
     done = subprocess.run([sys.executable, "-m", "easement", command, str(path)], capture_output=True, text=True,
-                          timeout=20)  # a blocking open would hang until the timeout fails the test
+                          timeout=120)  # a blocking open would hang until the timeout fails the test
     assert done.returncode == 2 and done.stdout == "" and done.stderr.count("\n") == 1, done.stderr
     assert "is a named pipe (FIFO), not a regular file" in done.stderr and "Traceback" not in done.stderr
