@@ -1,14 +1,20 @@
 """A long route in overlapping windows, fitted serially and on a Dask LocalCluster, and joined into one chain."""
 
+import math
+
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from easement.alignment import HorizontalAlignment
 from easement.alignment.chain import ArcSegment, LineSegment, TransitionSegment
+from easement.errors import EasementError
 from easement.fitting import FitError, FitSettings, fit_points, fit_routes
-from easement.fitting.windows import join_floor
+from easement.fitting.curvature import Diagram
+from easement.fitting.windows import WINDOW_LENGTH, WINDOW_OVERLAP, join_floor, window_stations
 
-from .survey import random_route, survey
+from .survey import random_route, survey, transition
 
 
 def _route(seed, curves):
@@ -23,16 +29,23 @@ def test_windows_join_into_the_route():
     truth, points, stations = _route(4, 6)
     fit = fit_points(points, window_length=2000.0, scheduler="serial")
     assert any("windows fitted and joined" in n for n in fit.notes)
-    alignment = fit.alignment()
-    assert [e.kind for e in alignment.elements] == [e.kind for e in truth.elements]
-    ends = np.array([e.end_station for e in alignment.elements][:-1]) + stations[0]
-    assert np.max(np.abs(ends - [e.end_station for e in truth.elements][:-1])) < 2.0
-    for mine, true in zip(alignment.elements, truth.elements):
-        if true.kind == "arc":
-            assert mine.radius == pytest.approx(true.radius, rel=2e-3)
+    alignment = _recovers(fit, truth, stations, boundaries=2.0, radii=2e-3)
     assert max(j.gap for j in alignment.joints) < 1e-9  # one chain: no gap at the joins
     good = ~fit.outliers()
     assert np.sqrt(np.mean(fit.offset[good] ** 2)) == pytest.approx(0.01, rel=0.25)
+
+
+def _recovers(fit, truth, stations, boundaries, radii):
+    """The fitted alignment, asserted to have the kinds of ``truth``, its boundaries within ``boundaries`` m and its
+    radii within the fraction ``radii``."""
+    alignment = fit.alignment()
+    assert [e.kind for e in alignment.elements] == [e.kind for e in truth.elements]
+    ends = np.array([e.end_station for e in alignment.elements][:-1]) + stations[0]
+    assert np.max(np.abs(ends - [e.end_station for e in truth.elements][:-1])) < boundaries
+    for mine, true in zip(alignment.elements, truth.elements):
+        if true.kind == "arc":
+            assert mine.radius == pytest.approx(true.radius, rel=radii)
+    return alignment
 
 
 @pytest.mark.slow
@@ -67,20 +80,42 @@ def test_the_join_floor():
     assert join_floor(FitSettings(min_element_length=10.0), 400.0) == 40.0
 
 
+def _by_station(diagram, settings, window_length, window_overlap):
+    """The windows laid out by station alone, their edges where they fall (as :func:`prepare` laid them before it moved
+    them off transitions): what an edge that cannot move gives (a run of transitions longer than EDGE_REACH)."""
+    step, total = window_length - window_overlap, float(diagram.point_station[-1])
+    count = math.ceil((total - window_overlap) / step)
+    return [(k * step, min(k * step + window_length, total) if k < count - 1 else total) for k in range(count)]
+
+
+def _fit_by_station(monkeypatch, points, settings=FitSettings()):
+    from easement.fitting import windows
+
+    with monkeypatch.context() as patch:
+        patch.setattr(windows, "window_stations", _by_station)
+        return fit_points(points, settings, window_length=1000.0, window_overlap=400.0, scheduler="serial")
+
+
 @pytest.mark.slow
-def test_windows_join_on_a_short_line_down_to_the_join_floor():
+def test_windows_join_on_a_short_line_down_to_the_join_floor(monkeypatch):
     # Before e4cb717 the floor was window_overlap / 10 (40 m here): this valid route was refused.
     segments, points = _reverse_curve_with_a_short_line()
-    fit = fit_points(points, window_length=1000.0, window_overlap=400.0, scheduler="serial")
+    fit = _fit_by_station(monkeypatch, points)
     assert "2 windows fitted and joined" in fit.notes
     assert _kinds(fit.segments) == _kinds(segments)
     assert fit.segments[4].length == pytest.approx(30.0, abs=1.0)
     assert max(j.gap for j in fit.alignment().joints) < 1e-9
     # A floor above the line (4 min_element_length = 40 m) refuses the join, naming window_overlap.
     with pytest.raises(FitError, match="longer than 40 m") as error:
-        fit_points(points, FitSettings(min_element_length=10.0), window_length=1000.0, window_overlap=400.0,
-                   scheduler="serial")
+        _fit_by_station(monkeypatch, points, FitSettings(min_element_length=10.0))
     assert error.value.field == "window_overlap"
+    # fit_points moves the edges (600 m, 1,000 m: in a transition, 10 m into an arc) to the arcs' middles (450 m,
+    # 1,090 m): the overlap holds both arcs, and the route the floor refused is fitted.
+    fit = fit_points(points, FitSettings(min_element_length=10.0), window_length=1000.0, window_overlap=400.0,
+                     scheduler="serial")
+    assert "2 windows fitted and joined" in fit.notes
+    assert _kinds(fit.segments) == _kinds(segments)
+    assert fit.segments[4].length == pytest.approx(30.0, abs=1.0)
 
 
 def _kinds(segments):
@@ -161,3 +196,142 @@ def test_a_join_whose_start_is_turned_is_fitted_in_stages():
     assert _agrees(staged, guess, own)
     assert np.max(staged.station) == pytest.approx(guess[-1], abs=1.0)
     assert np.sqrt(np.mean(np.minimum(staged.offset ** 2, 0.1 ** 2))) == pytest.approx(0.01, rel=0.25)
+
+
+def _diagram(elements, spacing=2.5, window=40.0):
+    """The exact curvature diagram of ``elements`` ((kind, length, curvature at its end), a transition running from
+    the curvature before it), as :func:`easement.fitting.curvature.estimate` would give it without noise; and the
+    transitions' (start, end) stations."""
+    knots_s, knots_k, transitions, level, at = [0.0], [0.0], [], 0.0, 0.0
+    for kind, length, curvature in elements:
+        if kind == "transition":
+            transitions.append((at, at + length))
+        level = curvature if kind != "line" else 0.0
+        at += length
+        knots_s.append(at), knots_k.append(level)
+        if kind != "transition":
+            knots_k[-2] = level  # a line or an arc is flat: its start takes its level
+    station = np.arange(0.0, at + 0.5 * spacing, spacing)
+    kappa = np.interp(station, knots_s, knots_k)
+    n = len(station)
+    return Diagram(station, kappa, np.zeros(n), np.zeros((n, 2)), station, 0.01, window, 1e-6,
+                   np.zeros(n, dtype=bool)), transitions
+
+
+def _curves(rng_or_draw, count):
+    """Line, then ``count`` transition-arc-transition curves with lines between (as tests/fitting/survey.py)."""
+    elements = [("line", rng_or_draw(100.0, 600.0), 0.0)]
+    for _ in range(count):
+        k = rng_or_draw(1 / 5000.0, 1 / 150.0) * (1 if rng_or_draw(0.0, 1.0) < 0.5 else -1)
+        t = rng_or_draw(30.0, 300.0)
+        elements += [("transition", t, k), ("arc", rng_or_draw(100.0, 400.0), k), ("transition", t, 0.0),
+                     ("line", rng_or_draw(100.0, 600.0), 0.0)]
+    return elements
+
+
+def _inside(x, transitions, margin=1.0):
+    return any(a + margin < x < b - margin for a, b in transitions)
+
+
+def _check_windows(windows, total, window_length, window_overlap):
+    """The windows cover [0, total] in order, each overlap at least window_overlap, each inner edge moved only outward
+    from where the station alone puts it (a start back, an end on), the route's ends unmoved."""
+    step = window_length - window_overlap
+    assert windows[0][0] == 0.0 and windows[-1][1] == total
+    for k, (lo, hi) in enumerate(windows):
+        assert lo < hi
+        assert lo <= k * step + 1e-9
+        if k < len(windows) - 1:
+            assert hi >= min(k * step + window_length, total) - 1e-9
+        if k:
+            assert windows[k - 1][0] < lo and windows[k - 1][1] - lo >= window_overlap - 1e-9
+    assert len(windows) == max(1, math.ceil((total - window_overlap) / step)) if total > 1.5 * window_length else 1
+
+
+def test_a_default_window_edge_inside_a_transition_moves_to_the_middle_of_the_line_beside_it():
+    # Windows of 3,000 m overlapping by 600 m: window 1 starts at 2,400 m inside the 2,300-2,500 m entry transition
+    # and window 0 ends at 3,000 m inside the 2,900-3,100 m exit: the start moves back to the middle of the line
+    # 1,800-2,300 m seen within 600 m, the end on to the middle of the line 3,100-3,600 m.
+    diagram, transitions = _diagram([("line", 2300.0, 0.0), ("transition", 200.0, -1 / 600.0),
+                                     ("arc", 400.0, -1 / 600.0), ("transition", 200.0, 0.0), ("line", 1900.0, 0.0)])
+    windows = window_stations(diagram, FitSettings())
+    assert np.allclose(windows, [(0.0, 3350.0), (2050.0, 5000.0)], atol=2.0)
+    _check_windows(windows, 5000.0, WINDOW_LENGTH, WINDOW_OVERLAP)
+    # An edge on a line or arc, clear of its ends by the smoothing window, stays; so do the route's ends.
+    diagram, _ = _diagram([("line", 2000.0, 0.0), ("transition", 100.0, 1 / 800.0), ("arc", 1200.0, 1 / 800.0),
+                           ("transition", 100.0, 0.0), ("line", 1600.0, 0.0)])
+    assert window_stations(diagram, FitSettings()) == [(0.0, 3000.0), (2400.0, 5000.0)]
+    # An end 30 m before a transition (within the 40 m window) moves on past it, to the arc's middle seen.
+    diagram, _ = _diagram([("line", 3030.0, 0.0), ("transition", 100.0, 1 / 800.0), ("arc", 1900.0, 1 / 800.0)])
+    (lo0, hi0), (lo1, hi1) = window_stations(diagram, FitSettings())
+    assert (lo0, lo1, hi1) == (0.0, 2400.0, 5030.0) and hi0 == pytest.approx(0.5 * (3130.0 + 3600.0))
+
+
+def test_a_short_route_is_one_window():
+    diagram, _ = _diagram([("line", 2000.0, 0.0), ("transition", 200.0, 1 / 500.0), ("arc", 2000.0, 1 / 500.0)])
+    assert window_stations(diagram, FitSettings()) == [(0.0, 4200.0)]  # at most 1.5 window_length
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), curves=st.integers(2, 7), window_length=st.floats(2000.0, 4000.0),
+       window_overlap=st.floats(50.0, 600.0))
+def test_windows_cover_the_route_with_their_overlaps_and_no_inner_edge_in_a_transition(seed, curves, window_length,
+                                                                                        window_overlap):
+    rng = np.random.default_rng(seed)
+    diagram, transitions = _diagram(_curves(rng.uniform, curves))
+    total = float(diagram.point_station[-1])
+    windows = window_stations(diagram, FitSettings(), window_length, window_overlap)
+    _check_windows(windows, total, window_length, window_overlap)
+    inner = [lo for lo, _ in windows[1:]] + [hi for _, hi in windows[:-1]]
+    assert not any(_inside(edge, transitions) for edge in inner)  # transitions <= 300 m, EDGE_REACH 600 m
+
+
+BAD = st.one_of(st.none(), st.text(max_size=3), st.just(math.nan), st.just(math.inf), st.just(-math.inf),
+                st.floats(-1e9, 0.0), st.just(True), st.lists(st.floats(), max_size=2))
+
+
+@settings(max_examples=60, deadline=None)
+@given(which=st.sampled_from(["window_length", "window_overlap", "settings", "diagram"]), bad=BAD)
+def test_bad_window_options_are_refused_naming_their_field(which, bad):
+    diagram, _ = _diagram([("line", 2000.0, 0.0), ("transition", 200.0, 1 / 500.0), ("arc", 3000.0, 1 / 500.0)])
+    kwargs = {"diagram": diagram, "settings": FitSettings(), "window_length": WINDOW_LENGTH,
+              "window_overlap": WINDOW_OVERLAP, which: bad}
+    with pytest.raises(EasementError) as error:
+        window_stations(**kwargs)
+    assert error.value.field == which
+    if which in ("window_length", "window_overlap"):
+        assert which in str(error.value)
+
+
+def test_an_overlap_of_half_the_window_is_refused_naming_it():
+    diagram, _ = _diagram([("line", 5000.0, 0.0)])
+    with pytest.raises(FitError, match="less than half of window_length") as error:
+        window_stations(diagram, FitSettings(), 1000.0, 500.0)
+    assert error.value.field == "window_overlap" and error.value.value == 500.0
+
+
+def _edge_route(family):
+    """A 5 km route whose default window edges (2,400 and 3,000 m) both fall inside the transitions of one curve:
+    2,300-2,500 m into R = 600 m and 2,900-3,100 m out of it; 1 cm noise, a point about every metre."""
+    segments = [LineSegment(800.0), transition(family, 150.0, end_radius=800.0), ArcSegment(800.0, 500.0),
+                transition(family, 150.0, start_radius=800.0), LineSegment(700.0),
+                transition(family, 200.0, end_radius=-600.0), ArcSegment(-600.0, 400.0),
+                transition(family, 200.0, start_radius=-600.0), LineSegment(1900.0)]
+    truth = HorizontalAlignment.from_elements((431000.0, 5402000.0), 30.0, segments)
+    points, stations = survey(truth, np.random.default_rng(3), spacing=1.0, noise=0.01)
+    return truth, points, stations
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("family", ["polynomial", "bloss"])
+def test_a_route_whose_default_window_edges_fall_in_transitions(family):
+    """Before the edges were moved off transitions (ee64f21), Bloss's fit of this route had its boundaries up to 2.2 m
+    off, R = 600 m 0.064 % off and an RMS of 1.9 cm within 150 m of the edges (1 cm noise: this test failed); the
+    polynomial's was within these bounds (0.24 m, 0.0024 %, 1.10 cm) in 5.7 times the CPU time.  Now: 0.13 m,
+    0.007 % and 0.99 cm, and 0.09 m, 0.007 % and 0.99 cm."""
+    truth, points, stations = _edge_route(family)
+    fit = fit_points(points, FitSettings(family=family), scheduler="serial")
+    assert "2 windows fitted and joined" in fit.notes
+    _recovers(fit, truth, stations, boundaries=0.5, radii=2e-4)
+    near = (np.abs(stations - 2400.0) < 150.0) | (np.abs(stations - 3000.0) < 150.0)
+    assert np.sqrt(np.mean(fit.offset[near] ** 2)) < 0.0115

@@ -54,14 +54,19 @@ from .model import ARC, LINE, TRANSITION, element_curvatures, evaluate
 from .order import drop_repeats, route_order
 from .parallel import session
 from .points import SurveyPoints
-from .segment import Piece
+from .segment import Piece, classify
 from .solve import Chain, FitSettings, initial, pieces_of, solve
 
-__all__ = ["fit_points", "fit_routes", "prepare", "WINDOW_LENGTH", "WINDOW_OVERLAP", "ORDERS"]
+__all__ = ["fit_points", "fit_routes", "prepare", "window_stations", "WINDOW_LENGTH", "WINDOW_OVERLAP", "EDGE_REACH",
+           "ORDERS"]
 
 #: Default window length and overlap, m.
 WINDOW_LENGTH = 3000.0
 WINDOW_OVERLAP = 600.0
+#: How far (m) either side of a window edge the diagram is segmented to move the edge off a transition (at least
+#: ``window_overlap``, at most half the windows' step): the longest transition of a survey, 300 m, and the line or arc
+#: beyond it.
+EDGE_REACH = 600.0
 #: How points are ordered: ``auto`` (station column, else the file's order if it walks the route, else
 #: along the spanning tree), ``input`` (as given), ``station``, ``route`` (always the spanning tree).
 ORDERS = ("auto", "input", "station", "route")
@@ -105,7 +110,8 @@ class _Route:
 
 def prepare(points, settings: FitSettings, order: str = "auto", window_length: float = WINDOW_LENGTH,
             window_overlap: float = WINDOW_OVERLAP) -> _Route:
-    """Order, clean, estimate the diagram and cut the windows of one route."""
+    """Order, clean, estimate the diagram and cut the windows of one route (:func:`window_stations`)."""
+    _check(settings, order, window_length, window_overlap)
     survey = points if isinstance(points, SurveyPoints) else SurveyPoints(np.asarray(points, dtype=float))
     xy, notes = np.asarray(survey.xy), []
     if order == "station" and survey.station is None:
@@ -132,17 +138,92 @@ def prepare(points, settings: FitSettings, order: str = "auto", window_length: f
     if diagram.outliers.any():
         notes.append(f"{int(diagram.outliers.sum())} outlier(s) left out of the curvature diagram")
     s = diagram.point_station
-    total = float(s[-1])
-    if total <= 1.5 * window_length:
-        windows = [(0, len(q))]
-    else:
-        step = window_length - window_overlap
-        count = int(math.ceil((total - window_overlap) / step))
-        windows = []
-        for k in range(count):
-            lo, hi = k * step, min(k * step + window_length, total) if k < count - 1 else total
-            windows.append((int(np.searchsorted(s, lo)), int(np.searchsorted(s, hi, side="right"))))
+    windows = [(int(np.searchsorted(s, lo)), int(np.searchsorted(s, hi, side="right")))
+               for lo, hi in window_stations(diagram, settings, window_length, window_overlap)]
     return _Route(q, diagram, windows, tuple(notes))
+
+
+def window_stations(diagram: curvature.Diagram, settings: FitSettings, window_length: float = WINDOW_LENGTH,
+                    window_overlap: float = WINDOW_OVERLAP) -> list[tuple[float, float]]:
+    """``[(start, end), ...]``: the windows of a route (stations of its curvature diagram, m), each inner edge off a
+    transition.
+
+    The windows are first laid out by station alone, ``window_length`` long and ``window_overlap`` apart from the end
+    of one to the start of the next; a route of at most 1.5 ``window_length`` is one window.  Each inner edge (a
+    window's start but the first's, its end but the last's: the route's own ends are no window edges) is then moved
+    by :func:`_clear_edge` off any transition it falls in, looking :data:`EDGE_REACH` m either side (at least
+    ``window_overlap``, at most half the step between windows) — a window's start only back, its end only on, so
+    that every overlap stays at least ``window_overlap``, the windows still cover the whole route and each starts
+    after the one before.
+
+    Why: a window that opens or closes inside a transition has a part of it as its first or last element, fitted as
+    an element of the family between a free curvature and its neighbour's.  For a graph family (the paper's
+    polynomials, the cubic parabolas) that free end is held at κ = 0 where the other is an arc's, so the part is
+    fitted as a whole transition from a straight, and for a curvature law other than the clothoid a part of a
+    transition is no transition of that law between its end curvatures either (only the clothoid's part is exact).
+    It is measurable: a 5 km Bloss route whose default edges (2,400 and 3,000 m) fall in the middle of the two
+    200 m transitions of one curve (1 cm noise) was fitted with its boundaries up to 2.2 m off, that curve's radius
+    0.064 % off and an RMS of 1.9 cm within 150 m of the edges; with the edges moved, 0.13 m, 0.007 % and 0.99 cm
+    (tests/fitting/test_windows.py; more figures in docs/fitting.md, "Window edges").
+
+    >>> import numpy as np
+    >>> from easement.fitting.curvature import Diagram
+    >>> from easement.fitting.solve import FitSettings
+    >>> station = np.arange(0.0, 5000.5, 2.5)  # a line, a transition 2,300-2,500 m to R = 500 m, an arc
+    >>> kappa = np.clip((station - 2300.0) / 200.0, 0.0, 1.0) / 500.0
+    >>> diagram = Diagram(station, kappa, np.zeros_like(station), np.zeros((len(station), 2)), station, 0.01,
+    ...                   40.0, 1e-6, np.zeros(len(station), dtype=bool))
+    >>> [(round(a, 3), round(b, 3)) for a, b in window_stations(diagram, FitSettings())]  # 2,400 m moved back
+    [(0.0, 3000.0), (2050.0, 5000.0)]
+    """
+    _check(settings, "auto", window_length, window_overlap)
+    if not isinstance(diagram, curvature.Diagram):
+        raise FitError(f"diagram = {diagram!r} must be a curvature.Diagram (easement.fitting.curvature.estimate)",
+                       field="diagram")
+    total = float(diagram.point_station[-1])
+    if total <= 1.5 * window_length:
+        return [(0.0, total)]
+    step = window_length - window_overlap
+    count = int(math.ceil((total - window_overlap) / step))
+    reach = min(max(window_overlap, EDGE_REACH), 0.5 * step)  # each window's start stays after the one before's
+    out = []
+    for k in range(count):
+        lo, hi = k * step, min(k * step + window_length, total) if k < count - 1 else total
+        if k > 0:
+            lo = _clear_edge(diagram, settings, lo, -1, reach)
+        if k < count - 1:
+            hi = _clear_edge(diagram, settings, hi, +1, reach)
+        out.append((lo, hi))
+    return out
+
+
+def _clear_edge(diagram: curvature.Diagram, settings: FitSettings, edge: float, direction: int,
+                reach: float) -> float:
+    """Where a window edge at station ``edge`` (m) goes so that it is off every transition.
+
+    The curvature diagram within ``reach`` m of the edge is segmented as a window's fit segments it
+    (:func:`~easement.fitting.segment.classify`, with ``settings.penalty``).  An edge on a line or an arc, at least
+    the smoothing window W from its ends (where the diagram is rounded over W), stays.  Otherwise it moves to the
+    middle of the nearest line or arc in ``direction`` (−1: back, for a window's start; +1: on, for its end) — of the
+    part of it within ``reach``, and of one at least 2 W long where there is one — so that the window ends on an
+    element it sees whole enough to fit.  With no line or arc there (a run of transitions longer than ``reach``) the
+    edge stays.
+    """
+    s, k = diagram.station, diagram.curvature
+    near = (s >= edge - reach) & (s <= edge + reach)
+    if np.count_nonzero(near) < 8:
+        return edge
+    pieces = classify(s[near], k[near], diagram.curvature_noise, diagram.window, penalty=settings.penalty)
+    flat = [p for p in pieces if p.kind != TRANSITION]
+    margin = diagram.window
+    if any(p.start + margin <= edge <= p.end - margin for p in flat):
+        return edge
+    ahead = [p for p in flat if direction * (0.5 * (p.start + p.end) - edge) >= 0.0]
+    whole = [p for p in ahead if p.end - p.start >= 2.0 * margin] or ahead
+    if not whole:
+        return edge
+    middle = [0.5 * (p.start + p.end) for p in whole]
+    return float(min(middle, key=lambda m: abs(m - edge)))
 
 
 def _fit_window(job) -> Chain:
