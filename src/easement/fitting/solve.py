@@ -33,6 +33,15 @@ transitions meeting at a free curvature, and for two transitions meeting at
 a curvature (a curve the segmentation saw without its arc): an arc between
 them; each kept when the cost falls by more than the price of the two
 parameters it adds.
+
+A trial starts from :func:`trial_start`: the chain's own start point, its
+pieces' lengths, and the start direction and levels that fit the chain's own
+heading best (the heading least squares of :func:`initial`, against the chain
+rather than the diagram), so that it begins where the chain is and not where
+its changed levels would turn it.  Every run stops once it stalls (the cost
+down by less than :data:`STALL_FRACTION` of a parameter's price over
+:data:`STALL_ITERATIONS` iterations), and a trial once its rate of descent can
+no longer bring it below the cost it must beat (:data:`TARGET_ITERATIONS`).
 """
 
 from __future__ import annotations
