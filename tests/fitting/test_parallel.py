@@ -139,3 +139,19 @@ def test_a_cluster_session_gives_the_serial_results_and_the_serial_error():
                 after = run.submit(_step, early, 1)
                 with pytest.raises(ValueError, match=r"add = -2\.0"):
                     run.gather([ok, late, early, after])
+
+
+@pytest.mark.slow
+def test_a_failed_task_on_the_local_cluster_leaves_stderr_to_the_caller():
+    """The LocalCluster's workers do not log a failed task ("Compute Failed" and its traceback, on the stderr they
+    share with the command): the error is raised on the caller's side, and the command line prints it as one line."""
+    pytest.importorskip("dask.distributed")
+    import subprocess
+    import sys
+
+    script = ("import math\nfrom easement.fitting.parallel import run_all\nif __name__ == '__main__':\n"
+              "    try:\n        run_all(math.sqrt, [-1.0, -2.0], scheduler=None)\n"
+              "    except ValueError as error:\n        print('raised:', error)\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0 and done.stdout == "raised: math domain error\n"
+    assert "Compute Failed" not in done.stderr and "Traceback" not in done.stderr, done.stderr

@@ -38,6 +38,7 @@ docs/fitting.md), and a Dask worker runs one task per core anyway.
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 from dataclasses import dataclass
 
@@ -99,8 +100,10 @@ def _client(scheduler):
         raise EasementError(f"--scheduler {scheduler} needs dask.distributed, which is not installed: "
                             "pip install 'easement[scale]'", field="scheduler", value=scheduler) from None
     if scheduler is None:  # the dashboard on a free port: ":8787" (and None, which means it) may be taken
+        # Its workers' logs stay quiet below CRITICAL: a task that fails logs "Compute Failed" and its traceback on
+        # the worker, and the error is raised here anyway (the command line's one line, never a traceback).
         cluster = LocalCluster(n_workers=max(os.cpu_count() or 1, 1), threads_per_worker=1, processes=True,
-                               dashboard_address=":0")
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
         return Client(cluster), cluster
     try:
         return Client(scheduler, timeout="20s"), None
