@@ -137,17 +137,14 @@ easement.errors.SpecError: alignment spec: unknown key 'raduis' in pi[0]; did yo
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import json
-import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from functools import cached_property
 from pathlib import Path
 
-from .. import validate
 from ..construct import FORMS
 from ..errors import EasementError, SpecError
 from ..io.mapping import is_number, kind, named, read_mapping, show, under, wrong_kind
@@ -168,9 +165,9 @@ from ..alignment.horizontal import (
 )
 from ..alignment.route import Route
 from ..alignment.specs import FamilyTransitionSpec
-from ..alignment.stationing import parse_station
 from ..alignment.vertical import ParabolaSpec, PolynomialSpec, VerticalProfile
 from .cant_spec import PI_CANT_KEYS, CantSpec, parse_cant
+from .spec_fields import check_keys, read_choice, read_number, read_station, read_table, require
 from .superelevation_spec import SuperelevationSpec, parse_superelevation
 
 __all__ = [
@@ -186,6 +183,7 @@ __all__ = [
     "PROFILE_KEYS",
     "VPI_KEYS",
     "VPI_CURVES",
+    "parse_profile",
 ]
 
 #: Keys allowed at the top level of an alignment spec.
@@ -224,78 +222,15 @@ _CURVE_KEYS = {"parabola": ("length",), "polynomial": ("length", "smooth", "form
 
 
 # ------------------------------------------------------------------ checks
-def _check_keys(table: Mapping, known, where: str, path: str = "") -> None:
-    for key in table:
-        if key in known:
-            continue
-        close = difflib.get_close_matches(str(key), known, n=1)
-        hint = f"did you mean {close[0]!r}?" if close else f"valid keys: {', '.join(known)}"
-        raise SpecError(f"unknown key {str(key)!r} {where}; {hint}", field=f"{path}.{key}" if path else str(key),
-                        value=table[key])
-
-
-def _table(value, field: str, what: str) -> Mapping:
-    if not isinstance(value, Mapping):
-        raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a table of {what}", field=field, value=value)
-    return value
-
-
-def _require(table: Mapping, key: str, path: str, where: str, what: str):
-    """``table[key]``; a missing key is an error naming ``where`` and the field ``path.key``."""
-    if key not in table:
-        raise SpecError(f"missing key {key!r} in {where} ({what})", field=f"{path}.{key}")
-    return table[key]
-
-
-def _number(value, field: str, unit: str, *, positive: bool = False) -> float:
-    """A number of the file: a SpecError saying what the file gives instead, else :func:`easement.validate.finite`
-    (or ``positive``), the value in the file's spelling."""
-    if type(value) is float and (0.0 if positive else -math.inf) < value < math.inf:
-        return value  # what the checks below return for a finite float (> 0)
-    if not is_number(value):
-        raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a number in {unit}", field=field, value=value)
-    return (validate.positive if positive else validate.finite)(field, value, unit, SpecError, show=show)
-
-
-def _choice(value, field: str, valid) -> str:
-    if isinstance(value, str) and value in valid:  # the common case: no message to build
-        return value
-    options = ", ".join(json.dumps(v) for v in valid)
-    if not isinstance(value, str):
-        raise SpecError(f"{field} = {show(value)} is {kind(value)}; valid: {options}", field=field, value=value)
-    if value not in valid:
-        close = difflib.get_close_matches(value, valid, n=1)
-        hint = f"; did you mean {json.dumps(close[0])}?" if close else ""
-        raise SpecError(f"{field} = {show(value)} is not known; valid: {options}{hint}", field=field, value=value)
-    return value
-
-
-def _station(value, field: str) -> float:
-    if isinstance(value, str):
-        try:
-            return parse_station(value)
-        except EasementError:
-            raise SpecError(
-                f"{field} = {show(value)} is not a station; write a number of metres or "
-                "\"km+mmm.mmm\" (three digits after '+', e.g. \"1+234.567\")", field=field, value=value
-            ) from None
-    if not is_number(value):
-        raise SpecError(
-            f"{field} = {show(value)} is {kind(value)}; give a station: a number of metres or \"km+mmm.mmm\"",
-            field=field, value=value
-        )
-    return validate.finite(field, value, "m", SpecError, show=show)
-
-
 def _point(table, label: str) -> tuple[float, float]:
     if table is None:
         raise SpecError(f"missing table [{label}] (the {label} point: easting and northing in m)", field=label)
-    table = _table(table, label, "easting and northing (m)")
+    table = read_table(table, label, "easting and northing (m)")
     if "elevation" in table:
         raise SpecError(f"unknown key 'elevation' in [{label}]; elevations come from the [profile] "
                         "(its [[profile.vpi]] tables)", field=f"{label}.elevation", value=table["elevation"])
-    _check_keys(table, POINT_KEYS, f"in [{label}]", label)
-    return tuple(_number(_require(table, k, label, f"[{label}]", "m"), f"{label}.{k}", "m") for k in POINT_KEYS)
+    check_keys(table, POINT_KEYS, f"in [{label}]", label)
+    return tuple(read_number(require(table, k, label, f"[{label}]", "m"), f"{label}.{k}", "m") for k in POINT_KEYS)
 
 
 # ---------------------------------------------------------------------- PIs
@@ -311,14 +246,14 @@ def _family_transition(table, field: str, family: str) -> FamilyTransitionSpec:
                 raise SpecError(f"{field}.{key} is a key of the viennese-bend (its coupling to the cant), not of a "
                                 f"{family}; leave it out, or give family = \"viennese-bend\"",
                                 field=f"{field}.{key}", value=table[key])
-    length = _number(_require(table, "length", field, field, "the transition's arc length in m, > 0"),
+    length = read_number(require(table, "length", field, field, "the transition's arc length in m, > 0"),
                      f"{field}.length", "m", positive=True)
-    cant = _number(table.get("cant", 0.0), f"{field}.cant", "m")
+    cant = read_number(table.get("cant", 0.0), f"{field}.cant", "m")
     if cant < 0:
         raise SpecError(f"{field}.cant = {show(table['cant'])} must be >= 0 in m: the cant on the arc banks the "
                         "curve whichever way it turns", field=f"{field}.cant", value=table["cant"])
-    rail = _number(table.get("rail_head_distance", 1.5), f"{field}.rail_head_distance", "m", positive=True)
-    height = _number(table.get("centre_of_gravity_height", 0.0), f"{field}.centre_of_gravity_height", "m")
+    rail = read_number(table.get("rail_head_distance", 1.5), f"{field}.rail_head_distance", "m", positive=True)
+    height = read_number(table.get("centre_of_gravity_height", 0.0), f"{field}.centre_of_gravity_height", "m")
     if height < 0:
         raise SpecError(f"{field}.centre_of_gravity_height = {show(table['centre_of_gravity_height'])} must be "
                         ">= 0 in m", field=f"{field}.centre_of_gravity_height",
@@ -327,9 +262,9 @@ def _family_transition(table, field: str, family: str) -> FamilyTransitionSpec:
 
 
 def _transition(table, field: str) -> TransitionSpec | FamilyTransitionSpec:
-    table = _table(table, field, f"transition keys ({', '.join(TRANSITION_KEYS)})")
-    _check_keys(table, TRANSITION_KEYS, f"in {field}", field)
-    family = _choice(table.get("family", "polynomial"), f"{field}.family", TRANSITION_FAMILIES)
+    table = read_table(table, field, f"transition keys ({', '.join(TRANSITION_KEYS)})")
+    check_keys(table, TRANSITION_KEYS, f"in {field}", field)
+    family = read_choice(table.get("family", "polynomial"), f"{field}.family", TRANSITION_FAMILIES)
     if family != "polynomial":
         return _family_transition(table, field, family)
     for key in FAMILY_KEYS:
@@ -337,12 +272,12 @@ def _transition(table, field: str) -> TransitionSpec | FamilyTransitionSpec:
             raise SpecError(f"{field}.{key} is a key of a viennese-bend transition (family = \"viennese-bend\"), "
                             "not of the paper's polynomial; leave it out, or give the family",
                             field=f"{field}.{key}", value=table[key])
-    length = _number(_require(table, "length", field, field, "the transition's length in m, > 0"),
+    length = read_number(require(table, "length", field, field, "the transition's length in m, > 0"),
                      f"{field}.length", "m", positive=True)
-    case = _choice(table.get("case", "a"), f"{field}.case", TRANSITION_CASES)
-    kind = _choice(table.get("length_kind", "delta"), f"{field}.length_kind", LENGTH_KINDS)
-    shape = _number(table.get("shape", DEFAULT_SHAPE), f"{field}.shape", "(dimensionless C)", positive=True)
-    form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS)
+    case = read_choice(table.get("case", "a"), f"{field}.case", TRANSITION_CASES)
+    kind = read_choice(table.get("length_kind", "delta"), f"{field}.length_kind", LENGTH_KINDS)
+    shape = read_number(table.get("shape", DEFAULT_SHAPE), f"{field}.shape", "(dimensionless C)", positive=True)
+    form = read_choice(table.get("form", "bezier"), f"{field}.form", FORMS)
     return TransitionSpec(length=length, case=case, length_kind=kind, shape=shape, form=form)
 
 
@@ -360,11 +295,11 @@ _PI_TYPES_WHAT = f"one of {', '.join(map(json.dumps, PI_TYPES))}"  # what a miss
 
 def _pi(i: int, table) -> PI:
     field = f"pi[{i}]"
-    table = _table(table, field, "PI keys (easting, northing, type, ...)")
-    _check_keys(table, PI_KEYS, f"in {field}", field)
-    easting = _number(_require(table, "easting", field, field, "m"), f"{field}.easting", "m")
-    northing = _number(_require(table, "northing", field, field, "m"), f"{field}.northing", "m")
-    kind = _choice(_require(table, "type", field, field, _PI_TYPES_WHAT), f"{field}.type", PI_TYPES)
+    table = read_table(table, field, "PI keys (easting, northing, type, ...)")
+    check_keys(table, PI_KEYS, f"in {field}", field)
+    easting = read_number(require(table, "easting", field, field, "m"), f"{field}.easting", "m")
+    northing = read_number(require(table, "northing", field, field, "m"), f"{field}.northing", "m")
+    kind = read_choice(require(table, "type", field, field, _PI_TYPES_WHAT), f"{field}.type", PI_TYPES)
     for key in table:
         if key in ("easting", "northing", "type") or key in TYPE_KEYS[kind] or key in PI_CANT_KEYS:
             continue
@@ -374,13 +309,13 @@ def _pi(i: int, table) -> PI:
             f"a {json.dumps(kind)} PI takes {', '.join(TYPE_KEYS[kind])}", field=f"{field}.{key}", value=table[key]
         )
     if kind == "arc":
-        radius = _number(_require(table, "radius", field, field, "the arc's radius in m, > 0"),
+        radius = read_number(require(table, "radius", field, field, "the arc's radius in m, > 0"),
                          f"{field}.radius", "m", positive=True)
         curve = ArcSpec(radius)
     elif kind == "transition-arc-transition":
-        radius = _number(_require(table, "radius", field, field, "the arc's radius in m, > 0"),
+        radius = read_number(require(table, "radius", field, field, "the arc's radius in m, > 0"),
                          f"{field}.radius", "m", positive=True)
-        entry = _transition(_require(table, "entry", field, field, "a table [pi.entry] with the transition's length"),
+        entry = _transition(require(table, "entry", field, field, "a table [pi.entry] with the transition's length"),
                             f"{field}.entry")
         exit_ = _transition(table["exit"], f"{field}.exit") if "exit" in table else None
         curve = TransitionArcTransitionSpec(radius, entry, exit_)
@@ -391,8 +326,8 @@ def _pi(i: int, table) -> PI:
                 f"{field}: a \"transition\" PI needs t1 and t2 (tangent lengths from the PI, m) or "
                 f"min_radius (m) alone; got {', '.join(given) or 'none of them'}", field=_missing_tangent(field, given)
             )
-        values = {k: _number(table[k], f"{field}.{k}", "m", positive=True) for k in given}
-        form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS)
+        values = {k: read_number(table[k], f"{field}.{k}", "m", positive=True) for k in given}
+        form = read_choice(table.get("form", "bezier"), f"{field}.form", FORMS)
         curve = GeneralTransitionSpec(**values, form=form)
     return PI(easting, northing, curve)
 
@@ -406,7 +341,7 @@ def _vpi_curve(i: int, table: Mapping, last: int):
             raise SpecError(f"{field}.{extra[0]} is given without a curve; add curve = \"parabola\" or \"polynomial\"",
                             field=f"{field}.{extra[0]}", value=table[extra[0]])
         return None
-    curve = _choice(table["curve"], f"{field}.curve", VPI_CURVES)
+    curve = read_choice(table["curve"], f"{field}.curve", VPI_CURVES)
     if i in (0, last):
         end = "first" if i == 0 else "last"
         raise SpecError(
@@ -421,7 +356,7 @@ def _vpi_curve(i: int, table: Mapping, last: int):
             f"{field}.{key} is not used by curve = {json.dumps(curve)}; a {curve} takes "
             f"{', '.join(_CURVE_KEYS[curve])}", field=f"{field}.{key}", value=table[key]
         )
-    length = _number(_require(table, "length", field, field, "the vertical curve's horizontal length in m, > 0"),
+    length = read_number(require(table, "length", field, field, "the vertical curve's horizontal length in m, > 0"),
                      f"{field}.length", "m", positive=True)
     if curve == "parabola":
         return ParabolaSpec(length)
@@ -429,10 +364,10 @@ def _vpi_curve(i: int, table: Mapping, last: int):
     if not isinstance(smooth, bool):
         raise SpecError(f"{field}.smooth = {show(smooth)} is {kind(smooth)}; give true (G3) or false (G2)",
                         field=f"{field}.smooth", value=smooth)
-    form = _choice(table.get("form", "bezier"), f"{field}.form", FORMS)
+    form = read_choice(table.get("form", "bezier"), f"{field}.form", FORMS)
     before = None
     if "before" in table:
-        before = _number(table["before"], f"{field}.before", "m", positive=True)
+        before = read_number(table["before"], f"{field}.before", "m", positive=True)
     knots = table.get("interior_knots")
     if knots is not None:
         if not isinstance(knots, list) or not all(is_number(k) for k in knots):
@@ -448,10 +383,18 @@ def _vpi_curve(i: int, table: Mapping, last: int):
         raise type(problem)(f"{field}: {problem}", field=problem.field, value=problem.value) from None
 
 
-def _profile(table) -> VerticalProfile:
-    table = _table(table, "profile", "[[profile.vpi]] entries")
-    _check_keys(table, PROFILE_KEYS, "in [profile]", "profile")
-    vpis = _require(table, "vpi", "profile", "[profile]", "at least two [[profile.vpi]] tables")
+def parse_profile(table) -> VerticalProfile:
+    """The vertical profile of a ``[profile]`` table (its ``[[profile.vpi]]`` tables), checked as the module says.
+
+    Raises :class:`~easement.errors.SpecError` for a key, type or count the
+    table gets wrong and :class:`~easement.errors.EasementError` for a profile
+    :class:`~easement.alignment.vertical.VerticalProfile` refuses, each with
+    ``field`` the spec path at fault (``profile.vpi[1].length``); an
+    alignment by elements (:mod:`easement.app.element_spec`) reads its profile here too.
+    """
+    table = read_table(table, "profile", "[[profile.vpi]] entries")
+    check_keys(table, PROFILE_KEYS, "in [profile]", "profile")
+    vpis = require(table, "vpi", "profile", "[profile]", "at least two [[profile.vpi]] tables")
     if not isinstance(vpis, list) or len(vpis) < 2:
         count = f"{len(vpis)} VPI" if isinstance(vpis, list) else kind(vpis)
         raise SpecError(f"profile.vpi is {count}; give at least two [[profile.vpi]] tables (station, elevation)",
@@ -460,10 +403,10 @@ def _profile(table) -> VerticalProfile:
     last = len(vpis) - 1
     for i, entry in enumerate(vpis):
         field = f"profile.vpi[{i}]"
-        entry = _table(entry, field, "VPI keys (station, elevation, curve, ...)")
-        _check_keys(entry, VPI_KEYS, f"in {field}", field)
-        station = _station(_require(entry, "station", field, field, "m or \"km+mmm.mmm\""), f"{field}.station")
-        elevation = _number(_require(entry, "elevation", field, field, "m"), f"{field}.elevation", "m")
+        entry = read_table(entry, field, "VPI keys (station, elevation, curve, ...)")
+        check_keys(entry, VPI_KEYS, f"in {field}", field)
+        station = read_station(require(entry, "station", field, field, "m or \"km+mmm.mmm\""), f"{field}.station")
+        elevation = read_number(require(entry, "elevation", field, field, "m"), f"{field}.elevation", "m")
         points.append((station, elevation))
         spec = _vpi_curve(i, entry, last)
         if 0 < i < last:
@@ -538,7 +481,7 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
     if not isinstance(mapping, Mapping):
         raise SpecError(f"an alignment spec is a table of keys (a JSON object), not {kind(mapping)}")
     wrong_kind(mapping, "alignment", "")
-    _check_keys(mapping, TOP_KEYS, "at top level")
+    check_keys(mapping, TOP_KEYS, "at top level")
     check_magnitudes(mapping, LIMITS, SpecError)
     pis = mapping.get("pi")
     if isinstance(pis, list) and len(pis) > LIMITS.max_pis:
@@ -552,7 +495,7 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
     name = mapping.get("name", default_name)
     if not isinstance(name, str) or not name.strip():
         raise SpecError(f"name = {show(name)} must be a non-empty string", field="name", value=name)
-    start_station = _station(mapping.get("start_station", 0.0), "start_station")
+    start_station = read_station(mapping.get("start_station", 0.0), "start_station")
 
     if "element" in mapping and not any(key in mapping for key in CRITERIA_KEYS):  # by elements, unchecked
         from .element_spec import parse_elements
@@ -564,9 +507,9 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
             f"{show(mapping['speed_kmh'])} (km/h) are given; give one of them", field="speed", value=mapping["speed"]
         )
     if "speed" in mapping:
-        speed = _number(mapping["speed"], "speed", "m/s", positive=True)
+        speed = read_number(mapping["speed"], "speed", "m/s", positive=True)
     elif "speed_kmh" in mapping:
-        speed = kmh_to_ms(_number(mapping["speed_kmh"], "speed_kmh", "km/h", positive=True))
+        speed = kmh_to_ms(read_number(mapping["speed_kmh"], "speed_kmh", "km/h", positive=True))
     else:
         raise SpecError("missing key 'speed_kmh' (the design speed in km/h; or speed in m/s)", field="speed_kmh")
     limits = {}
@@ -595,7 +538,7 @@ def _parse(mapping, source: str | None, default_name: str) -> AlignmentSpec:
     if not isinstance(pis, list):
         raise SpecError(f"pi = {show(pis)} is {kind(pis)}; give [[pi]] tables (a list of PIs)", field="pi", value=pis)
     pis = tuple(_pi(i, table) for i, table in enumerate(pis))
-    profile = _profile(mapping["profile"]) if "profile" in mapping else None
+    profile = parse_profile(mapping["profile"]) if "profile" in mapping else None
     se = (parse_superelevation(mapping["superelevation"], e_max=criteria.e_max, pis=len(pis))
           if "superelevation" in mapping else None)
     cant = parse_cant(mapping.get("cant"), mapping.get("pi", []), len(pis), criteria.g)

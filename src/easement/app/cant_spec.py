@@ -70,19 +70,18 @@ easement.errors.SpecError: cant.axis = "outer" is not known; valid: "centreline"
 
 from __future__ import annotations
 
-import difflib
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
-from .. import validate
 from ..alignment.cant import AXES, CANT_SHAPES, CantLayout, CantSegment, CurveCant, Train, cant_layout
 from ..alignment.cant_checks import LIMIT_KEYS, RULE_SETS, CantCriteria, rule_set
 from ..alignment.specs import FamilyTransitionSpec, TransitionArcTransitionSpec
 from ..errors import EasementError, SpecError
-from ..io.mapping import is_number, kind, show, under
+from ..io.mapping import kind, show, under
 from ..limits import LIMITS
 from ..units import G, kmh_to_ms
+from .spec_fields import check_keys, read_number, read_station
 
 __all__ = ["CANT_KEYS", "TRAIN_KEYS", "PI_CANT_KEYS", "SEGMENT_KEYS", "CantSpec", "parse_cant", "segment_stretch",
            "NO_RULES", "MAX_RAIL_DISTANCE"]
@@ -105,17 +104,7 @@ _UNITS = {"max_cant_gradient": "m/m", "max_cant_rate": "m/s", "max_cant_deficien
 
 
 def _keys(table: Mapping, known, path: str) -> None:
-    for key in table:
-        if key not in known:
-            close = difflib.get_close_matches(str(key), known, n=1)
-            hint = f"did you mean {close[0]!r}?" if close else f"valid keys: {', '.join(known)}"
-            raise SpecError(f"unknown key {str(key)!r} in [{path}]; {hint}", field=f"{path}.{key}", value=table[key])
-
-
-def _number(value, field: str, unit: str, *, positive: bool = False) -> float:
-    if not is_number(value):
-        raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a number in {unit}", field=field, value=value)
-    return (validate.positive if positive else validate.finite)(field, value, unit, SpecError, show=show)
+    check_keys(table, known, f"in [{path}]", path)
 
 
 def _choice(value, field: str, valid) -> str:
@@ -139,7 +128,7 @@ def _train(j: int, table) -> Train:
     if "speed_kmh" not in table:
         raise SpecError(f"missing key 'speed_kmh' in [[cant.train]] {j} (the train's speed, km/h)",
                         field=f"{path}.speed_kmh")
-    speed = kmh_to_ms(_number(table["speed_kmh"], f"{path}.speed_kmh", "km/h", positive=True))
+    speed = kmh_to_ms(read_number(table["speed_kmh"], f"{path}.speed_kmh", "km/h", positive=True))
     points = table.get("speed_profile", [])
     if not isinstance(points, list):
         raise SpecError(f"{path}.speed_profile = {show(points)} is {kind(points)}; give [[station m, km/h], ...]",
@@ -149,8 +138,8 @@ def _train(j: int, table) -> Train:
         field = f"{path}.speed_profile[{i}]"
         if not isinstance(pair, list) or len(pair) != 2:
             raise SpecError(f"{field} = {show(pair)} must be a pair [station m, speed km/h]", field=field, value=pair)
-        profile.append((_number(pair[0], f"{field}[0]", "m"),
-                        kmh_to_ms(_number(pair[1], f"{field}[1]", "km/h", positive=True))))
+        profile.append((read_number(pair[0], f"{field}[0]", "m"),
+                        kmh_to_ms(read_number(pair[1], f"{field}[1]", "km/h", positive=True))))
     try:
         return Train(name.strip(), speed, tuple(profile))
     except EasementError as error:  # stations not increasing: profile[i].station
@@ -167,7 +156,7 @@ def _curve(i: int, table: Mapping, rail_distance: float) -> CurveCant | None:
     if "cant" not in table:
         raise SpecError(f"{path}.{given[0]} is given without {path}.cant (m on the arc)", field=f"{path}.{given[0]}",
                         value=table[given[0]])
-    cant = _number(table["cant"], f"{path}.cant", "m")
+    cant = read_number(table["cant"], f"{path}.cant", "m")
     if not 0.0 <= cant < rail_distance:
         raise SpecError(f"{path}.cant = {show(table['cant'])} must be in [0, {rail_distance:g}) m: at least 0 (it "
                         f"banks the curve whichever way it turns) and below the rail distance {rail_distance:g} m",
@@ -175,7 +164,7 @@ def _curve(i: int, table: Mapping, rail_distance: float) -> CurveCant | None:
     shape = None
     if "cant_shape" in table:
         shape = _choice(table["cant_shape"], f"{path}.cant_shape", CANT_SHAPES[1:])
-    ramps = {key: _number(table[key], f"{path}.{key}", "m", positive=True)
+    ramps = {key: read_number(table[key], f"{path}.{key}", "m", positive=True)
              for key in ("cant_ramp", "cant_exit_ramp") if key in table}
     return CurveCant(cant, shape, ramps.get("cant_ramp"), ramps.get("cant_exit_ramp"))
 
@@ -184,8 +173,6 @@ def segment_stretch(j: int, table, layer: str, keys: tuple, required: tuple) -> 
     """The common part of a ``[[cant.segment]]`` and a ``[[superelevation.segment]]`` table (``layer``):
     ``(path, start_station, length)``, its keys checked against ``keys`` and the ``(key, what)`` pairs of
     ``required`` present (besides start_station and length)."""
-    from .alignment_spec import _station  # one rule for stations (imported here: it imports this module)
-
     path = f"{layer}.segment[{j}]"
     if not isinstance(table, Mapping):
         raise SpecError(f"{path} = {show(table)} is {kind(table)}; give a table ({', '.join(keys)})", field=path,
@@ -194,8 +181,8 @@ def segment_stretch(j: int, table, layer: str, keys: tuple, required: tuple) -> 
     for key, what in (("start_station", "m, or \"km+mmm.mmm\""), ("length", "m, > 0")) + required:
         if key not in table:
             raise SpecError(f"missing key {key!r} in [[{layer}.segment]] {j} ({what})", field=f"{path}.{key}")
-    start = _station(table["start_station"], f"{path}.start_station")
-    return path, start, _number(table["length"], f"{path}.length", "m", positive=True)
+    start = read_station(table["start_station"], f"{path}.start_station")
+    return path, start, read_number(table["length"], f"{path}.length", "m", positive=True)
 
 
 def _segment(j: int, table, rail_distance: float) -> tuple:
@@ -205,7 +192,7 @@ def _segment(j: int, table, rail_distance: float) -> tuple:
     cants = []
     for key in ("start_cant", "end_cant"):
         value = table.get(key, table["start_cant"])
-        cant = _number(value, f"{path}.{key}", "m")
+        cant = read_number(value, f"{path}.{key}", "m")
         if not abs(cant) < rail_distance:
             raise SpecError(f"{path}.{key} = {show(value)} must be in ({-rail_distance:g}, {rail_distance:g}) m: "
                             f"below the rail distance {rail_distance:g} m (cant.rail_distance) either way",
@@ -381,7 +368,7 @@ def parse_cant(table, pi_tables, pis: int, gravity: float = G) -> CantSpec | Non
         raise SpecError(f"cant = {show(table)} is {kind(table)}; give a table ([cant])", field="cant", value=table)
     _keys(table, CANT_KEYS, "cant")
     rules = _choice(table.get("rules", "en13803"), "cant.rules", tuple(RULE_SETS) + (NO_RULES,))
-    rail = _number(table.get("rail_distance", 1.5), "cant.rail_distance", "m", positive=True)
+    rail = read_number(table.get("rail_distance", 1.5), "cant.rail_distance", "m", positive=True)
     if rail > MAX_RAIL_DISTANCE:
         raise SpecError(f"cant.rail_distance = {show(table['rail_distance'])} must be at most "
                         f"{MAX_RAIL_DISTANCE:g} m (a rail-centre distance: 1.5 m for standard gauge)",
@@ -390,7 +377,7 @@ def parse_cant(table, pi_tables, pis: int, gravity: float = G) -> CantSpec | Non
     overrides = {}
     for key in LIMIT_KEYS:
         if key in table:
-            number = _number(table[key], f"cant.{key}", _UNITS.get(key, "m"))
+            number = read_number(table[key], f"cant.{key}", _UNITS.get(key, "m"))
             if number < 0 or (number == 0 and key != "min_ramp_length"):
                 raise SpecError(f"cant.{key} = {show(table[key])} must be > 0 in {_UNITS.get(key, 'm')}",
                                 field=f"cant.{key}", value=table[key])

@@ -102,7 +102,8 @@ from ..errors import EasementError, SpecError
 from ..io.mapping import is_number, kind, named, show, under
 from ..limits import LIMITS
 from ..units import G
-from .alignment_spec import _check_keys, _choice, _number, _profile, _require, _station, _table
+from .alignment_spec import parse_profile
+from .spec_fields import check_keys, read_choice, read_number, read_station, read_table, require
 from .cant_spec import CantSpec, parse_cant
 from .superelevation_spec import SuperelevationSpec, parse_superelevation
 
@@ -146,7 +147,7 @@ def _radius(value, field: str, *, straight: bool) -> float:
         hint = ', or "inf" for a straight' if straight else ""
         raise SpecError(f"{field} = {show(value)} is {kind(value)}; give a signed radius in m (+ turns left){hint}",
                         field=field, value=value)
-    radius = _number(value, field, "m")
+    radius = read_number(value, field, "m")
     if radius == 0.0:
         hint = ", or inf for a straight" if straight else ""
         raise SpecError(f"{field} = {show(value)} must be a nonzero signed radius in m (+ turns left){hint}",
@@ -155,17 +156,17 @@ def _radius(value, field: str, *, straight: bool) -> float:
 
 
 def _start(table, field: str, label: str) -> tuple[float, float, float]:
-    table = _table(table, field, "easting, northing (m) and bearing (degrees clockwise from grid north)")
-    _check_keys(table, START_KEYS, f"in {label}", field)
+    table = read_table(table, field, "easting, northing (m) and bearing (degrees clockwise from grid north)")
+    check_keys(table, START_KEYS, f"in {label}", field)
     units = {"easting": "m", "northing": "m", "bearing": "degrees clockwise from grid north"}
-    return tuple(_number(_require(table, k, field, label, units[k]), f"{field}.{k}", units[k]) for k in START_KEYS)
+    return tuple(read_number(require(table, k, field, label, units[k]), f"{field}.{k}", units[k]) for k in START_KEYS)
 
 
 def _element(i: int, table):
     field = f"element[{i}]"
-    table = _table(table, field, "element keys (type, length, ...)")
-    _check_keys(table, _ALL_KEYS, f"in {field}", field)
-    kind_ = _choice(_require(table, "type", field, field, f"one of {', '.join(map(json.dumps, ELEMENT_TYPES))}"),
+    table = read_table(table, field, "element keys (type, length, ...)")
+    check_keys(table, _ALL_KEYS, f"in {field}", field)
+    kind_ = read_choice(require(table, "type", field, field, f"one of {', '.join(map(json.dumps, ELEMENT_TYPES))}"),
                     f"{field}.type", ELEMENT_TYPES)
     for key in table:
         if key not in ELEMENT_KEYS[kind_]:
@@ -179,15 +180,15 @@ def _element(i: int, table):
     what = {"line": "the line's length in m, > 0", "arc": "the arc's length in m, > 0",
             "transition": "the transition's length along the curve in m, > 0"}[kind_]
     general = kind_ == "transition" and table.get("family") == "polynomial" and table.get("case") == "e"
-    length = None if general and "length" not in table else _number(
-        _require(table, "length", field, field, what), f"{field}.length", "m", positive=True)
+    length = None if general and "length" not in table else read_number(
+        require(table, "length", field, field, what), f"{field}.length", "m", positive=True)
     if kind_ == "line":
         return LineSegment(length, start)
     if kind_ == "arc":
-        radius = _radius(_require(table, "radius", field, field, "the arc's signed radius in m, + turns left"),
+        radius = _radius(require(table, "radius", field, field, "the arc's signed radius in m, + turns left"),
                          f"{field}.radius", straight=False)
         return ArcSegment(radius, length, start)
-    family = _choice(_require(table, "family", field, field,
+    family = read_choice(require(table, "family", field, field,
                               f"one of {', '.join(map(json.dumps, TRANSITION_FAMILIES))}"),
                      f"{field}.family", TRANSITION_FAMILIES)
     for keys, owner in ((VIENNESE_KEYS, "viennese-bend"), (POLYNOMIAL_KEYS + GENERAL_KEYS, "polynomial")):
@@ -199,10 +200,10 @@ def _element(i: int, table):
               for name in ("start_radius", "end_radius")}
     for name in VIENNESE_KEYS:
         if name in table:
-            values[name] = _number(table[name], f"{field}.{name}", "m", positive=name == "rail_head_distance")
+            values[name] = read_number(table[name], f"{field}.{name}", "m", positive=name == "rail_head_distance")
     if family == "polynomial":
-        values["case"] = _choice(table.get("case", "a"), f"{field}.case", ELEMENT_CASES)
-        values["form"] = _choice(table.get("form", "bezier"), f"{field}.form", FORMS)
+        values["case"] = read_choice(table.get("case", "a"), f"{field}.case", ELEMENT_CASES)
+        values["form"] = read_choice(table.get("form", "bezier"), f"{field}.form", FORMS)
         if general:  # the general transition: straight to straight, its tangent lengths or min_radius
             extra = [k for k in ("start_radius", "end_radius") if not math.isinf(values[k])]
             extra += ["shape"] if "shape" in table else []
@@ -216,7 +217,7 @@ def _element(i: int, table):
         for name in ("shape",) if not general else GENERAL_KEYS:
             if name in table:
                 unit = {"shape": "(dimensionless C)", "deflection": "degrees (+ left)"}.get(name, "m")
-                values[name] = _number(table[name], f"{field}.{name}", unit, positive=name != "deflection")
+                values[name] = read_number(table[name], f"{field}.{name}", unit, positive=name != "deflection")
         if not general:
             values.setdefault("shape", DEFAULT_SHAPE)
     try:
@@ -336,7 +337,7 @@ def parse_elements(mapping: Mapping, name: str, criteria: DesignCriteria | None,
         raise SpecError(f"element has {len(elements)} elements, above easement's limit of {LIMITS.max_pis} "
                         "(easement.limits.LIMITS.max_pis)", field="element")
     segments = tuple(_element(i, table) for i, table in enumerate(elements))
-    profile = _profile(mapping["profile"]) if "profile" in mapping else None
+    profile = parse_profile(mapping["profile"]) if "profile" in mapping else None
     se = None
     if "superelevation" in mapping:
         se = parse_superelevation(mapping["superelevation"], e_max=None if criteria is None else criteria.e_max)
@@ -364,8 +365,8 @@ def _equations(tables) -> tuple:
     out = []
     for i, table in enumerate(tables):
         where = f"station_equation[{i}]"
-        _table(table, where, "station and ahead")
-        _check_keys(table, ("station", "ahead"), f"in [[station_equation]] {i}", where)
-        out.append(tuple(_station(_require(table, key, where, f"[[station_equation]] {i}", "a station, m"),
+        read_table(table, where, "station and ahead")
+        check_keys(table, ("station", "ahead"), f"in [[station_equation]] {i}", where)
+        out.append(tuple(read_station(require(table, key, where, f"[[station_equation]] {i}", "a station, m"),
                                   f"{where}.{key}") for key in ("station", "ahead")))
     return tuple(out)

@@ -70,6 +70,7 @@ from ..alignment.superelevation import (
 from ..errors import EasementError, SpecError
 from ..io.mapping import kind, show, under
 from ..limits import LIMITS, MAX_CROSS_SLOPE_PERCENT, MAX_HALF_WIDTH
+from .spec_fields import check_keys, read_choice, read_number
 
 __all__ = ["SUPERELEVATION_KEYS", "CURVE_KEYS", "SEGMENT_KEYS", "SuperelevationSpec", "parse_superelevation"]
 
@@ -88,15 +89,11 @@ _WHERE = "superelevation"
 
 
 def _keys(table: Mapping, known, path: str) -> None:
-    from .alignment_spec import _check_keys  # one rule for unknown keys (imported here: it imports this module)
-
-    _check_keys(table, known, f"in [{path}]", path)
+    check_keys(table, known, f"in [{path}]", path)
 
 
 def _number(value, field: str, unit: str | None) -> float:
-    from .alignment_spec import _number
-
-    return _number(value, field, unit or "(a fraction)")
+    return read_number(value, field, unit or "(a fraction)")
 
 
 def _between(value, field: str, low: float, high: float, unit: str | None, *, open_low: bool = False) -> float:
@@ -106,12 +103,6 @@ def _between(value, field: str, low: float, high: float, unit: str | None, *, op
         raise SpecError(f"{field} = {show(value)} must be in {bracket}{low:g}, {high:g}]" + (f" {unit}" if unit else ""),
                         field=field, value=value)
     return number
-
-
-def _choice(value, field: str, valid) -> str:
-    from .alignment_spec import _choice
-
-    return _choice(value, field, valid)
 
 
 @dataclass(frozen=True)
@@ -238,7 +229,7 @@ def _segment(j: int, table) -> SuperelevationSegment:
             slopes[f"{end}_{side}"] = _between(value, f"{path}.{key}", -MAX_CROSS_SLOPE_PERCENT,
                                                MAX_CROSS_SLOPE_PERCENT, "%") / 100.0
     steady = slopes["start_left"] == slopes["end_left"] and slopes["start_right"] == slopes["end_right"]
-    shape = _choice(table.get("shape", "constant" if steady else "clothoid"), f"{path}.shape", SHAPES)
+    shape = read_choice(table.get("shape", "constant" if steady else "clothoid"), f"{path}.shape", SHAPES)
     if shape == "constant" and not steady:
         raise SpecError(f"{path}.shape = \"constant\" keeps the start slopes, and the end slopes differ; give "
                         "equal slopes or a ramp shape (\"clothoid\": linear)", field=f"{path}.shape", value=shape)
@@ -280,7 +271,7 @@ def _given(table, rules: str) -> SuperelevationSpec:
         raise SpecError(f"{_WHERE}.segment has {len(entries)} segments, above easement's limit of {LIMITS.max_pis} "
                         "(easement.limits.LIMITS.max_pis)", field=f"{_WHERE}.segment")
     width = _width(table)
-    axis = _choice(table.get("axis", "centreline"), f"{_WHERE}.axis", AXES)
+    axis = read_choice(table.get("axis", "centreline"), f"{_WHERE}.axis", AXES)
     f_max, gradient = _limits(table)
     segments = tuple(_segment(j, entry) for j, entry in enumerate(entries))
     top = max(max(abs(s.start_left), abs(s.end_left), abs(s.start_right), abs(s.end_right)) for s in segments)
@@ -295,7 +286,7 @@ def parse_superelevation(table, *, e_max: float | None, pis: int | None = None) 
         raise SpecError(f"{_WHERE} = {show(table)} is {kind(table)}; give a table ([superelevation])",
                         field=_WHERE, value=table)
     _keys(table, SUPERELEVATION_KEYS, _WHERE)
-    rules = _choice(table.get("rules", DEFAULT_RULES), f"{_WHERE}.rules", tuple(RULE_SETS))
+    rules = read_choice(table.get("rules", DEFAULT_RULES), f"{_WHERE}.rules", tuple(RULE_SETS))
     if "segment" in table:
         return _given(table, rules)
     if e_max is None:
@@ -317,7 +308,7 @@ def parse_superelevation(table, *, e_max: float | None, pis: int | None = None) 
         raise SpecError(f"{field} = {100 * top:g} % is below the normal crown {100 * nc:g} %: a curve banked less "
                         "than the crown keeps the crown; give at least the crown", field=field, value=top)
     width = _width(table)
-    axis = _choice(table.get("axis", "centreline"), f"{_WHERE}.axis", AXES)
+    axis = read_choice(table.get("axis", "centreline"), f"{_WHERE}.axis", AXES)
     on_tangent = _between(table.get("runoff_on_tangent", DEFAULT_RUNOFF_ON_TANGENT), f"{_WHERE}.runoff_on_tangent",
                           0.0, 1.0, None)
     f_max, gradient = _limits(table)

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 from easement import units
-from easement.app.alignment_spec import _profile, parse_alignment_spec
+from easement.app.alignment_spec import parse_alignment_spec, parse_profile
 from easement.errors import EasementError, FormatError
 from easement.io.ifc import write_alignment_ifc
 from easement.io.ifc.read import HORIZONTAL_FAMILIES, SCHEMAS, _evaluator, read_alignment, read_alignments
@@ -257,7 +257,7 @@ def test_vertical_layer(tmp_path):
     parabola = np.where(t > 60.0, z_bvc - 0.01 * 60.0 + 0.025 / 120.0 * 3600.0 + 0.015 * (t - 60.0), parabola)
     assert difference == pytest.approx(np.abs(parabola - circle).max(), rel=1e-2)
     assert 1e-8 < difference < 1e-5
-    profile = _profile(reading.spec["profile"])  # easement's own profile parser takes it
+    profile = parse_profile(reading.spec["profile"])  # easement's own profile parser takes it
     assert profile.start == start and profile.end == start + 520.0
     assert [c.kind for c in profile.curves] == ["parabola", "parabola"]
     # the geometry IfcOpenShell made of every segment agrees with the design parameters
@@ -427,7 +427,7 @@ def test_easements_own_route_files_keep_every_element(tmp_path, make):
     if route.profile is None:
         assert "profile" not in spec
     else:
-        profile = _profile(spec["profile"])
+        profile = parse_profile(spec["profile"])
         stations = np.linspace(h.start_station, h.end_station, 401)
         np.testing.assert_allclose(profile.elevation(stations), route.profile.elevation(stations), rtol=0,
                                    atol=1e-9 if make is not clipped else 0.03)
@@ -635,5 +635,5 @@ def test_ifc_to_easement_to_ifc(tmp_path, make):
     else:
         h = route.horizontal
         s = np.linspace(h.start_station, h.end_station, 401)
-        np.testing.assert_allclose(_profile(first.spec["profile"]).elevation(s),
-                                   _profile(second.spec["profile"]).elevation(s), rtol=0, atol=1e-9)
+        np.testing.assert_allclose(parse_profile(first.spec["profile"]).elevation(s),
+                                   parse_profile(second.spec["profile"]).elevation(s), rtol=0, atol=1e-9)
