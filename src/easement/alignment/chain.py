@@ -49,7 +49,7 @@ to a straight (both radii inf), G3 at both ends, with no arc: it turns by
 ``deflection`` (signed degrees, + left) and is given by its tangent lengths
 ``t1``, ``t2`` (m from its start and its end to the point where its end
 tangents meet) or by ``min_radius`` (m) alone (then t1 = t2).  It is laid out
-by the PI layout's own construction (:func:`~easement.alignment.layout._plan_general`)
+by the PI layout's own construction (:func:`~easement.alignment.layout.plan_general`)
 with that point at ``t1`` along the start direction, so it is the same curve a
 PI layout gives (and what easement's IFC files carry, read back to 1e-9 m);
 its ``length`` may be left out (None): the curve's arc length is the
@@ -87,7 +87,7 @@ from ..placement import PlacedCurve, Placement
 from ..units import bearing_from_direction, direction_from_bearing
 from ..validate import finite, nonnegative, positive
 from .elements import CircularArc, FamilyTransition, Line, Transition
-from .layout import _ORDER, _assemble, _Piece
+from .layout import CONTINUITY, Piece, as_point, assemble, plan_general
 from .specs import DEFAULT_SHAPE, TRANSITION_CASES, GeneralTransitionSpec, TransitionSpec, one_of
 from .transition import design_transition
 
@@ -343,9 +343,7 @@ def _polynomial(segment: TransitionSegment, point: np.ndarray, direction: float)
 
 
 def _general(segment: TransitionSegment, point: np.ndarray, direction: float):
-    """The case-e transition of ``segment`` from ``point`` in ``direction``: the PI layout's own (``_plan_general``)."""
-    from .layout import _plan_general
-
+    """The case-e transition of ``segment`` from ``point`` in ``direction``: the PI layout's own (``plan_general``)."""
     u_in = np.array([math.cos(direction), math.sin(direction)])
     turn = 1 if segment.deflection > 0 else -1
     deflection = math.radians(abs(segment.deflection))
@@ -353,9 +351,9 @@ def _general(segment: TransitionSegment, point: np.ndarray, direction: float):
     u_out = np.array([math.cos(out), math.sin(out)])
     spec = GeneralTransitionSpec(t1=segment.t1, t2=segment.t2, min_radius=segment.min_radius, form=segment.form)
     where = "the general transition"
-    t1 = segment.t1 if segment.min_radius is None else _plan_general(spec, where, point, u_in, u_out, turn,
+    t1 = segment.t1 if segment.min_radius is None else plan_general(spec, where, point, u_in, u_out, turn,
                                                                      deflection).t_in
-    (piece,) = _plan_general(spec, where, point + t1 * u_in, u_in, u_out, turn, deflection).build()
+    (piece,) = plan_general(spec, where, point + t1 * u_in, u_in, u_out, turn, deflection).build()
     length = piece.geometry.length
     if segment.length is not None and abs(segment.length - length) > GENERAL_LENGTH_TOLERANCE:
         raise EasementError(f"length = {segment.length!r} m, but the general transition of these t1, t2 (or "
@@ -371,17 +369,17 @@ def _geometry(segment, point: np.ndarray, direction: float):
     layout).
     """
     if isinstance(segment, LineSegment):
-        return Line(point, direction, segment.length), "line", math.inf, (_ORDER["line"],) * 2, ()
+        return Line(point, direction, segment.length), "line", math.inf, (CONTINUITY["line"],) * 2, ()
     if isinstance(segment, ArcSegment):
         return (CircularArc(point, direction, 1.0 / segment.radius, segment.length), "arc", segment.radius,
-                (_ORDER["arc"],) * 2, ())
+                (CONTINUITY["arc"],) * 2, ())
     if segment.family == "polynomial" and segment.case == "e":
         piece = _general(segment, point, direction)
         return piece.geometry, "transition", piece.radius, piece.orders, piece.extra
     ends = [r for r in (segment.start_radius, segment.end_radius) if not math.isinf(r)]
     radius = min(ends, key=abs)
     if segment.family == "polynomial":
-        return _polynomial(segment, point, direction), "transition", radius, (_ORDER[segment.case],) * 2, ()
+        return _polynomial(segment, point, direction), "transition", radius, (CONTINUITY[segment.case],) * 2, ()
     from ..families import Spiral
 
     spiral = Spiral(segment.family, segment.length, segment.start_curvature, segment.end_curvature,
@@ -396,7 +394,7 @@ def _transition_order(segments, j: int) -> int | None:
     if not 0 <= j < len(segments) or not isinstance(segments[j], TransitionSegment):
         return None
     segment = segments[j]
-    return _ORDER[segment.case] if segment.family == "polynomial" else 2
+    return CONTINUITY[segment.case] if segment.family == "polynomial" else 2
 
 
 def _arc_label(arc: ArcSegment, other) -> str:
@@ -450,9 +448,7 @@ def chain(start, bearing, elements, start_station: float = 0.0) -> dict:
         ``element[3].length`` (``element[i]`` in front of the segment's own key),
         and its message starts with ``element[3]``.
     """
-    from .layout import _as_point
-
-    p0 = _as_point("start", start)
+    p0 = as_point("start", start)
     direction = float(direction_from_bearing(finite("bearing", bearing, "degrees", field="start.bearing")))
     try:
         segments = tuple(elements)
@@ -479,7 +475,7 @@ def chain(start, bearing, elements, start_station: float = 0.0) -> dict:
         labels = _labels(segments, k)
         if isinstance(segment, ArcSegment):  # next to a transition, the arc promises the transition's continuity
             orders = tuple(_transition_order(segments, j) or o for j, o in zip((k - 1, k + 1), orders))
-        pieces.append((_Piece(geometry, kind, radius, labels[0], labels[1], orders, extra), None))
+        pieces.append((Piece(geometry, kind, radius, labels[0], labels[1], orders, extra), None))
         point, direction = np.array(geometry.end_point), geometry.end_direction
-    fields = _assemble(pieces, p0, point, (), start_station)
+    fields = assemble(pieces, p0, point, (), start_station)
     return {**fields, "segments": segments}

@@ -56,12 +56,15 @@ from .specs import PI, ArcSpec, FamilyTransitionSpec, GeneralTransitionSpec, Tra
 from .transition import (analyse_curves, design_transition, family_geometry, family_transition, preset_curve,
                          preset_curves, transition_geometry)
 
-__all__ = ["AlignmentElement", "KeyPoint", "Joint", "lay_out"]
+__all__ = ["AlignmentElement", "KeyPoint", "Joint", "lay_out", "CONTINUITY", "Piece", "Plan", "plan_general",
+           "as_point", "assemble"]
 
 #: The key, in a layout's ``designs``, of the memo of the transitions' ends in their frames (elements.sharing_ends).
 _ENDS = "transition ends"
-#: Geometric continuity (order) each kind of curve end promises to its neighbour.
-_ORDER = {"a": 2, "d": 3, "e": 3, "arc": 1, "line": 3}
+#: The geometric continuity (the n of Gn) each kind of curve end promises its neighbour, by the paper's
+#: case letter of a transition (``"a"``, ``"d"``, ``"e"``), ``"arc"`` and ``"line"``: a joint is
+#: G(the smaller of its two ends' values) (:attr:`Joint.continuity`).
+CONTINUITY = {"a": 2, "d": 3, "e": 3, "arc": 1, "line": 3}
 
 
 # -------------------------------------------------------------- records
@@ -155,7 +158,17 @@ def _wrap(a: float) -> float:
     return math.pi - math.fmod(math.pi - a + 4.0 * math.pi, 2.0 * math.pi)
 
 
-class _Piece(NamedTuple):
+class Piece(NamedTuple):
+    """One element of a layout as a plan builds it, before :func:`assemble` gives it its stations and labels.
+
+    ``geometry`` is the placed element; ``kind`` ``"line"``, ``"arc"`` or
+    ``"transition"``; ``radius`` its signed radius in m (inf on a line);
+    ``start_label`` and ``end_label`` its key points (``"TS"``, ``"SC"``, ...;
+    ``""`` on a tangent: it takes its neighbours'); ``orders`` the continuity
+    its two ends promise (:data:`CONTINUITY`); ``extra`` its interior key
+    points, ``((label, s), ...)`` with s in m along it.
+    """
+
     geometry: Element
     kind: str
     radius: float
@@ -165,10 +178,19 @@ class _Piece(NamedTuple):
     extra: tuple  # ((label, local s), …) interior key points
 
 
-class _Plan(NamedTuple):
+class Plan(NamedTuple):
+    """The curve planned at one PI: its tangent lengths and how to build its elements.
+
+    ``t_in`` and ``t_out`` are the tangent lengths in m from the PI back and
+    on; ``build()`` returns the curve's :class:`Piece` list, placed; ``hint``
+    says what to change when the tangents do not fit between the PIs, and
+    ``scalable`` (with its value ``scale_value``) names the parameter T is
+    proportional to, for the largest value that would fit (None if there is none).
+    """
+
     t_in: float
     t_out: float
-    build: object  # callable () -> list[_Piece]
+    build: object  # callable () -> list[Piece]
     hint: str  # what to change if the tangents do not fit
     scalable: str | None  # name of the parameter T is proportional to (for the largest value that fits)
     scale_value: float
@@ -179,16 +201,16 @@ def _where(i: int, pi: PI) -> str:
     return f"pi[{i}] (E {pi.easting:.3f} m, N {pi.northing:.3f} m)"
 
 
-def _plan_arc(spec: ArcSpec, where, pi_xy, u_in, u_out, turn, deflection) -> _Plan:
+def _plan_arc(spec: ArcSpec, where, pi_xy, u_in, u_out, turn, deflection) -> Plan:
     r = spec.radius
     t = r * math.tan(0.5 * deflection)
 
     def build():
         pc = pi_xy - t * u_in
         arc = CircularArc(pc, _angle(u_in), turn / r, r * deflection)
-        return [_Piece(arc, "arc", turn * r, "PC", "PT", (_ORDER["arc"], _ORDER["arc"]), ())]
+        return [Piece(arc, "arc", turn * r, "PC", "PT", (CONTINUITY["arc"], CONTINUITY["arc"]), ())]
 
-    return _Plan(t, t, build, f"use a smaller radius than {r:g} m", "radius", r)
+    return Plan(t, t, build, f"use a smaller radius than {r:g} m", "radius", r)
 
 
 def _designed(designs: dict, spec: TransitionSpec, radius: float, turn: int, shape_tolerance: float, where: str):
@@ -225,7 +247,7 @@ def _designed_family(designs: dict, spec: FamilyTransitionSpec, radius: float, t
 def _orders(spec) -> tuple[int, int]:
     """The continuity a transition promises at its line end and at its arc end."""
     if isinstance(spec, TransitionSpec):
-        return (_ORDER[spec.case],) * 2
+        return (CONTINUITY[spec.case],) * 2
     from ..families import FAMILIES, GraphLaw
 
     # A cubic parabola ends with a curvature below 1/R (it reaches 1/R only to first order): G1 at the arc.
@@ -252,7 +274,7 @@ def _placed_exit(spiral, st, u_out) -> FamilyTransition:
 
 
 def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection, shape_tolerance,
-              designs: dict) -> _Plan:
+              designs: dict) -> Plan:
     r = spec.radius
     try:
         if isinstance(spec.entry, TransitionSpec):
@@ -309,14 +331,14 @@ def _plan_tat(spec: TransitionArcTransitionSpec, where, pi_xy, u_in, u_out, turn
         arc = CircularArc(first.end_point, first.end_direction, turn / r, r * arc_angle)
         (o0, o1), (o3, o2) = _orders(spec.entry), _orders(spec.exit)
         return [
-            _Piece(first, "transition", turn * r, "TS", "SC", (o0, o1), ()),
-            _Piece(arc, "arc", turn * r, "SC", "CS", (o1, o2), ()),
-            _Piece(last, "transition", turn * r, "CS", "ST", (o2, o3), ()),
+            Piece(first, "transition", turn * r, "TS", "SC", (o0, o1), ()),
+            Piece(arc, "arc", turn * r, "SC", "CS", (o1, o2), ()),
+            Piece(last, "transition", turn * r, "CS", "ST", (o2, o3), ()),
         ]
 
     ends = ((entry, False),) * isinstance(spec.entry, TransitionSpec) + ((exit_, True),) * isinstance(spec.exit,
                                                                                                      TransitionSpec)
-    return _Plan(t1, t2, build, f"use a smaller radius than {r:g} m or shorter transitions", None, 0.0, ends)
+    return Plan(t1, t2, build, f"use a smaller radius than {r:g} m or shorter transitions", None, 0.0, ends)
 
 
 def _general_conditions(theta0: float, theta_n: float) -> tuple[dict, dict]:
@@ -373,9 +395,30 @@ def _general_frame(spec: GeneralTransitionSpec, where, u_in, u_out, turn, deflec
     return t1, t2, hint, scalable, value, chord, theta0, theta_n, delta
 
 
-def _plan_general(spec: GeneralTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection,
-                  designs: dict | None = None, pre: _General | None = None) -> _Plan:
-    """The plan of a general transition; ``designs``: the layout's memo; ``pre``: from :func:`_general_prefill`."""
+def plan_general(spec: GeneralTransitionSpec, where, pi_xy, u_in, u_out, turn, deflection,
+                  designs: dict | None = None, pre: _General | None = None) -> Plan:
+    """The :class:`Plan` of Kobryń's general transition (case e) at a PI: its tangent lengths and its one piece.
+
+    Parameters
+    ----------
+    spec : GeneralTransitionSpec
+        Its tangent lengths ``t1``, ``t2`` or its ``min_radius`` (then t1 = t2), and its form.
+    where : str
+        The PI, for messages (``"pi[2] (E ..., N ...)"``).
+    pi_xy, u_in, u_out : array (2,)
+        The PI (m, map coordinates) and the unit directions of the back and forward tangents.
+    turn : int
+        +1 for a left turn, -1 for a right turn.
+    deflection : float
+        The deflection angle, radians, > 0.
+    designs : dict, optional
+        The layout's memo of designed curves and their ends (one is made if not given).
+    pre : optional
+        The PI's curve designed and analysed beforehand, in a batch (``_general_prefill``).
+
+    The element-wise layout (:func:`easement.alignment.chain.chain`) lays its
+    case-e transitions out here too, so both give the same curve.
+    """
     designs = {} if designs is None else designs
     if pre is not None:
         peak = pre.peak
@@ -398,9 +441,9 @@ def _plan_general(spec: GeneralTransitionSpec, where, pi_xy, u_in, u_out, turn, 
         extra = [("E", float(curve.station(x))) for x in extrema]
         extra += [("I", float(curve.station(x))) for x in inflections]
         extra.sort(key=lambda item: item[1])
-        return [_Piece(element, "transition", 1.0 / peak, "TS", "ST", (_ORDER["e"], _ORDER["e"]), tuple(extra))]
+        return [Piece(element, "transition", 1.0 / peak, "TS", "ST", (CONTINUITY["e"],) * 2, tuple(extra))]
 
-    return _Plan(t1, t2, build, hint, scalable, value, ((curve, False),))
+    return Plan(t1, t2, build, hint, scalable, value, ((curve, False),))
 
 
 def _general_prefill(pis, legs, atol: float) -> dict:
@@ -409,7 +452,7 @@ def _general_prefill(pis, legs, atol: float) -> dict:
     The unit curves of the ``min_radius`` specs, then every curve, are
     designed by :func:`~easement.alignment.transition.preset_curves` and
     analysed by :func:`~easement.alignment.transition.analyse_curves`, per
-    form, bit for bit the curves and figures that :func:`_plan_general`
+    form, bit for bit the curves and figures that :func:`plan_general`
     finds PI by PI.  Anything the plans would refuse (a deflection of 0 or
     180 degrees, a tangent angle past 90 degrees, a refused design) gives
     ``{}``: the plans, PI by PI, then raise the first error, in PI order.
@@ -479,7 +522,16 @@ def _as_pi(i: int, item) -> PI:
     return PI(e, n, pi.curve)
 
 
-def _as_point(name: str, value) -> np.ndarray:
+def as_point(name: str, value) -> np.ndarray:
+    """``value``, an (easting, northing) pair of finite numbers in m, as an array ``(2,)``.
+
+    >>> as_point("start", (1000, 2000.5)).tolist()
+    [1000.0, 2000.5]
+    >>> as_point("end", 5)
+    Traceback (most recent call last):
+    ...
+    easement.errors.EasementError: end = 5 must be an (easting, northing) pair in m
+    """
     try:
         e, n = value
     except (TypeError, ValueError):
@@ -488,7 +540,7 @@ def _as_point(name: str, value) -> np.ndarray:
                      finite(f"{name} northing", n, "m", field=f"{name}.northing")])
 
 
-def _largest(plan: _Plan, available: float, t: float) -> str:
+def _largest(plan: Plan, available: float, t: float) -> str:
     if plan.scalable is None or t <= 0:
         return ""
     return f" (the largest {plan.scalable} that fits is {plan.scale_value * available / t:.6g} m)"
@@ -507,8 +559,8 @@ def lay_out(start, pis, end, start_station: float = 0.0, *, tolerance: float = 1
     tol = positive("tolerance", tolerance, "m")
     atol = positive("angle_tolerance", angle_tolerance, "rad")
     stol = finite("shape_tolerance", shape_tolerance, "(dimensionless C)")
-    p0 = _as_point("start", start)
-    p1 = _as_point("end", end)
+    p0 = as_point("start", start)
+    p1 = as_point("end", end)
     try:
         items = list(pis)
     except TypeError:
@@ -529,15 +581,15 @@ def lay_out(start, pis, end, start_station: float = 0.0, *, tolerance: float = 1
     share_ends(designs.setdefault(_ENDS, {}), [pair for plan in plans for pair in plan[0].ends])
 
     # Assemble the pieces in the direction of travel.
-    pieces: list[tuple[_Piece, int | None]] = []
+    pieces: list[tuple[Piece, int | None]] = []
     for j, run in enumerate(runs):
         if run > tol:
             t_out = plans[j - 1][0].t_out if j >= 1 else 0.0
             line = Line(points[j] + t_out * legs[j], _angle(legs[j]), run)
-            pieces.append((_Piece(line, "line", math.inf, "", "", (_ORDER["line"],) * 2, ()), None))
+            pieces.append((Piece(line, "line", math.inf, "", "", (CONTINUITY["line"],) * 2, ()), None))
         if j < len(plans):
             pieces += [(piece, j) for piece in plans[j][0].build()]
-    return _assemble(pieces, p0, p1, pis, start_station)
+    return assemble(pieces, p0, p1, pis, start_station)
 
 
 def _legs(points, names, fields, tol: float) -> tuple[list, list]:
@@ -588,7 +640,7 @@ def _plan(spec, where: str, field: str, xy, u_in, u_out, atol: float, stol: floa
         elif isinstance(spec, TransitionArcTransitionSpec):
             plan = _plan_tat(spec, where, xy, u_in, u_out, turn, deflection, stol, designs)
         else:
-            plan = _plan_general(spec, where, xy, u_in, u_out, turn, deflection, designs, general)
+            plan = plan_general(spec, where, xy, u_in, u_out, turn, deflection, designs, general)
     except EasementError as error:
         raise error.at(field) from None
     return plan, turn, deflection
@@ -630,7 +682,30 @@ def _runs(lengths, plans, pis, names, fields, tol: float) -> list:
     return runs
 
 
-def _assemble(pieces, p0, p1, pis, start_station) -> dict:
+def assemble(pieces, p0, p1, pis, start_station) -> dict:
+    """The fields of a horizontal alignment from its pieces in the direction of travel.
+
+    Parameters
+    ----------
+    pieces : list of (Piece, int or None)
+        Each element with the index of its PI (None on a tangent or where there is no PI).
+    p0, p1 : array (2,)
+        The start and end points, m.
+    pis : sequence of PI
+        The PIs (empty for a layout by elements).
+    start_station : float
+        The station of ``p0``, m (finite).
+
+    Returns
+    -------
+    dict
+        ``geometry``, ``start_station``, ``start``, ``end``, ``pis``,
+        ``elements`` (:class:`AlignmentElement`), ``joints`` (:class:`Joint`:
+        gap, kink and jumps where each two elements meet) and ``key_points``
+        (:class:`KeyPoint`, POB to POE): what
+        :class:`~easement.alignment.horizontal.HorizontalAlignment` keeps,
+        for the layout from PIs (:func:`lay_out`) and by elements alike.
+    """
     start_station = finite("start_station", start_station, "m")
     geometry = tuple(piece.geometry for piece, _ in pieces)
     stations = start_station + np.concatenate([[0.0], np.cumsum([g.length for g in geometry])])
