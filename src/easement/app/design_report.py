@@ -58,11 +58,16 @@ from ..errors import EasementError
 from ..units import ms_to_kmh
 from ..validate import positive
 
-__all__ = ["summarize", "format_summary", "analyse_together"]
+__all__ = ["summarize", "format_summary", "analyse_together", "radius_value", "metres", "abs_radius"]
 
 
-def _radius(curvature: float):
-    """Signed radius in m, or "inf" where 1/κ is not a finite double (κ = 0 or subnormal)."""
+def radius_value(curvature: float):
+    """The signed radius 1/κ in m as a summary gives it: ``"inf"`` where 1/κ is not a finite double (κ = 0 or
+    subnormal), the spelling the spec files accept, so that a summary is strict JSON.
+
+    >>> radius_value(-0.002), radius_value(0.0), radius_value(5e-324)
+    (-500.0, 'inf', 'inf')
+    """
     if curvature == 0:
         return "inf"
     radius = 1.0 / curvature
@@ -84,7 +89,7 @@ def comfort_lines(summary: dict, where: str) -> list[str]:
 def _end(end) -> dict:
     out = {name: float(getattr(end, name)) for name in end.given}
     if "curvature" in out:
-        out["radius"] = _radius(out["curvature"]) if end.given_radius is None else float(end.given_radius)
+        out["radius"] = radius_value(out["curvature"]) if end.given_radius is None else float(end.given_radius)
     return out
 
 
@@ -187,7 +192,7 @@ def summarize(curve: TransitionCurve, speed: float, comfort_limit: float) -> dic
         "paper_knots": np.asarray(curve.paper_knots, dtype=float).tolist(),
         "control_points": np.asarray(curve.control_points, dtype=float).tolist(),
         "length": float(curve.length()),
-        "min_abs_radius": {"x": k_x, "radius": _radius(k), "curvature": k},
+        "min_abs_radius": {"x": k_x, "radius": radius_value(k), "curvature": k},
         "max_abs_z": {"x": z_x, "z": z},
         "speed": float(speed),
         "speed_kmh": ms_to_kmh(float(speed)),
@@ -195,7 +200,7 @@ def summarize(curve: TransitionCurve, speed: float, comfort_limit: float) -> dic
         "exceeds_comfort_limit": bool(abs(z) > limit),
         "inflections": np.asarray(curve.inflections(), dtype=float).tolist(),
         "curvature_extrema": [
-            {"x": e.x, "curvature": e.curvature, "radius": _radius(e.curvature), "kind": e.kind}
+            {"x": e.x, "curvature": e.curvature, "radius": radius_value(e.curvature), "kind": e.kind}
             for e in curve.curvature_extrema()
         ],
         "power_coefficients": [
@@ -207,11 +212,21 @@ def summarize(curve: TransitionCurve, speed: float, comfort_limit: float) -> dic
     }
 
 
-def _m(value) -> str:
+def metres(value) -> str:
+    """A length or radius of a summary (m, or ``"inf"``) as a report prints it: four decimals, or ``inf``.
+
+    >>> metres(-500.0), metres("inf")
+    ('-500.0000', 'inf')
+    """
     return "inf" if value == "inf" else f"{value:.4f}"
 
 
-def _abs(radius):
+def abs_radius(radius):
+    """The magnitude of a summary's signed radius (m, or ``"inf"``, which stays ``"inf"``).
+
+    >>> abs_radius(-500.0), abs_radius("inf")
+    (500.0, 'inf')
+    """
     return radius if radius == "inf" else abs(radius)
 
 
@@ -247,7 +262,7 @@ def format_summary(summary: dict) -> str:
             if "angle" in given:
                 parts.append(f"angle = {given['angle']:.6f} deg")
             if "radius" in given:
-                parts.append(f"R = {_m(given['radius'])} m")
+                parts.append(f"R = {metres(given['radius'])} m")
             if "curvature_rate" in given:
                 rate = given["curvature_rate"]
                 parts.append("smooth (dkappa/dl = 0)" if rate == 0 else f"dkappa/dl = {rate:.6e} 1/m^2")
@@ -263,7 +278,8 @@ def format_summary(summary: dict) -> str:
     lines += [
         "",
         "Curvature",
-        f"  min |R| (m)         {_m(_abs(r['radius'])):>14}  at x = {r['x']:.4f} m  (R = {_m(r['radius'])})",
+        f"  min |R| (m)         {metres(abs_radius(r['radius'])):>14}  at x = {r['x']:.4f} m  "
+        f"(R = {metres(r['radius'])})",
         "  inflections (x, m)  " + (", ".join(f"{x:.4f}" for x in s["inflections"]) or "none"),
     ]
     if s["curvature_extrema"]:
@@ -272,7 +288,7 @@ def format_summary(summary: dict) -> str:
             f"  {'x (m)':>14}  {'kappa (1/m)':>14}  {'R (m)':>14}  kind",
         ]
         lines += [
-            f"  {e['x']:14.4f}  {e['curvature']:14.6e}  {_m(e['radius']):>14}  {e['kind']}"
+            f"  {e['x']:14.4f}  {e['curvature']:14.6e}  {metres(e['radius']):>14}  {e['kind']}"
             for e in s["curvature_extrema"]
         ]
     else:

@@ -14,7 +14,7 @@ from ..errors import EasementError
 from ..parametric import ParametricCurve
 from ..units import ms_to_kmh
 from ..validate import positive, speed as _speed_value
-from .design_report import _abs, _m, _radius, comfort_lines
+from .design_report import abs_radius, comfort_lines, metres, radius_value
 
 __all__ = ["summarize_parametric", "format_parametric"]
 
@@ -53,7 +53,7 @@ def summarize_parametric(curve: ParametricCurve, speed: float, comfort_limit: fl
         e, n = curve.point(t)
         kappa = float(curve.curvature(t))
         return {"point": [float(e), float(n)], "bearing": float(curve.bearing(t)),
-                "curvature": kappa, "radius": _radius(kappa)}
+                "curvature": kappa, "radius": radius_value(kappa)}
 
     summary = {
         "kind": "parametric",
@@ -66,7 +66,7 @@ def summarize_parametric(curve: ParametricCurve, speed: float, comfort_limit: fl
         "length": curve.length(),
         "start": end(0.0),
         "end": end(1.0),
-        "min_abs_radius": {**where(k_t), "radius": _radius(k), "curvature": k},
+        "min_abs_radius": {**where(k_t), "radius": radius_value(k), "curvature": k},
         "max_abs_z": {**where(z_t), "z": z},
         "speed": v,
         "speed_kmh": ms_to_kmh(v),
@@ -74,7 +74,7 @@ def summarize_parametric(curve: ParametricCurve, speed: float, comfort_limit: fl
         "exceeds_comfort_limit": bool(abs(z) > limit),
         "inflections": [where(t) for t in curve.inflections()],
         "curvature_extrema": [
-            {**where(e.t), "curvature": e.curvature, "radius": _radius(e.curvature), "kind": e.kind}
+            {**where(e.t), "curvature": e.curvature, "radius": radius_value(e.curvature), "kind": e.kind}
             for e in curve.curvature_extrema()
         ],
         "tangent_breaks": [{**where(t), "angle": angle} for t, angle in curve.tangent_breaks()],
@@ -119,18 +119,18 @@ def format_parametric(summary: dict) -> str:
     for label in ("start", "end"):
         e = s[label]
         lines.append(f"  {label:<6}E {e['point'][0]:.4f}, N {e['point'][1]:.4f}, bearing {e['bearing']:.6f} deg, "
-                     f"R = {_m(e['radius'])} m")
+                     f"R = {metres(e['radius'])} m")
     r = s["min_abs_radius"]
     lines += [
         "",
         "Curvature (kappa > 0 turning left)",
-        f"  min |R| (m)         {_m(_abs(r['radius'])):>14}  at {_at(r)}  (R = {_m(r['radius'])})",
+        f"  min |R| (m)         {metres(abs_radius(r['radius'])):>14}  at {_at(r)}  (R = {metres(r['radius'])})",
         "  inflections         " + ("; ".join(_at(i) for i in s["inflections"]) or "none"),
     ]
     if s["curvature_extrema"]:
         lines += ["  extrema of signed curvature",
                   f"  {'s (m)':>14}  {'kappa (1/m)':>14}  {'R (m)':>14}  kind"]
-        lines += [f"  {e['station']:14.4f}  {e['curvature']:14.6e}  {_m(e['radius']):>14}  {e['kind']}"
+        lines += [f"  {e['station']:14.4f}  {e['curvature']:14.6e}  {metres(e['radius']):>14}  {e['kind']}"
                   for e in s["curvature_extrema"]]
     else:
         lines.append("  extrema of signed curvature: none inside the curve")
