@@ -60,9 +60,10 @@ from .curves import TransitionCurve
 from .errors import ConditionError, EasementError
 from . import engine
 from .engine import (  # noqa: F401  (re-exported: easement.batch is the public home of both halves)
-    DEFAULT_CHUNK, ENGINES, QUANTITIES, Analysis, CurveBatch, _freeze, analyze, evaluate, lengths,
+    DEFAULT_CHUNK, ENGINES, QUANTITIES, Analysis, CurveBatch, analyze, evaluate, lengths,
     max_abs_curvature, max_abs_z, min_abs_radius, point_at_station, station, x_at_station,
 )
+from .values import frozen
 
 __all__ = ["COLUMNS", "BatchDesign", "table", "design"] + list(engine.__all__)
 
@@ -221,7 +222,8 @@ class BatchDesign:
                 continue
             p = int(self.degree[rows[0]])
             m = int(self.count[rows[0]])
-            out.append((rows, CurveBatch._trusted(self.form, p, knots, self.delta[rows], self.ordinates[rows, :m])))
+            out.append((rows, CurveBatch.from_checked(self.form, p, knots, self.delta[rows],
+                                                       self.ordinates[rows, :m])))
         return out
 
 
@@ -324,7 +326,7 @@ def design(
                 target = rows
             kid = knot_index.setdefault((recipe.degree, recipe.knots.tobytes()), len(knot_table))
             if kid == len(knot_table):
-                knot_table.append(_freeze(recipe.knots.copy()))
+                knot_table.append(frozen(recipe.knots.copy()))
             ordinates[target, : recipe.count] = values.T
             degrees[target] = recipe.degree
             counts[target] = recipe.count
@@ -336,10 +338,10 @@ def design(
         ordinates = np.ascontiguousarray(ordinates[:, :used])
     if not bool((counts == used).all()):  # pad short and failed rows with NaN
         ordinates[np.arange(used)[None, :] >= counts[:, None]] = np.nan
-    delta = columns["delta"] if columns["delta"].ndim == 1 else _freeze(np.full(size, float(columns["delta"])))
-    result = BatchDesign(form, delta, _freeze(ok),
-                         _freeze(degrees), _freeze(counts), _freeze(ordinates), _freeze(closed),
-                         _freeze(knot_id), tuple(knot_table), columns, options)
+    delta = columns["delta"] if columns["delta"].ndim == 1 else frozen(np.full(size, float(columns["delta"])))
+    result = BatchDesign(form, delta, frozen(ok),
+                         frozen(degrees), frozen(counts), frozen(ordinates), frozen(closed),
+                         frozen(knot_id), tuple(knot_table), columns, options)
     if errors == "raise" and not ok.all():
         raise _row_error(columns, int(result.failed[0]), options)
     return result

@@ -191,6 +191,12 @@ class TransitionCurve:
         :meth:`length`, :meth:`station` and :meth:`x_at_station` read."""
         return self._arc
 
+    @property
+    def arc_table_built(self) -> bool:
+        """Whether :attr:`arc_table` has been built (reading this builds nothing): a batch of this one curve
+        (:mod:`easement.engine`) takes it over instead of building it again."""
+        return "_arc" in vars(self)
+
     # ------------------------------------------------------------ evaluation
     def _domain(self, x, name: str = "x") -> np.ndarray:
         x = np.asarray(x, dtype=float)
@@ -352,10 +358,22 @@ class TransitionCurve:
         return float(x[0]), float(z[0])
 
     @cached_property
-    def _centred(self) -> np.ndarray:
+    def centred_coefficients(self) -> np.ndarray:
         """Centred monomial coefficients of d^r y/dx^r, r = 0..max(degree, 3), per span, shape
         ``(R, S, degree + 1)`` (:func:`easement.kernels.fast.centred_derivatives`): the slope of the
-        arc-length table (:attr:`arc_table`), and the form the engine evaluates densely."""
+        arc-length table (:attr:`arc_table`), and the form the engine evaluates densely.
+
+        >>> from easement.conditions import Conditions, EndCondition
+        >>> from easement.construct import design
+        >>> curve = design(Conditions(100.0, EndCondition(y=0.0, angle=0.0, curvature=0.0),
+        ...                           EndCondition(y=2.0, angle=2.0, curvature=1 / 400)))
+        >>> curve.centred_coefficients.shape  # degree 5, one span: d^r y/dx^r for r = 0..5
+        (6, 1, 6)
+        >>> bool(np.isclose(curve.centred_coefficients[0, 0, 0], curve.y(50.0)))  # y at the span's middle
+        True
+        >>> curve.arc_table_built, curve.length() > 100.0, curve.arc_table_built
+        (False, True, True)
+        """
         coef = fast.centred_derivatives(self._by_order[0], self._widths, max(self.degree, 3))
         coef.setflags(write=False)
         return coef
@@ -365,7 +383,7 @@ class TransitionCurve:
     def _arc(self):
         """The arc-length table of the curve (:mod:`easement.kernels.arclength`), built once: one row of
         the table a batch builds, so the curve and the batch give the same lengths and stations."""
-        coef = self._centred
+        coef = self.centred_coefficients
         p = self.degree
         return arclength.table(coef[1, :, :p][None], coef[2, :, : max(p - 1, 1)][None], self._breaks[None])
 

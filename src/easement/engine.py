@@ -26,6 +26,7 @@ from .kernels import arclength, bspline, compiled, fast, geometry
 from .validate import positive, positive_column
 from .validate import speed as _speed  # a finite speed >= 0 in m/s
 from .validate import whole as _whole_number  # "whole" names a local here
+from .values import frozen
 
 __all__ = [
     "QUANTITIES",
@@ -51,11 +52,6 @@ DEFAULT_CHUNK = 8192
 QUANTITIES = ("y", "dy", "d2y", "d3y", "theta", "angle", "curvature", "radius", "curvature_rate", "z")
 #: Evaluation engines of :func:`evaluate`: numpy (the default and the reference) and the optional compiled kernel.
 ENGINES = ("numpy", "numba")
-
-
-def _freeze(a: np.ndarray) -> np.ndarray:
-    a.setflags(write=False)
-    return a
 
 
 # =====================================================================
@@ -101,13 +97,22 @@ class CurveBatch:
             raise EasementError(f"ordinates[{i}] must be finite, got {ordinates[i].tolist()}")
         object.__setattr__(self, "degree", first.degree)
         object.__setattr__(self, "knots", first.knots)
-        object.__setattr__(self, "delta", _freeze(delta))
-        object.__setattr__(self, "ordinates", _freeze(ordinates))
+        object.__setattr__(self, "delta", frozen(delta))
+        object.__setattr__(self, "ordinates", frozen(ordinates))
         self._prepare(None)
 
     @classmethod
-    def _trusted(cls, form, degree, knots, delta, ordinates, segments=None, centred=None) -> "CurveBatch":
-        """Build from values already checked (a designed batch or TransitionCurves)."""
+    def from_checked(cls, form, degree, knots, delta, ordinates, segments=None, centred=None) -> "CurveBatch":
+        """A batch of values already checked (a designed batch's rows, or TransitionCurves): nothing is validated.
+
+        ``knots`` is the read-only clamped knot vector of ``degree``, ``delta`` ``(C,)`` and ``ordinates``
+        ``(C, N + 1)`` in m; ``segments`` (optional) the Bézier ordinates ``(C, S, degree + 1)`` of each span
+        and ``centred`` the centred coefficients ``(C, R, S, degree + 1)`` of d^r y/dx^r
+        (:attr:`TransitionCurve.centred_coefficients <easement.curves.TransitionCurve.centred_coefficients>`),
+        when the caller has them.  The fast path of :meth:`from_curves` and :meth:`BatchDesign.batches
+        <easement.batch.BatchDesign.batches>`, like scipy's ``BSpline.construct_fast``: values that were not
+        checked give wrong numbers, not an error; build a batch of unchecked values with the constructor.
+        """
         self = object.__new__(cls)
         for name, value in (("form", form), ("degree", int(degree)), ("knots", knots),
                             ("delta", np.asarray(delta, dtype=float)), ("ordinates", np.asarray(ordinates, dtype=float))):
@@ -124,7 +129,7 @@ class CurveBatch:
         else:
             eye = np.eye(self.knots.size - p - 1)
             breaks, transfer = bspline.to_bezier(self.knots, p, eye)  # (S, p + 1, N + 1)
-        object.__setattr__(self, "_breaks", _freeze(breaks))
+        object.__setattr__(self, "_breaks", frozen(breaks))
         object.__setattr__(self, "_transfer", transfer)
         object.__setattr__(self, "_segments", segments)
         object.__setattr__(self, "_cache", {})
@@ -143,8 +148,8 @@ class CurveBatch:
                     f"{c0.form!r}, {c0.degree}, {c0.knots.tolist()}; a CurveBatch shares them "
                     "(pass the sequence to the batch functions directly to have it grouped)"
                 )
-        segments = np.stack([c._by_order[0] for c in curves])
-        return cls._trusted(c0.form, c0.degree, c0.knots, [c.delta for c in curves],
+        segments = np.stack([c.pieces.by_order[0][0] for c in curves])
+        return cls.from_checked(c0.form, c0.degree, c0.knots, [c.delta for c in curves],
                             np.stack([c.ordinates for c in curves]), segments)
 
     def __len__(self) -> int:
@@ -170,7 +175,7 @@ class CurveBatch:
         mids = 0.5 * (xb[:, :-1] + xb[:, 1:])
         out = xb, widths, mids, 2.0 / widths
         if whole:
-            self._cache["geometry"] = tuple(_freeze(a) for a in out)
+            self._cache["geometry"] = tuple(frozen(a) for a in out)
         return out
 
     def _segments_of(self, c0: int, c1: int) -> np.ndarray:
@@ -204,7 +209,7 @@ class CurveBatch:
         _, widths, _, _ = self._span_geometry(c0, c1)
         coef = fast.centred_derivatives(segments, widths, max(max_order, 3) if whole else max_order)
         if whole:
-            self._cache[coef.shape[1] - 1] = _freeze(coef)
+            self._cache[coef.shape[1] - 1] = frozen(coef)
             return coef[:, : max_order + 1]
         return coef
 
@@ -222,9 +227,10 @@ def _as_groups(curves):
     if isinstance(curves, _Grouped):
         return curves
     if isinstance(curves, TransitionCurve):
-        batch = CurveBatch._trusted(curves.form, curves.degree, curves.knots, [curves.delta],
-                                    curves.ordinates[None, :], curves._by_order[0][None], curves._centred[None])
-        if "_arc" in curves.__dict__:  # the curve's own arc-length table, already built: the same one
+        batch = CurveBatch.from_checked(curves.form, curves.degree, curves.knots, [curves.delta],
+                                    curves.ordinates[None, :], curves.pieces.by_order[0],
+                                    curves.centred_coefficients[None])
+        if curves.arc_table_built:  # the curve's own arc-length table, already built: the same one
             batch._cache[("arc", arclength.NODES, arclength.RTOL)] = curves.arc_table
         return _Grouped(1, True, [(slice(0, 1), batch)])
     if isinstance(curves, CurveBatch):

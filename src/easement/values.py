@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["readonly"]
+__all__ = ["readonly", "frozen"]
 
 
 def readonly(values) -> np.ndarray:
@@ -17,3 +17,14 @@ def readonly(values) -> np.ndarray:
     out = np.array(values, dtype=float, copy=True)
     out.setflags(write=False)
     return out
+
+
+def frozen(array: np.ndarray) -> np.ndarray:
+    """``array`` itself, made read-only (no copy): for an array just built that no one else holds.
+
+    >>> a = np.zeros(2)
+    >>> frozen(a) is a, a.flags.writeable
+    (True, False)
+    """
+    array.setflags(write=False)
+    return array
