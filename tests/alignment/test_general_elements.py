@@ -1,7 +1,7 @@
 """The paper's general transition (case e) as an element: TransitionSegment("polynomial", case="e").
 
 It runs from a straight to a straight, given by its tangent lengths t1, t2 (or min_radius) and its signed
-deflection, laid out by the PI layout's own construction (layout._plan_general); easement's own IFC files
+deflection, laid out by the PI layout's own construction (layout.plan_general); easement's own IFC files
 carry it (io.ifc.read gives case, t1, t2, deflection) and build again to 1e-9 m.
 """
 
