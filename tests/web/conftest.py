@@ -206,9 +206,14 @@ def page(browser, live_server):
 
 # ------------------------------------------------------------ helpers of the browser tests
 def expect(target):
-    """Playwright's auto-waiting assertions (imported here: without Playwright the fixtures skip the tests)."""
+    """Playwright's auto-waiting assertions (imported here: without Playwright the fixtures skip the tests).
+
+    Each waits up to 30 s for its condition, not Playwright's 5: an answer of the server's workers and the
+    page's drawing of it take seconds on a loaded machine (a test's own ``timeout=`` still holds).
+    """
     from playwright.sync_api import expect as playwright_expect
 
+    playwright_expect.set_options(timeout=30_000)
     return playwright_expect(target)
 
 

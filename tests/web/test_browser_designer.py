@@ -11,6 +11,7 @@ import base64
 import json
 import math
 import re
+import time
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +47,18 @@ def _drawn_points(page, form: str) -> np.ndarray:
         "els => els.map(e => [Number(e.dataset.x), Number(e.dataset.y)])",
     )
     return np.array(points, dtype=float)
+
+
+def _wait_points(page, form: str, want: np.ndarray, seconds: float = 30.0) -> None:
+    """Wait (up to ``seconds``) until the control points drawn for ``form`` are ``want``: several edits send several
+    requests, and the last answer may come after the first is drawn (later still on a loaded machine).  The
+    assertion that follows says what differs if they never are."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        got = _drawn_points(page, form)
+        if got.shape == want.shape and np.allclose(got, want, rtol=1e-12, atol=1e-9):
+            return
+        page.wait_for_timeout(50)
 
 
 def _case_c(form: str, end_angle: float = 0.0, delta: float = DELTA_C):
@@ -101,7 +114,7 @@ def test_set_conditions_by_typing(page):
     page.wait_for_function(
         "document.querySelectorAll('#curve-chart circle.control-point[data-form=bezier]').length === 6")
     _wait_drawn(page, revision)
-    page.wait_for_timeout(300)
+    _wait_points(page, "bezier", _case_c("bezier").control_points)
     np.testing.assert_allclose(_drawn_points(page, "bezier"), _case_c("bezier").control_points, rtol=1e-12,
                                atol=1e-9)
 
@@ -265,8 +278,8 @@ def test_custom_keeps_the_curve_and_open_save_round_trip(page, tmp_path):
     chooser.value.set_files(str(other))
     _wait_drawn(page, revision)
     page.wait_for_function("document.querySelector('#delta').value === '400'")
-    page.wait_for_timeout(300)
     want = load_spec(other).design()
+    _wait_points(page, "bspline", want.control_points)
     np.testing.assert_allclose(_drawn_points(page, "bspline"), want.control_points, rtol=1e-12, atol=1e-9)
     assert page.is_checked("input[name='form'][value='bspline']")
 
