@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from easement.alignment import HorizontalAlignment
@@ -12,7 +12,7 @@ from easement.alignment.chain import ArcSegment, LineSegment, TransitionSegment
 from easement.errors import EasementError
 from easement.fitting import FitError, FitSettings, fit_points, fit_routes
 from easement.fitting.curvature import Diagram
-from easement.fitting.windows import WINDOW_LENGTH, WINDOW_OVERLAP, join_floor, window_stations
+from easement.fitting.windows import EDGE_REACH, WINDOW_LENGTH, WINDOW_OVERLAP, join_floor, window_stations
 
 from .survey import random_route, survey, transition
 
@@ -235,7 +235,8 @@ def _inside(x, transitions, margin=1.0):
 
 def _check_windows(windows, total, window_length, window_overlap):
     """The windows cover [0, total] in order, each overlap at least window_overlap, each inner edge moved only outward
-    from where the station alone puts it (a start back, an end on), the route's ends unmoved."""
+    from where the station alone puts it (a start back, an end on), the route's ends unmoved, and each window ending
+    before the next but one starts."""
     step = window_length - window_overlap
     assert windows[0][0] == 0.0 and windows[-1][1] == total
     for k, (lo, hi) in enumerate(windows):
@@ -245,6 +246,8 @@ def _check_windows(windows, total, window_length, window_overlap):
             assert hi >= min(k * step + window_length, total) - 1e-9
         if k:
             assert windows[k - 1][0] < lo and windows[k - 1][1] - lo >= window_overlap - 1e-9
+        if k > 1:
+            assert windows[k - 2][1] <= lo + 1e-6
     assert len(windows) == max(1, math.ceil((total - window_overlap) / step)) if total > 1.5 * window_length else 1
 
 
@@ -272,18 +275,20 @@ def test_a_short_route_is_one_window():
     assert window_stations(diagram, FitSettings()) == [(0.0, 4200.0)]  # at most 1.5 window_length
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(seed=st.integers(0, 2**32 - 1), curves=st.integers(2, 7), window_length=st.floats(2000.0, 4000.0),
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), curves=st.integers(2, 7), window_length=st.floats(1000.0, 4000.0),
        window_overlap=st.floats(50.0, 600.0))
 def test_windows_cover_the_route_with_their_overlaps_and_no_inner_edge_in_a_transition(seed, curves, window_length,
                                                                                         window_overlap):
+    assume(window_overlap < 0.5 * window_length)
     rng = np.random.default_rng(seed)
     diagram, transitions = _diagram(_curves(rng.uniform, curves))
     total = float(diagram.point_station[-1])
     windows = window_stations(diagram, FitSettings(), window_length, window_overlap)
     _check_windows(windows, total, window_length, window_overlap)
     inner = [lo for lo, _ in windows[1:]] + [hi for _, hi in windows[:-1]]
-    assert not any(_inside(edge, transitions) for edge in inner)  # transitions <= 300 m, EDGE_REACH 600 m
+    if min(max(window_overlap, EDGE_REACH), 0.5 * window_length - window_overlap) >= 400.0:
+        assert not any(_inside(edge, transitions) for edge in inner)  # transitions <= 300 m, lines and arcs >= 100 m
 
 
 BAD = st.one_of(st.none(), st.text(max_size=3), st.just(math.nan), st.just(math.inf), st.just(-math.inf),

@@ -64,8 +64,8 @@ __all__ = ["fit_points", "fit_routes", "prepare", "window_stations", "WINDOW_LEN
 WINDOW_LENGTH = 3000.0
 WINDOW_OVERLAP = 600.0
 #: How far (m) either side of a window edge the diagram is segmented to move the edge off a transition (at least
-#: ``window_overlap``, at most half the windows' step): the longest transition of a survey, 300 m, and the line or arc
-#: beyond it.
+#: ``window_overlap``, at most ``window_length`` / 2 − ``window_overlap``): the longest transition of a survey, 300 m,
+#: and the line or arc beyond it.
 EDGE_REACH = 600.0
 #: How points are ordered: ``auto`` (station column, else the file's order if it walks the route, else
 #: along the spanning tree), ``input`` (as given), ``station``, ``route`` (always the spanning tree).
@@ -152,9 +152,9 @@ def window_stations(diagram: curvature.Diagram, settings: FitSettings, window_le
     of one to the start of the next; a route of at most 1.5 ``window_length`` is one window.  Each inner edge (a
     window's start but the first's, its end but the last's: the route's own ends are no window edges) is then moved
     by :func:`_clear_edge` off any transition it falls in, looking :data:`EDGE_REACH` m either side (at least
-    ``window_overlap``, at most half the step between windows) — a window's start only back, its end only on, so
-    that every overlap stays at least ``window_overlap``, the windows still cover the whole route and each starts
-    after the one before.
+    ``window_overlap``, at most ``window_length`` / 2 − ``window_overlap``) — a window's start only back, its end
+    only on, so that every overlap stays at least ``window_overlap`` and the windows still cover the whole route,
+    while each window ends before the next but one starts (a join reaches only the window after it).
 
     Why: a window that opens or closes inside a transition has a part of it as its first or last element, fitted as
     an element of the family between a free curvature and its neighbour's.  For a graph family (the paper's
@@ -185,7 +185,7 @@ def window_stations(diagram: curvature.Diagram, settings: FitSettings, window_le
         return [(0.0, total)]
     step = window_length - window_overlap
     count = int(math.ceil((total - window_overlap) / step))
-    reach = min(max(window_overlap, EDGE_REACH), 0.5 * step)  # each window's start stays after the one before's
+    reach = min(max(window_overlap, EDGE_REACH), 0.5 * window_length - window_overlap)  # k - 1 and k + 1 stay apart
     out = []
     for k in range(count):
         lo, hi = k * step, min(k * step + window_length, total) if k < count - 1 else total
