@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 from easement.alignment import HorizontalAlignment, TransitionSpec
@@ -19,6 +21,7 @@ from easement.alignment.chain import ArcSegment, LineSegment, TransitionSegment
 from easement.alignment.transition import design_transition
 from easement.app.fit import element_mapping
 from easement.cli import main
+from easement.errors import EasementError
 from easement.fitting import FitSettings, fit_points
 from easement.fitting import model, solve
 from easement.fitting.fit import FAMILY_TOLERANCE, FitError, _score, fit_chain
@@ -275,3 +278,32 @@ def test_the_spec_of_a_bspline_fit_lays_out_the_fitted_geometry(tmp_path, capsys
     assert laid.length == pytest.approx(fitted.length, abs=1e-9)
     assert np.max(np.hypot(*(laid.point(s) - fitted.point(s)).T)) < 1e-9
     assert main(["alignment", str(toml)]) == 0  # and easement alignment lays it out
+
+
+@pytest.mark.slow
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.floats(150.0, 5000.0), st.floats(30.0, 300.0), st.sampled_from([1, -1]), st.floats(1.0, 25.0),
+       st.floats(0.0, 0.05), st.integers(0, 3), st.integers(2, 2000), st.integers(0, 2**32 - 1))
+def test_fuzz_a_bspline_fit(radius, length, turn, spacing, noise, outliers, keep, seed):
+    """Surveys of a case-d B-spline curve, sparse or cut short, noisy or with outliers: a fit in the family's form,
+    or an EasementError that names its field, never a traceback."""
+    rng = np.random.default_rng(seed)
+    truth = curve("polynomial-d-bspline", radius=radius, transition=length, arc=120.0, tangent=150.0, turn=turn)
+    points, _ = survey(truth, rng, spacing=spacing, noise=noise)
+    points = points[:keep]
+    if outliers and len(points) > 20:
+        points[rng.integers(0, len(points), outliers)] += rng.normal(0.0, 3.0, (outliers, 2))
+    try:
+        fit = fit_points(points, FitSettings(family="polynomial-d-bspline"))
+    except EasementError as error:
+        assert error.field is not None, error
+        return
+    assert fit.family == "polynomial-d-bspline" and np.all(np.isfinite(fit.offset))
+    assert all(s.form == "bspline" and s.case == "d" for s in fit.segments if isinstance(s, TransitionSegment))
+
+
+def test_a_graph_transition_that_cannot_be_designed_names_the_family():
+    """The fuzz's case: a least-squares trial at Δ = 101,780 m, R = 487 m (a slope of 104 at the straight)."""
+    with pytest.raises(EasementError, match="family = 'polynomial-d-bspline': its transition of Δ = 101780 m") as error:
+        model._forward_graph("polynomial-d-bspline", 101780.0, -1 / 487.01867166479536)
+    assert error.value.field == "family" and error.value.value == "polynomial-d-bspline"

@@ -217,9 +217,16 @@ def _forward_graph(family: str, delta: float, curvature: float):
     if name == "polynomial":
         from ..alignment.specs import TransitionSpec
         from ..alignment.transition import design_transition
+        from ..errors import EasementError
 
-        curve = design_transition(TransitionSpec(length=delta, case=case, length_kind="delta", form=form),
-                                  1.0 / abs(curvature), 1 if curvature > 0 else -1)
+        try:
+            curve = design_transition(TransitionSpec(length=delta, case=case, length_kind="delta", form=form),
+                                      1.0 / abs(curvature), 1 if curvature > 0 else -1)
+        except EasementError as error:  # a Δ/R no road has (one least-squares trial drove Δ to 101,780 m at R = 487 m)
+            raise EasementError(
+                f"family = {family!r}: its transition of Δ = {delta:.6g} m to R = {1.0 / curvature:.6g} m cannot be "
+                f"designed ({error}); the points do not fix this family's transitions: fit them with a curvature law "
+                f"(valid: {', '.join(LAW_FAMILIES)})", field="family", value=family) from None
         return curve.derivative, curve.station
     if name == "cubic-parabola-tangent":
         a = spiral.cubic_parabola_coefficient(1.0 / curvature, delta)
