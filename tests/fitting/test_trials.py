@@ -80,6 +80,21 @@ def test_a_merge_trial_of_one_clothoid_is_the_chain_itself():
     assert layout.levels(x)[0] == pytest.approx(k, rel=1e-9)
 
 
+@pytest.mark.parametrize("family", ["polynomial", "cubic-parabola", "polynomial-d"])
+def test_a_graph_familys_trial_starts_from_its_pieces(family):
+    """A graph family's heading is a clothoid's to first order only (fitted to its own heading, a reverse curve of
+    them is 0.3-0.5 m off its points): its trials start from the pieces' levels, which are the chain itself."""
+    k = 1 / 600.0
+    pieces = [Piece("line", 0.0, 200.0, 0.0, 0.0), Piece("transition", 200.0, 320.0, 0.0, k),
+              Piece("arc", 320.0, 500.0, k, k), Piece("transition", 500.0, 620.0, k, 0.0),
+              Piece("transition", 620.0, 740.0, 0.0, -k), Piece("arc", 740.0, 900.0, -k, -k),
+              Piece("line", 900.0, 1100.0, 0.0, 0.0)]
+    chain, q = _exact_chain(pieces, family=family)
+    layout, x, base, normal = trial_start(chain, pieces_of(chain))
+    assert layout.family == family
+    assert np.max(np.abs(_offsets(layout, x, base, normal, q, chain.station))) < 1e-6
+
+
 #: A curvature of a fitted level, 1/m: a subnormal one overflows in the spiral kernel (not a fit's concern).
 _CURVATURE = st.floats(-1 / 300, 1 / 300).filter(lambda k: abs(k) >= 1e-7)
 

@@ -51,7 +51,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .model import ARC, LINE, TRANSITION, Layout, evaluate, jacobian, project
+from .model import ARC, LAW_FAMILIES, LINE, TRANSITION, Layout, evaluate, jacobian, project
 from .parallel import one_blas_thread
 from .segment import LINE_CURVATURE, Piece
 
@@ -359,12 +359,16 @@ def trial_start(chain: Chain, pieces: list[Piece]):
     must follow: taking the pieces' levels as they stand (an arc put between two transitions shortens them and so
     turns the chain less; a transition merged from several turns otherwise than they did) left the heading off by
     milliradians, the points kilometres on metres off, and the least squares then ran to its limit of evaluations or
-    stopped in a worse minimum.
+    stopped in a worse minimum.  A graph family's trial starts from its pieces as they stand: the heading least
+    squares takes its transitions' heading as a clothoid's, which is right to first order only (a graph chain fitted
+    to its own heading so is 0.3-0.5 m off its points; its own levels are not).
     """
+    start = chain.base + chain.x[0] * chain.normal
+    if chain.layout.family not in LAW_FAMILIES:  # a graph's heading is a clothoid's to first order only: its pieces'
+        return initial(pieces, chain.layout.family, start, float(chain.x[1]))  # own levels follow it closer
     total = float(np.sum(chain.layout.lengths(chain.x)))
     s = np.linspace(0.0, total, int(min(HEADING_NODES, max(2, math.ceil(total / HEADING_SPACING) + 1))))
     _, direction, _, _ = evaluate(chain.layout, chain.x, chain.base, chain.normal, s)
-    start = chain.base + chain.x[0] * chain.normal
     return initial(pieces, chain.layout.family, start, float(chain.x[1]), (s, direction))
 
 
