@@ -69,6 +69,15 @@ def client():
         yield c
 
 
+@pytest.fixture(scope="module")
+def patient():
+    """A server whose requests may take 600 s, for the figures: matplotlib in a worker takes seconds of wall-clock
+    time on a loaded machine (a transition's svg 6.2 s at load 13, a route's 10 s at load 10), near or above the
+    default limit of 10 s.  These tests check the files; the limit is test_errors.py's and test_workers.py's."""
+    with TestClient(create_app(replace(LIMITS, max_request_seconds=600.0))) as c:
+        yield c
+
+
 def post(client, url, body, status=200):
     response = client.post(url, json=body)
     assert response.status_code == status, response.text
@@ -600,9 +609,9 @@ def test_export_design_csv_interval_limit():
 
 
 @pytest.mark.parametrize("fmt", ["svg", "png"])
-def test_export_design_figures(client, case_c, tmp_path, fmt):
+def test_export_design_figures(patient, case_c, tmp_path, fmt):
     pytest.importorskip("matplotlib")
-    path = export_design(client, case_c, fmt, tmp_path)
+    path = export_design(patient, case_c, fmt, tmp_path)
     if fmt == "svg":
         assert ET.parse(path).getroot().tag == SVG
     else:
@@ -727,11 +736,9 @@ def test_export_alignment_json_is_the_summary(client, tmp_path, road):
 
 @pytest.mark.slow  # matplotlib in the server's workers: about 8 s each
 @pytest.mark.parametrize("fmt", ["svg", "png"])
-def test_export_alignment_figures(tmp_path, fmt):
+def test_export_alignment_figures(patient, tmp_path, fmt):
     pytest.importorskip("matplotlib")
-    # The route's figure takes seconds on a loaded machine: more time than the default limit allows there.
-    with TestClient(create_app(replace(LIMITS, max_request_seconds=120.0))) as patient:
-        _, path = export_route(patient, ROAD, fmt, tmp_path)
+    _, path = export_route(patient, ROAD, fmt, tmp_path)
     assert path.name == f"{ROAD_STEM}.{fmt}"
     if fmt == "svg":
         assert ET.parse(path).getroot().tag == SVG
