@@ -265,11 +265,15 @@ def test_the_spec_of_a_bspline_fit_lays_out_the_fitted_geometry(tmp_path, capsys
 
     points, _ = survey(curve("polynomial-d-bspline", **_BSPLINE_CURVE), np.random.default_rng(3), spacing=2.0,
                        noise=0.01)
-    csv, toml = tmp_path / "pts.csv", tmp_path / "fit.toml"
+    csv, toml, dxf = tmp_path / "pts.csv", tmp_path / "fit.toml", tmp_path / "fit.dxf"
     csv.write_text("E,N\n" + "".join(f"{e:.4f},{n:.4f}\n" for e, n in points))
-    assert main(["fit", str(csv), "--family", "polynomial-d-bspline", "--spec", str(toml), "--json"]) == 0
+    assert main(["fit", str(csv), "--family", "polynomial-d-bspline", "--spec", str(toml), "--export", str(dxf),
+                 "--json"]) == 0
     capsys.readouterr()
-    assert 'form = "bspline"' in toml.read_text()
+    assert toml.read_text().count('form = "bspline"') == 2
+    ezdxf = pytest.importorskip("ezdxf")  # the drawing's transitions are the quartic B-splines (a sextic: degree 6)
+    splines = ezdxf.readfile(dxf).modelspace().query("SPLINE")
+    assert [(e.dxf.layer, e.dxf.degree) for e in splines] == [("ALIGNMENT_TRANSITION", 4)] * 2
     fitted = fit_points(read_points(csv), FitSettings(family="polynomial-d-bspline")).alignment()
     laid = load_alignment_spec(toml).route().horizontal
     assert [e.kind for e in laid.elements] == [e.kind for e in fitted.elements]
