@@ -8,7 +8,8 @@ repeats, estimates the curvature diagram of the whole route once (O(n):
   stretch (:func:`~easement.fitting.fit.fit_chain`);
 * splits a longer one into windows of ``window_length`` m (default
   :data:`WINDOW_LENGTH`) that overlap by ``window_overlap`` m (default
-  :data:`WINDOW_OVERLAP`), and fits every window on its own — the
+  :data:`WINDOW_OVERLAP`), each inner window edge moved off any transition
+  (:func:`window_stations`), and fits every window on its own — the
   segmentation and the least squares, the costly part — serially or on Dask
   (:mod:`~easement.fitting.parallel`).
 
