@@ -148,7 +148,7 @@ class CurveBatch:
                     f"{c0.form!r}, {c0.degree}, {c0.knots.tolist()}; a CurveBatch shares them "
                     "(pass the sequence to the batch functions directly to have it grouped)"
                 )
-        segments = np.stack([c.pieces.by_order[0][0] for c in curves])
+        segments = np.concatenate([c.pieces.by_order[0] for c in curves])  # each (1, S, p + 1)
         return cls.from_checked(c0.form, c0.degree, c0.knots, [c.delta for c in curves],
                             np.stack([c.ordinates for c in curves]), segments)
 
