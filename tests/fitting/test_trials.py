@@ -1,9 +1,9 @@
-"""The trials of split and prune: their first guess (the chain's own heading), and the least squares' early stops.
+"""The trials of split and prune: their first guess (the chain's own heading), the arc trial, and the stall stop.
 
 A trial changes a fitted chain's layout (a transition split at κ = 0, an arc put between two transitions, transitions
-merged, an element dropped) and is refitted; its first guess is :func:`easement.fitting.solve.trial_start`, the least
-squares of its heading against the chain's own.  A run stops once it stalls or, with a ``target``, once it can no
-longer reach it (:class:`easement.fitting.solve._Progress`).
+merged, an element dropped, a transition made an arc) and is refitted; its first guess is
+:func:`easement.fitting.solve.trial_start`, the least squares of its heading against the chain's own.  A run stops
+once it stalls (:class:`easement.fitting.solve._Progress`).
 """
 
 import math
@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 
 from easement.fitting import model
 from easement.fitting.segment import Piece
-from easement.fitting.solve import (STALL_FRACTION, STALL_ITERATIONS, TARGET_ITERATIONS, Chain, FitSettings, _Progress,
-                                    heading_basis, initial, parameter_price, pieces_of, solve, trial_start)
+from easement.fitting.solve import (STALL_FRACTION, STALL_ITERATIONS, Chain, FitSettings, _Progress, heading_basis,
+                                    initial, pieces_of, solve, trial_start)
 
 START = np.array([431000.0, 5402000.0])
 
@@ -136,33 +136,13 @@ def test_a_run_stops_once_it_stalls():
     """The cost falls by a tenth of the stall's limit per iteration: the run goes on while 10 iterations fall by
     more than the limit, and stops at the first that falls by less."""
     price = 0.01
-    progress = _Progress(price, 200, None)
+    progress = _Progress(price)
     for n in range(STALL_ITERATIONS + 1):
         _step(progress, 1.0 - n * 0.2 * STALL_FRACTION * price, n + 1)  # fast: 2x the limit over 10 iterations
     with pytest.raises(StopIteration):
         for n in range(30):
             _step(progress, 0.9 - n * 0.05 * STALL_FRACTION * price, 100 + n)
-    assert not progress.hopeless
     assert STALL_ITERATIONS < len(progress.costs) < 2 * STALL_ITERATIONS + 20
-
-
-def test_a_trial_stops_once_it_cannot_reach_its_target():
-    """Falling 3e-3 m² an iteration with 100 evaluations left, a trial 0.2 m² above its target goes on (at that rate
-    it could fall 0.3 m²); at 2.6e-3 m² an iteration with 50 left, 0.199 above, it cannot: it stops, hopeless."""
-    progress = _Progress(1e-9, 200, 1.0)
-    for n in range(TARGET_ITERATIONS + 1):
-        _step(progress, 1.2 + 0.003 * (TARGET_ITERATIONS - n), 100)
-    assert not progress.hopeless
-    with pytest.raises(StopIteration):
-        _step(progress, 1.199, 150)
-    assert progress.hopeless
-
-
-def test_a_trial_below_its_target_is_never_hopeless():
-    progress = _Progress(1.0, 200, 1.0)
-    for n in range(40):
-        _step(progress, 0.5 + 1e-3 * (40 - n), n + 1)
-    assert not progress.hopeless
 
 
 def _noisy_curve():
@@ -181,30 +161,38 @@ def _noisy_curve():
     return layout, guess, base, normal, q, s
 
 
-def _evaluations(monkeypatch):
-    """The number of least-squares runs' evaluations, as a list that grows by one each."""
+def test_a_solve_that_converges_fast_is_the_same_with_the_stall_rule(monkeypatch):
+    """The fit of a curve 1 cm noisy costs 0.143 m² (20 iterations, descending fast to its end): the stall rule
+    stops it no earlier than scipy's tolerances; without the rule (a callback that never stops) it is the same."""
     import easement.fitting.solve as solve_module
 
-    calls, real = [], solve_module.project
-    monkeypatch.setattr(solve_module, "project", lambda *a, **k: calls.append(1) or real(*a, **k))
-    return calls
-
-
-def test_solve_with_a_target_out_of_reach_stops_early_and_costs_more_than_it(monkeypatch):
-    """The fit's own optimum costs 0.143 m² (in 20 iterations, 33 evaluations, descending fast to the end); a trial
-    told to reach 20 prices below it takes no more evaluations and costs more than its target (so its caller drops
-    it); a target it reaches changes nothing.  (The benchmarks' crawls are where the stop saves: docs/fitting.md.)"""
     layout, x0, base, normal, q, s = _noisy_curve()
-    calls = _evaluations(monkeypatch)
     fitted = solve(layout, x0, base, normal, q, s, 0.01, FitSettings())
-    full = len(calls)
-    price = parameter_price(FitSettings(), len(q), fitted.scale)
     assert np.sqrt(np.mean(fitted.offset**2)) == pytest.approx(0.01, rel=0.1)
     assert fitted.cost == pytest.approx(0.1429, abs=1e-4)
-    calls.clear()
-    target = fitted.cost - 20 * price
-    trial = solve(layout, x0, base, normal, q, s, 0.01, FitSettings(), target=target)
-    assert trial.cost > target
-    assert len(calls) <= full
-    again = solve(layout, x0, base, normal, q, s, 0.01, FitSettings(), target=fitted.cost + price)
-    assert np.array_equal(again.x, fitted.x)
+    monkeypatch.setattr(solve_module, "STALL_ITERATIONS", 10**6)
+    assert np.array_equal(solve(layout, x0, base, normal, q, s, 0.01, FitSettings()).x, fitted.x)
+
+
+def test_prune_makes_an_arc_of_a_transition_that_hardly_turns():
+    """A curve's arc fitted as a transition from 1/600 to 1/590 between its two transitions (seen at 5 cm: bloss,
+    seed 3 of the random layouts): prune tries it as an arc at its mean and keeps the arc, one level fewer."""
+    from easement.fitting.solve import prune
+
+    k = 1 / 600.0
+    truth = [Piece("line", 0.0, 200.0, 0.0, 0.0), Piece("transition", 200.0, 320.0, 0.0, k),
+             Piece("arc", 320.0, 500.0, k, k), Piece("transition", 500.0, 620.0, k, 0.0),
+             Piece("line", 620.0, 800.0, 0.0, 0.0)]
+    layout, x, base, normal = initial(truth, "clothoid", START, 0.4)
+    s = np.linspace(0.0, 800.0, 2400)
+    q, direction, _, _ = model.evaluate(layout, x, base, normal, s)
+    noise = np.random.default_rng(8).normal(0.0, 0.01, len(s))
+    q = q + noise[:, None] * np.column_stack([-np.sin(direction), np.cos(direction)])
+    ramp = truth[:2] + [Piece("transition", 320.0, 500.0, k, 1 / 590.0)] + truth[3:]
+    layout, x, base, normal = initial(ramp, "clothoid", START, 0.4)
+    chain = solve(layout, x, base, normal, q, s, 0.01, FitSettings())
+    assert chain.layout.kinds[2] == "transition"
+    pruned = prune(chain, q, 0.01, FitSettings())
+    assert pruned.layout.kinds == ("line", "transition", "arc", "transition", "line")
+    assert 1 / pruned.layout.levels(pruned.x)[0] == pytest.approx(600.0, rel=2e-3)
+    assert np.max(np.abs(np.cumsum(pruned.layout.lengths(pruned.x))[:-1] - [200.0, 320.0, 500.0, 620.0])) < 1.0

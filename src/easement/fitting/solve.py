@@ -40,8 +40,9 @@ heading best (the heading least squares of :func:`initial`, against the chain
 rather than the diagram), so that it begins where the chain is and not where
 its changed levels would turn it.  Every run stops once it stalls (the cost
 down by less than :data:`STALL_FRACTION` of a parameter's price over
-:data:`STALL_ITERATIONS` iterations), and a trial once its rate of descent can
-no longer bring it below the cost it must beat (:data:`TARGET_ITERATIONS`).
+:data:`STALL_ITERATIONS` iterations).  :func:`prune` also tries a transition
+whose curvature hardly changes (:data:`ARC_CHANGE`) as an arc at its mean (a
+curve's arc that the segmentation saw as a ramp between two transitions).
 """
 
 from __future__ import annotations
@@ -203,41 +204,30 @@ def parameter_price(settings: FitSettings, count: int, scale: float) -> float:
 #: flat valley: no choice of the model turns on what is left).
 STALL_ITERATIONS = 10
 STALL_FRACTION = 0.01
-#: A run with a ``target`` stops once at its last :data:`TARGET_ITERATIONS` iterations' rate of descent its
-#: remaining evaluations cannot bring its cost down to the target.
-TARGET_ITERATIONS = 5
 
 
 class _Progress:
-    """The callback of one least-squares run: its cost at every iteration, and whether it is to stop (see
-    :data:`STALL_ITERATIONS` and :data:`TARGET_ITERATIONS`)."""
+    """The callback of one least-squares run: its cost at every iteration, and a stop once it stalls
+    (:data:`STALL_ITERATIONS`)."""
 
-    def __init__(self, price: float, budget: int, target: float | None):
-        self.price, self.budget, self.target = price, budget, target
+    def __init__(self, price: float):
+        self.price = price
         self.costs: list[float] = []
-        self.hopeless = False
 
     def __call__(self, intermediate_result):
         cost = 2.0 * float(intermediate_result.cost)  # the chain's cost: least_squares' is half of it
         self.costs.append(cost)
         costs = self.costs
-        if self.target is not None and cost > self.target and len(costs) > TARGET_ITERATIONS:
-            rate = (costs[-1 - TARGET_ITERATIONS] - cost) / TARGET_ITERATIONS
-            if rate * (self.budget - int(intermediate_result.nfev)) < cost - self.target:
-                self.hopeless = True
-                raise StopIteration
         if len(costs) > STALL_ITERATIONS and costs[-1 - STALL_ITERATIONS] - cost < STALL_FRACTION * self.price:
             raise StopIteration
 
 
 def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, q: np.ndarray, s0: np.ndarray,
-          sigma: float, settings: FitSettings, fixed: dict | None = None, target: float | None = None) -> Chain:
+          sigma: float, settings: FitSettings, fixed: dict | None = None) -> Chain:
     """The least-squares chain (see the module's text); ``fixed`` maps parameter indices to values kept.
 
     The run stops at ``settings.max_iterations`` evaluations, at scipy's tolerances, or once it stalls
-    (:data:`STALL_ITERATIONS`).  With ``target`` (m², a trial's cost that a caller keeps only below it), it also
-    stops once it can no longer reach the target (:data:`TARGET_ITERATIONS`): the chain it returns then costs more
-    than ``target``.
+    (:data:`STALL_ITERATIONS`).
     """
     from scipy.optimize import least_squares
 
@@ -273,15 +263,13 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
                         state["where"])[:, free]
 
     z0 = x[free]
-    progress = _Progress(parameter_price(settings, len(q), scale), settings.max_iterations, target)
+    progress = _Progress(parameter_price(settings, len(q), scale))
     with one_blas_thread():  # the SVD of a tall, thin Jacobian: threads cost more CPU than they save
         result = least_squares(residual, z0, jac=jac, bounds=(lo[free], hi[free]), loss=settings.loss,
                                f_scale=scale, x_scale="jac", max_nfev=settings.max_iterations, method="trf",
                                ftol=1e-12, xtol=1e-10, gtol=1e-12, callback=progress)
     y = full(result.x)
     s, e, _, _, _ = project(layout, y, base, normal, q, state["s"])
-    if progress.hopeless:  # it costs more than the target: the caller drops it as it is
-        return Chain(layout, y, base, normal, s, e, float(2.0 * result.cost), scale)
     # The chain ends at the last point's foot: a last line or arc is cut or extended to it (a transition's length
     # is fitted).
     lengths = y[2:2 + layout.size]
@@ -291,7 +279,7 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
         lengths[-1] = max(lengths[-1] + (end - total), settings.min_element_length)
     elif total - end > 0.5 and 1 + layout.size not in fixed:  # a last transition past the last foot: fix its length
         reach = max(float(lengths[-1]) + (end - total), settings.min_transition_length)
-        return solve(layout, y, base, normal, q, s, sigma, settings, {**fixed, 1 + layout.size: reach}, target)
+        return solve(layout, y, base, normal, q, s, sigma, settings, {**fixed, 1 + layout.size: reach})
     return Chain(layout, y, base, normal, s, e, float(2.0 * result.cost), scale)
 
 
@@ -398,8 +386,7 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
                               + pieces[n + 2:])
         for trial_pieces in trials:
             layout, x0, base, normal = trial_start(chain, trial_pieces)
-            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings,
-                          target=chain.cost - 2 * price)
+            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
             if trial.cost < chain.cost - 2 * price and (best is None or trial.cost < best.cost):
                 best = trial
         if best is None:
@@ -408,8 +395,14 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
     return chain
 
 
+#: :func:`prune` tries a transition whose curvature changes by less than this fraction of its larger end (both ends
+#: of one sign) as an arc.
+ARC_CHANGE = 0.5
+
+
 def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, rounds: int = 6) -> Chain:
-    """Drop elements on their length bound, and merge two transitions that are one, while the cost allows."""
+    """Drop elements on their length bound, merge transitions that are one, make an arc of a transition whose
+    curvature hardly changes and a line of one whose curvature is a line's, while the cost allows."""
     price = parameter_price(settings, len(q), chain.scale)
     for _ in range(rounds):
         lengths = chain.layout.lengths(chain.x)
@@ -420,6 +413,12 @@ def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, roun
         for n, piece in enumerate(current):  # a transition whose curvature is a line's at both ends: a line
             if piece.kind == TRANSITION and max(abs(piece.start_curvature), abs(piece.end_curvature)) < LINE_CURVATURE:
                 trials.append(_merge_alike(current[:n] + [Piece(LINE, piece.start, piece.end, 0.0, 0.0)]
+                                           + current[n + 1:]))
+        for n, piece in enumerate(current):  # a transition whose curvature hardly changes: an arc at its mean
+            k0, k1 = piece.start_curvature, piece.end_curvature
+            if piece.kind == TRANSITION and k0 * k1 > 0 and abs(k1 - k0) < ARC_CHANGE * max(abs(k0), abs(k1)):
+                level = 0.5 * (k0 + k1)
+                trials.append(_merge_alike(current[:n] + [Piece(ARC, piece.start, piece.end, level, level)]
                                            + current[n + 1:]))
         for n in range(len(current) - 1):  # transitions that are one: the curvature monotone through them all
             for m in range(n + 1, len(current)):
@@ -438,8 +437,7 @@ def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, roun
                 continue
             layout, x0, base, normal = trial_start(chain, pieces)
             dropped = chain.layout.parameter_count - layout.parameter_count
-            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings,
-                          target=chain.cost + max(dropped, 1) * price)
+            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
             if trial.cost <= chain.cost + max(dropped, 1) * price and (improved is None or trial.cost < improved.cost):
                 improved = trial
         if improved is None:
