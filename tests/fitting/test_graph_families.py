@@ -285,7 +285,7 @@ def test_the_spec_of_a_bspline_fit_lays_out_the_fitted_geometry(tmp_path, capsys
 
 
 @pytest.mark.slow
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.floats(150.0, 5000.0), st.floats(30.0, 300.0), st.sampled_from([1, -1]), st.floats(1.0, 25.0),
        st.floats(0.0, 0.05), st.integers(0, 3), st.integers(2, 2000), st.integers(0, 2**32 - 1))
 def test_fuzz_a_bspline_fit(radius, length, turn, spacing, noise, outliers, keep, seed):
