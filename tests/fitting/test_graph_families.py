@@ -80,7 +80,7 @@ def test_the_model_lays_out_a_graph_family_as_the_alignment_does(family):
     assert np.max(np.abs(feet - s)) < 1e-8 and np.max(np.abs(offset - 0.4)) < 1e-9
 
 
-@pytest.mark.parametrize("family", ["polynomial-d", "cubic-parabola"])
+@pytest.mark.parametrize("family", ["polynomial-d", "polynomial-d-bspline", "cubic-parabola"])
 def test_the_jacobian_of_a_graph_chain_is_the_offsets_derivative(family):
     _, layout, x, base, normal = _reverse_chain(family)
     s = np.linspace(2.0, float(np.sum(layout.lengths(x))) - 2.0, 300)
