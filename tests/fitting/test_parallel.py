@@ -1,5 +1,8 @@
 """Jobs run serially or on Dask, each with one BLAS thread (threadpoolctl): in the job and in its least squares."""
 
+import os
+import tempfile
+
 import numpy as np
 import pytest
 
@@ -155,3 +158,23 @@ def test_a_failed_task_on_the_local_cluster_leaves_stderr_to_the_caller():
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
     assert done.returncode == 0 and done.stdout == "raised: math domain error\n"
     assert "Compute Failed" not in done.stderr and "Traceback" not in done.stderr, done.stderr
+
+
+@pytest.mark.slow
+def test_a_script_without_a_main_guard_is_told_why_the_local_cluster_did_not_start():
+    """Dask's worker processes start by importing the caller's ``__main__`` afresh: a script that fits at its top
+    level starts a cluster in each of them, which fails ("Nanny failed to start"); the caller is told what to do."""
+    pytest.importorskip("dask.distributed")
+    import subprocess
+    import sys
+
+    script = "import math\nfrom easement.fitting.parallel import run_all\nrun_all(math.sqrt, [1.0, 4.0], scheduler=None)\n"
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "fit_at_top_level.py")
+        with open(path, "w") as file:
+            file.write(script)
+        done = subprocess.run([sys.executable, path], capture_output=True, text=True, timeout=600)
+    last = done.stderr.strip().splitlines()[-1]
+    assert done.returncode == 1
+    assert last.startswith("easement.errors.EasementError: a local Dask cluster did not start")
+    assert "if __name__ == '__main__':" in last and "scheduler='serial'" in last

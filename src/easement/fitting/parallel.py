@@ -102,8 +102,14 @@ def _client(scheduler):
     if scheduler is None:  # the dashboard on a free port: ":8787" (and None, which means it) may be taken
         # Its workers' logs stay quiet below CRITICAL: a task that fails logs "Compute Failed" and its traceback on
         # the worker, and the error is raised here anyway (the command line's one line, never a traceback).
-        cluster = LocalCluster(n_workers=max(os.cpu_count() or 1, 1), threads_per_worker=1, processes=True,
-                               dashboard_address=":0", silence_logs=logging.CRITICAL)
+        try:
+            cluster = LocalCluster(n_workers=max(os.cpu_count() or 1, 1), threads_per_worker=1, processes=True,
+                                   dashboard_address=":0", silence_logs=logging.CRITICAL)
+        except RuntimeError as error:  # its worker processes start by importing the caller's __main__ afresh
+            raise EasementError(f"a local Dask cluster did not start ({error}); a script that fits on one "
+                                "starts its work under `if __name__ == '__main__':` (valid: that, or "
+                                "scheduler='serial', or the address of a running cluster)", field="scheduler",
+                                value=scheduler) from None
         return Client(cluster), cluster
     try:
         return Client(scheduler, timeout="20s"), None
