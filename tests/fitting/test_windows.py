@@ -247,7 +247,7 @@ def _check_windows(windows, total, window_length, window_overlap):
         if k:
             assert windows[k - 1][0] < lo and windows[k - 1][1] - lo >= window_overlap - 1e-9
         if k > 1:
-            assert windows[k - 2][1] <= lo + 1e-6
+            assert windows[k - 2][1] <= lo
     assert len(windows) == max(1, math.ceil((total - window_overlap) / step)) if total > 1.5 * window_length else 1
 
 
@@ -286,9 +286,12 @@ def test_windows_cover_the_route_with_their_overlaps_and_no_inner_edge_in_a_tran
     total = float(diagram.point_station[-1])
     windows = window_stations(diagram, FitSettings(), window_length, window_overlap)
     _check_windows(windows, total, window_length, window_overlap)
-    inner = [lo for lo, _ in windows[1:]] + [hi for _, hi in windows[:-1]]
-    if min(max(window_overlap, EDGE_REACH), 0.5 * window_length - window_overlap) >= 400.0:
-        assert not any(_inside(edge, transitions) for edge in inner)  # transitions <= 300 m, lines and arcs >= 100 m
+    # Transitions <= 300 m, lines and arcs >= 100 m: within 400 m of an edge there is a line or arc to move it to,
+    # unless a start is held at the end of the window before the one before.
+    reach = min(max(window_overlap, EDGE_REACH), 0.5 * (window_length - window_overlap))
+    if min(reach, window_length - 2.0 * window_overlap) >= 400.0:
+        inner = [lo for k, (lo, _) in enumerate(windows) if k and (k < 2 or lo != windows[k - 2][1])]
+        assert not any(_inside(edge, transitions) for edge in inner + [hi for _, hi in windows[:-1]])
 
 
 BAD = st.one_of(st.none(), st.text(max_size=3), st.just(math.nan), st.just(math.inf), st.just(-math.inf),

@@ -65,8 +65,8 @@ __all__ = ["fit_points", "fit_routes", "prepare", "window_stations", "WINDOW_LEN
 WINDOW_LENGTH = 3000.0
 WINDOW_OVERLAP = 600.0
 #: How far (m) either side of a window edge the diagram is segmented to move the edge off a transition (at least
-#: ``window_overlap``, at most ``window_length`` / 2 − ``window_overlap``): the longest transition of a survey, 300 m,
-#: and the line or arc beyond it.
+#: ``window_overlap``, at most half the step between windows; :func:`window_stations`): the longest transition of a
+#: survey, 300 m, and the line or arc beyond it.
 EDGE_REACH = 600.0
 #: How points are ordered: ``auto`` (station column, else the file's order if it walks the route, else
 #: along the spanning tree), ``input`` (as given), ``station``, ``route`` (always the spanning tree).
@@ -153,9 +153,10 @@ def window_stations(diagram: curvature.Diagram, settings: FitSettings, window_le
     of one to the start of the next; a route of at most 1.5 ``window_length`` is one window.  Each inner edge (a
     window's start but the first's, its end but the last's: the route's own ends are no window edges) is then moved
     by :func:`_clear_edge` off any transition it falls in, looking :data:`EDGE_REACH` m either side (at least
-    ``window_overlap``, at most ``window_length`` / 2 − ``window_overlap``) — a window's start only back, its end
-    only on, so that every overlap stays at least ``window_overlap`` and the windows still cover the whole route,
-    while each window ends before the next but one starts (a join reaches only the window after it).
+    ``window_overlap``, at most half the step between windows, and an end at most ``window_length`` − 2
+    ``window_overlap``) — a window's start only back, its end only on, so that every overlap stays at least
+    ``window_overlap`` and the windows still cover the whole route; a start goes back no further than the end of
+    the window before the one before (a join reaches only the window after it).
 
     Why: a window that opens or closes inside a transition has a part of it as its first or last element, fitted as
     an element of the family between a free curvature and its neighbour's.  For a graph family (the paper's
@@ -186,14 +187,16 @@ def window_stations(diagram: curvature.Diagram, settings: FitSettings, window_le
         return [(0.0, total)]
     step = window_length - window_overlap
     count = int(math.ceil((total - window_overlap) / step))
-    reach = min(max(window_overlap, EDGE_REACH), 0.5 * window_length - window_overlap)  # k - 1 and k + 1 stay apart
+    reach = min(max(window_overlap, EDGE_REACH), 0.5 * step)  # each window starts after the one before
     out = []
     for k in range(count):
         lo, hi = k * step, min(k * step + window_length, total) if k < count - 1 else total
         if k > 0:
             lo = _clear_edge(diagram, settings, lo, -1, reach)
-        if k < count - 1:
-            hi = _clear_edge(diagram, settings, hi, +1, reach)
+            if k > 1:  # window k - 2 ends before window k starts: a join reaches only the window after it
+                lo = max(lo, out[k - 2][1])
+        if k < count - 1:  # an end stays before where window k + 2 starts by station
+            hi = _clear_edge(diagram, settings, hi, +1, min(reach, window_length - 2.0 * window_overlap))
         out.append((lo, hi))
     return out
 
