@@ -181,21 +181,21 @@ def _turned_start_case():
 
 
 @pytest.mark.slow
-def test_a_join_whose_start_is_turned_is_fitted_in_stages():
-    """One solve from the joint settles at a median offset of decimetres with the feet gone round the last arc
-    (its length 52 km); the staged refit takes the turn out and agrees with the window's own fit (1 cm noise)."""
+def test_a_join_whose_start_is_turned_agrees_with_the_windows_own_fit():
+    """One solve from a joint turned 1.2 mrad off the window's own start agrees with the window's own fit (1 cm
+    noise).  Before 2026-12-18 it settled at a median offset of decimetres, the last arc 52 km long: the feet of a
+    rejected trial went a lap further round the last arc and the next trial started from them (the refit was then
+    done again in stages, 300 m at a time); the feet now start from the last accepted iterate's."""
     from easement.fitting.solve import FitSettings as Settings, solve
-    from easement.fitting.windows import _agrees, _refit
+    from easement.fitting.windows import _agrees
 
     layout, x0, base, normal, q, guess, noise, fixed = _turned_start_case()
-    settings = Settings()
-    once = solve(layout, x0, base, normal, q, guess, noise, settings, fixed)
+    once = solve(layout, x0, base, normal, q, guess, noise, Settings(), fixed)
     own = type(once)(once.layout, once.x, once.base, once.normal, guess, np.full(len(q), 0.01), 0.0, once.scale)
-    assert not _agrees(once, guess, own) and np.max(once.station) > guess[-1] + 1000.0
-    staged = _refit(layout, x0, base, normal, q, guess, noise, settings, fixed, own)
-    assert _agrees(staged, guess, own)
-    assert np.max(staged.station) == pytest.approx(guess[-1], abs=1.0)
-    assert np.sqrt(np.mean(np.minimum(staged.offset ** 2, 0.1 ** 2))) == pytest.approx(0.01, rel=0.25)
+    assert _agrees(once, guess, own)
+    assert np.max(once.station) == pytest.approx(guess[-1], abs=1.0)
+    assert np.all(np.diff(once.station) > -0.5)  # the feet follow the points, no lap round an arc
+    assert np.sqrt(np.mean(np.minimum(once.offset ** 2, 0.1 ** 2))) == pytest.approx(0.01, rel=0.25)
 
 
 def _diagram(elements, spacing=2.5, window=40.0):

@@ -242,7 +242,15 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
     margin = 1e-9 * np.maximum(1.0, np.abs(np.where(np.isfinite(lo), lo, 0.0)))
     x = np.where(free, np.minimum(np.maximum(x, lo + margin), hi - margin), x)
     scale = 3.0 * max(sigma, 1e-4)
+    # Newton's method for the feet starts from the feet of the last accepted iterate (the least squares takes the
+    # Jacobian there, and only there), not from those of the last trial: a rejected trial with a wild curvature can
+    # leave the far points' feet a lap further round the last arc, which continues itself past its end (the same
+    # points, so the same offsets), and the least squares then settles there with a Jacobian of the wrong lap (seen:
+    # the last arc 52 km long, a median offset of decimetres; tests/fitting/test_windows.py).  The chain returned is
+    # projected from the feet of its own evaluation.
     state = {"s": np.asarray(s0, dtype=float).copy()}
+    state["accepted"] = state["s"]
+    feet: dict = {}  # the feet of the last few evaluations, by their parameters
 
     def full(z):
         y = x.copy()
@@ -251,13 +259,17 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
 
     def residual(z):
         y = full(z)
-        s, e, points, direction, where = project(layout, y, base, normal, q, state["s"])
+        s, e, points, direction, where = project(layout, y, base, normal, q, state["accepted"])
         state.update(s=s, at=z.copy(), points=points, direction=direction, where=where)
+        feet[z.tobytes()] = s
+        while len(feet) > 4:
+            del feet[next(iter(feet))]
         return e
 
     def jac(z):
         if "at" not in state or not np.array_equal(state["at"], z):
             residual(z)
+        state["accepted"] = state["s"]
         y = full(z)
         return jacobian(layout, y, base, normal, state["s"], state["points"], state["direction"],
                         state["where"])[:, free]
@@ -269,7 +281,7 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
                                f_scale=scale, x_scale="jac", max_nfev=settings.max_iterations, method="trf",
                                ftol=1e-12, xtol=1e-10, gtol=1e-12, callback=progress)
     y = full(result.x)
-    s, e, _, _, _ = project(layout, y, base, normal, q, state["s"])
+    s, e, _, _, _ = project(layout, y, base, normal, q, feet.get(np.asarray(result.x).tobytes(), state["accepted"]))
     # The chain ends at the last point's foot: a last line or arc is cut or extended to it (a transition's length
     # is fitted).
     lengths = y[2:2 + layout.size]

@@ -18,9 +18,8 @@ the middle of the longest stretch of one line or arc there (an element both
 windows see whole).  Window k is then fitted again with its chain starting at
 that point of the chain before it, in its direction, on the same line or arc
 (the same curvature, fixed), from its own solution as the first guess (a few
-iterations: the two agree within the noise there; where the refit does not
-agree with the window's own fit, it is done again in stages, from the first
-300 m on, and a join that still does not agree is refused).  The joined chain is one
+iterations: the two agree within the noise there; a join whose refit does not
+agree with the window's own fit is refused).  The joined chain is one
 start point and bearing followed by every element, so the result is one
 valid alignment, G1 everywhere and G2 at every transition, with no gap.  Each
 join takes the one before it, so a route's joins run one after the other, each a
@@ -318,7 +317,7 @@ def _joined(route: _Route, joined: _Joined, k: int, nxt: Chain, settings: FitSet
     index = np.arange(a, b)[keep]
     index = index[thinned(len(index), settings.max_fit_points)]  # as in fit_chain
     keep = np.isin(np.arange(a, b), index)
-    refit = _refit(layout, x0, base, normal, q[index], guess[keep], route.diagram.noise, settings, fixed, nxt)
+    refit = solve(layout, x0, base, normal, q[index], guess[keep], route.diagram.noise, settings, fixed)
     if not _agrees(refit, guess[keep], nxt):
         raise FitError(f"window {k}: fitted again from its joint with window {k - 1}, it does not converge "
                        f"(median offset {np.median(np.abs(refit.offset)):.3g} m against its own fit's "
@@ -331,35 +330,11 @@ def _joined(route: _Route, joined: _Joined, k: int, nxt: Chain, settings: FitSet
     return _Joined(joined.pieces + tuple(kept), chain, int(index[0]), b, joined.start, joined.theta)
 
 
-#: The first stage of a join's staged refit (:func:`_refit`), m of the window from the joint.
-STAGE_REACH = 300.0
-
-
 def _agrees(chain: Chain, guess: np.ndarray, own: Chain) -> bool:
     """Whether a window's refitted chain agrees with its own fit: its median offset at most 3 times the own fit's
     (at least 1 mm more) and its last foot within 10 m of the guessed one (the feet did not wander round an arc)."""
     near = np.median(np.abs(chain.offset)) <= 3.0 * np.median(np.abs(own.offset)) + 1e-3
     return bool(near and abs(float(np.max(chain.station)) - float(guess[-1])) <= 10.0)
-
-
-def _refit(layout, x0, base, normal, q, guess, noise, settings, fixed, own: Chain) -> Chain:
-    """The window's chain fitted again from the joint (:func:`~easement.fitting.solve.solve`), and, where that
-    does not agree with the window's own fit ``own`` (:func:`_agrees`), again in stages.
-
-    The joint fixes the start point and direction to the chain before it, which can differ from the window's own
-    start by a milliradian: kilometres on, the first guess is metres off, and the least squares can then settle
-    with the points' feet gone round the last arc (a median offset of decimetres; seen on the 100 km benchmark).
-    The stages fit the points of the first :data:`STAGE_REACH` m, then of twice as far, and so on, each from the
-    one before, so that the turn is taken out where it is still small."""
-    chain = solve(layout, x0, base, normal, q, guess, noise, settings, fixed)
-    if _agrees(chain, guess, own):
-        return chain
-    x, reach = np.asarray(x0, dtype=float), STAGE_REACH
-    while reach < float(guess[-1]):
-        near = guess <= reach
-        x = solve(layout, x, base, normal, q[near], guess[near], noise, settings, fixed).x
-        reach *= 2.0
-    return solve(layout, x, base, normal, q, guess, noise, settings, fixed)
 
 
 def _merge_joints(pieces: list[Piece]) -> list[Piece]:
@@ -395,7 +370,7 @@ def fit_routes(routes, settings: FitSettings = FitSettings(), *, order: str = "a
     """Fit several routes (each an (n, 2) array or :class:`SurveyPoints`); every window of all goes to one pool."""
     _check(settings, order, window_length, window_overlap)
     prepared = [prepare(r, settings, order, window_length, window_overlap) for r in routes]
-    tasks = sum(2 * len(route.windows) for route in prepared)
+    tasks = sum(len(route.windows) for route in prepared)  # one window in all: no cluster
     with session(scheduler, tasks) as run:
         results = []
         for route in prepared:
