@@ -145,17 +145,22 @@ def test_a_run_stops_once_it_stalls():
     assert STALL_ITERATIONS < len(progress.costs) < 2 * STALL_ITERATIONS + 20
 
 
+def _noisy_survey(pieces, count, seed):
+    """``(layout, x, base, normal, q, s)``: the chain of ``pieces`` and ``count`` of its points 1 cm noisy across."""
+    layout, x, base, normal = initial(pieces, "clothoid", START, 0.4)
+    s = np.linspace(0.0, pieces[-1].end, count)
+    q, direction, _, _ = model.evaluate(layout, x, base, normal, s)
+    noise = np.random.default_rng(seed).normal(0.0, 0.01, len(s))
+    return layout, x, base, normal, q + noise[:, None] * np.column_stack([-np.sin(direction), np.cos(direction)]), s
+
+
 def _noisy_curve():
     """A curve's points with 1 cm of noise, and a first guess whose arc is 10 % too sharp."""
     k = 1 / 600.0
     pieces = [Piece("line", 0.0, 150.0, 0.0, 0.0), Piece("transition", 150.0, 270.0, 0.0, k),
               Piece("arc", 270.0, 400.0, k, k), Piece("transition", 400.0, 520.0, k, 0.0),
               Piece("line", 520.0, 700.0, 0.0, 0.0)]
-    layout, x, base, normal = initial(pieces, "clothoid", START, 0.4)
-    s = np.linspace(0.0, 700.0, 1500)
-    q, direction, _, _ = model.evaluate(layout, x, base, normal, s)
-    noise = np.random.default_rng(4).normal(0.0, 0.01, len(s))
-    q = q + noise[:, None] * np.column_stack([-np.sin(direction), np.cos(direction)])
+    layout, x, base, normal, q, s = _noisy_survey(pieces, 1500, 4)
     guess = x.copy()
     guess[-1] *= 1.1
     return layout, guess, base, normal, q, s
@@ -183,11 +188,7 @@ def test_prune_makes_an_arc_of_a_transition_that_hardly_turns():
     truth = [Piece("line", 0.0, 200.0, 0.0, 0.0), Piece("transition", 200.0, 320.0, 0.0, k),
              Piece("arc", 320.0, 500.0, k, k), Piece("transition", 500.0, 620.0, k, 0.0),
              Piece("line", 620.0, 800.0, 0.0, 0.0)]
-    layout, x, base, normal = initial(truth, "clothoid", START, 0.4)
-    s = np.linspace(0.0, 800.0, 2400)
-    q, direction, _, _ = model.evaluate(layout, x, base, normal, s)
-    noise = np.random.default_rng(8).normal(0.0, 0.01, len(s))
-    q = q + noise[:, None] * np.column_stack([-np.sin(direction), np.cos(direction)])
+    _, _, _, _, q, s = _noisy_survey(truth, 2400, 8)
     ramp = truth[:2] + [Piece("transition", 320.0, 500.0, k, 1 / 590.0)] + truth[3:]
     layout, x, base, normal = initial(ramp, "clothoid", START, 0.4)
     chain = solve(layout, x, base, normal, q, s, 0.01, FitSettings())
