@@ -124,7 +124,8 @@ def _kinds(segments):
 
 def test_options_are_checked():
     points = np.column_stack([np.linspace(0, 500, 200), np.zeros(200)])
-    for kwargs, field in (({"window_overlap": 2000.0}, "window_overlap"), ({"order": "sideways"}, "order")):
+    for kwargs, field in (({"window_overlap": 2000.0}, "window_overlap"), ({"order": "sideways"}, "order"),
+                          ({"window_length": 1e-3, "window_overlap": 1e-4}, "window_length")):
         with pytest.raises(FitError) as error:
             fit_points(points, **kwargs)
         assert error.value.field == field
@@ -343,3 +344,17 @@ def test_a_route_whose_default_window_edges_fall_in_transitions(family):
     _recovers(fit, truth, stations, boundaries=0.5, radii=2e-4)
     near = (np.abs(stations - 2400.0) < 150.0) | (np.abs(stations - 3000.0) < 150.0)
     assert np.sqrt(np.mean(fit.offset[near] ** 2)) < 0.0115
+
+
+def test_windows_of_a_few_points_each_are_refused():
+    """The windows' count is bounded by the points (MIN_WINDOW_POINTS each on average), not by the route's length:
+    60 points 500 m apart (29.5 km) in windows of 100 m would be 492 windows; the shortest window_length it names
+    gives 7."""
+    from easement.fitting.windows import MIN_WINDOW_POINTS, prepare
+
+    points = np.column_stack([500.0 * np.arange(60), 1e-3 * np.sin(np.arange(60))]) + [4.1e5, 5.2e6]
+    with pytest.raises(FitError) as error:
+        prepare(points, FitSettings(), window_length=100.0, window_overlap=40.0)
+    assert error.value.field == "window_length" and f"fewer than {MIN_WINDOW_POINTS} points each" in str(error.value)
+    assert "at least 4249 m" in str(error.value)  # 40 m + 29,460 m / 7 windows of 8 points
+    assert len(prepare(points, FitSettings(), window_length=4249.0, window_overlap=40.0).windows) == 7

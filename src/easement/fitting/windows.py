@@ -63,6 +63,9 @@ __all__ = ["fit_points", "fit_routes", "prepare", "window_stations", "WINDOW_LEN
 #: Default window length and overlap, m.
 WINDOW_LENGTH = 3000.0
 WINDOW_OVERLAP = 600.0
+#: The shortest window_length a fit takes, m, and the fewest points a window holds on average.
+MIN_WINDOW_LENGTH = 100.0
+MIN_WINDOW_POINTS = 8
 #: How far (m) either side of a window edge the diagram is segmented to move the edge off a transition (at least
 #: ``window_overlap``, at most half the step between windows; :func:`window_stations`): the longest transition of a
 #: survey, 300 m, and the line or arc beyond it.
@@ -94,6 +97,9 @@ def _check(settings: FitSettings, order: str, window_length: float, window_overl
     if order not in ORDERS:
         raise FitError(f"order = {order!r}; valid: {', '.join(ORDERS)}", field="order", value=order)
     positive("window_length", window_length, "m")
+    if not window_length >= MIN_WINDOW_LENGTH:  # a window holds a few elements; the windows are few beside the points
+        raise FitError(f"window_length = {window_length!r} m is too short (valid: at least {MIN_WINDOW_LENGTH:g} m)",
+                       field="window_length", value=window_length)
     positive("window_overlap", window_overlap, "m")
     if window_overlap >= window_length / 2:
         raise FitError(f"window_overlap = {window_overlap!r} m must be less than half of window_length = "
@@ -186,6 +192,13 @@ def window_stations(diagram: curvature.Diagram, settings: FitSettings, window_le
         return [(0.0, total)]
     step = window_length - window_overlap
     count = int(math.ceil((total - window_overlap) / step))
+    allowed = max(len(diagram.point_station) // MIN_WINDOW_POINTS, 1)
+    if count > allowed:  # bounded work: no more windows than the points fill
+        shortest = window_overlap + (total - window_overlap) / allowed
+        raise FitError(f"window_length = {window_length!r} m cuts the {total:.6g} m of {len(diagram.point_station)} "
+                       f"points into {count} windows, fewer than {MIN_WINDOW_POINTS} points each (valid: a "
+                       f"window_length of at least {math.ceil(shortest):g} m with this window_overlap)",
+                       field="window_length", value=window_length)
     reach = min(max(window_overlap, EDGE_REACH), 0.5 * step)  # each window starts after the one before
     out = []
     for k in range(count):
