@@ -408,7 +408,7 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
 
 
 #: :func:`prune` tries a transition whose curvature changes by less than this fraction of its larger end (both ends
-#: of one sign) as an arc.
+#: of one sign, not both a line's: :data:`~easement.fitting.segment.LINE_CURVATURE`) as an arc.
 ARC_CHANGE = 0.5
 
 
@@ -428,7 +428,8 @@ def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, roun
                                            + current[n + 1:]))
         for n, piece in enumerate(current):  # a transition whose curvature hardly changes: an arc at its mean
             k0, k1 = piece.start_curvature, piece.end_curvature
-            if piece.kind == TRANSITION and k0 * k1 > 0 and abs(k1 - k0) < ARC_CHANGE * max(abs(k0), abs(k1)):
+            if piece.kind == TRANSITION and k0 * k1 > 0 and abs(k1 - k0) < ARC_CHANGE * max(abs(k0), abs(k1)) and \
+                    max(abs(k0), abs(k1)) >= LINE_CURVATURE:  # (a line's curvature: tried as a line below)
                 level = 0.5 * (k0 + k1)
                 trials.append(_merge_alike(current[:n] + [Piece(ARC, piece.start, piece.end, level, level)]
                                            + current[n + 1:]))
