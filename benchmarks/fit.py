@@ -18,7 +18,8 @@ Printed per run: windows, elements found against the truth, RMS (m), wall second
 process tree (its own and its waited-for children's: the cluster's workers when the command starts them, not those
 of a cluster started here), points per wall second and, for one worker, points per CPU-second.  With
 ``--baseline SRC`` (the ``src`` of a worktree of another commit) every run is made with it too, interleaved, and
-the ratios of the minima over ``--rounds`` are printed.  The issue's figure is ``--km 100 --spacing 0.25``
+the ratios of the minima over ``--rounds`` are printed.  A run that is refused prints its one-line error, its
+time, and leaves no ratio.  The issue's figure is ``--km 100 --spacing 0.25``
 (about 400,000 points).
 """
 
@@ -67,8 +68,8 @@ def run(path: Path, workers: int, src: Path, address: str | None) -> tuple[dict,
     wall, cpu = time.perf_counter(), _children_cpu()
     done = subprocess.run(command, env=env, capture_output=True, text=True, check=False)
     wall, cpu = time.perf_counter() - wall, _children_cpu() - cpu
-    if done.returncode != 0:
-        raise SystemExit(f"easement fit failed ({done.returncode}): {done.stderr.strip()[-2000:]}")
+    if done.returncode != 0:  # refused (exit 2, one line) or failed: the row says so, and the others still run
+        return {"error": (done.stderr.strip().splitlines() or [f"exit {done.returncode}"])[-1]}, wall, cpu
     return json.loads(done.stdout), wall, cpu
 
 
@@ -104,6 +105,10 @@ def main(argv=None) -> int:
                     for name, src in versions:
                         address = cluster.scheduler_address if cluster is not None else None
                         summary, wall, cpu = run(path, workers, src, address)
+                        if "error" in summary:
+                            print(f"{name:>9}{workers:>8}  after {wall:.1f} s wall, {cpu:.1f} CPU-s: "
+                                  f"{summary['error']}", flush=True)
+                            continue
                         windows = next((n.split()[0] for n in summary["notes"] if "windows" in n), "1")
                         found = f"{len(summary['elements'])}/{len(truth.elements)}"
                         per_cpu = f"{len(points) / cpu:.0f}" if workers == 1 else "-"
@@ -117,6 +122,8 @@ def main(argv=None) -> int:
                         cluster.close()
     if args.baseline:
         for workers in args.workers:
+            if ("this", workers) not in best or ("baseline", workers) not in best:
+                continue  # one of them never gave a fit
             (w, c), (bw, bc) = best[("this", workers)], best[("baseline", workers)]
             print(f"{workers} worker(s): wall {w:.1f} against {bw:.1f} s ({w / bw:.2f}x), CPU {c:.1f} against "
                   f"{bc:.1f} s ({c / bc:.2f}x), minima of {args.rounds}")
