@@ -103,6 +103,22 @@ def test_five_centimetres_kinds(five_centimetres):
     assert np.max(np.abs(_boundaries(fit.segments) + stations[0] - [300, 420, 670, 790])) < 1.0
 
 
+@pytest.mark.slow
+def test_five_centimetres_a_random_bloss_layout_keeps_its_arc():
+    """Bloss, seed 3 of the random two-curve layouts, every 0.5 m at 5 cm with 4 outliers: the first curve's arc
+    was fitted as a transition from R = 1/κ0 to a radius a little off it between its two transitions (LTTTL for
+    LTATL, until 2026-12-18); prune now tries such a transition as an arc at its mean, and the price keeps it."""
+    rng = np.random.default_rng(3)
+    truth = random_route(rng, "bloss", curves=2)
+    points, stations = survey(truth, rng, spacing=0.5, noise=0.05, outliers=4)
+    fit = fit_points(points, FitSettings(family="bloss"))
+    assert _kinds(fit) == _true_kinds(truth)
+    true_boundaries = np.array([e.start_station for e in truth.elements[1:]])
+    assert np.max(np.abs(_boundaries(fit.segments) + stations[0] - true_boundaries)) < 4.0
+    arcs = [s.radius for s in fit.segments if isinstance(s, ArcSegment)]
+    assert np.max(np.abs(np.array(arcs) / _true_radii(truth) - 1)) < 1e-2
+
+
 @pytest.mark.parametrize("noise", [0.003, 0.02, 0.05])
 def test_the_diagram_is_as_noisy_as_it_says(noise):
     """The diagram's κ scatters about the truth by its ``curvature_noise`` σ_κ (which the segmentation's price of a
