@@ -222,10 +222,16 @@ def fit_chain(q: np.ndarray, settings: FitSettings = FitSettings(), *, diagram=N
                                            diagram.point[0], float(diagram.heading[0]),
                                            (diagram.station, diagram.heading))
         layout = replace(layout, family=family)
-        chain = solve(layout, x0, base, normal, q, s0, diagram.noise, settings)
-        chain = prune(split(chain, q, diagram.noise, settings), q, diagram.noise, settings)
-        if graph:
-            chain = _straighten(chain, q, diagram.noise, settings)
+        try:
+            chain = solve(layout, x0, base, normal, q, s0, diagram.noise, settings)
+            chain = prune(split(chain, q, diagram.noise, settings), q, diagram.noise, settings)
+            if graph:
+                chain = _straighten(chain, q, diagram.noise, settings)
+        except EasementError as error:  # a graph transition the family cannot design (model._forward_graph)
+            if error.field != "family":
+                raise
+            refused = refused or error  # with "best", the family is passed over
+            continue
         fault = graph_fault(chain.layout, chain.x)
         if fault is not None:
             refused = refused or FitError(f"family = {family!r}: {fault}; fit it with a curvature law (valid: "

@@ -52,6 +52,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..errors import EasementError
 from .model import ARC, LAW_FAMILIES, LINE, TRANSITION, Layout, evaluate, jacobian, project
 from .parallel import one_blas_thread
 from .segment import LINE_CURVATURE, Piece
@@ -259,7 +260,12 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
 
     def residual(z):
         y = full(z)
-        s, e, points, direction, where = project(layout, y, base, normal, q, state["accepted"])
+        try:
+            s, e, points, direction, where = project(layout, y, base, normal, q, state["accepted"])
+        except EasementError as error:  # a graph transition its family cannot design (model._forward_graph)
+            if error.field != "family" or "at" not in state:
+                raise  # the first guess itself: the caller passes the family or the trial over
+            return np.full(len(q), np.inf)  # a trial step: the least squares steps back from it
         state.update(s=s, at=z.copy(), points=points, direction=direction, where=where)
         feet[z.tobytes()] = s
         while len(feet) > 4:
@@ -293,6 +299,18 @@ def solve(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, 
         reach = max(float(lengths[-1]) + (end - total), settings.min_transition_length)
         return solve(layout, y, base, normal, q, s, sigma, settings, {**fixed, 1 + layout.size: reach})
     return Chain(layout, y, base, normal, s, e, float(2.0 * result.cost), scale)
+
+
+def _trial(layout: Layout, x0: np.ndarray, base: np.ndarray, normal: np.ndarray, q: np.ndarray, s0: np.ndarray,
+           sigma: float, settings: FitSettings) -> Chain | None:
+    """A trial of :func:`split` or :func:`prune` solved, or None where its first guess holds a graph transition its
+    family cannot design (:func:`solve` raises an error naming ``family``): such a trial is passed over."""
+    try:
+        return solve(layout, x0, base, normal, q, s0, sigma, settings)
+    except EasementError as error:
+        if error.field != "family":
+            raise
+        return None
 
 
 def _drop(pieces: list[Piece], n: int) -> list[Piece] | None:
@@ -398,7 +416,9 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
                               + pieces[n + 2:])
         for trial_pieces in trials:
             layout, x0, base, normal = trial_start(chain, trial_pieces)
-            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
+            trial = _trial(layout, x0, base, normal, q, chain.station, sigma, settings)
+            if trial is None:
+                continue
             if trial.cost < chain.cost - 2 * price and (best is None or trial.cost < best.cost):
                 best = trial
         if best is None:
@@ -450,7 +470,9 @@ def prune(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings, roun
                 continue
             layout, x0, base, normal = trial_start(chain, pieces)
             dropped = chain.layout.parameter_count - layout.parameter_count
-            trial = solve(layout, x0, base, normal, q, chain.station, sigma, settings)
+            trial = _trial(layout, x0, base, normal, q, chain.station, sigma, settings)
+            if trial is None:
+                continue
             if trial.cost <= chain.cost + max(dropped, 1) * price and (improved is None or trial.cost < improved.cost):
                 improved = trial
         if improved is None:
