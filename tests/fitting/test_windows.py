@@ -129,9 +129,12 @@ def test_options_are_checked():
         with pytest.raises(FitError) as error:
             fit_points(points, **kwargs)
         assert error.value.field == field
-    with pytest.raises(FitError) as error:
-        fit_points(points, FitSettings(family="spline"))
-    assert error.value.field == "family"
+    for settings, field in ((FitSettings(family="spline"), "family"), (FitSettings(max_iterations=0), "max_iterations"),
+                            (FitSettings(max_iterations=True), "max_iterations"),
+                            (FitSettings(max_fit_points=99), "max_fit_points")):
+        with pytest.raises(FitError) as error:
+            fit_points(points, settings)
+        assert error.value.field == field
 
 
 def test_run_all_serially_reports_progress():

@@ -46,7 +46,7 @@ from . import curvature
 from .model import (ARC, FIT_FAMILIES, GRAPH_FAMILIES, LAW_FAMILIES, LINE, TRANSITION, arc_lengths, arc_stations,
                     element_curvatures, evaluate, graph_fault, zero_levels)
 from .segment import classify
-from .solve import Chain, FitSettings, initial, pieces_of, prune, solve, split
+from .solve import Chain, FitSettings, initial, parameter_price, pieces_of, prune, solve, split
 
 __all__ = ["FitResult", "FitError", "fit_chain", "thinned", "result_of", "FAMILY_TOLERANCE", "FAMILY_CHOICES", "END_TOLERANCE"]
 
@@ -192,7 +192,7 @@ def _straighten(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings
 def _score(chain: Chain, count: int, settings: FitSettings) -> float:
     """The cost with the price of its parameters (those that move the chain), as :func:`~.solve.prune` prices them:
     "best" compares chains of different families, which may have found different numbers of elements."""
-    price = settings.penalty * math.log(max(count, 2)) * chain.scale**2 / 9.0
+    price = parameter_price(settings, count, chain.scale)
     return chain.cost + price * (chain.layout.parameter_count - len(zero_levels(chain.layout)))
 
 

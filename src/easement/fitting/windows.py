@@ -85,10 +85,10 @@ def _check(settings: FitSettings, order: str, window_length: float, window_overl
                        f"{', '.join(FAMILY_CHOICES)}", field="family", value=settings.family)
     for name in ("min_radius", "min_transition_length", "min_element_length", "penalty"):
         positive(name, getattr(settings, name), "")
-    if isinstance(settings.max_fit_points, bool) or not isinstance(settings.max_fit_points, int) or \
-            settings.max_fit_points < 100:
-        raise FitError(f"max_fit_points = {settings.max_fit_points!r} must be a whole number >= 100",
-                       field="max_fit_points", value=settings.max_fit_points)
+    for name, least in (("max_fit_points", 100), ("max_iterations", 10)):
+        value = getattr(settings, name)
+        if isinstance(value, bool) or not isinstance(value, int) or value < least:
+            raise FitError(f"{name} = {value!r} must be a whole number >= {least}", field=name, value=value)
     if settings.window is not None:
         positive("window", settings.window, "m")
     if settings.loss not in ("linear", "soft_l1", "huber", "cauchy", "arctan"):
