@@ -31,8 +31,9 @@ same BIC-like rule as the segmentation).  :func:`split` does the reverse
 for a transition whose curvature runs through 0 (a reverse curve's S): two
 transitions meeting at a free curvature, and for two transitions meeting at
 a curvature (a curve the segmentation saw without its arc): an arc between
-them; each kept when the cost falls by more than the price of the two
-parameters it adds.
+them, and for an arc that meets a line directly: a transition between them
+(one the segmentation did not see: a flat curve's at 5 cm); each kept when
+the cost falls by more than the price of two parameters.
 
 A trial starts from :func:`trial_start`: the chain's own start point, its
 pieces' lengths, and the start direction and levels that fit the chain's own
@@ -391,8 +392,9 @@ def trial_start(chain: Chain, pieces: list[Piece]):
 
 
 def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> Chain:
-    """Split each transition through κ = 0 in two meeting at a free curvature, and put an arc between two transitions
-    meeting at a curvature, where the cost pays for it."""
+    """Split each transition through κ = 0 in two meeting at a free curvature, put an arc between two transitions
+    meeting at a curvature, and a transition between an arc and a line that meet directly (a transition the
+    segmentation did not see: a flat curve's at 5 cm noise), where the cost pays for it."""
     price = parameter_price(settings, len(q), chain.scale)
     for _ in range(chain.layout.size):
         pieces = pieces_of(chain)
@@ -414,6 +416,12 @@ def split(chain: Chain, q: np.ndarray, sigma: float, settings: FitSettings) -> C
                 arc = Piece(ARC, a.end - half, b.start + half, a.end_curvature, a.end_curvature)
                 trials.append(pieces[:n] + [replace(a, end=a.end - half), arc, replace(b, start=b.start + half)]
                               + pieces[n + 2:])
+            elif {a.kind, b.kind} == {ARC, LINE}:  # an arc that meets a line directly: a transition between them?
+                half = 0.25 * min(a.end - a.start, b.end - b.start)
+                if 2.0 * half >= settings.min_transition_length:
+                    ramp = Piece(TRANSITION, a.end - half, b.start + half, a.end_curvature, b.start_curvature)
+                    trials.append(pieces[:n] + [replace(a, end=a.end - half), ramp,
+                                                replace(b, start=b.start + half)] + pieces[n + 2:])
         for trial_pieces in trials:
             layout, x0, base, normal = trial_start(chain, trial_pieces)
             trial = _trial(layout, x0, base, normal, q, chain.station, sigma, settings)
