@@ -6,9 +6,9 @@ there, its point weighing nothing under the robust loss (R = 150 m, transitions 
 off, R 3 % off, one offset of 426 m; fixed in solve by 07d55fa, the feet of the last accepted iterate).  And the
 first guess's heading least squares took a steep graph transition's turn atan(CΔ/R) as a clothoid's L/(2R)
 (0.55 against 0.67 rad at Δ/R = 1.2), which moved its level and start heading so far (R 159 m for 150 m, 1.1°) that
-200 evaluations did not reach the points (transitions of 200 m at R = 150 m: boundaries 45 m off, RMS 0.98 m; from
-its pieces' levels and the diagram's start heading, as its trials start, it reaches them to the noise).  The clothoid
-was recovered on every curve of the grid before and after (kinds, boundaries to 4.1 cm, R to 4.1e-5).
+200 evaluations did not reach the points (transitions of 200 m at R = 150 m: boundaries 45 m off, RMS 0.98 m); a graph
+family now starts from its pieces' levels and the diagram's start heading, as its trials do (fit.fit_chain).
+The clothoid was recovered on every curve of the grid before and after (kinds, boundaries to 4.1 cm, R to 4.1e-5).
 """
 
 import numpy as np
@@ -48,9 +48,9 @@ def test_a_steep_clothoid_curve_is_recovered(noise):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("transition, noise", [(150.0, 0.0005), (150.0, 0.003)])
+@pytest.mark.parametrize("transition, noise", [(150.0, 0.0005), (200.0, 0.0005), (150.0, 0.003)])
 def test_a_steep_polynomial_d_curve_is_recovered(transition, noise):
-    """Δ/R = 1 at R = 150 m: before 07d55fa, the fit was returned with boundaries 12-14 m off and an RMS of metres."""
+    """Δ/R = 1 and 1.33 at R = 150 m: before, the fit was returned with boundaries 13-45 m off and an RMS of metres."""
     truth, stations, fit = _fit("polynomial-d", 150.0, transition, noise, 1)
     assert fit.family == "polynomial-d"
     _assert_recovered(truth, stations, fit, 150.0, noise)
@@ -58,7 +58,7 @@ def test_a_steep_polynomial_d_curve_is_recovered(transition, noise):
 
 @pytest.mark.slow
 @settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.sampled_from(["clothoid"]), st.floats(150.0, 300.0), st.floats(100.0, 300.0),
+@given(st.sampled_from(["clothoid", "polynomial-d"]), st.floats(150.0, 300.0), st.floats(100.0, 300.0),
        st.floats(0.0005, 0.01), st.integers(0, 2**32 - 1))
 def test_fuzz_steep_curves(family, radius, transition, noise, seed):
     """Any steep curve of the envelope: recovered to a few noise widths, or refused with an EasementError naming its

@@ -17,8 +17,11 @@ pruning's price): a family that needs more elements for the same points
 them, and a near tie goes to the more common family.
 
 A graph family (:data:`~easement.fitting.model.GRAPH_FAMILIES`: the paper's
-polynomials, the cubic parabolas) starts from the clothoid's first guess (its
-heading is that of the same levels to first order), with every transition of
+polynomials, the cubic parabolas) starts from the clothoid's layout of its
+pieces' levels and the diagram's start heading (not the heading least squares:
+it takes a graph transition's turn, atan(CΔ/R), for a clothoid's, L/(2R), and
+on a steep curve moved the levels too far for the least squares to come back
+within its evaluations), with every transition of
 the segmentation through κ = 0 split there (its transitions run between a
 straight and an arc); a fitted chain that still holds a transition between two
 curvatures (a compound curve) is refused for that family
@@ -218,9 +221,14 @@ def fit_chain(q: np.ndarray, settings: FitSettings = FitSettings(), *, diagram=N
     best, best_score, refused = None, math.inf, None
     for family in families:
         graph = family in GRAPH_FAMILIES
+        # A graph family starts from its pieces' levels and the diagram's start heading, as its trials do
+        # (solve.trial_start): the heading least squares takes a graph transition's heading as a clothoid's, which
+        # turns by L/(2R) where a steep graph turns by atan(CΔ/R) (0.67 against 0.55 rad at Δ/R = 1.2), and moved
+        # the level and the start heading so far (R 159 m for 150 m, 1.1°) that 200 evaluations did not reach the
+        # points (R = 150 m, transitions of 200 m: RMS 0.98 m, boundaries 45 m off); from the pieces, to the noise.
         layout, x0, base, normal = initial(_graph_pieces(pieces) if graph else pieces, "clothoid" if graph else family,
                                            diagram.point[0], float(diagram.heading[0]),
-                                           (diagram.station, diagram.heading))
+                                           None if graph else (diagram.station, diagram.heading))
         layout = replace(layout, family=family)
         try:
             chain = solve(layout, x0, base, normal, q, s0, diagram.noise, settings)
