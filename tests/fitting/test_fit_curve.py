@@ -147,3 +147,22 @@ def test_a_thinned_stretch_ends_at_the_last_points_foot(windows):
     assert any("windows fitted and joined" in n for n in fit.notes) == windows
     assert sum(seg.length for seg in fit.segments) == pytest.approx(s[-1], abs=0.01)
     assert fit.station[-1] == pytest.approx(s[-1], abs=0.01)
+
+
+def test_a_chain_off_its_points_is_refused():
+    """A chain whose median offset from its points is more than OFFSET_TOLERANCE times their noise (plus 1 mm) is
+    refused naming family, never returned: the same line moved 5 cm across (the points' noise is 2 mm)."""
+    from dataclasses import replace
+
+    from easement.fitting import curvature
+    from easement.fitting.fit import OFFSET_TOLERANCE, FitError, fit_chain, result_of
+
+    points, _ = _line_points(400)
+    diagram = curvature.estimate(points)
+    chain = fit_chain(points, diagram=diagram)
+    assert result_of(chain, points, diagram).rms == pytest.approx(0.002, rel=0.2)
+    moved = replace(chain, base=chain.base + 0.05 * chain.normal)
+    assert 0.05 > OFFSET_TOLERANCE * diagram.noise + 1e-3
+    with pytest.raises(FitError) as error:
+        result_of(moved, points, diagram)
+    assert error.value.field == "family" and "median offset from the points is 0.0499 m" in str(error.value)

@@ -51,12 +51,15 @@ from .model import (ARC, FIT_FAMILIES, GRAPH_FAMILIES, LAW_FAMILIES, LINE, TRANS
 from .segment import classify
 from .solve import Chain, FitSettings, initial, parameter_price, pieces_of, prune, solve, split
 
-__all__ = ["FitResult", "FitError", "fit_chain", "thinned", "result_of", "FAMILY_TOLERANCE", "FAMILY_CHOICES", "END_TOLERANCE"]
+__all__ = ["FitResult", "FitError", "fit_chain", "thinned", "result_of", "FAMILY_TOLERANCE", "FAMILY_CHOICES",
+           "END_TOLERANCE", "OFFSET_TOLERANCE"]
 
 #: "best" keeps an earlier family unless a later one lowers the priced cost by more than this fraction.
 FAMILY_TOLERANCE = 0.02
 #: A fitted chain starts and ends within this distance (m) of the first and last points' feet, or is refused.
 END_TOLERANCE = 0.5
+#: A fitted chain's median |offset| from its points is at most this many times their noise σ (plus 1 mm), or refused.
+OFFSET_TOLERANCE = 3.0
 #: The ``family`` values a fit takes.
 FAMILY_CHOICES = FIT_FAMILIES + ("best",)
 
@@ -288,6 +291,19 @@ def _check_ends(chain: Chain, s: np.ndarray) -> None:
                            f"(valid: within {END_TOLERANCE} m of it)", field="points")
 
 
+def _check_offsets(offset: np.ndarray, noise: float, family: str) -> None:
+    """Refuse a chain that does not lie on its points: a median |offset| above :data:`OFFSET_TOLERANCE` times the
+    points' noise σ (plus 1 mm).  A chain fitted to its points has a median |offset| of about 0.67 σ (of a Gaussian),
+    and more only by what the family cannot follow; one that stalled away from them (seen, before 2026-12-18: a
+    steep case-d curve fitted at an RMS of metres, and returned) is no answer."""
+    median = float(np.median(np.abs(offset)))
+    if not median <= OFFSET_TOLERANCE * noise + 1e-3:
+        raise FitError(f"family = {family!r}: the fitted chain's median offset from the points is {median:.3g} m, "
+                       f"{median / max(noise, 1e-12):.3g} times their noise of {noise:.3g} m (valid: at most "
+                       f"{OFFSET_TOLERANCE:g} times it, plus 1 mm): the fit did not settle on the points; try another "
+                       f"family, --penalty or --window-length", field="family", value=family)
+
+
 def result_of(chain: Chain, q: np.ndarray, diagram, notes=()) -> FitResult:
     """The :class:`FitResult` of a chain over its points (the start moved back to the first point's foot)."""
     from ..units import bearing_from_direction
@@ -310,6 +326,7 @@ def result_of(chain: Chain, q: np.ndarray, diagram, notes=()) -> FitResult:
         raise FitError("the fitted chain's first element has no length left", field="points")
     s, e, _, _, where = fitted.project(q, station)
     _check_ends(fitted, s)
+    _check_offsets(e, float(diagram.noise), chain.layout.family)
     bearing = float(bearing_from_direction(x[1]))
     s = arc_stations(fitted.layout, fitted.x, s)  # the model's stations as the alignment's (graph transitions)
     return FitResult((float(base[0]), float(base[1])), bearing, _segments(fitted), chain.layout.family,
