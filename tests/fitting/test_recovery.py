@@ -104,31 +104,21 @@ def test_five_centimetres_kinds(five_centimetres):
 
 
 @pytest.mark.slow
-def test_five_centimetres_a_random_bloss_layout_keeps_its_arc():
-    """Bloss, seed 3 of the random two-curve layouts, every 0.5 m at 5 cm with 4 outliers: the first curve's arc
-    was fitted as a transition from R = 1/κ0 to a radius a little off it between its two transitions (LTTTL for
-    LTATL, until 2026-12-18); prune now tries such a transition as an arc at its mean, and the price keeps it."""
-    rng = np.random.default_rng(3)
-    truth = random_route(rng, "bloss", curves=2)
-    points, stations = survey(truth, rng, spacing=0.5, noise=0.05, outliers=4)
-    fit = fit_points(points, FitSettings(family="bloss"))
-    assert _kinds(fit) == _true_kinds(truth)
-    true_boundaries = np.array([e.start_station for e in truth.elements[1:]])
-    assert np.max(np.abs(_boundaries(fit.segments) + stations[0] - true_boundaries)) < 4.0
-    arcs = [s.radius for s in fit.segments if isinstance(s, ArcSegment)]
-    assert np.max(np.abs(np.array(arcs) / _true_radii(truth) - 1)) < 1e-2
+@pytest.mark.parametrize("family,seed", [("bloss", 3), ("helmert", 8)])
+def test_five_centimetres_random_layouts_that_were_wrong(family, seed):
+    """Random two-curve layouts every 0.5 m at 5 cm with 4 outliers, each wrong until 2026-12-18:
 
-
-@pytest.mark.slow
-def test_five_centimetres_a_flat_curves_exit_transition_is_restored():
-    """Helmert, seed 8 of the random two-curve layouts, every 0.5 m at 5 cm with 4 outliers: the first curve is flat
-    (R = 4,782 m, transitions of 243 m, a shift of 0.5 m), its exit transition was not segmented, and the arc met the
-    line directly (LTALTATL for LTATLTATL, an RMS of 12 cm at a noise of 4.5 cm, until 2026-12-18); split now tries a
-    transition where an arc meets a line, and the cost pays for it."""
-    rng = np.random.default_rng(8)
-    truth = random_route(rng, "helmert", curves=2)
+    * Bloss, seed 3: the first curve's arc was fitted as a transition from R = 1/κ0 to a radius a little off it
+      between its two transitions (LTTTL for LTATL); prune now tries such a transition as an arc at its mean, and
+      the price keeps it;
+    * Helmert, seed 8: the first curve is flat (R = 4,782 m, transitions of 243 m, a shift of 0.5 m), its exit
+      transition was not segmented and the arc met the line directly (LTALTATL for LTATLTATL, an RMS of 12 cm at a
+      noise of 4.5 cm); split now tries a transition where an arc meets a line, and the cost pays for it.
+    """
+    rng = np.random.default_rng(seed)
+    truth = random_route(rng, family, curves=2)
     points, stations = survey(truth, rng, spacing=0.5, noise=0.05, outliers=4)
-    fit = fit_points(points, FitSettings(family="helmert"))
+    fit = fit_points(points, FitSettings(family=family))
     assert _kinds(fit) == _true_kinds(truth)
     true_boundaries = np.array([e.start_station for e in truth.elements[1:]])
     assert np.max(np.abs(_boundaries(fit.segments) + stations[0] - true_boundaries)) < 4.0
